@@ -1,0 +1,38 @@
+# pneuservo: `make demo` runs the main job, `make test` runs the tests. Both bootstrap what is missing.
+SHELL := /bin/bash
+PYTHON ?= python3
+VENV := .venv
+ENV := ./env.sh
+PKGS := pneuservo_sim pneuservo_design pneuservo_ros
+SRC := $(shell find $(PKGS) config -type f -not -path '*/__pycache__/*' 2>/dev/null)
+
+.PHONY: all demo test bench build clean
+
+all: build
+
+$(VENV)/.stamp: requirements.txt
+	@$(PYTHON) -c 'import sys; sys.exit(0 if sys.version_info[:2] == (3, 11) else 1)' || \
+	  { echo "error: $(PYTHON) is $$($(PYTHON) --version 2>&1); the ROS 2 Jazzy wheels need Python 3.11 (set PYTHON=python3.11)" >&2; exit 1; }
+	@test -x $(VENV)/bin/python || $(PYTHON) -m venv $(VENV) || \
+	  { echo "error: could not create $(VENV); on Debian/Ubuntu install python3-venv" >&2; exit 1; }
+	$(VENV)/bin/python -m pip install -q -r requirements.txt
+	@touch $@
+
+install/.stamp: $(VENV)/.stamp $(SRC)
+	$(ENV) colcon --log-base build/colcon_log build --base-paths $(PKGS) \
+	  --build-base build/colcon --install-base install --event-handlers console_cohesion- summary-
+	@touch $@
+
+build: install/.stamp
+
+test: build
+	$(ENV) python -m pytest test
+
+demo: build
+	$(ENV) python -m pneuservo_design.sim_cli demo
+
+bench: build
+	$(ENV) python bench/plant_bench.py
+
+clean:
+	rm -rf build install log out

@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# pneuservo environment: source it (`. ./env.sh`) or use it as a wrapper (`./env.sh CMD ARGS...`).
+#
+# It is the single place that says how every process of this project runs:
+#  * DDS stays on this machine: ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST is forced, whatever the shell had.
+#  * ROS_DOMAIN_ID: kept if the caller set one (tests set a unique one per test), else PNEUSERVO_DOMAIN_ID or 42.
+#  * the colcon install/ of the three packages and the .venv (ROS wheels) are on AMENT_PREFIX_PATH,
+#    PYTHONPATH and PATH; ROS_HOME and ROS_LOG_DIR live under the ignored build/ folder.
+#  * LD_LIBRARY_PATH is what the ros-wheels bootstrapper would compute, set once here so that
+#    Python does not re-exec itself at every start-up.
+_ps_root="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+_ps_venv="${PNEUSERVO_VENV:-$_ps_root/.venv}"
+_ps_site="$_ps_venv/lib/python3.11/site-packages"
+
+export PNEUSERVO_ROOT="$_ps_root"
+export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
+export ROS_DOMAIN_ID="${ROS_DOMAIN_ID:-${PNEUSERVO_DOMAIN_ID:-42}}"
+export RMW_IMPLEMENTATION=rmw_fastrtps_cpp
+export ROS_HOME="$_ps_root/build/ros_home"
+export ROS_LOG_DIR="$_ps_root/build/ros_log"
+export NUMBA_CACHE_DIR="$_ps_root/build/numba_cache"
+export MPLBACKEND=Agg
+export PYTHONUNBUFFERED=1
+
+_ps_ament="" _ps_py="" _ps_bin=""
+for _ps_pkg in pneuservo_ros pneuservo_design pneuservo_sim; do
+  _ps_ament="$_ps_ament:$_ps_root/install/$_ps_pkg"
+  _ps_py="$_ps_py:$_ps_root/install/$_ps_pkg/lib/python3.11/site-packages"
+  _ps_bin="$_ps_bin:$_ps_root/install/$_ps_pkg/lib/$_ps_pkg"
+done
+export AMENT_PREFIX_PATH="${_ps_ament#:}:$_ps_venv"
+export PYTHONPATH="${_ps_py#:}"
+export PATH="$_ps_venv/bin${_ps_bin}:$PATH"
+
+_ps_ld="$_ps_venv/lib"
+for _ps_lib in "$_ps_site"/ros_*.libs; do
+  [ -d "$_ps_lib" ] && _ps_ld="$_ps_ld:$_ps_lib"
+done
+export LD_LIBRARY_PATH="$_ps_ld${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
+export _ROS_WHEELS_BOOTSTRAP_COMPLETE=1
+mkdir -p "$ROS_HOME" "$ROS_LOG_DIR" "$NUMBA_CACHE_DIR" 2>/dev/null
+unset _ps_root _ps_venv _ps_site _ps_ament _ps_py _ps_bin _ps_pkg _ps_ld _ps_lib
+
+# Used as a wrapper: run the command in this environment.
+if [ "${BASH_SOURCE[0]}" = "$0" ] && [ $# -gt 0 ]; then
+  exec "$@"
+fi

@@ -1,0 +1,135 @@
+"""Controller files: ``K`` and ``F`` as transfer functions plus the case and the sensor gain."""
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Mapping
+
+import numpy as np
+from pneuservo_sim.errors import ConfigError
+from pneuservo_sim.yamlio import load_yaml
+
+from .errors import ControllerConfigError
+
+__all__ = ['TransferFunctionSpec', 'ControllerSpec', 'load_controller', 'controller_path']
+
+CASES = ('small', 'wide')
+
+
+@dataclass(frozen=True)
+class TransferFunctionSpec:
+    """Polynomial transfer function, coefficients in descending powers of s."""
+
+    num: tuple[float, ...]
+    den: tuple[float, ...]
+
+    @property
+    def order(self) -> int:
+        return len(self.den) - 1
+
+    def poles(self) -> np.ndarray:
+        return np.roots(self.den) if len(self.den) > 1 else np.array([])
+
+    def dc_gain(self) -> float:
+        return self.num[-1] / self.den[-1] if self.den[-1] != 0 else math.inf
+
+    def as_dict(self) -> dict[str, list[float]]:
+        return {'num': list(self.num), 'den': list(self.den)}
+
+
+def _poly(where: str, value: Any) -> tuple[float, ...]:
+    if not isinstance(value, list) or not value:
+        raise ControllerConfigError(f'{where}: expected a non-empty list of numbers, got {value!r}')
+    out = []
+    for i, c in enumerate(value):
+        if isinstance(c, bool) or not isinstance(c, (int, float)) or not math.isfinite(c):
+            raise ControllerConfigError(f'{where}[{i}]: expected a finite number, got {c!r}')
+        out.append(float(c))
+    while len(out) > 1 and out[0] == 0.0:
+        out.pop(0)
+    return tuple(out)
+
+
+def _tf(where: str, value: Any, *, allow_marginal: bool) -> TransferFunctionSpec:
+    if not isinstance(value, dict) or set(value) != {'num', 'den'}:
+        raise ControllerConfigError(f'{where}: expected {{num: [...], den: [...]}}, got {value!r}')
+    num, den = _poly(f'{where}.num', value['num']), _poly(f'{where}.den', value['den'])
+    if den == (0.0,):
+        raise ControllerConfigError(f'{where}.den: the denominator is zero')
+    if len(num) > len(den):
+        raise ControllerConfigError(f'{where}: improper transfer function (numerator degree {len(num) - 1} > '
+                                    f'denominator degree {len(den) - 1}); a causal law needs deg num <= deg den')
+    tf = TransferFunctionSpec(num, den)
+    poles = tf.poles()
+    bad = [p for p in poles if p.real > 0 or (not allow_marginal and p.real >= 0)]
+    if bad:
+        raise ControllerConfigError(f'{where}: unstable poles {np.round(bad, 6).tolist()} '
+                                    f'(expected Re(p) {"<=" if allow_marginal else "<"} 0)')
+    return tf
+
+
+@dataclass(frozen=True)
+class ControllerSpec:
+    """A two-degree-of-freedom controller: feedback ``K`` (V/V), prefilter ``F``, sensor gain K_P (V/m)."""
+
+    case: str
+    K: TransferFunctionSpec
+    F: TransferFunctionSpec
+    sensor_gain: float
+    source: Mapping[str, Any] = field(default_factory=dict)
+    path: str = '<memory>'
+    extra: Mapping[str, Any] = field(default_factory=dict)
+
+    @property
+    def name(self) -> str:
+        return Path(self.path).stem
+
+
+def controller_path(name_or_path: str) -> Path:
+    """Resolve ``paper_small`` or a path to a controller YAML (repo ``config/controllers`` or share)."""
+    p = Path(name_or_path)
+    if p.suffix in ('.yaml', '.yml') or p.exists():
+        return p
+    root = os.environ.get('PNEUSERVO_ROOT')
+    here = Path(__file__).resolve()
+    candidates = ([Path(root) / 'config' / 'controllers'] if root else [])
+    candidates += [q / 'config' / 'controllers' for q in here.parents]
+    candidates += [q / 'share' / 'pneuservo_design' / 'config' / 'controllers' for q in here.parents]
+    for c in candidates:
+        if (c / f'{name_or_path}.yaml').is_file():
+            return c / f'{name_or_path}.yaml'
+    raise ControllerConfigError(f'controller {name_or_path!r}: no such file, and no '
+                                f'{name_or_path}.yaml in config/controllers')
+
+
+def load_controller(path: str | os.PathLike[str]) -> ControllerSpec:
+    """Load and validate a controller YAML (see ``config/controllers/paper_small.yaml``).
+
+    Raises
+    ------
+    ControllerConfigError
+        Missing file, bad YAML, missing/unknown keys, non-finite coefficients, an improper ``K``
+        or ``F``, poles in the open right half plane (``K``) or on/right of the jw axis (``F``).
+    """
+    p = controller_path(str(path))
+    try:
+        doc = load_yaml(p)
+    except ConfigError as exc:
+        raise ControllerConfigError(str(exc)) from None
+    if not isinstance(doc, dict):
+        raise ControllerConfigError(f'{p}: expected a mapping with case, sensor_gain, K, F; got {type(doc).__name__}')
+    missing = sorted({'case', 'sensor_gain', 'K', 'F'} - set(doc))
+    if missing:
+        raise ControllerConfigError(f'{p}: missing key(s) {missing}')
+    case = doc['case']
+    if case not in CASES:
+        raise ControllerConfigError(f'{p}: case {case!r} is not one of {CASES}')
+    kp = doc['sensor_gain']
+    if isinstance(kp, bool) or not isinstance(kp, (int, float)) or not math.isfinite(kp) or kp <= 0:
+        raise ControllerConfigError(f'{p}: sensor_gain {kp!r} must be a finite number > 0 (V/m)')
+    k = _tf(f'{p}: K', doc['K'], allow_marginal=True)
+    f = _tf(f'{p}: F', doc['F'], allow_marginal=False)
+    extra = {key: v for key, v in doc.items() if key not in ('case', 'sensor_gain', 'K', 'F', 'source')}
+    return ControllerSpec(case, k, f, float(kp), doc.get('source') or {}, str(p), extra)

@@ -1,0 +1,198 @@
+"""Discretisation (Tustin, optional prewarp) and the discrete two-degree-of-freedom control law.
+
+Loop (see ``config/controllers/paper_small.yaml`` for why K_P sits in the loop)::
+
+    r [m] -> K_P -> F(z) -> r_f [V] -> e = r_f - K_P y_meas -> K(z) -> u_unsat -> sat(+/- u_max) -> u [V]
+
+Stiff parasitic poles. The paper's prefilters carry poles far beyond the Nyquist frequency
+(F_s: -4.9e3 rad/s; F_w: -6e5 rad/s, against pi*f_s = 3.1e3 rad/s at 1 kHz). Tustin maps such a
+pole ``p`` to ``z = (1 + pT/2)/(1 - pT/2)``, close to -1 for ``|p| T >> 2`` (F_w: z = -0.9934): a
+sign-alternating mode that decays over ~150 samples and puts a 0.3 % ripple on the step response.
+Before the transform, real poles faster than ``stiff_factor * pi / T`` are therefore residualised
+(singular perturbation): :math:`G(s) = G'(s)/(1 - s/p) \\to G'(s)`, which keeps the DC gain
+exactly and changes the response only inside the first sample. ``stiff_factor=None`` disables it.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import control
+import numpy as np
+import scipy.linalg
+import scipy.signal
+
+from .controller_io import ControllerSpec, TransferFunctionSpec
+from .errors import DiscretisationError
+
+__all__ = ['DiscreteSS', 'residualize_fast_poles', 'tustin', 'TwoDofLaw']
+
+
+@dataclass(frozen=True)
+class DiscreteSS:
+    """Discrete state space ``x+ = A x + B e``, ``y = C x + D e`` (SISO), sample time ``dt``."""
+
+    a: np.ndarray
+    b: np.ndarray
+    c: np.ndarray
+    d: float
+    dt: float
+
+    @property
+    def order(self) -> int:
+        return self.a.shape[0]
+
+    def dc_gain(self) -> float:
+        """:math:`C (I - A)^{-1} B + D`."""
+        if self.order == 0:
+            return self.d
+        return float(self.c @ np.linalg.solve(np.eye(self.order) - self.a, self.b) + self.d)
+
+    def steady_state(self, e: float) -> np.ndarray:
+        """State at rest for constant input ``e``: :math:`(I - A)^{-1} B e`."""
+        if self.order == 0:
+            return np.zeros(0)
+        return np.linalg.solve(np.eye(self.order) - self.a, self.b * e)
+
+    def poles(self) -> np.ndarray:
+        return np.linalg.eigvals(self.a) if self.order else np.array([])
+
+
+def residualize_fast_poles(tf: TransferFunctionSpec, omega_max: float) -> TransferFunctionSpec:
+    """Remove real poles with ``|p| > omega_max`` by residualisation, keeping the DC gain.
+
+    A pole is kept if removing it would make the transfer function improper.
+    """
+    num = np.array(tf.num)
+    poles = list(np.roots(tf.den)) if len(tf.den) > 1 else []
+    lead = tf.den[0]
+    changed = False
+    for p in sorted(poles, key=lambda q: -abs(q)):
+        if abs(p.imag) > 1e-9 * abs(p) or abs(p) <= omega_max or p.real >= 0:
+            continue
+        if len(num) > len(poles):  # would become improper
+            continue
+        poles.remove(p)
+        lead = lead * (-p.real)   # (s - p) = -p (1 - s/p): the (1 - s/p) factor is dropped
+        changed = True
+    if not changed:
+        return tf
+    den = np.real(lead * np.poly(poles)) if poles else np.array([np.real(lead)])
+    return TransferFunctionSpec(tuple(float(c) for c in num), tuple(float(c) for c in den))
+
+
+def tustin(tf: TransferFunctionSpec, dt: float, *, prewarp: float | None = None,
+           stiff_factor: float | None = 1.0) -> DiscreteSS:
+    """Tustin (bilinear) discretisation, :math:`s = \\frac{2}{T}\\frac{z-1}{z+1}`, or with prewarp at
+    :math:`\\omega_p`: :math:`s = \\frac{\\omega_p}{\\tan(\\omega_p T/2)}\\frac{z-1}{z+1}`.
+
+    Parameters
+    ----------
+    tf
+        Continuous transfer function (proper).
+    dt
+        Sample time (s).
+    prewarp
+        Frequency (rad/s) matched exactly; must be below the Nyquist frequency pi/dt.
+    stiff_factor
+        Residualise real poles faster than ``stiff_factor * pi / dt`` first (module notes).
+
+    Returns
+    -------
+    DiscreteSS
+        A balanced-scaled realisation with the same DC gain as ``tf``.
+    """
+    if not (dt > 0 and math.isfinite(dt)):
+        raise DiscretisationError(f'dt: expected a finite sample time > 0 s, got {dt!r}')
+    nyquist = math.pi / dt
+    if prewarp is not None and not (0 < prewarp < nyquist):
+        raise DiscretisationError(f'prewarp: {prewarp!r} rad/s must lie in (0, pi/dt = {nyquist:.6g}) rad/s')
+    if stiff_factor is not None:
+        tf = residualize_fast_poles(tf, stiff_factor * nyquist)
+    # Realise in continuous time (balanced), then map the matrices: better conditioned than
+    # transforming polynomial coefficients, whose discrete poles crowd around z = 1.
+    ss = control.tf2ss(control.tf(list(tf.num), list(tf.den)))
+    a, b, c, d = (np.atleast_2d(np.asarray(m, dtype=float)) for m in (ss.A, ss.B, ss.C, ss.D))
+    if a.size == 0:
+        return DiscreteSS(np.zeros((0, 0)), np.zeros(0), np.zeros(0), float(d[0, 0]), dt)
+    _, (scale, _perm) = scipy.linalg.matrix_balance(a, permute=False, separate=True)
+    a = a * scale[None, :] / scale[:, None]
+    b = b / scale[:, None]
+    c = c * scale[None, :]
+    # s = (2/T')(z-1)/(z+1) with T' = T (plain) or 2 tan(w T/2)/w (prewarped at w)
+    t_eff = dt if prewarp is None else 2.0 * math.tan(prewarp * dt / 2.0) / prewarp
+    ad, bd, cd, dd, _ = scipy.signal.cont2discrete((a, b, c, d), t_eff, method='bilinear')
+    return DiscreteSS(np.asarray(ad), np.asarray(bd)[:, 0].copy(), np.asarray(cd)[0].copy(),
+                      float(np.asarray(dd)[0, 0]), dt)
+
+
+class TwoDofLaw:
+    """Discrete 2-DOF law: prefilter F on the setpoint, K on the error, saturation, anti-windup.
+
+    Parameters
+    ----------
+    spec
+        Controller file contents (continuous K and F, sensor gain K_P).
+    rate
+        Control rate (Hz), default 1 kHz.
+    valve_limit
+        Output saturation ``|u| <= valve_limit`` (V).
+    prewarp
+        Optional Tustin prewarp frequency (rad/s).
+    anti_windup
+        ``'clamp'``: while the output saturates, K's state is held whenever updating it would push
+        the unsaturated output further out (conditional integration); ``'none'``: no protection.
+    stiff_factor
+        See :func:`tustin`.
+    """
+
+    def __init__(self, spec: ControllerSpec, rate: float = 1000.0, valve_limit: float = 10.0, *,
+                 prewarp: float | None = None, anti_windup: str = 'clamp',
+                 stiff_factor: float | None = 1.0) -> None:
+        if not (rate > 0 and math.isfinite(rate)):
+            raise DiscretisationError(f'rate: expected a finite rate > 0 Hz, got {rate!r}')
+        if not (valve_limit > 0 and math.isfinite(valve_limit)):
+            raise DiscretisationError(f'valve_limit: expected a finite limit > 0 V, got {valve_limit!r}')
+        if anti_windup not in ('clamp', 'none'):
+            raise DiscretisationError(f"anti_windup: {anti_windup!r} is not one of ('clamp', 'none')")
+        self.spec = spec
+        self.rate = float(rate)
+        self.dt = 1.0 / self.rate
+        self.valve_limit = float(valve_limit)
+        self.anti_windup = anti_windup
+        self.k = tustin(spec.K, self.dt, prewarp=prewarp, stiff_factor=stiff_factor)
+        self.f = tustin(spec.F, self.dt, prewarp=prewarp, stiff_factor=stiff_factor)
+        self.sensor_gain = spec.sensor_gain
+        self.saturated = False
+        self.last_unsaturated = 0.0
+        self.reset()
+
+    def reset(self, setpoint: float = 0.0, position: float = 0.0) -> None:
+        """Bumpless (re)start: F at rest for ``setpoint`` (m), K at rest with zero error.
+
+        With ``setpoint == position`` the first output is 0 V and there is no jump.
+        """
+        self._xf = self.f.steady_state(self.sensor_gain * setpoint)
+        self._xk = np.zeros(self.k.order)
+        self.saturated = False
+        self.last_unsaturated = 0.0
+
+    def step(self, setpoint: float, position: float) -> float:
+        """One control period: setpoint and measured position in metres -> valve command in volts."""
+        rv = self.sensor_gain * setpoint
+        f, k = self.f, self.k
+        rf = float(f.c @ self._xf) + f.d * rv
+        self._xf = f.a @ self._xf + f.b * rv
+        e = rf - self.sensor_gain * position
+        ck_x = float(k.c @ self._xk)
+        u_unsat = ck_x + k.d * e
+        xk_next = k.a @ self._xk + k.b * e
+        lim = self.valve_limit
+        u = min(max(u_unsat, -lim), lim)
+        self.saturated = u != u_unsat
+        if self.saturated and self.anti_windup == 'clamp':
+            if (float(k.c @ xk_next) - ck_x) * u_unsat > 0.0:
+                xk_next = self._xk
+        self._xk = xk_next
+        self.last_unsaturated = u_unsat
+        return u

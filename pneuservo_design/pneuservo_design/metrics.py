@@ -1,0 +1,119 @@
+"""Step-response and run metrics: the one implementation every later feature uses.
+
+Rise time follows the paper's definition, 0 -> 90 % of the step: it reproduces the rise times the
+paper quotes for its bounds after eq (30) (T_Ls 0.662 s, T_Us 0.194 s, T_Lw 1.78 s, T_Uw 0.507 s;
+10 -> 90 % gives 0.571, 0.172, 1.52, 0.449 s). Both are reported. All step quantities are relative
+to the *commanded* step (reference), so a response that settles off target does not "settle".
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from .errors import MetricsError
+
+__all__ = ['StepMetrics', 'step_metrics', 'tracking_errors', 'control_effort']
+
+
+@dataclass(frozen=True)
+class StepMetrics:
+    """Metrics of one step; times in s from the step instant, NaN where not reached."""
+
+    rise_time_s: float          # 0 -> 90 % (paper)
+    rise_time_10_90_s: float
+    settling_time_s: float      # last entry into the +/- band (2 %) around the target
+    overshoot_pct: float        # peak beyond the target, % of the step
+    steady_state_error: float   # target - final value, in the signal's units
+    peak_time_s: float
+
+    def as_dict(self) -> dict[str, float]:
+        return asdict(self)
+
+
+def _check(t: np.ndarray, *signals: np.ndarray) -> None:
+    if t.ndim != 1 or t.size < 2:
+        raise MetricsError(f'time: expected a 1-D array of >= 2 samples, got shape {t.shape}')
+    for s in signals:
+        if s.shape != t.shape:
+            raise MetricsError(f'signal shape {s.shape} does not match time shape {t.shape}')
+    if not np.all(np.diff(t) > 0):
+        raise MetricsError('time: samples must be strictly increasing')
+    for s in (t, *signals):
+        if not np.isfinite(s).all():
+            raise MetricsError('signals must be finite (NaN or inf found)')
+
+
+def _first_crossing(t: np.ndarray, z: np.ndarray, level: float) -> float:
+    idx = np.flatnonzero(z >= level)
+    if idx.size == 0:
+        return math.nan
+    i = int(idx[0])
+    if i == 0:
+        return float(t[0])
+    z0, z1 = z[i - 1], z[i]
+    return float(t[i - 1] + (level - z0) / (z1 - z0) * (t[i] - t[i - 1]))
+
+
+def step_metrics(t: np.ndarray, y: np.ndarray, target: float, initial: float | None = None,
+                 band: float = 0.02) -> StepMetrics:
+    """Metrics of a step response ``y(t)`` from ``initial`` (default ``y[0]``) to ``target``.
+
+    With the normalised response :math:`z = (y - y_0)/(r - y_0)`: rise time is the first time
+    :math:`z \\ge 0.9` (linear interpolation), the 10-90 % rise time is :math:`t_{0.9} - t_{0.1}`,
+    settling time is the time after which :math:`|z - 1| \\le` ``band`` holds to the end (NaN if
+    it does not hold at the last sample), overshoot is :math:`100 \\max(0, \\max z - 1)`.
+    Times are measured from ``t[0]``.
+    """
+    t = np.asarray(t, dtype=float)
+    y = np.asarray(y, dtype=float)
+    _check(t, y)
+    y0 = float(y[0]) if initial is None else float(initial)
+    amp = float(target) - y0
+    if amp == 0.0 or not math.isfinite(amp):
+        raise MetricsError(f'step amplitude target - initial = {amp!r}: expected a finite, non-zero step')
+    tt = t - t[0]
+    z = (y - y0) / amp
+    t90 = _first_crossing(tt, z, 0.9)
+    t10 = _first_crossing(tt, z, 0.1)
+    outside = np.flatnonzero(np.abs(z - 1.0) > band)
+    if outside.size == 0:
+        ts = 0.0
+    elif outside[-1] == z.size - 1:
+        ts = math.nan
+    else:
+        i = int(outside[-1])
+        # interpolate the re-entry into the band between samples i and i+1
+        zi, zj = z[i], z[i + 1]
+        edge = 1.0 + band if zi > 1.0 else 1.0 - band
+        frac = (edge - zi) / (zj - zi) if zj != zi else 1.0
+        ts = float(tt[i] + frac * (tt[i + 1] - tt[i]))
+    ipk = int(np.argmax(z))
+    return StepMetrics(rise_time_s=t90, rise_time_10_90_s=t90 - t10 if math.isfinite(t90) else math.nan,
+                       settling_time_s=ts, overshoot_pct=100.0 * max(0.0, float(z[ipk]) - 1.0),
+                       steady_state_error=float(target) - float(y[-1]), peak_time_s=float(tt[ipk]))
+
+
+def tracking_errors(t: np.ndarray, r: np.ndarray, y: np.ndarray) -> dict[str, float]:
+    """IAE, ISE and ITAE of ``e = r - y`` (trapezoidal rule, time from ``t[0]``).
+
+    .. math:: IAE = \\int |e|\\,dt,\\quad ISE = \\int e^2\\,dt,\\quad ITAE = \\int t|e|\\,dt
+    """
+    t, r, y = (np.asarray(a, dtype=float) for a in (t, r, y))
+    _check(t, r, y)
+    e = r - y
+    tt = t - t[0]
+    return {'iae': float(np.trapezoid(np.abs(e), tt)), 'ise': float(np.trapezoid(e * e, tt)),
+            'itae': float(np.trapezoid(tt * np.abs(e), tt))}
+
+
+def control_effort(u: np.ndarray, limit: float, t: np.ndarray | None = None) -> dict[str, float]:
+    """Peak and RMS of ``u`` and the fraction of samples at the saturation limit."""
+    u = np.asarray(u, dtype=float)
+    if u.size == 0 or not np.isfinite(u).all():
+        raise MetricsError('control signal: expected a non-empty finite array')
+    if not limit > 0:
+        raise MetricsError(f'limit: expected > 0, got {limit!r}')
+    return {'u_peak': float(np.max(np.abs(u))), 'u_rms': float(np.sqrt(np.mean(u * u))),
+            'saturated_fraction': float(np.mean(np.abs(u) >= limit * (1.0 - 1e-12)))}

@@ -1,0 +1,111 @@
+"""``pneuservo-sim``: the offline closed loop from the command line.
+
+``pneuservo-sim closed-loop --controller FILE [--load-mass KG] [--step M] [--duration S] [--json OUT] [--csv OUT]``
+``pneuservo-sim demo [--out DIR]``: both paper controllers over their load ranges, as a table.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+from typing import Any, Sequence
+
+from pneuservo_sim.params import load_plant_config
+from pneuservo_sim.profiles import Steps
+
+from .closed_loop import simulate, step_summary
+from .controller_io import load_controller
+from .discrete import TwoDofLaw
+
+__all__ = ['main', 'run_closed_loop']
+
+
+def run_closed_loop(controller: str, *, plant_config: str | None = None, load_mass: float | None = None,
+                    step: float = 0.01, duration: float = 3.0, rate: float = 1000.0, substeps: int = 10,
+                    valve_model: str | None = None, csv_path: str | None = None) -> dict[str, Any]:
+    """Run one step response and return its metrics (plus what was run)."""
+    overrides: dict[str, Any] = {}
+    if load_mass is not None:
+        overrides['load_mass'] = load_mass
+    if valve_model is not None:
+        overrides['valve_model'] = valve_model
+    cfg = load_plant_config(plant_config, overrides)
+    params = cfg.nominal
+    half = params.half_stroke
+    if not (math.isfinite(step) and 0 < abs(step) <= half):
+        raise ValueError(f'--step: {step!r} m must be non-zero and within the half stroke +/-{half} m')
+    spec = load_controller(controller)
+    law = TwoDofLaw(spec, rate=rate, valve_limit=params.valve_limit)
+    res = simulate(params, law, Steps((0.0,), (step,)), Steps((), ()), duration, substeps=substeps)
+    if csv_path:
+        res.write_csv(csv_path)
+    return {'controller': spec.path, 'case': spec.case, 'load_mass_kg': params.load_mass, 'step_m': step,
+            'duration_s': duration, 'rate_hz': rate, 'valve_model': params.valve_model,
+            'metrics': step_summary(res, params.valve_limit)}
+
+
+def _fmt(v: float, spec: str) -> str:
+    return 'n/a' if not math.isfinite(v) else format(v, spec)
+
+
+def _demo(out: Path) -> list[dict[str, Any]]:
+    rows = []
+    cases = (('paper_small', (0.1, 1.0, 5.0)), ('paper_wide', (0.1, 1.0, 10.0, 100.0)))
+    for name, masses in cases:
+        for m in masses:
+            r = run_closed_loop(name, load_mass=m, duration=4.0)
+            r['name'] = name
+            rows.append(r)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / 'closed_loop.json').write_text(json.dumps(rows, indent=2))
+    print('Offline closed loop, nonlinear plant (linear valve), 10 mm step from mid-stroke, 1 kHz Tustin law')
+    print(f'{"controller":<12} {"M kg":>6} {"t_r0-90 s":>10} {"t_r10-90 s":>10} {"t_s2% s":>8} '
+          f'{"OS %":>6} {"e_ss mm":>8} {"|u|max V":>9} {"sat %":>6}')
+    for r in rows:
+        m = r['metrics']
+        print(f'{r["name"]:<12} {r["load_mass_kg"]:>6g} {_fmt(m["rise_time_s"], ".3f"):>10} '
+              f'{_fmt(m["rise_time_10_90_s"], ".3f"):>10} {_fmt(m["settling_time_s"], ".3f"):>8} '
+              f'{m["overshoot_pct"]:>6.2f} {1e3 * m["steady_state_error"]:>8.4f} {m["u_peak"]:>9.3f} '
+              f'{100 * m["saturated_fraction"]:>6.1f}')
+    print(f'(written to {out / "closed_loop.json"})')
+    return rows
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog='pneuservo-sim', description=__doc__.splitlines()[0])
+    sub = ap.add_subparsers(dest='cmd', required=True)
+    cl = sub.add_parser('closed-loop', help='step response of the nonlinear plant under a controller file')
+    cl.add_argument('--controller', required=True, help='controller YAML (or a name in config/controllers)')
+    cl.add_argument('--plant-config', help='plant YAML (default config/plant.yaml)')
+    cl.add_argument('--load-mass', type=float, help='load mass override, kg')
+    cl.add_argument('--step', type=float, default=0.01, help='setpoint step from mid-stroke, m (default 0.01)')
+    cl.add_argument('--duration', type=float, default=3.0, help='simulated time, s (default 3)')
+    cl.add_argument('--rate', type=float, default=1000.0, help='control rate, Hz (default 1000)')
+    cl.add_argument('--substeps', type=int, default=10, help='RK4 sub-steps per period (default 10)')
+    cl.add_argument('--valve-model', choices=('linear', 'orifice'), help='override the plant valve model')
+    cl.add_argument('--json', help='write the metrics as JSON here')
+    cl.add_argument('--csv', help='write the time series as CSV here')
+    dm = sub.add_parser('demo', help='both paper controllers over their load ranges, as a table')
+    dm.add_argument('--out', default='out/demo', help='output folder (default out/demo)')
+    args = ap.parse_args(argv)
+    try:
+        if args.cmd == 'closed-loop':
+            r = run_closed_loop(args.controller, plant_config=args.plant_config, load_mass=args.load_mass,
+                                step=args.step, duration=args.duration, rate=args.rate, substeps=args.substeps,
+                                valve_model=args.valve_model, csv_path=args.csv)
+            text = json.dumps(r, indent=2)
+            if args.json:
+                Path(args.json).write_text(text)
+            print(text)
+        else:
+            _demo(Path(args.out))
+    except (ValueError, ArithmeticError, OSError) as exc:
+        print(f'pneuservo-sim: error: {exc}', file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

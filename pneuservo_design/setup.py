@@ -1,0 +1,29 @@
+from glob import glob
+
+from setuptools import find_packages, setup
+
+package_name = 'pneuservo_design'
+
+setup(
+    name=package_name,
+    version='0.1.0',
+    packages=find_packages(exclude=['test']),
+    data_files=[
+        ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
+        ('share/' + package_name, ['package.xml']),
+        ('share/' + package_name + '/config/controllers', glob('../config/controllers/*.yaml')),
+    ],
+    install_requires=['setuptools'],
+    zip_safe=False,
+    maintainer='pneuservo developers',
+    maintainer_email='dev@pneuservo.invalid',
+    description='Robust H-infinity/QFT control design for pneumatic servo actuators (pure Python).',
+    license='Apache-2.0',
+    entry_points={
+        'console_scripts': [
+            # The closed loop joins plant (pneuservo_sim) and control law (this package), so the
+            # CLI that runs it is installed here: pneuservo_sim stays free of controller code.
+            'pneuservo-sim = pneuservo_design.sim_cli:main',
+        ],
+    },
+)

@@ -1,0 +1,25 @@
+<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
+  <name>pneuservo_ros</name>
+  <version>0.1.0</version>
+  <description>ROS 2 nodes that put the pneuservo plant and controller in the loop: plant simulator, controller, disturbance, setpoint, recorder, player.</description>
+  <maintainer email="dev@pneuservo.invalid">pneuservo developers</maintainer>
+  <license>Apache-2.0</license>
+
+  <exec_depend>pneuservo_sim</exec_depend>
+  <exec_depend>pneuservo_design</exec_depend>
+  <exec_depend>rclpy</exec_depend>
+  <exec_depend>sensor_msgs</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
+  <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>diagnostic_msgs</exec_depend>
+  <exec_depend>rosgraph_msgs</exec_depend>
+  <exec_depend>rcl_interfaces</exec_depend>
+
+  <test_depend>python3-pytest</test_depend>
+
+  <export>
+    <build_type>ament_python</build_type>
+  </export>
+</package>

@@ -1,0 +1,27 @@
+from glob import glob
+
+from setuptools import find_packages, setup
+
+package_name = 'pneuservo_ros'
+
+setup(
+    name=package_name,
+    version='0.1.0',
+    packages=find_packages(exclude=['test']),
+    data_files=[
+        ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
+        ('share/' + package_name, ['package.xml']),
+        ('share/' + package_name + '/config', glob('../config/*.yaml')),
+    ],
+    install_requires=['setuptools'],
+    zip_safe=False,
+    maintainer='pneuservo developers',
+    maintainer_email='dev@pneuservo.invalid',
+    description='ROS 2 nodes for the pneuservo plant and controller.',
+    license='Apache-2.0',
+    entry_points={
+        'console_scripts': [
+            'plant = pneuservo_ros.plant_node:main',
+        ],
+    },
+)

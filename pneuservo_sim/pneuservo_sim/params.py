@@ -1,0 +1,301 @@
+"""Plant parameters: a typed, immutable record loaded from ``config/plant.yaml`` and validated.
+
+Every uncertain parameter carries its range (Table 1 of the seed paper); the record itself holds
+the values of one plant, so one uncertainty corner is just another :class:`PlantParams`.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Mapping
+
+from .errors import ConfigError, ParameterError
+from .yamlio import load_yaml
+
+__all__ = ['PlantParams', 'ParamRange', 'UncertaintySpec', 'PlantConfig', 'load_plant_config',
+           'default_config_path', 'VALVE_MODELS']
+
+VALVE_MODELS = ('linear', 'orifice')
+
+# name -> (lower, upper, lower_inclusive, integer?) ; numbers only (valve_model is handled apart)
+_SCHEMA: dict[str, tuple[float, float, bool, bool]] = {
+    'piston_area': (0.0, math.inf, False, False),
+    'piston_diameter': (0.0, math.inf, False, False),
+    'stroke': (0.0, math.inf, False, False),
+    'air_density': (0.0, math.inf, False, False),
+    'gas_constant': (0.0, math.inf, False, False),
+    'temperature': (0.0, math.inf, False, False),
+    'polytropic_exponent': (1.0, 1.67, True, False),
+    'volume_mid': (0.0, math.inf, False, False),
+    'chamber_pressure': (0.0, math.inf, False, False),
+    'load_mass': (0.0, math.inf, False, False),
+    'viscous_friction': (0.0, math.inf, True, False),
+    'valve_gain': (0.0, math.inf, False, False),
+    'supply_pressure': (0.0, math.inf, False, False),
+    'atmospheric_pressure': (0.0, math.inf, False, False),
+    'sensor_gain': (0.0, math.inf, False, False),
+    'valve_limit': (0.0, math.inf, False, False),
+    'valve_time_constant': (0.0, 1.0, True, False),
+    'critical_pressure_ratio': (0.0, 1.0, True, False),
+    'laminar_pressure_ratio': (0.0, 1.0, False, False),
+    'valve_leakage': (0.0, 1.0, True, False),
+    'coulomb_friction': (0.0, math.inf, True, False),
+    'static_friction': (0.0, math.inf, True, False),
+    'stribeck_velocity': (0.0, math.inf, False, False),
+    'friction_smoothing_velocity': (0.0, math.inf, False, False),
+    'sensor_noise_std': (0.0, math.inf, True, False),
+    'sensor_quantisation': (0.0, math.inf, True, False),
+    'sensor_seed': (0.0, 2.0 ** 63, True, True),
+}
+_UNCERTAIN = ('volume_mid', 'chamber_pressure', 'load_mass', 'viscous_friction', 'valve_gain')
+
+
+def _number(key: str, value: Any, *, integer: bool = False) -> float:
+    """Coerce a YAML scalar to float (or int), refusing strings, bools and non-finite values."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ParameterError(f'{key}: expected a number, got {value!r} ({type(value).__name__})')
+    if not math.isfinite(value):
+        raise ParameterError(f'{key}: expected a finite number, got {value!r}')
+    if integer:
+        if float(value) != int(value):
+            raise ParameterError(f'{key}: expected an integer, got {value!r}')
+        return int(value)
+    return float(value)
+
+
+def _check_range(key: str, value: float) -> None:
+    lo, hi, lo_incl, _ = _SCHEMA[key]
+    ok_lo = value >= lo if lo_incl else value > lo
+    if not (ok_lo and value <= hi):
+        bracket = '[' if lo_incl else '('
+        raise ParameterError(f'{key}: {value!r} is outside the allowed range {bracket}{lo:g}, {hi:g}]')
+
+
+@dataclass(frozen=True, slots=True)
+class ParamRange:
+    """Range of one uncertain parameter: ``min <= nominal <= max``."""
+
+    nominal: float
+    min: float
+    max: float
+
+
+@dataclass(frozen=True, slots=True)
+class PlantParams:
+    """Parameters of one plant, SI units (see ``config/plant.yaml`` for the meaning of each)."""
+
+    piston_area: float = 0.005
+    piston_diameter: float = 0.080
+    stroke: float = 0.050
+    air_density: float = 1.185
+    gas_constant: float = 287.0
+    temperature: float = 293.15
+    polytropic_exponent: float = 1.4
+    volume_mid: float = 2.5e-4
+    chamber_pressure: float = 3.0e5
+    load_mass: float = 1.0
+    viscous_friction: float = 60.0
+    valve_gain: float = 3.4e-3
+    supply_pressure: float = 6.0e5
+    atmospheric_pressure: float = 1.01325e5
+    sensor_gain: float = 400.0
+    valve_limit: float = 10.0
+    valve_model: str = 'linear'
+    valve_time_constant: float = 0.0
+    critical_pressure_ratio: float = 0.3
+    laminar_pressure_ratio: float = 0.995
+    valve_leakage: float = 0.0
+    coulomb_friction: float = 0.0
+    static_friction: float = 0.0
+    stribeck_velocity: float = 0.01
+    friction_smoothing_velocity: float = 0.001
+    sensor_noise_std: float = 0.0
+    sensor_quantisation: float = 0.0
+    sensor_seed: int = 0
+
+    def __post_init__(self) -> None:
+        for f in dataclasses.fields(self):
+            if f.name == 'valve_model':
+                continue
+            value = _number(f.name, getattr(self, f.name), integer=_SCHEMA[f.name][3])
+            _check_range(f.name, value)
+            object.__setattr__(self, f.name, value)
+        if self.valve_model not in VALVE_MODELS:
+            raise ParameterError(f'valve_model: {self.valve_model!r} is not one of {VALVE_MODELS}')
+        swept = self.piston_area * self.stroke / 2.0
+        if self.volume_mid <= swept:
+            raise ParameterError(
+                f'volume_mid: {self.volume_mid!r} m^3 must exceed the half-stroke swept volume '
+                f'piston_area*stroke/2 = {swept:g} m^3, or a chamber volume reaches zero at an end stop')
+        if self.atmospheric_pressure >= self.supply_pressure:
+            raise ParameterError(f'supply_pressure: {self.supply_pressure!r} Pa must exceed '
+                                 f'atmospheric_pressure = {self.atmospheric_pressure!r} Pa')
+        if not self.atmospheric_pressure < self.chamber_pressure < self.supply_pressure:
+            raise ParameterError(f'chamber_pressure: {self.chamber_pressure!r} Pa must lie between '
+                                 f'atmospheric ({self.atmospheric_pressure:g}) and supply '
+                                 f'({self.supply_pressure:g}) pressure')
+        if self.laminar_pressure_ratio <= self.critical_pressure_ratio:
+            raise ParameterError(f'laminar_pressure_ratio: {self.laminar_pressure_ratio!r} must exceed '
+                                 f'critical_pressure_ratio = {self.critical_pressure_ratio!r}')
+        if self.static_friction and self.static_friction < self.coulomb_friction:
+            raise ParameterError(f'static_friction: {self.static_friction!r} N must be 0 (off) or >= '
+                                 f'coulomb_friction = {self.coulomb_friction!r} N')
+
+    @property
+    def dead_volume(self) -> float:
+        """Volume left in a chamber at its end stop, ``V_o - A_P*stroke/2`` (m^3)."""
+        return self.volume_mid - self.piston_area * self.stroke / 2.0
+
+    @property
+    def half_stroke(self) -> float:
+        """Distance from mid-stroke to either end stop (m)."""
+        return self.stroke / 2.0
+
+    def replace(self, **changes: Any) -> 'PlantParams':
+        """Return a copy with ``changes`` applied (validated like the original).
+
+        Raises
+        ------
+        ParameterError
+            If a key is unknown or a value is invalid.
+        """
+        unknown = sorted(set(changes) - {f.name for f in dataclasses.fields(self)})
+        if unknown:
+            raise ParameterError(f'unknown plant parameter(s) {unknown}; known: '
+                                 f'{sorted(f.name for f in dataclasses.fields(self))}')
+        return dataclasses.replace(self, **changes)
+
+    def as_dict(self) -> dict[str, Any]:
+        """Plain ``{name: value}`` mapping."""
+        return dataclasses.asdict(self)
+
+
+@dataclass(frozen=True, slots=True)
+class UncertaintySpec:
+    """One named uncertainty set: the load-mass interval and how many masses the grid uses."""
+
+    name: str
+    load_mass: tuple[float, float]
+    n_masses: int
+
+
+@dataclass(frozen=True, slots=True)
+class PlantConfig:
+    """A loaded ``plant.yaml``: nominal parameters, ranges of the uncertain ones, named sets."""
+
+    nominal: PlantParams
+    ranges: Mapping[str, ParamRange]
+    sets: Mapping[str, UncertaintySpec] = field(default_factory=dict)
+    source: str = '<defaults>'
+
+    def uncertainty(self, name: str) -> UncertaintySpec:
+        """Return the named set, or raise :class:`ParameterError` naming the known ones."""
+        try:
+            return self.sets[name]
+        except KeyError:
+            raise ParameterError(f'uncertainty set {name!r} is not defined; known: {sorted(self.sets)}') from None
+
+
+def default_config_path() -> Path:
+    """Locate ``plant.yaml``: ``$PNEUSERVO_PLANT_CONFIG``, the repo's ``config/``, or the install share."""
+    env = os.environ.get('PNEUSERVO_PLANT_CONFIG')
+    if env:
+        return Path(env)
+    root = os.environ.get('PNEUSERVO_ROOT')
+    candidates = [Path(root) / 'config' / 'plant.yaml'] if root else []
+    here = Path(__file__).resolve()
+    candidates += [p / 'config' / 'plant.yaml' for p in here.parents]
+    candidates += [p / 'share' / 'pneuservo_sim' / 'config' / 'plant.yaml' for p in here.parents]
+    for c in candidates:
+        if c.is_file():
+            return c
+    raise ConfigError('plant.yaml not found: set PNEUSERVO_PLANT_CONFIG or pass a path')
+
+
+def _parse_range(key: str, spec: Mapping[str, Any]) -> ParamRange:
+    extra = sorted(set(spec) - {'nominal', 'min', 'max'})
+    if extra or 'nominal' not in spec:
+        raise ParameterError(f'{key}: an uncertain parameter is {{nominal, min, max}}; got keys {sorted(spec)}')
+    nom = _number(f'{key}.nominal', spec['nominal'])
+    lo = _number(f'{key}.min', spec.get('min', nom))
+    hi = _number(f'{key}.max', spec.get('max', nom))
+    if lo > hi:
+        raise ParameterError(f'{key}: min {lo!r} > max {hi!r}')
+    if not lo <= nom <= hi:
+        raise ParameterError(f'{key}: nominal {nom!r} is outside [min, max] = [{lo!r}, {hi!r}]')
+    for label, v in (('min', lo), ('max', hi)):
+        try:
+            _check_range(key, v)
+        except ParameterError as exc:
+            raise ParameterError(f'{key}.{label}: {exc}') from None
+    return ParamRange(nom, lo, hi)
+
+
+def load_plant_config(path: str | os.PathLike[str] | None = None,
+                      overrides: Mapping[str, Any] | None = None) -> PlantConfig:
+    """Load and validate a plant configuration.
+
+    Parameters
+    ----------
+    path
+        YAML file with ``parameters:`` and optional ``uncertainty_sets:``; default
+        :func:`default_config_path`.
+    overrides
+        ``{name: value}`` replacing nominal values (and ``{nominal, min, max}`` replacing ranges).
+
+    Returns
+    -------
+    PlantConfig
+
+    Raises
+    ------
+    ConfigError
+        Missing/unreadable file or wrong top-level structure.
+    ParameterError
+        Unknown key, wrong type, out-of-range value, ``min > max``.
+    """
+    p = Path(path) if path is not None else default_config_path()
+    doc = load_yaml(p)
+    if not isinstance(doc, dict) or not isinstance(doc.get('parameters'), dict):
+        raise ConfigError(f'plant config {str(p)!r}: expected a mapping with a "parameters:" mapping')
+    unknown_top = sorted(set(doc) - {'parameters', 'uncertainty_sets'})
+    if unknown_top:
+        raise ConfigError(f'plant config {str(p)!r}: unknown top-level key(s) {unknown_top}')
+    raw = dict(doc['parameters'])
+    raw.update(overrides or {})
+    known = {f.name for f in dataclasses.fields(PlantParams)}
+    unknown = sorted(set(raw) - known)
+    if unknown:
+        raise ParameterError(f'unknown plant parameter(s) {unknown}; known: {sorted(known)}')
+    values: dict[str, Any] = {}
+    ranges: dict[str, ParamRange] = {}
+    for key, val in raw.items():
+        if isinstance(val, dict):
+            if key not in _UNCERTAIN:
+                raise ParameterError(f'{key}: only {list(_UNCERTAIN)} may be given as a range')
+            ranges[key] = _parse_range(key, val)
+            values[key] = ranges[key].nominal
+        else:
+            values[key] = val
+    nominal = PlantParams(**values)
+    for key in _UNCERTAIN:
+        ranges.setdefault(key, ParamRange(getattr(nominal, key), getattr(nominal, key), getattr(nominal, key)))
+    sets: dict[str, UncertaintySpec] = {}
+    for name, spec in (doc.get('uncertainty_sets') or {}).items():
+        if not isinstance(spec, dict) or set(spec) - {'load_mass', 'n_masses'} or 'load_mass' not in spec:
+            raise ParameterError(f'uncertainty_sets.{name}: expected {{load_mass: [min, max], n_masses: N}}, got {spec!r}')
+        lm = spec['load_mass']
+        if not isinstance(lm, list) or len(lm) != 2:
+            raise ParameterError(f'uncertainty_sets.{name}.load_mass: expected [min, max], got {lm!r}')
+        lo = _number(f'uncertainty_sets.{name}.load_mass[0]', lm[0])
+        hi = _number(f'uncertainty_sets.{name}.load_mass[1]', lm[1])
+        if not 0 < lo <= hi:
+            raise ParameterError(f'uncertainty_sets.{name}.load_mass: need 0 < min <= max, got {lm!r}')
+        n = _number(f'uncertainty_sets.{name}.n_masses', spec.get('n_masses', 5), integer=True)
+        if n < 2:
+            raise ParameterError(f'uncertainty_sets.{name}.n_masses: {n!r} must be >= 2')
+        sets[name] = UncertaintySpec(name, (lo, hi), int(n))
+    return PlantConfig(nominal, ranges, sets, str(p))

@@ -1,0 +1,36 @@
+"""The position potentiometer: ``y_m = K_P * y`` plus optional seeded noise and quantisation."""
+from __future__ import annotations
+
+import numpy as np
+
+from .params import PlantParams
+
+__all__ = ['Potentiometer']
+
+
+class Potentiometer:
+    """Measured piston position in volts.
+
+    .. math:: y_m = q \\,\\mathrm{round}\\big((K_P y + \\sigma \\xi)/q\\big), \\quad \\xi \\sim N(0, 1)
+
+    with quantisation step ``q`` (none when 0) and a seeded generator, so runs repeat exactly.
+    """
+
+    def __init__(self, gain: float, noise_std: float = 0.0, quantisation: float = 0.0, seed: int = 0) -> None:
+        self.gain = float(gain)
+        self.noise_std = float(noise_std)
+        self.quantisation = float(quantisation)
+        self._rng = np.random.default_rng(seed)
+
+    @classmethod
+    def from_params(cls, params: PlantParams) -> 'Potentiometer':
+        return cls(params.sensor_gain, params.sensor_noise_std, params.sensor_quantisation, params.sensor_seed)
+
+    def measure(self, position: float) -> float:
+        """Voltage for ``position`` (m)."""
+        v = self.gain * position
+        if self.noise_std > 0.0:
+            v += self.noise_std * float(self._rng.standard_normal())
+        if self.quantisation > 0.0:
+            v = self.quantisation * round(v / self.quantisation)
+        return v
