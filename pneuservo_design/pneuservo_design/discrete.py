@@ -141,20 +141,28 @@ class TwoDofLaw:
         Optional Tustin prewarp frequency (rad/s).
     anti_windup
         ``'clamp'``: while the output saturates, K's state is held whenever updating it would push
-        the unsaturated output further out (conditional integration); ``'none'``: no protection.
+        the unsaturated output further out (conditional integration). ``'none'``: no protection.
+        ``'auto'`` (default): ``'clamp'`` if K has a pole with ``|p| <= 1 rad/s`` (integral-like
+        action, whose state can wind up far beyond what the error implies), else ``'none'``:
+        freezing the state of a lead/lag K without slow poles only delays it (measured: with
+        the paper's K_s and a 0.2 V valve limit, clamping turns a 20 mm step with no overshoot
+        into one that runs into the end stop).
     stiff_factor
         See :func:`tustin`.
     """
 
     def __init__(self, spec: ControllerSpec, rate: float = 1000.0, valve_limit: float = 10.0, *,
-                 prewarp: float | None = None, anti_windup: str = 'clamp',
+                 prewarp: float | None = None, anti_windup: str = 'auto',
                  stiff_factor: float | None = 1.0) -> None:
         if not (rate > 0 and math.isfinite(rate)):
             raise DiscretisationError(f'rate: expected a finite rate > 0 Hz, got {rate!r}')
         if not (valve_limit > 0 and math.isfinite(valve_limit)):
             raise DiscretisationError(f'valve_limit: expected a finite limit > 0 V, got {valve_limit!r}')
-        if anti_windup not in ('clamp', 'none'):
-            raise DiscretisationError(f"anti_windup: {anti_windup!r} is not one of ('clamp', 'none')")
+        if anti_windup not in ('auto', 'clamp', 'none'):
+            raise DiscretisationError(f"anti_windup: {anti_windup!r} is not one of ('auto', 'clamp', 'none')")
+        if anti_windup == 'auto':
+            slow = any(abs(p) <= 1.0 for p in spec.K.poles())
+            anti_windup = 'clamp' if slow else 'none'
         self.spec = spec
         self.rate = float(rate)
         self.dt = 1.0 / self.rate

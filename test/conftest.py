@@ -1,0 +1,44 @@
+"""Shared fixtures. Tests run inside ``env.sh`` (``make test``); this file refuses to run otherwise
+so that no test process can create a DDS participant that talks beyond localhost."""
+from __future__ import annotations
+
+import itertools
+import os
+import random
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+if os.environ.get('ROS_AUTOMATIC_DISCOVERY_RANGE') != 'LOCALHOST':
+    raise pytest.UsageError('run the tests through env.sh (make test): ROS_AUTOMATIC_DISCOVERY_RANGE '
+                            f'is {os.environ.get("ROS_AUTOMATIC_DISCOVERY_RANGE")!r}, expected LOCALHOST')
+
+# Domain IDs unique per test run (random base) and per test (counter); Fast DDS allows 0..232,
+# we stay in 1..101 where port numbers are well inside the user range.
+_domains = itertools.count(random.SystemRandom().randrange(1, 101))
+
+
+@pytest.fixture
+def domain_id() -> int:
+    """A ROS_DOMAIN_ID of this test's own, also set in os.environ for the test's lifetime."""
+    d = 1 + next(_domains) % 101
+    old = os.environ.get('ROS_DOMAIN_ID')
+    os.environ['ROS_DOMAIN_ID'] = str(d)
+    yield d
+    if old is None:
+        os.environ.pop('ROS_DOMAIN_ID', None)
+    else:
+        os.environ['ROS_DOMAIN_ID'] = old
+
+
+@pytest.fixture(scope='session')
+def plant_config():
+    from pneuservo_sim.params import load_plant_config
+    return load_plant_config(ROOT / 'config' / 'plant.yaml')
+
+
+@pytest.fixture(scope='session')
+def nominal(plant_config):
+    return plant_config.nominal

@@ -1,0 +1,56 @@
+from __future__ import annotations
+
+import pytest
+from pneuservo_design.controller_io import load_controller
+from pneuservo_design.errors import ControllerConfigError
+
+GOOD = """case: small
+sensor_gain: 400.0
+K: {num: [1.0, 2.0], den: [1.0, 3.0, 2.0]}
+F: {num: [1.0], den: [0.1, 1.0]}
+"""
+
+
+def _w(tmp_path, text):
+    p = tmp_path / 'c.yaml'
+    p.write_text(text)
+    return p
+
+
+@pytest.mark.parametrize('name, order, case, eqs', [('paper_small', 3, 'small', ('eq 36', 'eq 37')),
+                                                    ('paper_wide', 5, 'wide', ('eq 38', 'eq 39'))])
+def test_paper_controllers_load(name, order, case, eqs):
+    c = load_controller(name)
+    assert c.K.order == order and c.case == case and c.sensor_gain == 400.0
+    assert (c.source['K'], c.source['F']) == eqs
+    assert c.F.dc_gain() == 1.0
+
+
+@pytest.mark.parametrize('change, words', [
+    (('K: {num: [1.0, 2.0], den: [1.0, 3.0, 2.0]}', 'K: {num: [1.0, 2.0, 3.0], den: [1.0, 3.0]}'), ['improper']),
+    (('F: {num: [1.0], den: [0.1, 1.0]}', 'F: {num: [1.0], den: [0.1, -1.0]}'), ['F', 'unstable']),
+    (('K: {num: [1.0, 2.0], den: [1.0, 3.0, 2.0]}', 'K: {num: [1.0, 2.0], den: [1.0, -3.0, 2.0]}'), ['K', 'unstable']),
+    (('num: [1.0, 2.0]', 'num: [1.0, two]'), ["'two'", 'finite number']),
+    (('case: small', 'case: medium'), ['medium']),
+    (('sensor_gain: 400.0', 'sensor_gain: -4.0'), ['sensor_gain', '-4.0']),
+    (('sensor_gain: 400.0\n', ''), ['missing', 'sensor_gain']),
+    (('F: {num: [1.0], den: [0.1, 1.0]}', 'F: [1.0, 2.0]'), ['F', 'num']),
+])
+def test_bad_controller_files(tmp_path, change, words):
+    old, new = change
+    with pytest.raises(ControllerConfigError) as exc:
+        load_controller(_w(tmp_path, GOOD.replace(old, new)))
+    for w in words:
+        assert w in str(exc.value)
+
+
+def test_integrator_in_k_is_allowed(tmp_path):
+    c = load_controller(_w(tmp_path, GOOD.replace('den: [1.0, 3.0, 2.0]', 'den: [1.0, 3.0, 0.0]')))
+    assert c.K.order == 2
+
+
+def test_missing_and_malformed_files(tmp_path):
+    with pytest.raises(ControllerConfigError, match='nothere'):
+        load_controller(tmp_path / 'nothere.yaml')
+    with pytest.raises(ControllerConfigError, match='YAML'):
+        load_controller(_w(tmp_path, 'case: [small\n'))

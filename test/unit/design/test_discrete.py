@@ -1,0 +1,116 @@
+from __future__ import annotations
+
+import control
+import numpy as np
+import pytest
+from pneuservo_design.closed_loop import simulate
+from pneuservo_design.controller_io import ControllerSpec, TransferFunctionSpec, load_controller
+from pneuservo_design.discrete import TwoDofLaw, residualize_fast_poles, tustin
+from pneuservo_design.errors import DiscretisationError
+from pneuservo_sim.linear import plant_tf
+from pneuservo_sim.profiles import Steps
+
+
+def _ct(tf: TransferFunctionSpec) -> control.TransferFunction:
+    return control.tf(list(tf.num), list(tf.den))
+
+
+def _step(ss, n):
+    x = ss.steady_state(0.0)
+    y = []
+    for _ in range(n):
+        y.append(float(ss.c @ x) + ss.d)
+        x = ss.a @ x + ss.b
+    return np.array(y)
+
+
+@pytest.mark.parametrize('name', ['paper_small', 'paper_wide'])
+@pytest.mark.parametrize('prewarp', [None, 20.0])
+@pytest.mark.parametrize('rate', [1000.0, 250.0])
+def test_tustin_preserves_dc_gain_and_stability(name, prewarp, rate):
+    c = load_controller(name)
+    for tf in (c.K, c.F):
+        d = tustin(tf, 1 / rate, prewarp=prewarp)
+        assert d.dc_gain() == pytest.approx(tf.dc_gain(), rel=1e-9)
+        assert np.all(np.abs(d.poles()) < 1)
+
+
+def test_prewarp_matches_the_frequency_exactly():
+    tf = TransferFunctionSpec((100.0,), (1.0, 10.0, 100.0))
+    w, dt = 200.0, 1e-2
+    d = tustin(tf, dt, prewarp=w, stiff_factor=None)
+    z = np.exp(1j * w * dt)
+    hd = d.c @ np.linalg.solve(z * np.eye(d.order) - d.a, d.b) + d.d
+    hc = 100.0 / ((1j * w) ** 2 + 10 * 1j * w + 100)
+    assert hd == pytest.approx(hc, rel=1e-9)
+    with pytest.raises(DiscretisationError, match='prewarp'):
+        tustin(tf, dt, prewarp=400.0)
+
+
+@pytest.mark.parametrize('name, fast', [('paper_small', -4.9e3), ('paper_wide', -6.0e5)])
+def test_stiff_prefilter_poles_are_harmless_at_1khz(name, fast):
+    c = load_controller(name)
+    poles = np.roots(c.F.den)
+    assert min(poles.real) == pytest.approx(fast, rel=0.02)
+    n = 400
+    t = np.arange(n) * 1e-3
+    _, yc = control.step_response(_ct(c.F), t)
+    yd = _step(tustin(c.F, 1e-3), n)
+    # after the first sample the discrete prefilter follows the continuous one closely
+    assert np.max(np.abs(yd[2:] - yc[2:])) < 3e-3
+    assert np.all(np.abs(tustin(c.F, 1e-3).poles()) < 0.999)
+    # plain Tustin of the -6e5 rad/s pole leaves a sign-alternating mode at z = -0.9934 instead
+    if name == 'paper_wide':
+        raw = tustin(c.F, 1e-3, stiff_factor=None)
+        assert min(raw.poles().real) < -0.99
+        ripple = np.abs(np.diff(_step(raw, n)[200:300]))
+        assert ripple.max() > 1e-3
+
+
+def test_residualisation_keeps_dc_gain_and_slow_poles():
+    tf = TransferFunctionSpec((0.5, 1.0), (1e-6, 0.6, 1.0))
+    r = residualize_fast_poles(tf, 3141.6)
+    assert r.order == 1 and r.dc_gain() == pytest.approx(1.0)
+    assert np.roots(r.den)[0] == pytest.approx(np.roots(tf.den).real.max(), rel=1e-6)
+
+
+@pytest.mark.parametrize('name, mass', [('paper_small', 1.0), ('paper_wide', 10.0)])
+def test_discrete_loop_matches_continuous_on_linear_plant(nominal, name, mass):
+    c = load_controller(name)
+    p = nominal.replace(load_mass=mass)
+    g = plant_tf(p)
+    k, f = _ct(c.K), _ct(c.F)
+    t = np.arange(3000) * 1e-3
+    _, yc = control.step_response(f * control.feedback(c.sensor_gain * k * g, 1), t)
+    # the nonlinear plant with the linear valve, 0.1 mm step: linear regime
+    res = simulate(p, TwoDofLaw(c), Steps((0.0,), (1e-4,)), Steps((), ()), 3.0)
+    assert np.max(np.abs(res.position / 1e-4 - yc)) < 0.01
+
+
+def test_saturation_and_anti_windup(nominal):
+    # a PI-type K (integrator): its state winds up while the valve saturates
+    pi = ControllerSpec('small', TransferFunctionSpec((0.2, 0.4), (1.0, 0.0)), TransferFunctionSpec((1.0,), (1.0,)), 400.0)
+    p = nominal.replace(valve_limit=0.1)
+    runs = {}
+    for aw in ('clamp', 'none'):
+        law = TwoDofLaw(pi, valve_limit=0.1, anti_windup=aw)
+        runs[aw] = simulate(p, law, Steps((0.0,), (0.01,)), Steps((), ()), 4.0)
+        assert np.max(np.abs(runs[aw].u)) <= 0.1
+        assert np.mean(np.abs(runs[aw].u) >= 0.1) > 0.05
+    os_clamp = runs['clamp'].position.max() - 0.01
+    os_none = runs['none'].position.max() - 0.01
+    assert os_clamp < 0.5 * os_none
+    assert TwoDofLaw(pi).anti_windup == 'clamp'
+    assert TwoDofLaw(load_controller('paper_small')).anti_windup == 'none'
+
+
+def test_bumpless_reset_and_bad_arguments():
+    c = load_controller('paper_wide')
+    law = TwoDofLaw(c)
+    law.reset(0.01, 0.01)
+    assert law.step(0.01, 0.01) == pytest.approx(0.0, abs=1e-12)
+    for kw in ({'rate': 0.0}, {'rate': float('nan')}, {'valve_limit': -1.0}, {'anti_windup': 'magic'}):
+        with pytest.raises(DiscretisationError):
+            TwoDofLaw(c, **kw)
+    spec = ControllerSpec('small', c.K, c.F, 400.0)
+    assert TwoDofLaw(spec).k.order == 5
