@@ -29,7 +29,7 @@ test: build
 	$(ENV) python -m pytest test
 
 demo: build
-	$(ENV) python -m pneuservo_design.sim_cli demo
+	$(ENV) pneuservo-sim demo --out out/demo
 
 bench: build
 	$(ENV) python bench/plant_bench.py

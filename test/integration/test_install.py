@@ -1,0 +1,58 @@
+"""The colcon install is right for ``ros2 run``: package prefix, executable, clean start and stop."""
+from __future__ import annotations
+
+import os
+import signal
+from pathlib import Path
+
+from .procs import ROOT, spin_until
+
+
+def test_ament_index_resolves_the_packages():
+    from ament_index_python.packages import get_package_prefix, get_package_share_directory
+    for pkg in ('pneuservo_sim', 'pneuservo_design', 'pneuservo_ros'):
+        prefix = Path(get_package_prefix(pkg))
+        assert prefix == ROOT / 'install' / pkg
+        assert (prefix / 'share' / 'ament_index' / 'resource_index' / 'packages' / pkg).is_file()
+    plant = Path(get_package_prefix('pneuservo_ros')) / 'lib' / 'pneuservo_ros' / 'plant'
+    assert plant.is_file() and os.access(plant, os.X_OK)
+    share = Path(get_package_share_directory('pneuservo_design'))
+    assert (share / 'config' / 'controllers' / 'paper_small.yaml').is_file()
+
+
+def test_plant_node_publishes_and_stops_on_sigint(ros_context, spawn):
+    from ament_index_python.packages import get_package_prefix
+    from rclpy.node import Node
+    from sensor_msgs.msg import FluidPressure, JointState
+    from std_msgs.msg import Float64
+
+    exe = Path(get_package_prefix('pneuservo_ros')) / 'lib' / 'pneuservo_ros' / 'plant'
+    proc = spawn(str(exe), '--ros-args', '-p', 'rate:=200.0')
+    node = Node('probe', context=ros_context)
+    got: dict[str, list] = {'js': [], 'pa': []}
+    node.create_subscription(JointState, 'joint_state', got['js'].append, 10)
+    node.create_subscription(FluidPressure, 'chamber_a/pressure', got['pa'].append, 10)
+    cmd = node.create_publisher(Float64, 'valve_command', 10)
+    from rclpy.executors import SingleThreadedExecutor
+    ex = SingleThreadedExecutor(context=ros_context)
+    ex.add_node(node)
+
+    def spin_for(pred, timeout):
+        return spin_until(ex, pred, timeout)
+
+    try:
+        assert spin_for(lambda: len(got['js']) >= 5 and got['pa'], 30.0), proc.output()
+        js = got['js'][-1]
+        assert js.name == ['piston'] and abs(js.position[0]) < 1e-9
+        assert abs(got['pa'][-1].fluid_pressure - 3.0e5) < 1.0
+        # a positive valve command moves the piston towards +y
+        n0 = len(got['js'])
+        assert spin_for(lambda: (cmd.publish(Float64(data=1.0)) or True) and len(got['js']) > n0 + 40
+                        and got['js'][-1].position[0] > 1e-4, 20.0), proc.output()
+        assert got['js'][-1].position[0] <= 0.025
+    finally:
+        ex.shutdown()
+        node.destroy_node()
+    os.killpg(proc.proc.pid, signal.SIGINT)
+    assert proc.proc.wait(15) == 0, proc.output()
+    assert 'Traceback' not in proc.output()
