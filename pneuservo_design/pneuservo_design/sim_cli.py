@@ -54,18 +54,19 @@ def _demo(out: Path) -> list[dict[str, Any]]:
     rows = []
     cases = (('paper_small', (0.1, 1.0, 5.0)), ('paper_wide', (0.1, 1.0, 10.0, 100.0)))
     for name, masses in cases:
-        for m in masses:
-            r = run_closed_loop(name, load_mass=m, duration=4.0)
-            r['name'] = name
-            rows.append(r)
+        for valve in ('linear', 'orifice'):
+            for m in (masses if valve == 'linear' else (1.0,)):
+                r = run_closed_loop(name, load_mass=m, duration=4.0, valve_model=valve)
+                r['name'] = name
+                rows.append(r)
     out.mkdir(parents=True, exist_ok=True)
     (out / 'closed_loop.json').write_text(json.dumps(rows, indent=2))
-    print('Offline closed loop, nonlinear plant (linear valve), 10 mm step from mid-stroke, 1 kHz Tustin law')
-    print(f'{"controller":<12} {"M kg":>6} {"t_r0-90 s":>10} {"t_r10-90 s":>10} {"t_s2% s":>8} '
+    print('Offline closed loop, nonlinear plant, 10 mm step from mid-stroke, 1 kHz Tustin law')
+    print(f'{"controller":<12} {"valve":<8} {"M kg":>6} {"t_r0-90 s":>10} {"t_r10-90 s":>10} {"t_s2% s":>8} '
           f'{"OS %":>6} {"e_ss mm":>8} {"|u|max V":>9} {"sat %":>6}')
     for r in rows:
         m = r['metrics']
-        print(f'{r["name"]:<12} {r["load_mass_kg"]:>6g} {_fmt(m["rise_time_s"], ".3f"):>10} '
+        print(f'{r["name"]:<12} {r["valve_model"]:<8} {r["load_mass_kg"]:>6g} {_fmt(m["rise_time_s"], ".3f"):>10} '
               f'{_fmt(m["rise_time_10_90_s"], ".3f"):>10} {_fmt(m["settling_time_s"], ".3f"):>8} '
               f'{m["overshoot_pct"]:>6.2f} {1e3 * m["steady_state_error"]:>8.4f} {m["u_peak"]:>9.3f} '
               f'{100 * m["saturated_fraction"]:>6.1f}')

@@ -48,7 +48,9 @@ I_A, I_HALF, I_RT, I_N, I_V0, I_M, I_F, I_K, I_PS, I_PATM, I_UMAX, I_TAU = range
 I_VALVE, I_CRHO, I_B, I_RLAM, I_LEAK, I_FC, I_FS, I_VS, I_VREG = range(12, 21)
 N_PARAMS = 21
 
-_jit = numba.njit(cache=True, nogil=True)
+# error_model='numpy': no Python ZeroDivision checks around the float divisions (volumes and mass
+# are validated > 0, so they cannot be zero).
+_jit = numba.njit(cache=True, nogil=True, error_model='numpy')
 
 
 @_jit
@@ -166,7 +168,7 @@ def advance(x: np.ndarray, u: float, fl: float, dt: float, nsub: int, p: np.ndar
     x[0], x[1], x[2], x[3], x[4] = y, v, pa, pb, uv
 
 
-@numba.njit(cache=True, nogil=True, parallel=True)
+@numba.njit(cache=True, nogil=True, parallel=True, error_model='numpy')
 def advance_batch(xs: np.ndarray, us: np.ndarray, fls: np.ndarray, dt: float, nsub: int,
                   ps: np.ndarray) -> None:
     """:func:`advance` for every row of ``xs`` (N x 5) with per-plant inputs and parameters (N x N_PARAMS)."""

@@ -96,6 +96,8 @@ def profile_from_dict(d: Mapping[str, Any], where: str = 'profile') -> Profile:
     if not isinstance(d, Mapping) or 'type' not in d:
         raise ParameterError(f'{where}: expected a mapping with a "type", got {d!r}')
     kind = d['type']
+    if kind not in ('constant', 'step', 'steps', 'pulse', 'sine', 'ramp'):
+        raise ParameterError(f'{where}.type: {kind!r} is not one of constant, step, steps, pulse, sine, ramp')
     args = {k: v for k, v in d.items() if k != 'type'}
     try:
         if kind == 'constant':
@@ -110,8 +112,7 @@ def profile_from_dict(d: Mapping[str, Any], where: str = 'profile') -> Profile:
         cls = {'pulse': Pulse, 'sine': Sine, 'ramp': Ramp}[kind]
         return cls(**{k: _num(f'{where}.{k}', v) for k, v in args.items()})
     except KeyError as exc:
-        raise ParameterError(f'{where}: type {kind!r} needs key {exc}; got {sorted(args)} '
-                             f'(types: constant, step, steps, pulse, sine, ramp)') from None
+        raise ParameterError(f'{where}: type {kind!r} needs key {exc}; got {sorted(args)}') from None
     except TypeError as exc:
         raise ParameterError(f'{where}: bad keys for type {kind!r}: {exc}') from None
 
