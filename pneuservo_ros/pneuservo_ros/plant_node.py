@@ -12,7 +12,7 @@ import math
 import rclpy
 from geometry_msgs.msg import WrenchStamped
 from pneuservo_sim.errors import ParameterError
-from pneuservo_sim.params import load_plant_config
+from pneuservo_sim.params import PlantParams, load_plant_config
 from pneuservo_sim.plant import Plant
 from pneuservo_sim.sensor import Potentiometer
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult
@@ -55,21 +55,28 @@ class PlantNode(Node):
         self._timer = self.create_timer(1.0 / self.get_parameter('rate').value, self._tick)
 
     def _build_plant(self, load_mass: float) -> None:
-        params = self._cfg.nominal if load_mass == 0.0 else self._cfg.nominal.replace(load_mass=load_mass)
+        params = self._plant_params(load_mass)
         self._plant = Plant(params, substeps=self.get_parameter('substeps').value)
         self._sensor = Potentiometer.from_params(params)
 
+    def _plant_params(self, load_mass: float) -> PlantParams:
+        """Nominal parameters with ``load_mass`` (0 keeps the config's); ParameterError if invalid."""
+        if not math.isfinite(load_mass):
+            raise ParameterError(f'load_mass: expected a finite mass in kg, got {load_mass!r}')
+        return self._cfg.nominal if load_mass == 0.0 else self._cfg.nominal.replace(load_mass=load_mass)
+
     def _on_params(self, params: list[Parameter]) -> SetParametersResult:
+        new = None
         for p in params:
             if p.name == 'load_mass':
                 try:
-                    if not math.isfinite(p.value):
-                        raise ParameterError(f'load_mass: expected a finite mass, got {p.value!r}')
-                    self._cfg.nominal.replace(load_mass=p.value) if p.value else None
-                except (ParameterError, TypeError) as exc:
+                    new = self._plant_params(p.value)
+                except ParameterError as exc:
                     return SetParametersResult(successful=False, reason=str(exc))
             elif p.name in ('rate', 'substeps'):
                 return SetParametersResult(successful=False, reason=f'{p.name} is fixed at start-up')
+        if new is not None:
+            self._plant.set_params(new)   # takes effect from the next step, state kept
         return SetParametersResult(successful=True)
 
     def _on_command(self, msg: Float64) -> None:

@@ -20,36 +20,6 @@ __all__ = ['PlantParams', 'ParamRange', 'UncertaintySpec', 'PlantConfig', 'load_
 
 VALVE_MODELS = ('linear', 'orifice')
 
-# name -> (lower, upper, lower_inclusive, integer?) ; numbers only (valve_model is handled apart)
-_SCHEMA: dict[str, tuple[float, float, bool, bool]] = {
-    'piston_area': (0.0, math.inf, False, False),
-    'piston_diameter': (0.0, math.inf, False, False),
-    'stroke': (0.0, math.inf, False, False),
-    'air_density': (0.0, math.inf, False, False),
-    'gas_constant': (0.0, math.inf, False, False),
-    'temperature': (0.0, math.inf, False, False),
-    'polytropic_exponent': (1.0, 1.67, True, False),
-    'volume_mid': (0.0, math.inf, False, False),
-    'chamber_pressure': (0.0, math.inf, False, False),
-    'load_mass': (0.0, math.inf, False, False),
-    'viscous_friction': (0.0, math.inf, True, False),
-    'valve_gain': (0.0, math.inf, False, False),
-    'supply_pressure': (0.0, math.inf, False, False),
-    'atmospheric_pressure': (0.0, math.inf, False, False),
-    'sensor_gain': (0.0, math.inf, False, False),
-    'valve_limit': (0.0, math.inf, False, False),
-    'valve_time_constant': (0.0, 1.0, True, False),
-    'critical_pressure_ratio': (0.0, 1.0, True, False),
-    'laminar_pressure_ratio': (0.0, 1.0, False, False),
-    'valve_leakage': (0.0, 1.0, True, False),
-    'coulomb_friction': (0.0, math.inf, True, False),
-    'static_friction': (0.0, math.inf, True, False),
-    'stribeck_velocity': (0.0, math.inf, False, False),
-    'friction_smoothing_velocity': (0.0, math.inf, False, False),
-    'sensor_noise_std': (0.0, math.inf, True, False),
-    'sensor_quantisation': (0.0, math.inf, True, False),
-    'sensor_seed': (0.0, 2.0 ** 63, True, True),
-}
 _UNCERTAIN = ('volume_mid', 'chamber_pressure', 'load_mass', 'viscous_friction', 'valve_gain')
 
 
@@ -66,8 +36,18 @@ def _number(key: str, value: Any, *, integer: bool = False) -> float:
     return float(value)
 
 
+def _p(default: float, lo: float = 0.0, hi: float = math.inf, *, lo_incl: bool = False,
+       integer: bool = False) -> Any:
+    """A numeric parameter field: its default and the allowed interval (``lo`` excluded unless ``lo_incl``)."""
+    return field(default=default, metadata={'range': (lo, hi, lo_incl, integer)})
+
+
+def _spec(key: str) -> tuple[float, float, bool, bool]:
+    return PlantParams.__dataclass_fields__[key].metadata['range']
+
+
 def _check_range(key: str, value: float) -> None:
-    lo, hi, lo_incl, _ = _SCHEMA[key]
+    lo, hi, lo_incl, _ = _spec(key)
     ok_lo = value >= lo if lo_incl else value > lo
     if not (ok_lo and value <= hi):
         bracket = '[' if lo_incl else '('
@@ -87,40 +67,40 @@ class ParamRange:
 class PlantParams:
     """Parameters of one plant, SI units (see ``config/plant.yaml`` for the meaning of each)."""
 
-    piston_area: float = 0.005
-    piston_diameter: float = 0.080
-    stroke: float = 0.050
-    air_density: float = 1.185
-    gas_constant: float = 287.0
-    temperature: float = 293.15
-    polytropic_exponent: float = 1.4
-    volume_mid: float = 2.5e-4
-    chamber_pressure: float = 3.0e5
-    load_mass: float = 1.0
-    viscous_friction: float = 60.0
-    valve_gain: float = 3.4e-3
-    supply_pressure: float = 6.0e5
-    atmospheric_pressure: float = 1.01325e5
-    sensor_gain: float = 400.0
-    valve_limit: float = 10.0
+    piston_area: float = _p(0.005)
+    piston_diameter: float = _p(0.080)
+    stroke: float = _p(0.050)
+    air_density: float = _p(1.185)
+    gas_constant: float = _p(287.0)
+    temperature: float = _p(293.15)
+    polytropic_exponent: float = _p(1.4, 1.0, 1.67, lo_incl=True)
+    volume_mid: float = _p(2.5e-4)
+    chamber_pressure: float = _p(3.0e5)
+    load_mass: float = _p(1.0)
+    viscous_friction: float = _p(60.0, lo_incl=True)
+    valve_gain: float = _p(3.4e-3)
+    supply_pressure: float = _p(6.0e5)
+    atmospheric_pressure: float = _p(1.01325e5)
+    sensor_gain: float = _p(400.0)
+    valve_limit: float = _p(10.0)
     valve_model: str = 'linear'
-    valve_time_constant: float = 0.0
-    critical_pressure_ratio: float = 0.3
-    laminar_pressure_ratio: float = 0.995
-    valve_leakage: float = 0.0
-    coulomb_friction: float = 0.0
-    static_friction: float = 0.0
-    stribeck_velocity: float = 0.01
-    friction_smoothing_velocity: float = 0.001
-    sensor_noise_std: float = 0.0
-    sensor_quantisation: float = 0.0
-    sensor_seed: int = 0
+    valve_time_constant: float = _p(0.0, 0.0, 1.0, lo_incl=True)
+    critical_pressure_ratio: float = _p(0.3, 0.0, 1.0, lo_incl=True)
+    laminar_pressure_ratio: float = _p(0.995, 0.0, 1.0)
+    valve_leakage: float = _p(0.0, 0.0, 1.0, lo_incl=True)
+    coulomb_friction: float = _p(0.0, lo_incl=True)
+    static_friction: float = _p(0.0, lo_incl=True)
+    stribeck_velocity: float = _p(0.01)
+    friction_smoothing_velocity: float = _p(0.001)
+    sensor_noise_std: float = _p(0.0, lo_incl=True)
+    sensor_quantisation: float = _p(0.0, lo_incl=True)
+    sensor_seed: int = _p(0, 0.0, 2.0 ** 63, lo_incl=True, integer=True)
 
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):
             if f.name == 'valve_model':
                 continue
-            value = _number(f.name, getattr(self, f.name), integer=_SCHEMA[f.name][3])
+            value = _number(f.name, getattr(self, f.name), integer=_spec(f.name)[3])
             _check_range(f.name, value)
             object.__setattr__(self, f.name, value)
         if self.valve_model not in VALVE_MODELS:

@@ -34,6 +34,18 @@ def equilibrium_state(params: PlantParams, position: float = 0.0,
     return np.array([position, 0.0, pa, pb, 0.0])
 
 
+def _check_substeps(substeps: int) -> int:
+    if isinstance(substeps, bool) or not isinstance(substeps, int) or substeps < 1:
+        raise ValueError(f'substeps: expected an integer >= 1, got {substeps!r}')
+    return substeps
+
+
+def _check_dt(dt: float) -> float:
+    if not (dt > 0.0 and math.isfinite(dt)):
+        raise SimulationError(f'dt: expected a finite time step > 0 s, got {dt!r}')
+    return float(dt)
+
+
 def _check_finite(name: str, value: float) -> float:
     value = float(value)
     if not math.isfinite(value):
@@ -61,10 +73,8 @@ class Plant:
 
     def __init__(self, params: PlantParams, *, substeps: int = 10, position: float = 0.0,
                  pressures: tuple[float, float] | None = None) -> None:
-        if not isinstance(substeps, int) or substeps < 1:
-            raise ValueError(f'substeps: expected an integer >= 1, got {substeps!r}')
         self.params = params
-        self.substeps = substeps
+        self.substeps = _check_substeps(substeps)
         self._p = model.pack_params(params)
         self.reset(position, pressures)
 
@@ -75,6 +85,11 @@ class Plant:
         self._x = equilibrium_state(self.params, pos, pressures)
         self._t = 0.0
         return self.state
+
+    def set_params(self, params: PlantParams) -> None:
+        """Change the parameters (e.g. a new load mass) from the next step on, keeping the state."""
+        self._p = model.pack_params(params)
+        self.params = params
 
     @property
     def x(self) -> np.ndarray:
@@ -101,8 +116,7 @@ class Plant:
         """
         u = _check_finite('u', u)
         fl = _check_finite('load_force', load_force)
-        if not dt > 0.0 or not math.isfinite(dt):
-            raise SimulationError(f'dt: expected a finite time step > 0 s, got {dt!r}')
+        dt = _check_dt(dt)
         before = self._x.copy()
         model.advance(self._x, u, fl, dt, self.substeps, self._p)
         if not np.isfinite(self._x).all():
@@ -123,10 +137,8 @@ class BatchPlant:
     def __init__(self, params: Sequence[PlantParams], *, substeps: int = 10, position: float = 0.0) -> None:
         if not params:
             raise ValueError('params: expected at least one PlantParams')
-        if not isinstance(substeps, int) or substeps < 1:
-            raise ValueError(f'substeps: expected an integer >= 1, got {substeps!r}')
         self.params = list(params)
-        self.substeps = substeps
+        self.substeps = _check_substeps(substeps)
         self._p = np.ascontiguousarray(np.stack([model.pack_params(q) for q in self.params]))
         self._x = np.stack([equilibrium_state(q, position) for q in self.params])
         self._t = 0.0
@@ -156,8 +168,7 @@ class BatchPlant:
         fls = np.broadcast_to(np.asarray(load_force, dtype=float), (n,)).copy()
         if not (np.isfinite(us).all() and np.isfinite(fls).all()):
             raise SimulationError('u and load_force must be finite for every plant')
-        if not dt > 0.0 or not math.isfinite(dt):
-            raise SimulationError(f'dt: expected a finite time step > 0 s, got {dt!r}')
+        dt = _check_dt(dt)
         model.advance_batch(self._x, us, fls, dt, self.substeps, self._p)
         if not np.isfinite(self._x).all():
             bad = np.where(~np.isfinite(self._x).all(axis=1))[0].tolist()

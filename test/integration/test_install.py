@@ -56,3 +56,39 @@ def test_plant_node_publishes_and_stops_on_sigint(ros_context, spawn):
     os.killpg(proc.proc.pid, signal.SIGINT)
     assert proc.proc.wait(15) == 0, proc.output()
     assert 'Traceback' not in proc.output()
+
+
+def test_plant_node_refuses_invalid_load_mass_and_keeps_running(ros_context, spawn):
+    from ament_index_python.packages import get_package_prefix
+    from rcl_interfaces.msg import Parameter as ParamMsg
+    from rcl_interfaces.msg import ParameterType, ParameterValue
+    from rcl_interfaces.srv import SetParameters
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.node import Node
+
+    exe = Path(get_package_prefix('pneuservo_ros')) / 'lib' / 'pneuservo_ros' / 'plant'
+    proc = spawn(str(exe), '--ros-args', '-p', 'rate:=100.0')
+    node = Node('probe_params', context=ros_context)
+    ex = SingleThreadedExecutor(context=ros_context)
+    ex.add_node(node)
+    cli = node.create_client(SetParameters, '/plant/set_parameters')
+    try:
+        assert spin_until(ex, cli.service_is_ready, 30.0), proc.output()
+
+        def set_mass(v: float):
+            req = SetParameters.Request(parameters=[ParamMsg(name='load_mass', value=ParameterValue(
+                type=ParameterType.PARAMETER_DOUBLE, double_value=v))])
+            fut = cli.call_async(req)
+            assert spin_until(ex, fut.done, 10.0)
+            return fut.result().results[0]
+
+        for bad, word in ((-1.0, 'range'), (5000.0, 'range'), (float('nan'), 'nan')):
+            r = set_mass(bad)
+            assert not r.successful and r.reason, (bad, r)
+            assert word in r.reason, r.reason
+        assert set_mass(2.5).successful
+        assert proc.proc.poll() is None
+    finally:
+        ex.shutdown()
+        node.destroy_node()
+    assert proc.stop() == 0, proc.output()
