@@ -27,7 +27,8 @@ def test_plant_node_publishes_and_stops_on_sigint(ros_context, spawn):
     from std_msgs.msg import Float64
 
     exe = Path(get_package_prefix('pneuservo_ros')) / 'lib' / 'pneuservo_ros' / 'plant'
-    proc = spawn(str(exe), '--ros-args', '-p', 'rate:=200.0')
+    params = ROOT / 'config' / 'plant_node.yaml'
+    proc = spawn(str(exe), '--ros-args', '--params-file', str(params), '-p', 'rate:=200.0')
     node = Node('probe', context=ros_context)
     got: dict[str, list] = {'js': [], 'pa': []}
     node.create_subscription(JointState, 'joint_state', got['js'].append, 10)
