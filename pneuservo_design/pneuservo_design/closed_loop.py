@@ -64,7 +64,7 @@ def simulate(params: PlantParams, law: TwoDofLaw, setpoint: Profile, load_force:
     x = plant.state
     for k in range(n):
         t = k * dt
-        ym = sensor.measure(x.position) / params.sensor_gain
+        ym = sensor.measure_position(x.position)
         r = setpoint(t)
         u = law.step(r, ym)
         fl = load_force(t)

@@ -40,7 +40,8 @@ class PlantNode(Node):
         self.declare_parameter('substeps', 10, ParameterDescriptor(
             description='RK4 sub-steps per period', integer_range=[IntegerRange(from_value=1, to_value=1000)]))
         self.declare_parameter('load_mass', 0.0, _float_desc('load mass override, kg (0: config nominal)', 0.0, 1000.0))
-        self.declare_parameter('joint_name', 'piston', ParameterDescriptor(description='JointState joint name'))
+        self.declare_parameter('joint_name', 'piston', ParameterDescriptor(description='JointState joint name',
+                                                                          read_only=True))
         path = self.get_parameter('plant_config').value or None
         self._cfg = load_plant_config(path)
         self._build_plant(self.get_parameter('load_mass').value)
@@ -52,7 +53,10 @@ class PlantNode(Node):
         self._pub_pb = self.create_publisher(FluidPressure, 'chamber_b/pressure', 10)
         self.create_subscription(Float64, 'valve_command', self._on_command, 10)
         self.create_subscription(WrenchStamped, 'load_force', self._on_force, 10)
-        self._timer = self.create_timer(1.0 / self.get_parameter('rate').value, self._tick)
+        # fixed at start-up (updates are refused), so the tick reads plain attributes
+        self._dt = 1.0 / self.get_parameter('rate').value
+        self._joint = [self.get_parameter('joint_name').value]
+        self._timer = self.create_timer(self._dt, self._tick)
 
     def _build_plant(self, load_mass: float) -> None:
         params = self._plant_params(load_mass)
@@ -88,12 +92,12 @@ class PlantNode(Node):
             self._fl = msg.wrench.force.x
 
     def _tick(self) -> None:
-        s = self._plant.step(self._u, self._fl, 1.0 / self.get_parameter('rate').value)
+        s = self._plant.step(self._u, self._fl, self._dt)
         stamp = self.get_clock().now().to_msg()
         js = JointState()
         js.header.stamp = stamp
-        js.name = [self.get_parameter('joint_name').value]
-        js.position = [self._sensor.measure(s.position) / self._sensor.gain]
+        js.name = self._joint
+        js.position = [self._sensor.measure_position(s.position)]
         js.velocity = [s.velocity]
         js.effort = [s.force]
         self._pub_js.publish(js)

@@ -34,3 +34,7 @@ class Potentiometer:
         if self.quantisation > 0.0:
             v = self.quantisation * round(v / self.quantisation)
         return v
+
+    def measure_position(self, position: float) -> float:
+        """The measured position in metres: :meth:`measure` divided by ``K_P`` (noise and counts kept)."""
+        return self.measure(position) / self.gain

@@ -34,7 +34,8 @@ class NodeProcess:
         return self.proc.returncode
 
     def output(self) -> str:
-        self._fh.flush()
+        if not self._fh.closed:
+            self._fh.flush()
         return self.log.read_text(errors='replace')
 
 

@@ -38,17 +38,14 @@ def test_plant_node_publishes_and_stops_on_sigint(ros_context, spawn):
     ex = SingleThreadedExecutor(context=ros_context)
     ex.add_node(node)
 
-    def spin_for(pred, timeout):
-        return spin_until(ex, pred, timeout)
-
     try:
-        assert spin_for(lambda: len(got['js']) >= 5 and got['pa'], 30.0), proc.output()
+        assert spin_until(ex, lambda: len(got['js']) >= 5 and got['pa'], 30.0), proc.output()
         js = got['js'][-1]
         assert js.name == ['piston'] and abs(js.position[0]) < 1e-9
         assert abs(got['pa'][-1].fluid_pressure - 3.0e5) < 1.0
         # a positive valve command moves the piston towards +y
         n0 = len(got['js'])
-        assert spin_for(lambda: (cmd.publish(Float64(data=1.0)) or True) and len(got['js']) > n0 + 40
+        assert spin_until(ex, lambda: (cmd.publish(Float64(data=1.0)) or True) and len(got['js']) > n0 + 40
                         and got['js'][-1].position[0] > 1e-4, 20.0), proc.output()
         assert got['js'][-1].position[0] <= 0.025
     finally:
