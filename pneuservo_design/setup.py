@@ -12,6 +12,7 @@ setup(
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
         ('share/' + package_name + '/config/controllers', glob('../config/controllers/*.yaml')),
+        ('share/' + package_name + '/config', ['../config/design.yaml']),
     ],
     install_requires=['setuptools'],
     zip_safe=False,
@@ -24,6 +25,7 @@ setup(
             # The closed loop joins plant (pneuservo_sim) and control law (this package), so the
             # CLI that runs it is installed here: pneuservo_sim stays free of controller code.
             'pneuservo-sim = pneuservo_design.sim_cli:main',
+            'pneuservo-design = pneuservo_design.design_cli:main',
         ],
     },
 )

@@ -1,0 +1,58 @@
+# H-infinity/QFT design settings for pneuservo-design (verify-paper, synthesize, report).
+#
+# Transfer functions are {num, den} in descending powers of s; a list of lists is a product of
+# factors, e.g. den: [[1, 4], [1, 20]] = (s + 4)(s + 20).
+common:
+  shift: 0.1                 # eq 15: jw-axis moved 0.1 to the left (p1 = -0.1, p2 = infinity)
+  epsilon: 1.0e-3            # eq 17's small epsilon (not given in the paper): W_u(inf) = 1/epsilon
+  frequency: {min: 1.0e-2, max: 1.0e4, points: 500}   # plus every plant's resonance, see freq.design_grid
+  qft_form: db               # eq 31 as a dB spread (db) or literally as printed (printed), see qft.py
+  wm_order: 2                # order of the fitted multiplicative uncertainty weight W_m
+  dt: 1.0e-3                 # s, sampling of the step-response checks
+  pso_dt: 5.0e-3             # s, coarser sampling of the step responses inside the PSO cost
+  time_tolerance: 0.0        # allowed excursion outside the T_L/T_U step envelopes, fraction of step
+
+cases:
+  small:
+    horizon: 3.0             # s, step-response length (about 3x T_Ls's settling time)
+    bounds:
+      T_L: {num: [4.0e5], den: [[1, 4], [1, 20], [1, 50], [1, 100]], eq: 27}
+      T_U: {num: [[800, 4000]], den: [[1, 10, 40], [1, 100]], eq: 28}
+      lower_floor: 0.1       # |T_L| >= -20 dB: the tracking band where the lower bound applies
+    table2: {beta: 100.0, a: 2.8e-2, wc: 12.5, zeta1: 1.8, zeta2: 4.96, wbc: 50.0, Mu: 15.0}
+    table3: {rise_time_s: 0.292, settling_time_s: 0.533, overshoot_pct: 0.0, gm_db: 6.35, pm_deg: 53.2, order: 3}
+    controller_order: 3      # balanced reduction of K to this order (Table 3: 3)
+    prefilter: {zeros: 1, poles: 2, tau_range: [2.0e-3, 2.0]}   # F = (tz s + 1)/((t1 s + 1)(t2 s + 1)), s
+    # PSO search box (log-uniform) for the seven weight parameters
+    search: {beta: [1.0, 300.0], a: [1.0e-3, 0.5], wc: [1.0, 60.0], zeta1: [0.2, 10.0],
+             zeta2: [0.2, 30.0], wbc: [2.0, 300.0], Mu: [1.0, 60.0]}
+    # extra constraints of the PSO cost and the prefilter fit, worst case over the grid: Table 3's
+    # rows to beat, with a small margin (overshoot '-' in Table 3 read as 0 %)
+    constraints: {gm_db: 6.4, pm_deg: 53.5, rise_time_s: 0.285, settling_time_s: 0.52, overshoot_pct: 0.0}
+  wide:
+    horizon: 6.0
+    bounds:
+      # eq 29 prints 3600: DC gain 3600 / (2.3 x 2.127 x 7359) = 0.100. A bound must settle at 1,
+      # so the numerator lost a zero: 36000 (DC gain 1.0000).
+      T_L: {num: [36000.0], printed_num: [3600.0], den: [[1, 2.3], [1, 2.127], [1, 166.1, 7359]], eq: 29}
+      T_U: {num: [[213.4454, 1270.000]], den: [[1, 4.399, 12.05], [1, 105.4]], eq: 30}
+      lower_floor: 0.1
+    table2: {beta: 3.5725, a: 1.3e-2, wc: 4.94, zeta1: 1.38, zeta2: 16.1242, wbc: 10.01, Mu: 11.001}
+    table3: {rise_time_s: 1.03, settling_time_s: 1.3, overshoot_pct: 3.0, gm_db: 9.4, pm_deg: 55.7, order: 5}
+    controller_order: 5
+    prefilter: {zeros: 1, poles: 2, tau_range: [2.0e-3, 2.0]}   # F = (tz s + 1)/((t1 s + 1)(t2 s + 1)), s
+    search: {beta: [0.5, 100.0], a: [1.0e-3, 0.5], wc: [0.5, 30.0], zeta1: [0.2, 10.0],
+             zeta2: [0.2, 40.0], wbc: [1.0, 100.0], Mu: [1.0, 60.0]}
+    constraints: {gm_db: 9.5, pm_deg: 56.0, rise_time_s: 1.0, settling_time_s: 1.27, overshoot_pct: 2.9}
+
+pso:
+  method: constricted        # constricted (Clerc-Kennedy, default) | paper (eqs 34-35)
+  swarm: 10
+  iterations: 40
+  seed: 0
+  # eqs 34-35 as the paper runs them. The text gives two settings: inertia 1.5 with a swarm of 100,
+  # and "population 10, h = 2, c1 = c2 = 2, 100 iterations" as what it finally found sufficient.
+  # We take the latter (the one the paper reports as used). Any inertia >= 1 makes the velocity
+  # recursion divergent, so velocities are clamped to vmax x (box width) and positions to the box.
+  paper: {inertia: 2.0, c1: 2.0, c2: 2.0, swarm: 10, iterations: 100, vmax: 0.2}
+  constricted: {chi: 0.7298, c1: 2.05, c2: 2.05}

@@ -1,0 +1,214 @@
+"""``config/design.yaml``: validated design settings per case, and the case context built from them."""
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass, field
+from functools import cached_property
+from pathlib import Path
+from typing import Any, Mapping
+
+import numpy as np
+from pneuservo_sim.errors import ConfigError
+from pneuservo_sim.params import PlantConfig, load_plant_config
+from pneuservo_sim.uncertainty import UncertaintySet, uncertainty_set
+from pneuservo_sim.yamlio import load_yaml
+
+from .errors import DesignConfigError
+from .freq import PlantSet, design_grid
+from .qft import TrackingBounds
+from .uncertainty_weight import UncertaintyWeight, fit_uncertainty_weight, multiplicative_envelope
+from .weights import WEIGHT_NAMES, WeightParams
+
+__all__ = ['DesignConfig', 'CaseConfig', 'DesignCase', 'load_design_config', 'parse_design_config',
+           'default_design_path']
+
+
+def default_design_path() -> Path:
+    """``config/design.yaml`` of the repository, or the installed copy under share/."""
+    root = os.environ.get('PNEUSERVO_ROOT')
+    here = Path(__file__).resolve()
+    cands = ([Path(root) / 'config'] if root else []) + [q / 'config' for q in here.parents]
+    cands += [q / 'share' / 'pneuservo_design' / 'config' for q in here.parents]
+    for c in cands:
+        if (c / 'design.yaml').is_file():
+            return c / 'design.yaml'
+    raise DesignConfigError('design.yaml not found in config/ or share/pneuservo_design/config')
+
+
+def _num(d: Mapping[str, Any], key: str, where: str, lo: float = -math.inf, hi: float = math.inf,
+         lo_incl: bool = False) -> float:
+    if key not in d:
+        raise DesignConfigError(f'{where}: missing key {key!r}')
+    v = d[key]
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+        raise DesignConfigError(f'{where}.{key} = {v!r}: expected a finite number')
+    if not ((v >= lo if lo_incl else v > lo) and v <= hi):
+        raise DesignConfigError(f'{where}.{key} = {v!r}: expected {"[" if lo_incl else "("}{lo}, {hi}]')
+    return float(v)
+
+
+def _int(d: Mapping[str, Any], key: str, where: str, lo: int, hi: int) -> int:
+    v = d.get(key)
+    if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
+        raise DesignConfigError(f'{where}.{key} = {v!r}: expected an integer in [{lo}, {hi}]')
+    return v
+
+
+_CONSTRAINTS = {'gm_db': 60.0, 'pm_deg': 90.0, 'rise_time_s': 100.0, 'settling_time_s': 100.0,
+                'overshoot_pct': 100.0}
+
+
+@dataclass(frozen=True)
+class CaseConfig:
+    """Settings of one case (``small`` or ``wide``)."""
+
+    name: str
+    horizon: float
+    bounds: TrackingBounds
+    bounds_raw: Mapping[str, Any]
+    table2: WeightParams
+    table3: Mapping[str, float]
+    controller_order: int
+    prefilter_zeros: int
+    prefilter_poles: int
+    tau_range: tuple[float, float]
+    search: Mapping[str, tuple[float, float]]
+    constraints: Mapping[str, float]
+
+
+@dataclass(frozen=True)
+class DesignConfig:
+    """All of design.yaml, validated."""
+
+    shift: float
+    epsilon: float
+    frequency: tuple[float, float, int]
+    qft_form: str
+    wm_order: int
+    dt: float
+    pso_dt: float
+    time_tolerance: float
+    cases: Mapping[str, CaseConfig]
+    pso: Mapping[str, Any]
+    source: str = '<memory>'
+
+    def case(self, name: str) -> CaseConfig:
+        if name not in self.cases:
+            raise DesignConfigError(f'case {name!r}: expected one of {sorted(self.cases)}')
+        return self.cases[name]
+
+
+def _case(name: str, d: Any, where: str) -> CaseConfig:
+    if not isinstance(d, Mapping):
+        raise DesignConfigError(f'{where}: expected a mapping, got {d!r}')
+    known = {'horizon', 'bounds', 'table2', 'table3', 'controller_order', 'prefilter', 'search', 'constraints'}
+    unknown = sorted(set(d) - known)
+    if unknown:
+        raise DesignConfigError(f'{where}: unknown key(s) {unknown}; expected {sorted(known)}')
+    search = d.get('search') or {}
+    if set(search) != set(WEIGHT_NAMES):
+        raise DesignConfigError(f'{where}.search: expected exactly the keys {list(WEIGHT_NAMES)}, got {sorted(search)}')
+    box = {}
+    for k in WEIGHT_NAMES:
+        v = search[k]
+        if (not isinstance(v, list) or len(v) != 2 or not all(isinstance(x, (int, float)) for x in v)
+                or not 0 < v[0] < v[1] or not math.isfinite(v[1])):
+            raise DesignConfigError(f'{where}.search.{k} = {v!r}: expected [min, max] with 0 < min < max')
+        box[k] = (float(v[0]), float(v[1]))
+    pre = d.get('prefilter') or {}
+    cons = d.get('constraints') or {}
+    for k in cons:
+        if k not in _CONSTRAINTS:
+            raise DesignConfigError(f'{where}.constraints: unknown key {k!r}; expected {list(_CONSTRAINTS)}')
+        _num(cons, k, f'{where}.constraints', 0.0, _CONSTRAINTS[k], lo_incl=True)
+    tr = pre.get('tau_range', [2e-3, 2.0])
+    if (not isinstance(tr, list) or len(tr) != 2 or not all(isinstance(v, (int, float)) for v in tr)
+            or not 0 < tr[0] < tr[1]):
+        raise DesignConfigError(f'{where}.prefilter.tau_range = {tr!r}: expected [min, max] with 0 < min < max (s)')
+    return CaseConfig(
+        name=name, horizon=_num(d, 'horizon', where, 0.0, 600.0),
+        bounds=TrackingBounds.from_mapping(d.get('bounds') or {}, f'{where}.bounds'),
+        bounds_raw=d.get('bounds'), table2=WeightParams.from_mapping(d.get('table2') or {}, f'{where}.table2'),
+        table3=dict(d.get('table3') or {}), controller_order=_int(d, 'controller_order', where, 1, 30),
+        prefilter_zeros=_int(pre, 'zeros', f'{where}.prefilter', 0, 4),
+        prefilter_poles=_int(pre, 'poles', f'{where}.prefilter', 1, 4),
+        tau_range=(float(tr[0]), float(tr[1])), search=box,
+        constraints={k: float(v) for k, v in cons.items()})
+
+
+def parse_design_config(doc: Any, source: str = '<memory>') -> DesignConfig:
+    """Validate a parsed design.yaml document; errors name the key, the value and what was expected."""
+    if not isinstance(doc, Mapping) or not {'common', 'cases', 'pso'} <= set(doc):
+        raise DesignConfigError(f'{source}: expected a mapping with common, cases and pso')
+    c = doc['common']
+    w = f'{source}: common'
+    fr = c.get('frequency') or {}
+    fmin, fmax = _num(fr, 'min', f'{w}.frequency', 0.0), _num(fr, 'max', f'{w}.frequency', 0.0)
+    if fmax <= fmin:
+        raise DesignConfigError(f'{w}.frequency: max {fmax} must exceed min {fmin}')
+    form = c.get('qft_form', 'db')
+    if form not in ('db', 'printed'):
+        raise DesignConfigError(f'{w}.qft_form = {form!r}: expected "db" or "printed"')
+    cases = {k: _case(k, v, f'{source}: cases.{k}') for k, v in (doc['cases'] or {}).items()}
+    pso = dict(doc['pso'] or {})
+    if pso.get('method', 'constricted') not in ('constricted', 'paper'):
+        raise DesignConfigError(f'{source}: pso.method = {pso.get("method")!r}: expected "constricted" or "paper"')
+    for k in ('swarm', 'iterations'):
+        _int(pso, k, f'{source}: pso', 1, 10000)
+    return DesignConfig(
+        shift=_num(c, 'shift', w, 0.0, 100.0), epsilon=_num(c, 'epsilon', w, 0.0, 1.0),
+        frequency=(fmin, fmax, _int(fr, 'points', f'{w}.frequency', 10, 100000)), qft_form=form,
+        wm_order=_int(c, 'wm_order', w, 1, 8), dt=_num(c, 'dt', w, 0.0, 0.1),
+        pso_dt=_num(c, 'pso_dt', w, 0.0, 0.1),
+        time_tolerance=_num(c, 'time_tolerance', w, 0.0, 1.0, lo_incl=True), cases=cases, pso=pso, source=source)
+
+
+def load_design_config(path: str | os.PathLike[str] | None = None) -> DesignConfig:
+    """Load ``path`` (default :func:`default_design_path`) and validate it."""
+    p = Path(path) if path is not None else default_design_path()
+    try:
+        doc = load_yaml(p)
+    except ConfigError as exc:
+        raise DesignConfigError(str(exc)) from None
+    return parse_design_config(doc, str(p))
+
+
+@dataclass
+class DesignCase:
+    """Everything the design of one case needs: plant set, grid, W_m, bounds, step envelopes."""
+
+    design: DesignConfig
+    case: CaseConfig
+    plant_config: PlantConfig = field(default_factory=load_plant_config)
+
+    @cached_property
+    def uncertainty(self) -> UncertaintySet:
+        return uncertainty_set(self.plant_config, self.case.name)
+
+    @cached_property
+    def plants(self) -> PlantSet:
+        return PlantSet.from_params(self.uncertainty.nominal, self.uncertainty.grid)
+
+    @cached_property
+    def omega(self) -> np.ndarray:
+        lo, hi, n = self.design.frequency
+        return design_grid(lo, hi, n, self.plants.resonances())
+
+    @cached_property
+    def plant_response(self) -> np.ndarray:
+        return self.plants.response(self.omega)
+
+    @cached_property
+    def wm(self) -> UncertaintyWeight:
+        return fit_uncertainty_weight(self.omega, multiplicative_envelope(self.plants, self.omega),
+                                      self.design.wm_order)
+
+    @cached_property
+    def t(self) -> np.ndarray:
+        return np.arange(int(round(self.case.horizon / self.design.dt)) + 1) * self.design.dt
+
+    @cached_property
+    def envelopes(self) -> tuple[np.ndarray, np.ndarray]:
+        """Unit-step responses of T_L and T_U on :attr:`t`."""
+        return self.case.bounds.steps(self.t)

@@ -1,0 +1,146 @@
+"""Frequency-domain tools over whole plant sets: responses, grids, stability and margins, vectorised.
+
+The design loop is :math:`L = K\\,K_P G_p` (see ``config/controllers/paper_small.yaml``), so the
+"plant" of the design is :math:`G = K_P G_p` (valve volts to potentiometer volts), with
+:math:`G_p = b_0/(s(s^2 + a_1 s + a_0))` of eq (13) for every member of an uncertainty set.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Sequence
+
+import control
+import numpy as np
+from pneuservo_sim.linear import eq13_coefficients
+from pneuservo_sim.params import PlantParams
+
+__all__ = ['tf_response', 'PlantSet', 'design_grid', 'margins', 'Margins']
+
+
+def tf_response(sys: control.TransferFunction | control.StateSpace, omega: np.ndarray) -> np.ndarray:
+    """:math:`H(j\\omega)` of a SISO system on ``omega`` (rad/s)."""
+    if isinstance(sys, control.TransferFunction):
+        num, den = sys.num[0][0], sys.den[0][0]
+        s = 1j * np.asarray(omega, dtype=float)
+        return np.polyval(num, s) / np.polyval(den, s)
+    return np.asarray(sys(1j * np.asarray(omega, dtype=float))).reshape(-1)
+
+
+@dataclass(frozen=True)
+class PlantSet:
+    """``N`` linear plants :math:`G_i = K_P b_{0,i}/(s(s^2 + a_{1,i}s + a_{0,i}))`; row 0 is the nominal."""
+
+    b0: np.ndarray
+    a1: np.ndarray
+    a0: np.ndarray
+    sensor_gain: float
+    params: tuple[PlantParams, ...]
+
+    @classmethod
+    def from_params(cls, nominal: PlantParams, grid: Sequence[PlantParams]) -> PlantSet:
+        allp = (nominal, *grid)
+        c = np.array([eq13_coefficients(p) for p in allp])
+        return cls(c[:, 0], c[:, 1], c[:, 2], float(nominal.sensor_gain), allp)
+
+    def __len__(self) -> int:
+        return self.b0.size
+
+    def tf(self, i: int = 0) -> control.TransferFunction:
+        """Plant ``i`` (0 = nominal) as a transfer function, K_P included."""
+        return control.tf([self.sensor_gain * self.b0[i]], [1.0, self.a1[i], self.a0[i], 0.0])
+
+    def response(self, omega: np.ndarray) -> np.ndarray:
+        """:math:`G_i(j\\omega)`, shape ``(N, len(omega))``."""
+        s = 1j * np.asarray(omega, dtype=float)[None, :]
+        return self.sensor_gain * self.b0[:, None] / (s * (s * s + self.a1[:, None] * s + self.a0[:, None]))
+
+    def resonances(self) -> np.ndarray:
+        """Undamped natural frequencies :math:`\\sqrt{a_0}` of all plants (rad/s)."""
+        return np.sqrt(self.a0)
+
+    def closed_loop_poles(self, k_num: np.ndarray, k_den: np.ndarray) -> list[np.ndarray]:
+        """Roots of :math:`d_K d_G + n_K n_G` for every plant (poles of the loop with unit feedback)."""
+        out = []
+        for i in range(len(self)):
+            dg = np.array([1.0, self.a1[i], self.a0[i], 0.0])
+            ng = np.array([self.sensor_gain * self.b0[i]])
+            out.append(np.roots(np.polyadd(np.polymul(k_den, dg), np.polymul(k_num, ng))))
+        return out
+
+    def max_closed_loop_real(self, k_num: np.ndarray, k_den: np.ndarray) -> np.ndarray:
+        """Largest real part of the closed-loop poles per plant (< 0: stable), all plants at once
+        (eigenvalues of the stacked companion matrices of :math:`d_K d_G + n_K n_G`)."""
+        kd = np.asarray(k_den, float)
+        kn = np.asarray(k_num, float)
+        n = len(self)
+        dg = np.stack([np.ones(n), self.a1, self.a0, np.zeros(n)], axis=1)
+        char = np.zeros((n, kd.size + 3))
+        for j, c in enumerate(kd):                 # d_K * d_G for all plants at once
+            char[:, j:j + 4] += c * dg
+        ng = self.sensor_gain * self.b0
+        kn_pad = np.concatenate([np.zeros(char.shape[1] - kn.size), kn])
+        char = char + ng[:, None] * kn_pad[None, :]
+        char = char / char[:, :1]
+        deg = char.shape[1] - 1
+        comp = np.zeros((n, deg, deg))
+        comp[:, 0, :] = -char[:, 1:]
+        comp[:, np.arange(1, deg), np.arange(deg - 1)] = 1.0
+        return np.linalg.eigvals(comp).real.max(axis=1)
+
+
+def design_grid(wmin: float, wmax: float, points: int, extra: np.ndarray | None = None) -> np.ndarray:
+    """Log-spaced grid plus ``extra`` frequencies (e.g. the plants' resonances, ±0.2 % around them,
+    where lightly damped peaks would fall between log-spaced points)."""
+    w = np.geomspace(wmin, wmax, points)
+    if extra is not None and len(extra):
+        e = np.asarray(extra, dtype=float)
+        e = np.concatenate([e * (1 - 2e-3), e, e * (1 + 2e-3)])
+        w = np.concatenate([w, e[(e > wmin) & (e < wmax)]])
+    return np.unique(w)
+
+
+@dataclass(frozen=True)
+class Margins:
+    """Per-loop margins: gain margin (dB, ``inf`` if the phase never crosses -180 deg), phase margin
+    (deg, ``inf`` if |L| never crosses 1), and the crossover frequencies (rad/s, NaN if none)."""
+
+    gm_db: np.ndarray
+    pm_deg: np.ndarray
+    w_gain: np.ndarray       # |L| = 1
+    w_phase: np.ndarray      # angle L = -180 deg
+
+
+def margins(omega: np.ndarray, loop: np.ndarray) -> Margins:
+    """Gain and phase margins of loop responses ``loop`` (shape ``(N, len(omega))`` or 1-D).
+
+    Phase crossings are the sign changes of :math:`\\operatorname{Im} L` with
+    :math:`\\operatorname{Re} L < 0`; gain crossovers the sign changes of :math:`|L| - 1`; both are
+    interpolated linearly in :math:`\\log\\omega`. GM is the smallest :math:`-20\\log_{10}|L|` over the
+    phase crossings, PM the smallest :math:`180° + \\angle L` (wrapped to (-180, 180]) over the gain
+    crossovers: the worst margin when there are several crossings.
+    """
+    lw = np.atleast_2d(loop)
+    lo = np.log(np.asarray(omega, dtype=float))
+    n = lw.shape[0]
+    gm, pm = np.full(n, np.inf), np.full(n, np.inf)
+    wg, wp = np.full(n, np.nan), np.full(n, np.nan)
+    mag = np.abs(lw)
+    for i in range(n):
+        L = lw[i]
+        im = L.imag
+        k = np.flatnonzero((np.sign(im[:-1]) != np.sign(im[1:])) & (L.real[:-1] + L.real[1:] < 0))
+        for j in k:
+            f = im[j] / (im[j] - im[j + 1])
+            lm = np.exp(np.log(mag[i, j]) + f * (np.log(mag[i, j + 1]) - np.log(mag[i, j])))
+            g = -20.0 * np.log10(lm)
+            if g < gm[i]:
+                gm[i], wp[i] = g, float(np.exp(lo[j] + f * (lo[j + 1] - lo[j])))
+        d = np.log(mag[i])
+        k = np.flatnonzero(np.sign(d[:-1]) != np.sign(d[1:]))
+        for j in k:
+            f = d[j] / (d[j] - d[j + 1])
+            ph = np.angle(L[j]) + f * np.angle(L[j + 1] / L[j])
+            p = (np.degrees(ph) + 180.0 + 180.0) % 360.0 - 180.0
+            if p < pm[i]:
+                pm[i], wg[i] = p, float(np.exp(lo[j] + f * (lo[j + 1] - lo[j])))
+    return Margins(gm, pm, wg, wp)

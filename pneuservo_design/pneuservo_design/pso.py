@@ -1,0 +1,164 @@
+"""Particle swarm optimisation (eqs 34-35) in a log-scaled box, seeded, with parallel evaluation.
+
+Update rules (velocities and positions in :math:`\\log` of the parameters, ``r1, r2 ~ U(0, 1)``
+per particle and dimension):
+
+``paper`` (eqs 34-35): :math:`v \\leftarrow h v + c_1 r_1 (x^b - x) + c_2 r_2 (x^g - x)`,
+:math:`x \\leftarrow x + v`, with the settings the paper reports as used (population 10,
+h = 2, c1 = c2 = 2, 100 iterations; its other setting, inertia 1.5 with swarm 100, is the
+text's earlier claim). Any h >= 1 makes the recursion divergent, so |v| is clamped to
+``vmax`` x box width and x to the box: the swarm then behaves like a bounded random search.
+
+``constricted`` (Clerc & Kennedy 2002, the default):
+:math:`v \\leftarrow \\chi(v + c_1 r_1 (x^b - x) + c_2 r_2 (x^g - x))` with χ = 0.7298,
+c1 = c2 = 2.05, which converges without clamping.
+
+The random stream comes only from ``numpy.random.default_rng(seed)`` and evaluations are pure
+functions of the position, so the same seed gives the same result with any number of workers.
+"""
+from __future__ import annotations
+
+import math
+import multiprocessing
+import os
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass, field
+from typing import Any, Callable, Sequence
+
+import numpy as np
+
+from .errors import DesignConfigError
+
+__all__ = ['PsoResult', 'pso_minimize', 'default_workers']
+
+
+@dataclass(frozen=True)
+class PsoResult:
+    """Best position (in parameter units), its cost and the best cost after every iteration."""
+
+    x: np.ndarray
+    cost: float
+    history: list[float] = field(default_factory=list)
+    evaluations: int = 0
+    archive: list[tuple[np.ndarray, float, Any]] = field(default_factory=list)
+
+
+def pso_minimize(fn: Callable[[np.ndarray], float], bounds: Sequence[tuple[float, float]], *, seed: int = 0,
+                 swarm: int = 10, iterations: int = 40, method: str = 'constricted',
+                 settings: dict[str, Any] | None = None, workers: int = 1,
+                 initializer: Callable[..., None] | None = None, initargs: tuple = (),
+                 progress: bool = False, x0: Sequence[np.ndarray] = ()) -> PsoResult:
+    """Minimise ``fn`` (a picklable top-level function of the parameter vector) over ``bounds``.
+
+    ``fn`` returns a cost, or ``(cost, info)``; every evaluation's ``(x, cost, info)`` is kept in
+    :attr:`PsoResult.archive` (e.g. to show trade-offs between candidates). The search runs in
+    :math:`\\log x`; all bounds must be positive. ``x0`` seeds the first
+    particles (e.g. the paper's Table 2 weights). ``workers > 1`` evaluates each generation on a
+    process pool whose workers run ``initializer(*initargs)`` once.
+
+    Raises
+    ------
+    DesignConfigError
+        Unknown ``method``, non-positive bounds, swarm or iterations < 1.
+    """
+    cfg = dict(settings or {})
+    if method not in ('constricted', 'paper'):
+        raise DesignConfigError(f'pso method {method!r}: expected "constricted" or "paper"')
+    if swarm < 1 or iterations < 1:
+        raise DesignConfigError(f'pso swarm {swarm!r} / iterations {iterations!r}: expected >= 1')
+    lo = np.log([b[0] for b in bounds])
+    hi = np.log([b[1] for b in bounds])
+    if not np.all(np.isfinite(lo)) or not np.all(hi > lo):
+        raise DesignConfigError(f'pso bounds {list(bounds)}: expected 0 < min < max for every parameter')
+    rng = np.random.default_rng(seed)
+    dim = lo.size
+    width = hi - lo
+    x = lo + rng.random((swarm, dim)) * width
+    for i, p in enumerate(list(x0)[:swarm]):
+        x[i] = np.clip(np.log(np.asarray(p, float)), lo, hi)
+    v = (rng.random((swarm, dim)) - 0.5) * width * 0.1
+    if method == 'paper':
+        h, c1, c2 = cfg.get('inertia', 2.0), cfg.get('c1', 2.0), cfg.get('c2', 2.0)
+        vmax = cfg.get('vmax', 0.2) * width
+    else:
+        chi, c1, c2 = cfg.get('chi', 0.7298), cfg.get('c1', 2.05), cfg.get('c2', 2.05)
+
+    pool = _pool(workers, initializer, initargs) if workers > 1 else None
+    if pool is None and initializer is not None:
+        initializer(*initargs)
+
+    archive: list[tuple[np.ndarray, float, Any]] = []
+
+    def evaluate(pos: np.ndarray) -> np.ndarray:
+        pts = [np.exp(p) for p in pos]
+        vals = list(pool.map(fn, pts)) if pool else [fn(p) for p in pts]
+        costs = []
+        for p, v in zip(pts, vals):
+            c, info = v if isinstance(v, tuple) else (v, None)
+            c = float(c) if math.isfinite(c) else 1e12
+            archive.append((p, c, info))
+            costs.append(c)
+        return np.array(costs)
+
+    bar = None
+    if progress:
+        from tqdm import tqdm
+        bar = tqdm(total=iterations, desc='PSO', unit='gen', leave=True)
+    try:
+        cost = evaluate(x)
+        pbest, pcost = x.copy(), cost.copy()
+        g = int(np.argmin(pcost))
+        history = [float(pcost[g])]
+        evals = swarm
+        for _ in range(iterations):
+            r1, r2 = rng.random((swarm, dim)), rng.random((swarm, dim))
+            pull = c1 * r1 * (pbest - x) + c2 * r2 * (pbest[g] - x)
+            if method == 'paper':
+                v = np.clip(h * v + pull, -vmax, vmax)
+            else:
+                v = chi * (v + pull)
+            x = np.clip(x + v, lo, hi)
+            cost = evaluate(x)
+            evals += swarm
+            better = cost < pcost
+            pbest[better], pcost[better] = x[better], cost[better]
+            g = int(np.argmin(pcost))
+            history.append(float(pcost[g]))
+            if bar is not None:
+                bar.set_postfix(best=f'{pcost[g]:.4g}')
+                bar.update()
+    finally:
+        if bar is not None:
+            bar.close()
+        if pool is not None:
+            pool.shutdown()
+    return PsoResult(np.exp(pbest[g]), float(pcost[g]), history, evals, archive)
+
+
+_THREAD_VARS = ('OPENBLAS_NUM_THREADS', 'OMP_NUM_THREADS', 'MKL_NUM_THREADS')
+
+
+def _pool(workers: int, initializer: Callable[..., None] | None, initargs: tuple) -> ProcessPoolExecutor:
+    """Spawned workers with single-threaded BLAS. Forked workers inherit a multi-threaded OpenBLAS
+    and oversubscribe the cores: 2 forked workers ran a PSO 4x *slower* than one process."""
+    saved = {k: os.environ.get(k) for k in _THREAD_VARS}
+    os.environ.update({k: '1' for k in _THREAD_VARS})
+    try:
+        pool = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context('spawn'),
+                                   initializer=initializer, initargs=initargs)
+        pool.submit(int, 0).result()           # start the workers while the variables are set
+    finally:
+        for k, v in saved.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
+    return pool
+
+
+def default_workers() -> int:
+    """Cores available to this process."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:           # pragma: no cover - non-Linux
+        return os.cpu_count() or 1

@@ -1,0 +1,293 @@
+"""QFT tracking bounds (eqs 26-30), the constraint (31)-(33) and the prefilter fit.
+
+Bound DC gains. Every tracking bound must have unit DC gain (a step must settle at the setpoint).
+As printed, T_Ls, T_Us and T_Uw do (1.000, 1.000, 1.0000); T_Lw of eq (29) has 3600 /
+(2.3 x 2.127 x 7359) = 0.1000: the numerator lost a zero. config/design.yaml uses 36000 and keeps the
+printed value beside it; :func:`bound_dc_report` computes both.
+
+Constraint (31)-(33). As printed, :math:`\\delta_L = |T(\\hat G)| - |T(G_0)|` and
+:math:`\\delta_R = |T_U| - |T_L|` compare *linear* magnitudes against the nominal. A prefilter
+multiplies every :math:`|T_i|` by the same :math:`|F|`, so what it cannot fix is the *ratio*
+:math:`\\max_i |T_i| / \\min_i |T_i|`; the condition for a prefilter to exist is
+:math:`\\max_i 20\\log|T_i| - \\min_i 20\\log|T_i| \\le 20\\log|T_U| - 20\\log|T_L|` (Horowitz).
+That is the default form (``'db'``); ``'printed'`` evaluates eq (32)-(33) literally.
+The lower bound only matters inside the tracking bandwidth: both constraints and the frequency
+bound check apply where :math:`|T_L| \\ge` ``floor`` (default -20 dB).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, Mapping, Sequence
+
+import control
+import numpy as np
+import scipy.optimize
+
+from .errors import DesignConfigError, FitError
+from .freq import PlantSet, tf_response
+from .metrics import step_metrics
+from .timeresp import filter_family
+
+__all__ = ['poly', 'TrackingBounds', 'bound_dc_report', 'qft_constraint', 'BoundCheck', 'check_frequency_bounds',
+           'check_time_bounds', 'Prefilter', 'prefilter_tf', 'family_speed', 'TrackingProblem', 'tracking_penalty',
+           'fit_prefilter']
+
+
+def poly(value: Any, where: str) -> np.ndarray:
+    """Coefficients from a list of numbers, or the product of a list of such lists (factors)."""
+    if not isinstance(value, list) or not value:
+        raise DesignConfigError(f'{where}: expected a list of numbers or of factors, got {value!r}')
+    factors = value if all(isinstance(v, list) for v in value) else [value]
+    out = np.array([1.0])
+    for f in factors:
+        try:
+            c = np.array([float(x) for x in f])
+        except (TypeError, ValueError):
+            raise DesignConfigError(f'{where}: coefficients must be numbers, got {f!r}') from None
+        if c.size == 0 or not np.all(np.isfinite(c)) or c[0] == 0:
+            raise DesignConfigError(f'{where}: factor {f!r} must be finite with a non-zero leading term')
+        out = np.polymul(out, c)
+    return out
+
+
+def _tf(d: Any, where: str) -> control.TransferFunction:
+    if not isinstance(d, Mapping) or 'num' not in d or 'den' not in d:
+        raise DesignConfigError(f'{where}: expected {{num: [...], den: [...]}}, got {d!r}')
+    num, den = poly(d['num'], f'{where}.num'), poly(d['den'], f'{where}.den')
+    if np.any(np.roots(den).real >= 0):
+        raise DesignConfigError(f'{where}: a tracking bound must be stable, poles {np.roots(den)}')
+    return control.tf(num, den)
+
+
+@dataclass(frozen=True)
+class TrackingBounds:
+    """Lower and upper tracking bounds of one case, and the magnitude floor of the lower bound."""
+
+    lower: control.TransferFunction
+    upper: control.TransferFunction
+    floor: float = 0.1
+
+    @classmethod
+    def from_mapping(cls, d: Mapping[str, Any], where: str = 'bounds') -> TrackingBounds:
+        lo, up = _tf(d.get('T_L'), f'{where}.T_L'), _tf(d.get('T_U'), f'{where}.T_U')
+        for name, b in (('T_L', lo), ('T_U', up)):
+            dc = float(control.dcgain(b))
+            if abs(dc - 1.0) > 1e-3:
+                raise DesignConfigError(f'{where}.{name}: DC gain {dc:.6g}, expected 1 (a step must settle at '
+                                        'its setpoint; eq 29 as printed has 0.1)')
+        floor = float(d.get('lower_floor', 0.1))
+        if not 0 < floor < 1:
+            raise DesignConfigError(f'{where}.lower_floor = {floor!r}: expected 0 < floor < 1')
+        return cls(lo, up, floor)
+
+    def magnitudes(self, omega: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        return np.abs(tf_response(self.lower, omega)), np.abs(tf_response(self.upper, omega))
+
+    def band(self, omega: np.ndarray) -> np.ndarray:
+        """Mask of the frequencies where the lower bound applies (:math:`|T_L| \\ge` floor)."""
+        return self.magnitudes(omega)[0] >= self.floor
+
+    def steps(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Unit-step responses of T_L and T_U on ``t``."""
+        return (np.asarray(control.step_response(self.lower, t).outputs).reshape(-1),
+                np.asarray(control.step_response(self.upper, t).outputs).reshape(-1))
+
+
+def bound_dc_report(d: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
+    """DC gain of both bounds of a case's ``bounds`` mapping, as used and as printed in the paper."""
+    out = {}
+    for name in ('T_L', 'T_U'):
+        b = d[name]
+        den = poly(b['den'], name)
+        used = float(poly(b['num'], name)[-1] / den[-1])
+        printed = float(poly(b.get('printed_num', b['num']), name)[-1] / den[-1])
+        out[name] = {'used': used, 'printed': printed, 'eq': b.get('eq')}
+    return out
+
+
+def qft_constraint(omega: np.ndarray, t_mag: np.ndarray, bounds: TrackingBounds,
+                   form: str = 'db') -> tuple[bool, float]:
+    """Check (31): :math:`\\delta_L \\le \\delta_R` on ``omega`` within the tracking band.
+
+    ``t_mag`` holds :math:`|T_i(j\\omega)|`, shape ``(N, len(omega))``, row 0 the nominal. Returns
+    ``(ok, worst)`` with ``worst`` = :math:`\\max_\\omega(\\delta_L - \\delta_R)` (dB for ``'db'``,
+    linear for ``'printed'``): <= 0 when the constraint holds.
+    """
+    lo, up = bounds.magnitudes(omega)
+    band = lo >= bounds.floor
+    if form == 'db':
+        tl = 20 * np.log10(t_mag[:, band])
+        d = (tl.max(axis=0) - tl.min(axis=0)) - 20 * np.log10(up[band] / lo[band])
+    elif form == 'printed':
+        d = (t_mag[1:, band] - t_mag[0, band][None, :]).max(axis=0) - (up[band] - lo[band])
+    else:
+        raise DesignConfigError(f'qft form {form!r}: expected "db" or "printed"')
+    worst = float(d.max()) if d.size else -math.inf
+    return worst <= 0.0, worst
+
+
+@dataclass(frozen=True)
+class BoundCheck:
+    """Result of a bound check: ``ok`` for all plants; ``worst`` violation (dB or fraction of step,
+    <= 0 when inside), per-plant ``violation`` and where the worst happens (``at``: rad/s or s)."""
+
+    ok: bool
+    worst: float
+    violation: np.ndarray
+    at: float
+
+
+def check_frequency_bounds(omega: np.ndarray, ft: np.ndarray, bounds: TrackingBounds) -> BoundCheck:
+    """:math:`|T_L| \\le |F T_i| \\le |T_U|` in dB; the lower side only within the tracking band."""
+    lo, up = bounds.magnitudes(omega)
+    band = lo >= bounds.floor
+    m = 20 * np.log10(np.abs(ft))
+    v_up = m - 20 * np.log10(up)[None, :]
+    v_lo = np.where(band[None, :], 20 * np.log10(lo)[None, :] - m, -np.inf)
+    v = np.maximum(v_up, v_lo)
+    per = v.max(axis=1)
+    i, j = np.unravel_index(int(np.argmax(v)), v.shape)
+    return BoundCheck(bool(per.max() <= 1e-9), float(per.max()), per, float(omega[j]))
+
+
+def check_time_bounds(t: np.ndarray, y: np.ndarray, y_lower: np.ndarray, y_upper: np.ndarray,
+                      tol: float = 0.0) -> BoundCheck:
+    """:math:`y_L(t) - tol \\le y_i(t) \\le y_U(t) + tol` for unit steps (violation in fractions of the step)."""
+    v = np.maximum(y - y_upper[None, :], y_lower[None, :] - y) - tol
+    per = v.max(axis=1)
+    i, j = np.unravel_index(int(np.argmax(v)), v.shape)
+    return BoundCheck(bool(per.max() <= 0), float(per.max()), per, float(t[j]))
+
+
+@dataclass(frozen=True)
+class Prefilter:
+    """Fitted prefilter ``F = prod(tau_z s + 1) / prod(tau_p s + 1)`` and its fit summary."""
+
+    tf: control.TransferFunction
+    tau_zeros: tuple[float, ...]
+    tau_poles: tuple[float, ...]
+    freq: BoundCheck
+    time: BoundCheck
+    worst_rise_time_s: float
+    worst_settling_time_s: float
+    worst_overshoot_pct: float
+
+
+def prefilter_tf(tau_zeros: np.ndarray, tau_poles: np.ndarray) -> control.TransferFunction:
+    """:math:`F(s) = \prod_j(\tau_{z,j}s + 1)/\prod_k(\tau_{p,k}s + 1)` (unit DC gain)."""
+    num, den = np.array([1.0]), np.array([1.0])
+    for t in tau_zeros:
+        num = np.polymul(num, [t, 1.0])
+    for t in tau_poles:
+        den = np.polymul(den, [t, 1.0])
+    return control.tf(num, den)
+
+
+def family_speed(t: np.ndarray, y: np.ndarray, band: float = 0.02) -> tuple[float, float, float]:
+    """Worst (max over rows) 0-90 % rise time, 2 % settling time and overshoot (%) of unit steps,
+    on sample instants (no interpolation): the fast form used inside optimisation loops; reported
+    numbers come from :func:`pneuservo_design.metrics.step_metrics`."""
+    reached = y >= 0.9
+    tr = float(np.where(reached.any(axis=1), t[np.argmax(reached, axis=1)], np.inf).max())
+    out = np.abs(y - 1.0) > band
+    last = out.shape[1] - 1 - np.argmax(out[:, ::-1], axis=1)
+    ts = np.where(out.any(axis=1), np.where(last < out.shape[1] - 1, t[np.minimum(last + 1, out.shape[1] - 1)], np.inf),
+                  0.0)
+    return tr, float(ts.max()), float(100.0 * max(0.0, y.max() - 1.0))
+
+
+class TrackingProblem:
+    """Bounds and closed-loop data of one feedback design, to score prefilters quickly.
+
+    ``t_resp`` is :math:`T_i(j\omega)`, ``y_t`` the unit-step responses of :math:`T_i` on ``t``
+    (uniform sampling). :meth:`score` applies a candidate F to both (frequency response product,
+    Tustin filter on the samples) and returns the violations and the worst speed figures.
+    """
+
+    def __init__(self, omega: np.ndarray, t_resp: np.ndarray, t: np.ndarray, y_t: np.ndarray,
+                 bounds: TrackingBounds, tol: float = 0.0) -> None:
+        self.omega, self.t, self.y_t, self.tol = omega, t, y_t, tol
+        self.dt = float(t[1] - t[0])
+        self.yl, self.yu = bounds.steps(t)
+        lo, up = bounds.magnitudes(omega)
+        self.band = lo >= bounds.floor
+        self.lo_db, self.up_db = 20 * np.log10(lo), 20 * np.log10(up)
+        self.tmag_db = 20 * np.log10(np.abs(t_resp))
+
+    def score(self, f: control.TransferFunction) -> tuple[float, float, float, float, float]:
+        """``(freq violation dB, time violation, worst rise, worst settling, worst overshoot %)``;
+        violations <= 0 mean inside the bounds."""
+        f_db = 20 * np.log10(np.abs(tf_response(f, self.omega)))
+        m = self.tmag_db + f_db[None, :]
+        vf = float((m - self.up_db).max())
+        if self.band.any():
+            vf = max(vf, float((self.lo_db[self.band] - m[:, self.band]).max()))
+        y = filter_family(f.num[0][0], f.den[0][0], self.y_t, self.dt)
+        vt = float(np.maximum(y - self.yu, self.yl - y).max()) - self.tol
+        return (vf, vt, *family_speed(self.t, y))
+
+
+def tracking_penalty(score: tuple[float, float, float, float, float], targets: Mapping[str, float]) -> float:
+    """Penalty of a :meth:`TrackingProblem.score`: 100 x (dB/20 + step fraction) of bound violation,
+    plus 10 x the relative excess of the worst rise/settling time and 1 x the overshoot excess (%)."""
+    vf, vt, tr, ts, os_ = score
+    pen = 100.0 * (max(vf / 20.0, 0.0) + max(vt, 0.0))
+    for key, val in (('rise_time_s', tr), ('settling_time_s', ts)):
+        if key in targets:
+            pen += 10.0 * max(0.0, min(val, 100.0) / targets[key] - 1.0)
+    if 'overshoot_pct' in targets:
+        pen += max(0.0, os_ - targets['overshoot_pct'])
+    return pen
+
+
+def fit_prefilter(problem: TrackingProblem, bounds: TrackingBounds, zeros: int = 1, poles: int = 2,
+                  tau_range: tuple[float, float] = (2e-3, 5.0), targets: Mapping[str, float] | None = None,
+                  start: Sequence[float] | None = None) -> Prefilter:
+    """Fit F (``zeros`` lead/lag zeros, ``poles`` real poles) so that :math:`F T_i` lies inside the
+    bounds for every plant, in both domains, and is as fast as the targets ask.
+
+    Minimises :func:`tracking_penalty` plus the worst rise and settling times (in units of the
+    targets) by Nelder-Mead over :math:`\log\tau`, from ``start`` (e.g. the PSO's prefilter) and a
+    few deterministic starts. The returned checks are recomputed on the final F; the time check
+    there uses the step samples of ``problem`` (the verification recomputes them exactly).
+
+    Raises
+    ------
+    FitError
+        If ``zeros > poles`` (F must be proper) or no start gives a finite objective.
+    """
+    if zeros > poles or poles < 1 or zeros < 0:
+        raise FitError(f'prefilter with {zeros} zeros and {poles} poles: expected 0 <= zeros <= poles, poles >= 1')
+    tg = {'rise_time_s': 1.0, 'settling_time_s': 1.0, **(targets or {})}
+    lb, ub = math.log(tau_range[0]), math.log(tau_range[1])
+
+    def unpack(x: np.ndarray) -> control.TransferFunction:
+        x = np.exp(np.clip(x, lb, ub))
+        return prefilter_tf(x[:zeros], x[zeros:])
+
+    def objective(x: np.ndarray) -> float:
+        sc = problem.score(unpack(x))
+        return tracking_penalty(sc, tg) + min(sc[2], 100.0) / tg['rise_time_s'] + min(sc[3], 100.0) / tg['settling_time_s']
+
+    starts = [np.log(np.clip(start, *tau_range))] if start is not None else []
+    for a in (0.03, 0.15):
+        starts.append(np.log(np.clip([a] * zeros + [a * (1.5 + i) for i in range(poles)], *tau_range)))
+    best = None
+    for x0 in starts:
+        r = scipy.optimize.minimize(objective, x0, method='Nelder-Mead',
+                                    options={'xatol': 1e-3, 'fatol': 1e-5, 'maxiter': 150 * (zeros + poles)})
+        if best is None or r.fun < best.fun:
+            best = r
+    if best is None or not math.isfinite(best.fun):
+        raise FitError('prefilter fit: no start gave a finite objective')
+    taus = np.exp(np.clip(best.x, lb, ub))
+    tf = unpack(best.x)
+    fc = check_frequency_bounds(problem.omega, 10 ** (problem.tmag_db / 20) * np.abs(tf_response(tf, problem.omega)),
+                                bounds)
+    y = filter_family(tf.num[0][0], tf.den[0][0], problem.y_t, problem.dt)
+    tc = check_time_bounds(problem.t, y, problem.yl, problem.yu, problem.tol)
+    ms = [step_metrics(problem.t, yi, 1.0, 0.0) for yi in y]
+    return Prefilter(tf, tuple(float(v) for v in taus[:zeros]), tuple(float(v) for v in taus[zeros:]), fc, tc,
+                     float(np.nanmax([m.rise_time_s for m in ms])), float(np.nanmax([m.settling_time_s for m in ms])),
+                     float(max(m.overshoot_pct for m in ms)))

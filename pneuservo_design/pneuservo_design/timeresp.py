@@ -1,0 +1,82 @@
+"""Exact step responses of whole families of linear closed loops (zero-order hold is exact for a step)."""
+from __future__ import annotations
+
+import control
+import numpy as np
+import scipy.linalg
+import scipy.signal
+
+from .freq import PlantSet
+
+__all__ = ['step_family', 'closed_loop_matrices', 'filter_family']
+
+
+def closed_loop_matrices(plants: PlantSet, k: control.StateSpace,
+                         f: control.StateSpace | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Stacked ``(A, B, C)`` of :math:`y/r = F T_i` for every plant, :math:`T_i = KG_i/(1 + KG_i)`.
+
+    Plant states ``[y, y', y'']`` (companion form of eq 13, K_P in the input gain), then the
+    controller states, then the prefilter's (``f=None``: no prefilter)::
+
+        e = r_f - y,  u = C_K x_K + D_K e,  r_f = C_F x_F + D_F r
+    """
+    n = len(plants)
+    ak, bk, ck, dk = (np.asarray(m, dtype=float) for m in (k.A, k.B, k.C, k.D))
+    nk = ak.shape[0]
+    if f is None:
+        af, bf, cf, df = np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), np.ones((1, 1))
+    else:
+        af, bf, cf, df = (np.asarray(m, dtype=float) for m in (f.A, f.B, f.C, f.D))
+    nf = af.shape[0]
+    nx = 3 + nk + nf
+    a = np.zeros((n, nx, nx))
+    bg = plants.sensor_gain * plants.b0
+    a[:, 0, 1] = a[:, 1, 2] = 1.0
+    a[:, 2, 1], a[:, 2, 2] = -plants.a0, -plants.a1
+    a[:, 2, 0] = -bg * dk[0, 0]                 # -B_G D_K C_G
+    a[:, 2, 3:3 + nk] = bg[:, None] * ck[0][None, :]
+    a[:, 3:3 + nk, 0] = -bk[:, 0][None, :]
+    a[:, 3:3 + nk, 3:3 + nk] = ak
+    b = np.zeros((n, nx, 1))
+    if nf:
+        a[:, 3 + nk:, 3 + nk:] = af
+        a[:, 2, 3 + nk:] = bg[:, None] * (dk[0, 0] * cf[0])[None, :]
+        a[:, 3:3 + nk, 3 + nk:] = (bk @ cf)[None]
+        b[:, 3 + nk:, 0] = bf[:, 0]
+    b[:, 2, 0] = bg * dk[0, 0] * df[0, 0]
+    b[:, 3:3 + nk, 0] = bk[:, 0] * df[0, 0]
+    c = np.zeros((n, 1, nx))
+    c[:, 0, 0] = 1.0
+    return a, b, c
+
+
+def step_family(plants: PlantSet, k: control.StateSpace, f: control.StateSpace | None,
+                t_end: float, dt: float = 1e-3) -> tuple[np.ndarray, np.ndarray]:
+    """Unit-step responses of :math:`F T_i` for all plants, sampled exactly every ``dt``.
+
+    With :math:`\\exp\\left(\\begin{bmatrix}A & B\\\\0 & 0\\end{bmatrix}dt\\right) =
+    \\begin{bmatrix}A_d & B_d\\\\0 & I\\end{bmatrix}` the samples obey :math:`x_{k+1} = A_d x_k + B_d`
+    exactly for a constant input. Returns ``(t, y)`` with ``y`` of shape ``(N, len(t))``.
+    """
+    a, b, c = closed_loop_matrices(plants, k, f)
+    n, nx, _ = a.shape
+    m = np.zeros((n, nx + 1, nx + 1))
+    m[:, :nx, :nx] = a * dt
+    m[:, :nx, nx:] = b * dt
+    e = scipy.linalg.expm(m)
+    ad, bd = e[:, :nx, :nx], e[:, :nx, nx]
+    steps = int(round(t_end / dt))
+    x = np.zeros((n, nx))
+    y = np.empty((n, steps + 1))
+    y[:, 0] = 0.0
+    for i in range(1, steps + 1):
+        x = np.einsum('nij,nj->ni', ad, x) + bd
+        y[:, i] = x[:, 0]
+    return np.arange(steps + 1) * dt, y
+
+
+def filter_family(num: np.ndarray, den: np.ndarray, y: np.ndarray, dt: float) -> np.ndarray:
+    """Apply :math:`F(s)` = ``num/den`` to sampled signals ``y`` (rows) by Tustin: second-order
+    accurate for smooth inputs, used inside the prefilter fit; verification uses :func:`step_family`."""
+    bz, az = scipy.signal.bilinear(num, den, fs=1.0 / dt)
+    return scipy.signal.lfilter(bz, az, y, axis=-1)
