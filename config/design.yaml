@@ -10,7 +10,10 @@ common:
   wm_order: 2                # order of the fitted multiplicative uncertainty weight W_m
   dt: 1.0e-3                 # s, sampling of the step-response checks
   pso_dt: 5.0e-3             # s, coarser sampling of the step responses inside the PSO cost
-  time_tolerance: 0.0        # allowed excursion outside the T_L/T_U step envelopes, fraction of step
+  # allowed excursion outside the T_L/T_U step envelopes, fraction of the step: after its peak the
+  # T_U step dips to 0.998 (small) / 0.992 (wide) while T_L approaches 1 from below, so near steady
+  # state the envelope is thinner than the numerical error of a settled response.
+  time_tolerance: 1.0e-3
 
 cases:
   small:

@@ -54,7 +54,7 @@ def _tf(k: control.StateSpace) -> control.TransferFunction:
 
 
 def evaluate_weights(case: DesignCase, weights: WeightParams, taus: np.ndarray | None = None) -> Candidate:
-    """Synthesise, reduce to the case's controller order, and score ``weights`` (and a prefilter).
+    r"""Synthesise, reduce to the case's controller order, and score ``weights`` (and a prefilter).
 
     Cost (eq 25 subject to eq 31): :math:`\gamma` plus penalties :math:`10^3` for any unstable
     plant of the grid, :math:`100\,\max(0, \text{QFT violation in dB})`,

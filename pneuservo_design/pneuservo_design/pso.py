@@ -66,10 +66,10 @@ def pso_minimize(fn: Callable[[np.ndarray], float], bounds: Sequence[tuple[float
         raise DesignConfigError(f'pso method {method!r}: expected "constricted" or "paper"')
     if swarm < 1 or iterations < 1:
         raise DesignConfigError(f'pso swarm {swarm!r} / iterations {iterations!r}: expected >= 1')
+    if not all(0 < b[0] < b[1] < math.inf for b in bounds):
+        raise DesignConfigError(f'pso bounds {list(bounds)}: expected 0 < min < max for every parameter')
     lo = np.log([b[0] for b in bounds])
     hi = np.log([b[1] for b in bounds])
-    if not np.all(np.isfinite(lo)) or not np.all(hi > lo):
-        raise DesignConfigError(f'pso bounds {list(bounds)}: expected 0 < min < max for every parameter')
     rng = np.random.default_rng(seed)
     dim = lo.size
     width = hi - lo

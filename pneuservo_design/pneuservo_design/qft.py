@@ -175,7 +175,7 @@ class Prefilter:
 
 
 def prefilter_tf(tau_zeros: np.ndarray, tau_poles: np.ndarray) -> control.TransferFunction:
-    """:math:`F(s) = \prod_j(\tau_{z,j}s + 1)/\prod_k(\tau_{p,k}s + 1)` (unit DC gain)."""
+    r""":math:`F(s) = \prod_j(\tau_{z,j}s + 1)/\prod_k(\tau_{p,k}s + 1)` (unit DC gain)."""
     num, den = np.array([1.0]), np.array([1.0])
     for t in tau_zeros:
         num = np.polymul(num, [t, 1.0])
@@ -198,7 +198,7 @@ def family_speed(t: np.ndarray, y: np.ndarray, band: float = 0.02) -> tuple[floa
 
 
 class TrackingProblem:
-    """Bounds and closed-loop data of one feedback design, to score prefilters quickly.
+    r"""Bounds and closed-loop data of one feedback design, to score prefilters quickly.
 
     ``t_resp`` is :math:`T_i(j\omega)`, ``y_t`` the unit-step responses of :math:`T_i` on ``t``
     (uniform sampling). :meth:`score` applies a candidate F to both (frequency response product,
@@ -229,10 +229,10 @@ class TrackingProblem:
 
 
 def tracking_penalty(score: tuple[float, float, float, float, float], targets: Mapping[str, float]) -> float:
-    """Penalty of a :meth:`TrackingProblem.score`: 100 x (dB/20 + step fraction) of bound violation,
+    """Penalty of a :meth:`TrackingProblem.score`: 1000 x (dB/20 + step fraction) of bound violation,
     plus 10 x the relative excess of the worst rise/settling time and 1 x the overshoot excess (%)."""
     vf, vt, tr, ts, os_ = score
-    pen = 100.0 * (max(vf / 20.0, 0.0) + max(vt, 0.0))
+    pen = 1000.0 * (max(vf / 20.0, 0.0) + max(vt, 0.0))
     for key, val in (('rise_time_s', tr), ('settling_time_s', ts)):
         if key in targets:
             pen += 10.0 * max(0.0, min(val, 100.0) / targets[key] - 1.0)
@@ -244,7 +244,7 @@ def tracking_penalty(score: tuple[float, float, float, float, float], targets: M
 def fit_prefilter(problem: TrackingProblem, bounds: TrackingBounds, zeros: int = 1, poles: int = 2,
                   tau_range: tuple[float, float] = (2e-3, 5.0), targets: Mapping[str, float] | None = None,
                   start: Sequence[float] | None = None) -> Prefilter:
-    """Fit F (``zeros`` lead/lag zeros, ``poles`` real poles) so that :math:`F T_i` lies inside the
+    r"""Fit F (``zeros`` lead/lag zeros, ``poles`` real poles) so that :math:`F T_i` lies inside the
     bounds for every plant, in both domains, and is as fast as the targets ask.
 
     Minimises :func:`tracking_penalty` plus the worst rise and settling times (in units of the

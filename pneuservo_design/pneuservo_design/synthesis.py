@@ -67,7 +67,7 @@ def _ss(sys: control.TransferFunction | control.StateSpace) -> tuple[np.ndarray,
 
 def generalized_plant(g: control.StateSpace | control.TransferFunction, wp: control.TransferFunction,
                       wu: control.TransferFunction, wm: control.TransferFunction) -> control.StateSpace:
-    """Standard mixed-sensitivity plant: inputs ``[r, u]``, outputs ``[W_p e, W_u u, W_m G u, e]``.
+    r"""Standard mixed-sensitivity plant: inputs ``[r, u]``, outputs ``[W_p e, W_u u, W_m G u, e]``.
 
     States ``[x_G, x_Wp, x_Wu, x_Wm]``; with :math:`e = r - C_G x_G` (G strictly proper):
 
@@ -121,14 +121,15 @@ class Synthesis:
 
 def synthesize(g: control.TransferFunction | control.StateSpace, weights: WeightParams,
                wm: control.TransferFunction, eps: float, sigma: float = 0.1,
-               gamma0: float = 10.0) -> Synthesis:
+               gamma0: float = 10.0, wu: control.TransferFunction | None = None) -> Synthesis:
     """H-infinity controller for plant ``g`` (K_P included) with W_p, W_u from ``weights`` and ``wm``.
 
     γ-iteration is slycot's ``sb10ad`` (bisection to the optimum, the routine behind
     ``control.hinfsyn``) on the plant shifted by ``sigma``. ``control.hinfsyn`` starts the bisection
     at γ = 1e100, which costs ~0.1 s per synthesis; starting at ``gamma0`` = 10 (and retrying from
     1e4, then 1e100, if that is not admissible) gives the same γ to 1e-8 in ~0.01 s. The controller is shifted back and the closed loop
-    :math:`(1 + K G)^{-1}` of the *unshifted* plant checked for stability.
+    :math:`(1 + K G)^{-1}` of the *unshifted* plant checked for stability. ``wu`` replaces eq 17's
+    W_u (e.g. to study a strictly proper one, which violates the D12 rank condition).
 
     Raises
     ------
@@ -138,8 +139,15 @@ def synthesize(g: control.TransferFunction | control.StateSpace, weights: Weight
     """
     gs = control.ss(g)
     wp = performance_weight(weights.beta, weights.a, weights.wc, weights.zeta1, weights.zeta2)
-    wu = control_weight(weights.wbc, weights.Mu, eps)
+    wu = control_weight(weights.wbc, weights.Mu, eps) if wu is None else wu
     p = generalized_plant(shift_axis(gs, sigma), wp, wu, wm)
+    tol = np.sqrt(np.finfo(float).eps)
+    d12, d21 = p.D[:3, 1:], p.D[3:, :1]
+    if np.linalg.svd(d12, compute_uv=False).min() <= tol * max(1.0, np.abs(p.D).max()):
+        raise SynthesisError('D12 rank', f'D12 = {d12.ravel().tolist()} has not full column rank: W_u must be '
+                             'biproper (epsilon > 0) so that the control input is penalised at all frequencies')
+    if np.linalg.svd(d21, compute_uv=False).min() <= tol:
+        raise SynthesisError('D21 rank', f'D21 = {d21.ravel().tolist()} has not full row rank')
     for g0 in (gamma0, 1e4, 1e100):
         try:
             gamma, ak, bk, ck, dk, *_, rcond = sb10ad(p.nstates, p.ninputs, p.noutputs, 1, 1, g0,

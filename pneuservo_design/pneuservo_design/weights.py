@@ -95,7 +95,7 @@ PRINTED_WM = {
 
 
 def printed_wm_check(case: str) -> dict[str, Any]:
-    """Poles, zeros, stability and minimum-phase property of the printed W_m of ``case``.
+    r"""Poles, zeros, stability and minimum-phase property of the printed W_m of ``case``.
 
     A weight must be stable (and, to be inverted in the bound, minimum phase). Returns a dict with
     ``poles``/``zeros`` (as [re, im] pairs), ``stable``, ``minimum_phase``, ``dc_gain``,

@@ -1,0 +1,47 @@
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from pneuservo_design.errors import DesignConfigError
+from pneuservo_design.pso import pso_minimize
+
+TARGET = np.array([3.0, 0.02, 40.0])
+
+
+def bowl(x: np.ndarray) -> float:
+    return float(np.sum(np.log(x / TARGET) ** 2))
+
+
+BOX = [(0.1, 100.0), (1e-3, 1.0), (1.0, 1000.0)]
+
+
+def test_constricted_pso_finds_the_minimum_and_is_seeded():
+    a = pso_minimize(bowl, BOX, seed=3, swarm=12, iterations=60)
+    b = pso_minimize(bowl, BOX, seed=3, swarm=12, iterations=60)
+    assert a.cost < 1e-4 and np.allclose(a.x, TARGET, rtol=0.02)
+    assert np.array_equal(a.x, b.x) and a.history == b.history
+    assert np.all(np.diff(a.history) <= 0) and a.evaluations == 12 * 61 and len(a.archive) == a.evaluations
+    c = pso_minimize(bowl, BOX, seed=4, swarm=12, iterations=5)
+    assert not np.array_equal(c.x, a.x)
+
+
+def test_parallel_evaluation_gives_the_same_result():
+    a = pso_minimize(bowl, BOX, seed=1, swarm=6, iterations=8, workers=1)
+    b = pso_minimize(bowl, BOX, seed=1, swarm=6, iterations=8, workers=2)
+    assert np.array_equal(a.x, b.x) and a.cost == b.cost
+
+
+def test_paper_rule_stays_inside_the_box():
+    r = pso_minimize(bowl, BOX, seed=0, swarm=10, iterations=30, method='paper',
+                     settings={'inertia': 2.0, 'c1': 2.0, 'c2': 2.0, 'vmax': 0.2})
+    for x, _, _ in r.archive:
+        assert all(lo <= v <= hi for v, (lo, hi) in zip(x, BOX))
+    assert r.cost < bowl(np.array([1.0, 0.1, 10.0]))
+
+
+@pytest.mark.parametrize('kw, word', [({'method': 'genetic'}, 'method'), ({'swarm': 0}, 'swarm'),
+                                      ({'bounds': [(0.0, 1.0)]}, 'bounds')])
+def test_bad_settings_are_refused(kw, word):
+    bounds = kw.pop('bounds', BOX)
+    with pytest.raises(DesignConfigError, match=word):
+        pso_minimize(bowl, bounds, **kw)

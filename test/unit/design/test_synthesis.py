@@ -1,0 +1,77 @@
+from __future__ import annotations
+
+import control
+import numpy as np
+import pytest
+from pneuservo_design.errors import SynthesisError
+from pneuservo_design.freq import PlantSet, tf_response
+from pneuservo_design.synthesis import generalized_plant, reduce_controller, shift_axis, synthesize
+from pneuservo_design.weights import WeightParams, control_weight, performance_weight
+from pneuservo_sim.uncertainty import uncertainty_set
+
+T2 = WeightParams(100.0, 2.8e-2, 12.5, 1.8, 4.96, 50.0, 15.0)
+WM = control.tf([5.0, 50.0, 600.0], [1.0, 300.0, 1e4])
+
+
+@pytest.fixture(scope='module')
+def g(plant_config):
+    us = uncertainty_set(plant_config, 'small')
+    return PlantSet.from_params(us.nominal, us.grid).tf(0)
+
+
+def test_generalized_plant_equals_augw(g):
+    wp = performance_weight(T2.beta, T2.a, T2.wc, T2.zeta1, T2.zeta2)
+    wu = control_weight(T2.wbc, T2.Mu, 1e-3)
+    mine = generalized_plant(control.ss(g), wp, wu, WM)
+    ref = control.augw(control.ss(g), wp, wu, WM)
+    def resp(p, s):
+        return p.C @ np.linalg.solve(s * np.eye(p.nstates) - p.A, p.B) + p.D
+    for s in 1j * np.geomspace(0.1, 1e3, 40):
+        a, b = resp(mine, s), resp(ref, s)
+        assert np.abs(a - b).max() <= 1e-7 * np.abs(b).max()
+
+
+def test_shift_back_moves_every_closed_loop_pole_left_by_sigma(g):
+    sigma = 0.1
+    syn = synthesize(g, T2, WM, 1e-3, sigma)
+    gs = control.ss(g)
+    real = control.feedback(control.series(syn.K, gs), 1).poles()
+    shifted = control.feedback(control.series(syn.K_hat, shift_axis(gs, sigma)), 1).poles()
+    assert np.sort_complex(real) == pytest.approx(np.sort_complex(shifted - sigma), rel=1e-6, abs=1e-6)
+    assert real.real.max() < -sigma + 1e-9          # stability degree sigma on the real plant
+    assert np.sort_complex(syn.K.poles()) == pytest.approx(np.sort_complex(syn.K_hat.poles() - sigma), rel=1e-6)
+
+
+def test_gamma_is_the_norm_of_the_shifted_weighted_loop(g):
+    syn = synthesize(g, T2, WM, 1e-3)
+    wp = performance_weight(T2.beta, T2.a, T2.wc, T2.zeta1, T2.zeta2)
+    wu = control_weight(T2.wbc, T2.Mu, 1e-3)
+    gh = shift_axis(control.ss(g), 0.1)
+    kh = syn.K_hat
+    w = np.geomspace(1e-3, 1e5, 4000)
+    L = tf_response(kh, w) * tf_response(gh, w)
+    s, t = 1 / (1 + L), L / (1 + L)
+    sig = np.sqrt(np.abs(tf_response(wp, w) * s) ** 2 + np.abs(tf_response(wu, w) * tf_response(kh, w) * s) ** 2
+                  + np.abs(tf_response(WM, w) * t) ** 2)
+    assert sig.max() <= syn.gamma * (1 + 1e-3)
+    assert sig.max() >= 0.95 * syn.gamma
+
+
+def test_unshifted_integrator_fails_with_a_named_condition(g):
+    with pytest.raises(SynthesisError) as exc:
+        synthesize(g, T2, WM, 1e-3, sigma=0.0)
+    assert 'jw-axis' in exc.value.condition
+
+
+def test_strictly_proper_wu_fails_the_d12_rank_condition(g):
+    with pytest.raises(SynthesisError) as exc:
+        synthesize(g, T2, WM, 1e-3, wu=control.tf([1.0], [0.01, 1.0]))
+    assert exc.value.condition == 'D12 rank' and 'D12' in str(exc.value)
+
+
+def test_reduction_keeps_dc_gain_and_order(g):
+    syn = synthesize(g, T2, WM, 1e-3)
+    kr = reduce_controller(syn.K, 3)
+    assert kr.nstates == 3
+    assert float(control.dcgain(kr)) == pytest.approx(float(control.dcgain(syn.K)), rel=1e-6)
+    assert reduce_controller(syn.K, 50) is syn.K
