@@ -6,7 +6,7 @@ ENV := ./env.sh
 PKGS := pneuservo_sim pneuservo_design pneuservo_ros
 SRC := $(shell find $(PKGS) config -type f -not -path '*/__pycache__/*' 2>/dev/null)
 
-.PHONY: all demo test bench build clean
+.PHONY: all demo test bench design build clean
 
 all: build
 
@@ -33,6 +33,18 @@ demo: build
 
 bench: build
 	$(ENV) python bench/plant_bench.py
+	$(ENV) python bench/design_bench.py
+
+# The full design run (a larger swarm than design.yaml's default, which `synthesize` and the bench
+# use): rewrites config/controllers/{small,wide}.yaml.
+DESIGN_PSO := --swarm 16 --iterations 80 --no-progress
+design: build
+	mkdir -p out/design
+	$(ENV) pneuservo-design verify-paper --json out/design/verify_paper.json
+	$(ENV) pneuservo-design synthesize --case small $(DESIGN_PSO) --json out/design/small.json
+	$(ENV) pneuservo-design synthesize --case wide $(DESIGN_PSO) --json out/design/wide.json
+	$(ENV) pneuservo-design report --controller config/controllers/small.yaml --out out/design/report_small
+	$(ENV) pneuservo-design report --controller config/controllers/wide.yaml --out out/design/report_wide
 
 clean:
 	rm -rf build install log out

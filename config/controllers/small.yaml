@@ -3,18 +3,18 @@
 case: small
 sensor_gain: 400.0
 K:
-  num: [-0.02843404516, -186.4547168, 132857.9313, 23351.25759]
-  den: [1.0, 28105.52124, 1026080.68, 147044.9807]
+  num: [0.00844536948, -6.189137078, 7234.535544, 40589.68774]
+  den: [1.0, 1655.387211, 57261.83057, 232771.4985]
 F:
-  num: [0.02655915836, 1.0]
-  den: [0.004105894582, 0.1285060403, 1.0]
+  num: [0.0263325303, 1.0]
+  den: [0.00344196144, 0.1495947456, 1.0]
 source: {K: 'pneuservo-design synthesize (H-infinity, reduced from order 9)', F: 'pneuservo-design prefilter fit
     (QFT tracking bounds, both domains)'}
 design:
-  weights: {beta: 35.76344940926657, a: 0.11821562141767566, wc: 2.3437255338243412, zeta1: 2.58096376340436, zeta2: 3.853696456865885,
-    wbc: 47.18786366212909, Mu: 47.05954916969222}
-  gamma: 0.7191108118791757
-  cost: 11.450895982327898
+  weights: {beta: 80.61192088053865, a: 0.0014299580050425105, wc: 18.086084831377228, zeta1: 2.910296691706843,
+    zeta2: 11.13981355505975, wbc: 29.4208236672187, Mu: 23.625800884995716}
+  gamma: 0.8982387459741559
+  cost: 10.003559098261855
   wm:
     num: [49.066935899784525, 789.6118873629234, 9054.957210621273]
     den: [1.0, 318.7078110780029, 13273.164867908634]
@@ -22,41 +22,43 @@ design:
   provenance:
     seed: 0
     pso_method: constricted
-    evaluations: 410
+    swarm: 16
+    iterations: 80
+    evaluations: 1296
     date: '2026-12-14'
     python: 3.11.7
     packages: {control: 0.10.2, slycot: 0.7.1, scipy: 1.17.1, numpy: 2.4.6}
   verification:
-    nominal: {rise_time_s: 0.3464542127110239, rise_time_10_90_s: 0.2655627154789762, settling_time_s: 0.46966271930803405,
-      overshoot_pct: 0.2831210946568685, peak_s: 1.1905718878454472, peak_t: 1.0024019769107628, wm_t_inf: 0.8640422051471291,
-      wp_s_inf: 0.35616581618812626, wu_ks_inf: 11.529834324966858, gm_db: 31.108379940238166, pm_deg: 73.85125852373193,
+    nominal: {rise_time_s: 0.34346086479445825, rise_time_10_90_s: 0.26428125274815956, settling_time_s: 0.470147647132437,
+      overshoot_pct: 0.174681789680875, peak_s: 1.26165992525122, peak_t: 1.0209878456260308, wm_t_inf: 0.9076314306330912,
+      wp_s_inf: 0.6307716863164877, wu_ks_inf: 8.216646012192118, gm_db: 30.29392383872166, pm_deg: 65.20988917852156,
       order: 3}
-    worst: {rise_time_s: 0.4277987610525321, rise_time_10_90_s: 0.3355282921326761, settling_time_s: 0.5935655332910617,
-      overshoot_pct: 0.38690073882730047, peak_s: 1.7442229828995315, peak_t: 1.0029856877468628, wm_t_inf: 10.55690299446547,
-      wp_s_inf: 0.45625318964954553, wu_ks_inf: 11.529834808071605, gm_db: 9.10305481917274, pm_deg: 64.15886423515093,
+    worst: {rise_time_s: 0.40290751903195443, rise_time_10_90_s: 0.3124865021402415, settling_time_s: 0.5249989665295186,
+      overshoot_pct: 0.6026528362117256, peak_s: 1.6526175671174552, peak_t: 1.0954672624540664, wm_t_inf: 9.425617279315228,
+      wp_s_inf: 0.8360178308561481, wu_ks_inf: 8.216648361463513, gm_db: 10.125775567662583, pm_deg: 55.17022720616873,
       order: 3}
-    bounds: {freq_ok: false, time_ok: false, freq_worst_db: 0.014771643104488356, freq_worst_at_rad_s: 0.21610725088083776,
-      time_worst: 0.00716069548073299, time_worst_at_s: 0.08, freq_failing_plants: 97, time_failing_plants: 97}
-    robust_stability: {wm_t_inf: 0.8640422051471291, certified: true}
+    bounds: {freq_ok: true, time_ok: false, freq_worst_db: -3.9762035797252793e-07, freq_worst_at_rad_s: 78.66681790071581,
+      time_worst: 0.0035198706927775424, time_worst_at_s: 0.049, freq_failing_plants: 0, time_failing_plants: 97}
+    robust_stability: {wm_t_inf: 0.9076314306330912, certified: true}
   tradeoff:
   - label: chosen (least cost)
-    worst: {rise_time_s: 0.4277987610525321, rise_time_10_90_s: 0.3355282921326761, settling_time_s: 0.5935655332910617,
-      overshoot_pct: 0.38690073882730047, peak_s: 1.7442229828995315, peak_t: 1.0029856877468628, wm_t_inf: 10.55690299446547,
-      wp_s_inf: 0.45625318964954553, wu_ks_inf: 11.529834808071605, gm_db: 9.10305481917274, pm_deg: 64.15886423515093,
+    worst: {rise_time_s: 0.40290751903195443, rise_time_10_90_s: 0.3124865021402415, settling_time_s: 0.5249989665295186,
+      overshoot_pct: 0.6026528362117256, peak_s: 1.6526175671174552, peak_t: 1.0954672624540664, wm_t_inf: 9.425617279315228,
+      wp_s_inf: 0.8360178308561481, wu_ks_inf: 8.216648361463513, gm_db: 10.125775567662583, pm_deg: 55.17022720616873,
       order: 3}
-    beats: {rise_time_s: false, settling_time_s: false, overshoot_pct: false, gm_db: true, pm_deg: true, order: true}
-    bounds: {freq_ok: false, time_ok: false}
-    weights: {beta: 35.76344940926657, a: 0.11821562141767566, wc: 2.3437255338243412, zeta1: 2.58096376340436,
-      zeta2: 3.853696456865885, wbc: 47.18786366212909, Mu: 47.05954916969222}
+    beats: {rise_time_s: false, settling_time_s: true, overshoot_pct: false, gm_db: true, pm_deg: true, order: true}
+    bounds: {freq_ok: true, time_ok: false}
+    weights: {beta: 80.61192088053865, a: 0.0014299580050425105, wc: 18.086084831377228, zeta1: 2.910296691706843,
+      zeta2: 11.13981355505975, wbc: 29.4208236672187, Mu: 23.625800884995716}
     K:
-      num: [-0.02843404516, -186.4547168, 132857.9313, 23351.25759]
-      den: [1.0, 28105.52124, 1026080.68, 147044.9807]
+      num: [0.00844536948, -6.189137078, 7234.535544, 40589.68774]
+      den: [1.0, 1655.387211, 57261.83057, 232771.4985]
     F:
-      num: [0.02655915836, 1.0]
-      den: [0.004105894582, 0.1285060403, 1.0]
+      num: [0.0263325303, 1.0]
+      den: [0.00344196144, 0.1495947456, 1.0]
   - label: fastest (least worst rise time)
-    worst: {rise_time_s: 0.3949937333593089, rise_time_10_90_s: 0.3055321443935126, settling_time_s: 0.5188440194091788,
-      overshoot_pct: 1.2767563674425553, peak_s: 1.6104692229620274, peak_t: 1.1793785895499658, wm_t_inf: 8.517043026464858,
+    worst: {rise_time_s: 0.3949938257438169, rise_time_10_90_s: 0.3053621319878963, settling_time_s: 0.5184241126388087,
+      overshoot_pct: 1.2829565308730695, peak_s: 1.6104692229620274, peak_t: 1.1793785895499658, wm_t_inf: 8.517043026464858,
       wp_s_inf: 0.2324115401501307, wu_ks_inf: 13.184182343430072, gm_db: 9.675666293277066, pm_deg: 50.78665793966755,
       order: 3}
     beats: {rise_time_s: false, settling_time_s: true, overshoot_pct: false, gm_db: true, pm_deg: false, order: true}
@@ -67,38 +69,38 @@ design:
       num: [0.01362370484, 3.183989387, 5.959882674, 1.208311876]
       den: [1.0, 20.82634822, 28.11100315, 8.356849543]
     F:
-      num: [0.0343515266, 1.0]
-      den: [0.003689278169, 0.1644273807, 1.0]
+      num: [0.03423739726, 1.0]
+      den: [0.00371449489, 0.1644085984, 1.0]
   - label: most robust (largest worst GM)
-    worst: {rise_time_s: 0.7547521993272723, rise_time_10_90_s: 0.6493435398925389, settling_time_s: 1.1100007937075844,
-      overshoot_pct: 3.0391684067899494, peak_s: 1.4869819721404076, peak_t: 1.0064649863399278, wm_t_inf: 1.32497098936613,
-      wp_s_inf: 0.7875958823579682, wu_ks_inf: 3.089258886849078, gm_db: 16.76395298999946, pm_deg: 73.24922272037347,
+    worst: {rise_time_s: 0.5012408168281541, rise_time_10_90_s: 0.3388713640718315, settling_time_s: 1.7271026210111924,
+      overshoot_pct: 28.953510202894073, peak_s: 1.7700957394048442, peak_t: 1.255769306468944, wm_t_inf: 0.9228652062054022,
+      wp_s_inf: 3.9033960128730127, wu_ks_inf: 3.126600683881922, gm_db: 15.9032072780861, pm_deg: 47.75205496862287,
       order: 3}
-    beats: {rise_time_s: false, settling_time_s: false, overshoot_pct: false, gm_db: true, pm_deg: true, order: true}
+    beats: {rise_time_s: false, settling_time_s: false, overshoot_pct: false, gm_db: true, pm_deg: false, order: true}
     bounds: {freq_ok: false, time_ok: false}
-    weights: {beta: 25.179064908443916, a: 0.4513357184632474, wc: 2.8129252652574914, zeta1: 1.5632497931563025,
-      zeta2: 5.902482059865766, wbc: 6.418894126410563, Mu: 35.75910749175427}
+    weights: {beta: 61.31553350998492, a: 0.0016342997000500239, wc: 17.974499332016283, zeta1: 2.5984683449184964,
+      zeta2: 4.506159769090332, wbc: 2.117552994027264, Mu: 19.63043307653725}
     K:
-      num: [-0.003089943399, 0.5494221163, 9.829483724, 1.796828688]
-      den: [1.0, 17.47102956, 204.1195179, 29.35989456]
+      num: [0.002879312669, 0.3825392359, 13.19970648, 2.701234181]
+      den: [1.0, 21.36647443, 186.331635, 63.99596345]
     F:
-      num: [0.680133061, 1.0]
-      den: [0.01330804156, 0.6591787057, 1.0]
+      num: [0.7193744949, 1.0]
+      den: [0.09714003319, 0.6238016059, 1.0]
   - label: closest to the bounds
-    worst: {rise_time_s: 0.43787703749117596, rise_time_10_90_s: 0.3453482700482817, settling_time_s: 0.6100230455369031,
-      overshoot_pct: 0.6256151865276394, peak_s: 1.8874222714143298, peak_t: 1.0051912177673592, wm_t_inf: 11.747783159639441,
-      wp_s_inf: 0.48146337325592814, wu_ks_inf: 20.558158557230264, gm_db: 7.997500705560797, pm_deg: 67.54359572090232,
+    worst: {rise_time_s: 0.414961589821966, rise_time_10_90_s: 0.32535591096427924, settling_time_s: 0.5850277187867202,
+      overshoot_pct: 0.29118861548389496, peak_s: 1.69389702171638, peak_t: 1.1427025330985596, wm_t_inf: 9.95071361988137,
+      wp_s_inf: 1.0442441946015915, wu_ks_inf: 2.3495332777628595, gm_db: 9.610588748705409, pm_deg: 52.05791812552826,
       order: 3}
-    beats: {rise_time_s: false, settling_time_s: false, overshoot_pct: false, gm_db: true, pm_deg: true, order: true}
+    beats: {rise_time_s: false, settling_time_s: false, overshoot_pct: false, gm_db: true, pm_deg: false, order: true}
     bounds: {freq_ok: false, time_ok: false}
-    weights: {beta: 50.84926191817541, a: 0.1214110590891275, wc: 2.6596783609747847, zeta1: 2.790042886046212,
-      zeta2: 7.141331323243321, wbc: 61.76980512915779, Mu: 47.88271736139771}
+    weights: {beta: 80.66685449133577, a: 0.0014098827816028878, wc: 19.0961075816002, zeta1: 2.7506082003196646,
+      zeta2: 8.745143054329997, wbc: 29.335734153823502, Mu: 23.107347644172194}
     K:
-      num: [-0.02378098165, 0.4316700817, 24823.91719, 4272.01255]
-      den: [1.0, 5212.231562, 202958.7933, 24975.88099]
+      num: [0.01656188996, 387.9387608, 2742504.672, 547777.7657]
+      den: [1.0, 631380.9312, 15898168.41, 3479549.775]
     F:
-      num: [0.01564663396, 1.0]
-      den: [0.002993891274, 0.1136479037, 1.0]
+      num: [0.3561123957, 1.0]
+      den: [0.04793417002, 0.4819195837, 1.0]
   - label: paper (eqs 36-39)
     worst: {rise_time_s: 0.31772860525245433, rise_time_10_90_s: 0.2740644588773476, settling_time_s: nan, overshoot_pct: 30.34825742410503,
       peak_s: 21.94577111323423, peak_t: 20.974163139923974, wm_t_inf: 112.51612673921167, wp_s_inf: 3.6729795732373898,

@@ -132,6 +132,8 @@ class DesignResult:
     pso: PsoResult
     seed: int
     method: str
+    swarm: int = 0
+    iterations: int = 0
 
 
 def design_case(design: DesignConfig, case: str, *, seed: int | None = None, swarm: int | None = None,
@@ -156,7 +158,7 @@ def design_case(design: DesignConfig, case: str, *, seed: int | None = None, swa
                        settings=settings, workers=workers, initializer=_init_worker, initargs=(design, case),
                        progress=progress, x0=[x0])
     cand, pf, ver = finish_candidate(ctx, res.x)
-    return DesignResult(case, cand, pf, ver, res, seed, method)
+    return DesignResult(case, cand, pf, ver, res, seed, method, swarm, iterations)
 
 
 def finish_candidate(ctx: DesignCase, x: np.ndarray, dt: float | None = None
@@ -249,7 +251,8 @@ def controller_document(result: DesignResult, sensor_gain: float) -> dict[str, A
             'weights': c.weights.as_dict(), 'gamma': c.gamma, 'cost': c.cost,
             'wm': {'num': v['robust_stability']['wm']['num'], 'den': v['robust_stability']['wm']['den'],
                    'certificate': v['robust_stability']['wm']['certificate']},
-            'provenance': {'seed': result.seed, 'pso_method': result.method, 'evaluations': result.pso.evaluations,
+            'provenance': {'seed': result.seed, 'pso_method': result.method, 'swarm': result.swarm,
+                           'iterations': result.iterations, 'evaluations': result.pso.evaluations,
                            'date': datetime.date.today().isoformat(), 'python': platform.python_version(),
                            'packages': versions},
             'verification': {'nominal': v['nominal'], 'worst': v['worst'], 'bounds': v['bounds'],
