@@ -20,7 +20,7 @@ import control
 from .controller_io import load_controller
 from .design_config import DesignCase, load_design_config
 from .errors import ControllerConfigError, DesignConfigError, FitError, SynthesisError
-from .pipeline import controller_document, design_case, tradeoff, write_controller
+from .pipeline import beats_table3, controller_document, design_case, tradeoff, write_controller
 from .qft import bound_dc_report
 from .verify import verify
 from .weights import printed_wm_check
@@ -60,15 +60,10 @@ def _worst_plant(ctx: DesignCase, per: dict[str, Any], key: str) -> str:
 def compare_rows(table3: dict[str, float], result: dict[str, Any]) -> list[dict[str, Any]]:
     """Row-by-row Table 3 vs computed nominal and worst case; ``beats`` judges the worst case."""
     out = []
-    for key, label, better in ROWS:
-        paper = table3.get(key)
-        nom, worst = result['nominal'].get(key), result['worst'].get(key)
-        beats = None
-        if paper is not None and worst is not None and not (isinstance(worst, float) and math.isnan(worst)):
-            beats = bool(worst <= paper) if better == 'min' else bool(worst >= paper)
-        elif paper is not None and isinstance(worst, float) and math.isnan(worst):
-            beats = False                           # not reached within the horizon
-        out.append({'row': key, 'label': label, 'paper': paper, 'nominal': nom, 'worst': worst, 'beats': beats})
+    beats = beats_table3(table3, result['worst'])
+    for key, label, _ in ROWS:
+        out.append({'row': key, 'label': label, 'paper': table3.get(key), 'nominal': result['nominal'].get(key),
+                    'worst': result['worst'].get(key), 'beats': beats.get(key)})
     return out
 
 

@@ -24,7 +24,7 @@ from .verify import frequency_checks, verify
 from .weights import WEIGHT_NAMES, WeightParams
 
 __all__ = ['Candidate', 'evaluate_weights', 'candidate_cost', 'DesignResult', 'design_case', 'finish_candidate',
-           'tradeoff', 'controller_document', 'write_controller']
+           'tradeoff', 'beats_table3', 'controller_document', 'write_controller']
 
 PENALTY = 1e3
 
@@ -174,7 +174,9 @@ def finish_candidate(ctx: DesignCase, x: np.ndarray, dt: float | None = None
     return cand, pf, verify(ctx, cand.k, pf.tf, cand.weights)
 
 
-def _beats(table3: dict[str, float], worst: dict[str, float]) -> dict[str, bool]:
+def beats_table3(table3: dict[str, float], worst: dict[str, float]) -> dict[str, bool]:
+    """Per Table 3 row: does the worst case meet or beat it (times/overshoot/order no higher, margins
+    no lower)? A time that is never reached (NaN) does not."""
     out = {}
     for key in ('rise_time_s', 'settling_time_s', 'overshoot_pct', 'gm_db', 'pm_deg', 'order'):
         if key in table3 and key in worst:
@@ -212,13 +214,13 @@ def tradeoff(design: DesignConfig, case: str, result: DesignResult, limit: int =
         except (SynthesisError, ArithmeticError, ValueError):
             continue
         rows.append((label, x, ver, cand, pf))
-    out = [{'label': label, 'worst': ver['worst'], 'beats': _beats(table3, ver['worst']), 'bounds': ver['bounds'],
+    out = [{'label': label, 'worst': ver['worst'], 'beats': beats_table3(table3, ver['worst']), 'bounds': ver['bounds'],
             'weights': cand.weights.as_dict(), 'K': _coeffs(cand.k), 'F': _coeffs(pf.tf)}
            for label, x, ver, cand, pf in rows]
     from .controller_io import load_controller
     spec = load_controller(f'paper_{case}')
     pv = verify(ctx, control.tf(spec.K.num, spec.K.den), control.tf(spec.F.num, spec.F.den))
-    out.append({'label': 'paper (eqs 36-39)', 'worst': pv['worst'], 'beats': _beats(table3, pv['worst']),
+    out.append({'label': 'paper (eqs 36-39)', 'worst': pv['worst'], 'beats': beats_table3(table3, pv['worst']),
                 'bounds': pv['bounds'], 'weights': ctx.case.table2.as_dict(),
                 'K': {'num': list(spec.K.num), 'den': list(spec.K.den)},
                 'F': {'num': list(spec.F.num), 'den': list(spec.F.den)}})

@@ -1,7 +1,7 @@
 """``pneuservo-sim``: the offline closed loop from the command line.
 
 ``pneuservo-sim closed-loop --controller FILE [--load-mass KG] [--step M] [--duration S] [--json OUT] [--csv OUT]``
-``pneuservo-sim demo [--out DIR]``: both paper controllers over their load ranges, as a table.
+``pneuservo-sim demo [--out DIR]``: the paper's and the synthesised controllers over their load ranges, as a table.
 """
 from __future__ import annotations
 
@@ -52,7 +52,9 @@ def _fmt(v: float, spec: str) -> str:
 
 def _demo(out: Path) -> list[dict[str, Any]]:
     rows = []
-    cases = (('paper_small', (0.1, 1.0, 5.0)), ('paper_wide', (0.1, 1.0, 10.0, 100.0)))
+    small, wide = (0.1, 1.0, 5.0), (0.1, 1.0, 10.0, 100.0)
+    # the paper's controllers, then the ones pneuservo-design synthesised (config/controllers/{small,wide}.yaml)
+    cases = (('paper_small', small), ('small', small), ('paper_wide', wide), ('wide', wide))
     for name, masses in cases:
         for valve in ('linear', 'orifice'):
             for m in (masses if valve == 'linear' else (1.0,)):
