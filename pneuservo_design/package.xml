@@ -13,6 +13,7 @@
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-tqdm</exec_depend>
+  <!-- python-control and slycot (H-infinity synthesis) have no rosdep keys: pip, see requirements.txt -->
 
   <test_depend>python3-pytest</test_depend>
 

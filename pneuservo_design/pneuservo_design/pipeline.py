@@ -13,7 +13,7 @@ import control
 import numpy as np
 import yaml
 
-from .design_config import DesignCase, DesignConfig, load_design_config
+from .design_config import DesignCase, DesignConfig
 from .errors import SynthesisError
 from .pso import PsoResult, default_workers, pso_minimize
 from .freq import tf_response

@@ -25,7 +25,7 @@ import numpy as np
 import scipy.optimize
 
 from .errors import DesignConfigError, FitError
-from .freq import PlantSet, tf_response
+from .freq import tf_response
 from .metrics import step_metrics
 from .timeresp import filter_family
 
@@ -268,7 +268,8 @@ def fit_prefilter(problem: TrackingProblem, bounds: TrackingBounds, zeros: int =
 
     def objective(x: np.ndarray) -> float:
         sc = problem.score(unpack(x))
-        return tracking_penalty(sc, tg) + min(sc[2], 100.0) / tg['rise_time_s'] + min(sc[3], 100.0) / tg['settling_time_s']
+        speed = min(sc[2], 100.0) / tg['rise_time_s'] + min(sc[3], 100.0) / tg['settling_time_s']
+        return tracking_penalty(sc, tg) + speed
 
     starts = [np.log(np.clip(start, *tau_range))] if start is not None else []
     for a in (0.03, 0.15):

@@ -127,8 +127,9 @@ def synthesize(g: control.TransferFunction | control.StateSpace, weights: Weight
     γ-iteration is slycot's ``sb10ad`` (bisection to the optimum, the routine behind
     ``control.hinfsyn``) on the plant shifted by ``sigma``. ``control.hinfsyn`` starts the bisection
     at γ = 1e100, which costs ~0.1 s per synthesis; starting at ``gamma0`` = 10 (and retrying from
-    1e4, then 1e100, if that is not admissible) gives the same γ to 1e-8 in ~0.01 s. The controller is shifted back and the closed loop
-    :math:`(1 + K G)^{-1}` of the *unshifted* plant checked for stability. ``wu`` replaces eq 17's
+    1e4, then 1e100, if that is not admissible) gives the same γ to 1e-8 in ~0.01 s. The
+    controller is shifted back and the closed loop :math:`(1 + K G)^{-1}` of the *unshifted* plant
+    checked for stability. ``wu`` replaces eq 17's
     W_u (e.g. to study a strictly proper one, which violates the D12 rank condition).
 
     Raises

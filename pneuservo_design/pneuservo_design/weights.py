@@ -55,7 +55,8 @@ class WeightParams:
         missing = [k for k in WEIGHT_NAMES if k not in d]
         unknown = sorted(set(d) - set(WEIGHT_NAMES))
         if missing or unknown:
-            raise DesignConfigError(f'{where}: missing {missing} / unknown {unknown}; expected keys {list(WEIGHT_NAMES)}')
+            raise DesignConfigError(f'{where}: missing {missing} / unknown {unknown}; '
+                                    f'expected keys {list(WEIGHT_NAMES)}')
         return cls(**{k: d[k] for k in WEIGHT_NAMES})
 
     @classmethod
