@@ -13,7 +13,7 @@ from pneuservo_sim.yamlio import load_yaml
 
 from .errors import ControllerConfigError
 
-__all__ = ['TransferFunctionSpec', 'ControllerSpec', 'load_controller', 'controller_path']
+__all__ = ['TransferFunctionSpec', 'ControllerSpec', 'load_controller', 'controller_path', 'find_config']
 
 CASES = ('small', 'wide')
 
@@ -87,21 +87,29 @@ class ControllerSpec:
         return Path(self.path).stem
 
 
+def find_config(relative: str) -> Path | None:
+    """First existing ``config/<relative>``: under ``$PNEUSERVO_ROOT``, the repository above this
+    file, or the installed ``share/pneuservo_design/config``; ``None`` if there is none."""
+    root = os.environ.get('PNEUSERVO_ROOT')
+    here = Path(__file__).resolve()
+    candidates = ([Path(root) / 'config'] if root else []) + [q / 'config' for q in here.parents]
+    candidates += [q / 'share' / 'pneuservo_design' / 'config' for q in here.parents]
+    for c in candidates:
+        if (c / relative).is_file():
+            return c / relative
+    return None
+
+
 def controller_path(name_or_path: str) -> Path:
     """Resolve ``paper_small`` or a path to a controller YAML (repo ``config/controllers`` or share)."""
     p = Path(name_or_path)
     if p.suffix in ('.yaml', '.yml') or p.exists():
         return p
-    root = os.environ.get('PNEUSERVO_ROOT')
-    here = Path(__file__).resolve()
-    candidates = ([Path(root) / 'config' / 'controllers'] if root else [])
-    candidates += [q / 'config' / 'controllers' for q in here.parents]
-    candidates += [q / 'share' / 'pneuservo_design' / 'config' / 'controllers' for q in here.parents]
-    for c in candidates:
-        if (c / f'{name_or_path}.yaml').is_file():
-            return c / f'{name_or_path}.yaml'
-    raise ControllerConfigError(f'controller {name_or_path!r}: no such file, and no '
-                                f'{name_or_path}.yaml in config/controllers')
+    found = find_config(f'controllers/{name_or_path}.yaml')
+    if found is None:
+        raise ControllerConfigError(f'controller {name_or_path!r}: no such file, and no '
+                                    f'{name_or_path}.yaml in config/controllers')
+    return found
 
 
 def load_controller(path: str | os.PathLike[str]) -> ControllerSpec:

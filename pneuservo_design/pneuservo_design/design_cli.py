@@ -96,12 +96,8 @@ def _summary_json(v: dict[str, Any]) -> dict[str, Any]:
 
 
 def _json_default(o: Any) -> Any:
-    if isinstance(o, float) and not math.isfinite(o):
-        return str(o)
-    if hasattr(o, 'tolist'):
+    if hasattr(o, 'tolist'):                    # numpy scalars and arrays
         return o.tolist()
-    if isinstance(o, control.TransferFunction):
-        return {'num': [float(c) for c in o.num[0][0]], 'den': [float(c) for c in o.den[0][0]]}
     raise TypeError(f'not JSON serialisable: {type(o).__name__}')
 
 

@@ -14,6 +14,7 @@ from pneuservo_sim.params import PlantConfig, load_plant_config
 from pneuservo_sim.uncertainty import UncertaintySet, uncertainty_set
 from pneuservo_sim.yamlio import load_yaml
 
+from .controller_io import find_config
 from .errors import DesignConfigError
 from .freq import PlantSet, design_grid
 from .qft import TrackingBounds
@@ -26,14 +27,10 @@ __all__ = ['DesignConfig', 'CaseConfig', 'DesignCase', 'load_design_config', 'pa
 
 def default_design_path() -> Path:
     """``config/design.yaml`` of the repository, or the installed copy under share/."""
-    root = os.environ.get('PNEUSERVO_ROOT')
-    here = Path(__file__).resolve()
-    cands = ([Path(root) / 'config'] if root else []) + [q / 'config' for q in here.parents]
-    cands += [q / 'share' / 'pneuservo_design' / 'config' for q in here.parents]
-    for c in cands:
-        if (c / 'design.yaml').is_file():
-            return c / 'design.yaml'
-    raise DesignConfigError('design.yaml not found in config/ or share/pneuservo_design/config')
+    found = find_config('design.yaml')
+    if found is None:
+        raise DesignConfigError('design.yaml not found in config/ or share/pneuservo_design/config')
+    return found
 
 
 def _num(d: Mapping[str, Any], key: str, where: str, lo: float = -math.inf, hi: float = math.inf,

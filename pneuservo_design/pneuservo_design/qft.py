@@ -213,7 +213,8 @@ class TrackingProblem:
         lo, up = bounds.magnitudes(omega)
         self.band = lo >= bounds.floor
         self.lo_db, self.up_db = 20 * np.log10(lo), 20 * np.log10(up)
-        self.tmag_db = 20 * np.log10(np.abs(t_resp))
+        self.t_mag = np.abs(t_resp)
+        self.tmag_db = 20 * np.log10(self.t_mag)
 
     def score(self, f: control.TransferFunction) -> tuple[float, float, float, float, float]:
         """``(freq violation dB, time violation, worst rise, worst settling, worst overshoot %)``;
@@ -284,8 +285,7 @@ def fit_prefilter(problem: TrackingProblem, bounds: TrackingBounds, zeros: int =
         raise FitError('prefilter fit: no start gave a finite objective')
     taus = np.exp(np.clip(best.x, lb, ub))
     tf = unpack(best.x)
-    fc = check_frequency_bounds(problem.omega, 10 ** (problem.tmag_db / 20) * np.abs(tf_response(tf, problem.omega)),
-                                bounds)
+    fc = check_frequency_bounds(problem.omega, problem.t_mag * np.abs(tf_response(tf, problem.omega)), bounds)
     y = filter_family(tf.num[0][0], tf.den[0][0], problem.y_t, problem.dt)
     tc = check_time_bounds(problem.t, y, problem.yl, problem.yu, problem.tol)
     ms = [step_metrics(problem.t, yi, 1.0, 0.0) for yi in y]
