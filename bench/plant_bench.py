@@ -2,7 +2,8 @@
 
 Single plant: 1 kHz control period, 10 RK4 sub-steps, through ``Plant.step`` (the API the nodes
 and the closed loop use). Batch: 1000 plants of the wide uncertainty grid/samples via
-``BatchPlant.step``. Goals: single >= 100x real time, batch of 1000 >= 10x real time.
+``BatchPlant.step`` (SIMD lane kernel for these friction-free plants). Goals: single >= 100x
+real time, batch of 1000 >= 10x real time.
 """
 from __future__ import annotations
 

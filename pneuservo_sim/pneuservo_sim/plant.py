@@ -130,8 +130,9 @@ class Plant:
 class BatchPlant:
     """Many plants stepped together: row ``i`` of :attr:`x` is plant ``params[i]``.
 
-    The per-plant kernel is the one :class:`Plant` uses, so each row equals the single plant
-    bit for bit; the loop over plants runs in parallel over the machine's cores.
+    Without Coulomb/Stribeck friction and with one valve model for all, the plants are kept in
+    structure-of-arrays lanes and stepped by a SIMD kernel, one chunk per core; otherwise the
+    single plant's kernel runs per row. Either way each row equals the single plant bit for bit.
     """
 
     def __init__(self, params: Sequence[PlantParams], *, substeps: int = 10, position: float = 0.0) -> None:
@@ -140,7 +141,17 @@ class BatchPlant:
         self.params = list(params)
         self.substeps = _check_substeps(substeps)
         self._p = np.ascontiguousarray(np.stack([model.pack_params(q) for q in self.params]))
-        self._x = np.stack([equilibrium_state(q, position) for q in self.params])
+        x = np.stack([equilibrium_state(q, position) for q in self.params])
+        self._lanes = model.lanes_supported(self._p)
+        if self._lanes:
+            chunks = model.lane_chunks(len(x))
+            self._xl = model.to_lanes(x, chunks)
+            self._cl = model.lane_table(self._p, chunks)
+            self._orifice = bool(self._p[0, model.I_VALVE])
+            self._ul = np.zeros(self._xl[:, 0].shape)   # command/load per lane (padding: 0)
+            self._fl = np.zeros(self._xl[:, 0].shape)
+        else:
+            self._x = x
         self._t = 0.0
 
     def __len__(self) -> int:
@@ -149,7 +160,7 @@ class BatchPlant:
     @property
     def x(self) -> np.ndarray:
         """Copy of the states, shape (N, 5)."""
-        return self._x.copy()
+        return model.from_lanes(self._xl, len(self.params)) if self._lanes else self._x.copy()
 
     @property
     def time(self) -> float:
@@ -163,15 +174,29 @@ class BatchPlant:
         numpy.ndarray
             The new states, shape (N, 5) (a copy).
         """
-        n = len(self.params)
-        us = np.broadcast_to(np.asarray(u, dtype=float), (n,)).copy()
-        fls = np.broadcast_to(np.asarray(load_force, dtype=float), (n,)).copy()
-        if not (np.isfinite(us).all() and np.isfinite(fls).all()):
-            raise SimulationError('u and load_force must be finite for every plant')
         dt = _check_dt(dt)
-        model.advance_batch(self._x, us, fls, dt, self.substeps, self._p)
-        if not np.isfinite(self._x).all():
-            bad = np.where(~np.isfinite(self._x).all(axis=1))[0].tolist()
+        u_in = np.asarray(u, dtype=float)
+        f_in = np.asarray(load_force, dtype=float)
+        if not (np.isfinite(u_in).all() and np.isfinite(f_in).all()):
+            raise SimulationError('u and load_force must be finite for every plant')
+        n = len(self.params)
+        if self._lanes:
+            before = self._xl.copy()
+            self._ul.reshape(-1)[:n] = u_in        # broadcasts a scalar; padding lanes stay 0
+            self._fl.reshape(-1)[:n] = f_in
+            model.advance_chunks(self._xl, self._ul, self._fl, dt, self.substeps, self._orifice, self._cl)
+            ok = np.isfinite(self._xl).all()
+        else:
+            before = self._x.copy()
+            model.advance_batch(self._x, np.broadcast_to(u_in, (n,)).copy(),
+                                np.broadcast_to(f_in, (n,)).copy(), dt, self.substeps, self._p)
+            ok = np.isfinite(self._x).all()
+        if not ok:
+            bad = np.where(~np.isfinite(self.x).all(axis=1))[0].tolist()
+            if self._lanes:
+                self._xl = before
+            else:
+                self._x = before
             raise SimulationError(f'integration diverged for plants {bad}; increase substeps')
         self._t += dt
-        return self._x.copy()
+        return self.x

@@ -80,17 +80,43 @@ def test_deterministic_bit_identical(nominal):
     assert np.array_equal(runs[0], runs[1])
 
 
-def test_batch_rows_equal_single_plants(plant_config):
+@pytest.mark.parametrize('valve, extra', [
+    ('linear', {}), ('orifice', {}),                          # SIMD lane kernel
+    ('linear', {'valve_time_constant': 2e-3}), ('orifice', {'valve_time_constant': 2e-3}),
+    ('orifice', {'coulomb_friction': 20.0}),                  # friction: per-row scalar kernel
+])
+def test_batch_rows_equal_single_plants(plant_config, valve, extra):
+    """Every batch row equals the single plant bit for bit, through saturation and the end stops."""
     from pneuservo_sim.uncertainty import uncertainty_set
-    plants = list(uncertainty_set(plant_config, 'small').grid[:12])
+    plants = [p.replace(valve_model=valve, **extra)
+              for p in uncertainty_set(plant_config, 'small').grid[:150]]   # > 64: several chunks
     batch = BatchPlant(plants)
-    singles = [Plant(p) for p in plants]
-    u = np.linspace(-1, 1, len(plants))
-    for k in range(50):
-        xb = batch.step(u * np.cos(k / 7), 10.0, 1e-3)
-        for i, s in enumerate(singles):
-            s.step(u[i] * np.cos(k / 7), 10.0, 1e-3)
-            assert np.array_equal(xb[i], s.x)
+    singles = [Plant(p) for p in plants[::7]]
+    u = np.linspace(-12, 12, len(plants))                     # beyond the valve limit at the ends
+    hit_stop = False
+    for k in range(120):
+        fl = 200.0 * np.sin(k / 5)
+        xb = batch.step(u * np.cos(k / 15), fl, 1e-3)
+        hit_stop |= bool(np.any(np.abs(xb[:, 0]) == plant_config.nominal.half_stroke))
+        for j, s in enumerate(singles):
+            s.step(u[7 * j] * np.cos(k / 15), fl, 1e-3)
+            assert np.array_equal(xb[7 * j], s.x), (k, 7 * j)
+    assert hit_stop
+
+
+def test_advance_batch_equals_advance(plant_config):
+    """The array-level entry point (used without a BatchPlant) gives the same rows as the scalar kernel."""
+    from pneuservo_sim import model
+    from pneuservo_sim.uncertainty import uncertainty_set
+    plants = list(uncertainty_set(plant_config, 'wide').sample(100, seed=2))
+    ps = np.stack([model.pack_params(p) for p in plants])
+    xs = np.stack([[0.0, 0.0, p.chamber_pressure, p.chamber_pressure, 0.0] for p in plants])
+    ref = xs.copy()
+    us, fls = np.linspace(-3, 3, 100), np.linspace(-100, 100, 100)
+    model.advance_batch(xs, us, fls, 1e-3, 10, ps)
+    for i in range(100):
+        model.advance(ref[i], us[i], fls[i], 1e-3, 10, ps[i])
+    assert np.array_equal(xs, ref)
 
 
 @pytest.mark.parametrize('valve', ['linear', 'orifice'])
