@@ -13,6 +13,7 @@ setup(
         ('share/' + package_name, ['package.xml']),
         ('share/' + package_name + '/config/controllers', glob('../config/controllers/*.yaml')),
         ('share/' + package_name + '/config', ['../config/design.yaml']),
+        ('share/' + package_name + '/config/scenarios', glob('../config/scenarios/*.yaml')),
     ],
     install_requires=['setuptools'],
     zip_safe=False,

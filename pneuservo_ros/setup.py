@@ -22,6 +22,12 @@ setup(
     entry_points={
         'console_scripts': [
             'plant = pneuservo_ros.plant_node:main',
+            'controller = pneuservo_ros.controller_node:main',
+            'setpoint = pneuservo_ros.signal_node:main_setpoint',
+            'disturbance = pneuservo_ros.signal_node:main_disturbance',
+            'recorder = pneuservo_ros.recorder_node:main',
+            'player = pneuservo_ros.player_node:main',
+            'sil = pneuservo_ros.sil:main',
         ],
     },
 )

@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 __all__ = ['ControllerConfigError', 'DiscretisationError', 'MetricsError', 'DesignConfigError', 'SynthesisError',
-           'FitError']
+           'FitError', 'ScenarioError']
 
 
 class ControllerConfigError(ValueError):
@@ -37,3 +37,7 @@ class SynthesisError(ArithmeticError):
 
 class FitError(ArithmeticError):
     """A weight or prefilter fit could not meet its constraint (envelope bound, tracking bounds)."""
+
+
+class ScenarioError(ValueError):
+    """A scenario YAML is missing, malformed or asks for something out of range; names the key."""

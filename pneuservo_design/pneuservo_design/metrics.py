@@ -14,7 +14,7 @@ import numpy as np
 
 from .errors import MetricsError
 
-__all__ = ['StepMetrics', 'step_metrics', 'tracking_errors', 'control_effort']
+__all__ = ['StepMetrics', 'step_metrics', 'step_segments', 'tracking_errors', 'control_effort']
 
 
 @dataclass(frozen=True)
@@ -93,6 +93,28 @@ def step_metrics(t: np.ndarray, y: np.ndarray, target: float, initial: float | N
     return StepMetrics(rise_time_s=t90, rise_time_10_90_s=t90 - t10 if math.isfinite(t90) else math.nan,
                        settling_time_s=ts, overshoot_pct=100.0 * max(0.0, float(z[ipk]) - 1.0),
                        steady_state_error=float(target) - float(y[-1]), peak_time_s=float(tt[ipk]))
+
+
+def step_segments(t: np.ndarray, r: np.ndarray, y: np.ndarray, min_step: float = 1e-5) -> list[dict[str, float]]:
+    """Step metrics of every setpoint change in a run.
+
+    The run is cut where ``|r[i] - r[i-1]| > min_step``; segment ``j`` runs from the sample before
+    change ``j`` (the response's initial value) to the sample before the next change, and its
+    target is the new setpoint. Each entry is :meth:`StepMetrics.as_dict` plus ``t_start_s``,
+    ``from`` and ``to`` (setpoint before and after). Segments of fewer than 3 samples are skipped.
+    """
+    t, r, y = (np.asarray(a, dtype=float) for a in (t, r, y))
+    _check(t, r, y)
+    changes = np.flatnonzero(np.abs(np.diff(r)) > min_step) + 1
+    ends = list(changes[1:]) + [t.size]
+    out = []
+    for a, b in zip(changes, ends):
+        if b - a < 3:
+            continue
+        sm = step_metrics(t[a - 1:b], y[a - 1:b], target=float(r[a]), initial=float(y[a - 1])).as_dict()
+        sm.update({'t_start_s': float(t[a]), 'from': float(r[a - 1]), 'to': float(r[a])})
+        out.append(sm)
+    return out
 
 
 def tracking_errors(t: np.ndarray, r: np.ndarray, y: np.ndarray) -> dict[str, float]:

@@ -1,6 +1,8 @@
 """``pneuservo-sim``: the offline closed loop from the command line.
 
 ``pneuservo-sim closed-loop --controller FILE [--load-mass KG] [--step M] [--duration S] [--json OUT] [--csv OUT]``
+``pneuservo-sim closed-loop --scenario FILE [--run NAME] [--json OUT] [--csv OUT]``: one run of a scenario
+(the offline reference of the ROS lockstep run).
 ``pneuservo-sim demo [--out DIR]``: the paper's and the synthesised controllers over their load ranges, as a table.
 """
 from __future__ import annotations
@@ -18,6 +20,8 @@ from pneuservo_sim.profiles import Steps
 from .closed_loop import simulate, step_summary
 from .controller_io import load_controller
 from .discrete import TwoDofLaw
+from .metrics import control_effort, step_segments, tracking_errors
+from .scenario import load_scenario, run_offline
 
 __all__ = ['main', 'run_closed_loop']
 
@@ -44,6 +48,33 @@ def run_closed_loop(controller: str, *, plant_config: str | None = None, load_ma
     return {'controller': spec.path, 'case': spec.case, 'load_mass_kg': params.load_mass, 'step_m': step,
             'duration_s': duration, 'rate_hz': rate, 'valve_model': params.valve_model,
             'metrics': step_summary(res, params.valve_limit)}
+
+
+def run_scenario_offline(scenario: str, run: str | None = None, csv_path: str | None = None) -> dict[str, Any]:
+    """One run of a scenario file through the offline closed loop; metrics per setpoint step."""
+    sc = load_scenario(scenario)
+    spec = sc.run(run)
+    res = run_offline(sc, spec)
+    if csv_path:
+        res.write_csv(csv_path)
+    params = sc.plant_params(spec)
+    metrics: dict[str, Any] = {'steps': step_segments(res.t, res.setpoint, res.measured)}
+    metrics.update(tracking_errors(res.t, res.setpoint, res.measured))
+    metrics.update(control_effort(res.u, params.valve_limit))
+    return {'scenario': sc.name, 'run': spec.name, 'controller': sc.controller, 'load_mass_kg': params.load_mass,
+            'duration_s': sc.duration, 'rate_hz': sc.rate, 'valve_model': params.valve_model,
+            'metrics': _json_safe(metrics)}
+
+
+def _json_safe(v: Any) -> Any:
+    """NaN (not reached) -> None, recursively, so the JSON is standard."""
+    if isinstance(v, float) and not math.isfinite(v):
+        return None
+    if isinstance(v, dict):
+        return {k: _json_safe(x) for k, x in v.items()}
+    if isinstance(v, list):
+        return [_json_safe(x) for x in v]
+    return v
 
 
 def _fmt(v: float, spec: str) -> str:
@@ -80,7 +111,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog='pneuservo-sim', description=__doc__.splitlines()[0])
     sub = ap.add_subparsers(dest='cmd', required=True)
     cl = sub.add_parser('closed-loop', help='step response of the nonlinear plant under a controller file')
-    cl.add_argument('--controller', required=True, help='controller YAML (or a name in config/controllers)')
+    src = cl.add_mutually_exclusive_group(required=True)
+    src.add_argument('--controller', help='controller YAML (or a name in config/controllers)')
+    src.add_argument('--scenario', help='scenario YAML (or a name in config/scenarios): its setpoint, '
+                     'disturbance, plant overrides and duration')
+    cl.add_argument('--run', help='with --scenario: the run to simulate (default: the first)')
     cl.add_argument('--plant-config', help='plant YAML (default config/plant.yaml)')
     cl.add_argument('--load-mass', type=float, help='load mass override, kg')
     cl.add_argument('--step', type=float, default=0.01, help='setpoint step from mid-stroke, m (default 0.01)')
@@ -94,7 +129,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     dm.add_argument('--out', default='out/demo', help='output folder (default out/demo)')
     args = ap.parse_args(argv)
     try:
-        if args.cmd == 'closed-loop':
+        if args.cmd == 'closed-loop' and args.scenario:
+            r = run_scenario_offline(args.scenario, args.run, args.csv)
+            text = json.dumps(r, indent=2)
+            if args.json:
+                Path(args.json).write_text(text)
+            print(text)
+        elif args.cmd == 'closed-loop':
             r = run_closed_loop(args.controller, plant_config=args.plant_config, load_mass=args.load_mass,
                                 step=args.step, duration=args.duration, rate=args.rate, substeps=args.substeps,
                                 valve_model=args.valve_model, csv_path=args.csv)

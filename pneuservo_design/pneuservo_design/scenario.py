@@ -1,0 +1,211 @@
+"""Scenarios: one YAML that says what a closed-loop run is, for the offline loop and the ROS run alike.
+
+A scenario names the controller file, the timing mode, the control rate, the duration, the
+setpoint and load-force profiles (:func:`pneuservo_sim.profiles.profile_from_dict`) and one or
+more runs, each with its own plant overrides (for example a load-mass change between runs)::
+
+    name: demo
+    controller: wide            # config/controllers/wide.yaml, or a path
+    mode: lockstep              # lockstep | realtime
+    rate: 1000.0                # Hz
+    duration: 6.0               # s per run
+    plant: {valve_model: linear}            # overrides for every run
+    setpoint: {type: steps, times: [0.2, 2.2], values: [0.01, -0.01]}
+    disturbance: {type: pulse, start: 3.0, width: 0.5, amplitude: 100.0}
+    runs:
+      - {name: light, plant: {load_mass: 1.0}}
+      - {name: heavy, plant: {load_mass: 50.0}}
+
+:func:`run_offline` runs one of them through :func:`pneuservo_design.closed_loop.simulate`; the
+``sil`` command of pneuservo_ros runs the same file over ROS topics.
+"""
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Mapping
+
+from pneuservo_sim.errors import ConfigError, ParameterError
+from pneuservo_sim.params import PlantParams, load_plant_config
+from pneuservo_sim.profiles import Profile, profile_from_dict, profile_range
+from pneuservo_sim.yamlio import load_yaml
+
+from .closed_loop import ClosedLoopResult, simulate
+from .controller_io import ControllerSpec, controller_path, find_config, load_controller
+from .discrete import TwoDofLaw
+from .errors import ScenarioError
+
+__all__ = ['RunSpec', 'Scenario', 'load_scenario', 'scenario_path', 'run_offline', 'MODES']
+
+MODES = ('lockstep', 'realtime')
+_KEYS = {'name', 'description', 'controller', 'mode', 'rate', 'duration', 'substeps', 'plant', 'plant_config',
+         'setpoint', 'disturbance', 'runs', 'watchdog_timeout'}
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """One run of a scenario: a name and the plant overrides on top of the scenario's."""
+
+    name: str
+    plant: Mapping[str, Any]
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A validated scenario (see the module docstring for the YAML)."""
+
+    name: str
+    path: str
+    controller: str
+    mode: str
+    rate: float
+    duration: float
+    substeps: int
+    plant_config: str | None
+    setpoint: Mapping[str, Any]
+    disturbance: Mapping[str, Any]
+    runs: tuple[RunSpec, ...]
+    watchdog_timeout: float = 0.1
+    description: str = ''
+    plant: Mapping[str, Any] = field(default_factory=dict)
+
+    @property
+    def dt(self) -> float:
+        return 1.0 / self.rate
+
+    @property
+    def steps(self) -> int:
+        """Control periods per run."""
+        return int(round(self.duration * self.rate))
+
+    def run(self, name: str | None = None) -> RunSpec:
+        """The run called ``name`` (default: the first)."""
+        if name is None:
+            return self.runs[0]
+        for r in self.runs:
+            if r.name == name:
+                return r
+        raise ScenarioError(f'{self.path}: no run {name!r}; runs are {[r.name for r in self.runs]}')
+
+    def plant_params(self, run: RunSpec) -> PlantParams:
+        """Nominal plant parameters with the scenario's and then the run's overrides."""
+        overrides = {**self.plant, **run.plant}
+        try:
+            return load_plant_config(self.plant_config, overrides).nominal
+        except (ConfigError, ParameterError) as exc:
+            raise ScenarioError(f'{self.path}: run {run.name!r}: {exc}') from None
+
+    def controller_spec(self) -> ControllerSpec:
+        return load_controller(self.controller)
+
+    def setpoint_profile(self) -> Profile:
+        return profile_from_dict(self.setpoint, 'setpoint')
+
+    def disturbance_profile(self) -> Profile:
+        return profile_from_dict(self.disturbance, 'disturbance')
+
+
+def scenario_path(name_or_path: str | os.PathLike[str]) -> Path:
+    """A path, or a name in ``config/scenarios``."""
+    p = Path(name_or_path)
+    if p.suffix in ('.yaml', '.yml') or p.exists():
+        return p
+    found = find_config(f'scenarios/{name_or_path}.yaml')
+    if found is None:
+        raise ScenarioError(f'scenario {str(name_or_path)!r}: no such file, and no {name_or_path}.yaml in '
+                            'config/scenarios')
+    return found
+
+
+def _number(where: str, v: Any, lo: float, hi: float) -> float:
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or not lo <= v <= hi:
+        raise ScenarioError(f'{where}: expected a number in [{lo:g}, {hi:g}], got {v!r}')
+    return float(v)
+
+
+def _mapping(where: str, v: Any) -> dict[str, Any]:
+    if v is None:
+        return {}
+    if not isinstance(v, Mapping):
+        raise ScenarioError(f'{where}: expected a mapping, got {v!r}')
+    return dict(v)
+
+
+def load_scenario(path: str | os.PathLike[str]) -> Scenario:
+    """Load and validate a scenario YAML.
+
+    Raises
+    ------
+    ScenarioError
+        Missing file, unknown keys, bad mode/rate/duration, a profile that does not parse or a
+        setpoint that leaves the stroke, a controller file that does not load, bad plant overrides.
+    """
+    p = scenario_path(path)
+    try:
+        doc = load_yaml(p)
+    except ConfigError as exc:
+        raise ScenarioError(str(exc)) from None
+    if not isinstance(doc, dict):
+        raise ScenarioError(f'{p}: expected a mapping, got {type(doc).__name__}')
+    unknown = sorted(set(doc) - _KEYS)
+    if unknown:
+        raise ScenarioError(f'{p}: unknown key(s) {unknown}; allowed: {sorted(_KEYS)}')
+    for key in ('controller', 'setpoint', 'duration'):
+        if key not in doc:
+            raise ScenarioError(f'{p}: missing key {key!r}')
+    mode = doc.get('mode', 'lockstep')
+    if mode not in MODES:
+        raise ScenarioError(f'{p}: mode {mode!r} is not one of {MODES}')
+    substeps = doc.get('substeps', 10)
+    if isinstance(substeps, bool) or not isinstance(substeps, int) or not 1 <= substeps <= 1000:
+        raise ScenarioError(f'{p}: substeps: expected an integer in [1, 1000], got {substeps!r}')
+    runs_doc = doc.get('runs') or [{'name': 'run'}]
+    if not isinstance(runs_doc, list):
+        raise ScenarioError(f'{p}: runs: expected a list of {{name, plant}}, got {runs_doc!r}')
+    runs = []
+    for i, r in enumerate(runs_doc):
+        if not isinstance(r, Mapping) or not set(r) <= {'name', 'plant'}:
+            raise ScenarioError(f'{p}: runs[{i}]: expected a mapping with name and plant, got {r!r}')
+        name = str(r.get('name', f'run{i}'))
+        if not name.replace('_', '').replace('-', '').isalnum():
+            raise ScenarioError(f'{p}: runs[{i}].name {name!r}: use letters, digits, - and _ only')
+        runs.append(RunSpec(name, _mapping(f'{p}: runs[{i}].plant', r.get('plant'))))
+    if len({r.name for r in runs}) != len(runs):
+        raise ScenarioError(f'{p}: run names {[r.name for r in runs]} must be unique')
+    try:
+        controller = str(controller_path(str(doc['controller'])))
+    except ValueError as exc:
+        raise ScenarioError(f'{p}: controller: {exc}') from None
+    sc = Scenario(
+        name=str(doc.get('name', p.stem)), path=str(p), controller=controller, mode=mode,
+        rate=_number(f'{p}: rate', doc.get('rate', 1000.0), 1.0, 10000.0),
+        duration=_number(f'{p}: duration', doc['duration'], 1e-3, 3600.0), substeps=substeps,
+        plant_config=str(doc['plant_config']) if doc.get('plant_config') else None,
+        setpoint=_mapping(f'{p}: setpoint', doc['setpoint']),
+        disturbance=_mapping(f'{p}: disturbance', doc.get('disturbance')) or {'type': 'constant', 'value': 0.0},
+        runs=tuple(runs), watchdog_timeout=_number(f'{p}: watchdog_timeout', doc.get('watchdog_timeout', 0.1),
+                                                   1e-3, 60.0),
+        description=str(doc.get('description', '')), plant=_mapping(f'{p}: plant', doc.get('plant')))
+    try:
+        sp = sc.setpoint_profile()
+        sc.disturbance_profile()
+        sc.controller_spec()
+    except ValueError as exc:
+        raise ScenarioError(f'{p}: {exc}') from None
+    for run in sc.runs:
+        half = sc.plant_params(run).half_stroke
+        lo, hi = profile_range(sp, sc.duration, sc.dt)
+        if lo < -half or hi > half:
+            raise ScenarioError(f'{p}: setpoint spans [{lo:g}, {hi:g}] m, outside the stroke +/-{half:g} m')
+    return sc
+
+
+def run_offline(sc: Scenario, run: RunSpec | None = None) -> ClosedLoopResult:
+    """One run of the scenario through the offline closed loop (the reference for lockstep)."""
+    run = run or sc.runs[0]
+    params = sc.plant_params(run)
+    law = TwoDofLaw(sc.controller_spec(), rate=sc.rate, valve_limit=params.valve_limit)
+    return simulate(params, law, sc.setpoint_profile(), sc.disturbance_profile(), sc.duration,
+                    substeps=sc.substeps)

@@ -1,0 +1,94 @@
+"""rosbag2 bags with MCAP storage, written with rosbags (no rclpy here).
+
+:class:`BagWriter` writes what Jazzy's ``ros2 bag record -s mcap`` writes: a bag folder with
+``metadata.yaml`` (rosbag2 metadata version 9) and one ``.mcap`` file whose channels carry the
+offered QoS profiles and whose schemas are the ``ros2msg`` definitions. Chunks are closed and
+flushed to the OS at least every ``flush_interval`` seconds, so a recorder killed with SIGKILL
+leaves a file that MCAP readers read up to its last complete chunk (``ros2 bag reindex`` rebuilds
+``metadata.yaml`` for it).
+"""
+from __future__ import annotations
+
+import time
+from pathlib import Path
+from typing import Any, Iterable, Mapping
+
+from rosbags.interfaces import Qos, QosDurability, QosHistory, QosLiveliness, QosReliability, QosTime
+from rosbags.rosbag2 import StoragePlugin, Writer
+from rosbags.typesys import Stores, get_typestore
+
+__all__ = ['BagWriter', 'qos_from_rclpy', 'TYPESTORE', 'METADATA_VERSION']
+
+METADATA_VERSION = 9          # what rosbag2 in Jazzy writes
+TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
+
+
+def qos_from_rclpy(profile: Any) -> Qos:
+    """rosbags ``Qos`` from an ``rclpy.qos.QoSProfile`` (matching enum names)."""
+    def t(d: Any) -> QosTime:
+        ns = int(getattr(d, 'nanoseconds', 0))
+        return QosTime(ns // 1_000_000_000, ns % 1_000_000_000)
+    return Qos(history=QosHistory[profile.history.name], depth=int(profile.depth),
+               reliability=QosReliability[profile.reliability.name], durability=QosDurability[profile.durability.name],
+               deadline=t(profile.deadline), lifespan=t(profile.lifespan),
+               liveliness=QosLiveliness[profile.liveliness.name],
+               liveliness_lease_duration=t(profile.liveliness_lease_duration),
+               avoid_ros_namespace_conventions=bool(profile.avoid_ros_namespace_conventions))
+
+
+class BagWriter:
+    """Append-only rosbag2/MCAP bag; ``write`` takes CDR bytes as received from DDS.
+
+    Parameters
+    ----------
+    path
+        Bag folder to create (must not exist).
+    flush_interval
+        Close the pending chunk and flush it to the OS when it is this old (s of wall time).
+    """
+
+    def __init__(self, path: str | Path, flush_interval: float = 0.5) -> None:
+        self.path = Path(path)
+        self._writer = Writer(self.path, version=METADATA_VERSION, storage_plugin=StoragePlugin.MCAP)
+        self._writer.open()
+        self._conns: dict[str, Any] = {}
+        self.counts: dict[str, int] = {}
+        self.flush_interval = flush_interval
+        self._last_flush = time.monotonic()
+        self.closed = False
+
+    def has_type(self, msgtype: str) -> bool:
+        return msgtype in TYPESTORE.types
+
+    def add_topic(self, topic: str, msgtype: str, qos: Iterable[Qos] = ()) -> None:
+        """Register a topic; ``msgtype`` like ``sensor_msgs/msg/JointState`` (KeyError if unknown)."""
+        if not self.has_type(msgtype):
+            raise KeyError(f'{topic}: message type {msgtype!r} has no definition in the Jazzy typestore')
+        self._conns[topic] = self._writer.add_connection(topic, msgtype, typestore=TYPESTORE,
+                                                         offered_qos_profiles=list(qos))
+        self.counts[topic] = 0
+
+    def write(self, topic: str, log_time_ns: int, data: bytes) -> None:
+        self._writer.write(self._conns[topic], int(log_time_ns), data)
+        self.counts[topic] += 1
+        if time.monotonic() - self._last_flush > self.flush_interval:
+            self.flush()
+
+    def flush(self) -> None:
+        """Close the pending chunk (if it holds messages) and hand it to the OS."""
+        storage = self._writer.storage
+        # rosbags' MCAP storage keeps one pending chunk; closing it early bounds the loss on a kill.
+        if storage is not None and storage.chunk.msgs:
+            storage.close_chunk()
+        if storage is not None:
+            storage.bio.flush()
+        self._last_flush = time.monotonic()
+
+    def close(self, custom_data: Mapping[str, str] | None = None) -> None:
+        """Write the summary, the footer and ``metadata.yaml``."""
+        if self.closed:
+            return
+        for k, v in (custom_data or {}).items():
+            self._writer.set_custom_data(k, v)
+        self._writer.close()
+        self.closed = True

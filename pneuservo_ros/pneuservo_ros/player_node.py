@@ -1,0 +1,96 @@
+"""``player`` node: replays a rosbag2 bag (MCAP or sqlite3, read with rosbags) like ``ros2 bag play``.
+
+Messages go out as the stored CDR bytes, in log-time order, at the original spacing divided by
+``rate``; ``topics`` selects a subset; ``clock`` also publishes ``/clock`` from the log times (what
+``ros2 bag play --clock`` does), so nodes with ``use_sim_time`` follow the replay. Topics whose
+type has no Python message class here are skipped with a warning. The node exits when the bag
+ends; ``status_file`` gets the number replayed per topic.
+"""
+from __future__ import annotations
+
+import time
+
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rosbags.highlevel import AnyReader
+from rosgraph_msgs.msg import Clock
+
+from .common import CLOCK_QOS, ParamSpec, declare_params, message_class, run_node, stamp_of, write_status
+
+__all__ = ['PlayerNode', 'main']
+
+
+class PlayerNode(Node):
+    """Thin wrapper: rosbags reader -> raw publishers, paced by the wall clock."""
+
+    def __init__(self) -> None:
+        super().__init__('player')
+        self.p = declare_params(self, [
+            ParamSpec('bag', '', 'bag folder (metadata.yaml + storage files) or a bare .mcap', read_only=True,
+                      check=lambda v: None if v else 'bag: a bag path is required'),
+            ParamSpec('rate', 1.0, 'replay speed factor (2 = twice as fast)', 0.001, 1000.0, read_only=True),
+            ParamSpec('topics', [''], 'topics to replay; [""] = all', read_only=True),
+            ParamSpec('clock', False, 'also publish /clock from the log times', read_only=True),
+            ParamSpec('start_delay', 0.5, 'wall seconds to wait for subscribers before the first message', 0.0,
+                      60.0, read_only=True),
+            ParamSpec('status_file', '', 'write the per-topic replay counts as JSON here', read_only=True),
+        ])
+        from pathlib import Path
+        self.reader = AnyReader([Path(self.p['bag'])])
+        self.reader.open()
+        wanted = {t for t in self.p['topics'] if t}
+        self.pubs: dict[int, object] = {}
+        self.counts: dict[str, int] = {}
+        for c in self.reader.connections:
+            if (wanted and c.topic not in wanted) or c.topic == '/clock' and self.p['clock']:
+                continue
+            try:
+                cls = message_class(c.msgtype)
+            except (ImportError, AttributeError, ValueError):
+                self.get_logger().warning(f'skipping {c.topic}: no Python message class for {c.msgtype}')
+                continue
+            offered = getattr(c.ext, 'offered_qos_profiles', None) or []
+            reliable = not offered or all(q.reliability.name == 'RELIABLE' for q in offered)
+            latched = bool(offered) and all(q.durability.name == 'TRANSIENT_LOCAL' for q in offered)
+            qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE if reliable else
+                             ReliabilityPolicy.BEST_EFFORT,
+                             durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
+            self.pubs[c.id] = self.create_publisher(cls, c.topic, qos)
+            self.counts.setdefault(c.topic, 0)
+        self.clock_pub = self.create_publisher(Clock, '/clock', CLOCK_QOS) if self.p['clock'] else None
+
+    def play(self, executor: SingleThreadedExecutor) -> None:
+        deadline = time.monotonic() + self.p['start_delay']
+        while time.monotonic() < deadline:
+            executor.spin_once(timeout_sec=0.01)
+        conns = [c for c in self.reader.connections if c.id in self.pubs]
+        first = None
+        wall0 = time.monotonic()
+        for conn, t_ns, data in self.reader.messages(connections=conns):
+            if first is None:
+                first = t_ns
+            due = wall0 + (t_ns - first) * 1e-9 / self.p['rate']
+            while (wait := due - time.monotonic()) > 0:
+                if wait > 0.002:                       # sleep in the executor, poll the last 2 ms
+                    executor.spin_once(timeout_sec=min(wait - 0.001, 0.05))
+            if self.clock_pub is not None:
+                self.clock_pub.publish(Clock(clock=stamp_of(t_ns)))
+            self.pubs[conn.id].publish(bytes(data))
+            self.counts[conn.topic] += 1
+        write_status(self.p['status_file'], {'finished': True, 'counts': self.counts})
+        end = time.monotonic() + 0.3                   # let reliable readers take the tail
+        while time.monotonic() < end:
+            executor.spin_once(timeout_sec=0.05)
+
+    def destroy_node(self) -> None:
+        self.reader.close()
+        super().destroy_node()
+
+
+def main(args: list[str] | None = None) -> int:
+    return run_node(PlayerNode, args, lambda node, ex: node.play(ex))
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())

@@ -1,0 +1,97 @@
+"""``recorder`` node: records topics into a rosbag2 bag with MCAP storage (see :mod:`.bagio`).
+
+Like ``ros2 bag record -s mcap``: ``topics`` empty records every topic it discovers (re-checked
+every ``discovery_interval`` s), else exactly the listed ones. Messages are taken as CDR bytes
+(``raw=True``) and written unchanged with the receive time of the node's clock (sim time with
+``use_sim_time``). The subscription QoS follows the publishers' (reliable only if all are,
+transient local only if all are), so it matches any publisher and loses nothing from our nodes'
+reliable, transient-local topics while it lags by less than their history depth. SIGINT closes the
+bag cleanly; ``status_file`` gets the per-topic counts every flush.
+"""
+from __future__ import annotations
+
+from rclpy.clock import Clock, ClockType
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+from .bagio import BagWriter, qos_from_rclpy
+from .common import SIGNAL_DEPTH, ParamSpec, declare_params, message_class, run_node, write_status
+
+__all__ = ['RecorderNode', 'main']
+
+
+class RecorderNode(Node):
+    """Thin wrapper: discovered topics -> raw subscriptions -> :class:`BagWriter`."""
+
+    def __init__(self) -> None:
+        super().__init__('recorder')
+        self.p = declare_params(self, [
+            ParamSpec('output', '', 'bag folder to create (must not exist)', read_only=True,
+                      check=lambda v: None if v else 'output: a bag folder path is required'),
+            ParamSpec('topics', [''], 'topics to record (fully qualified); [""] = every topic discovered',
+                      read_only=True),
+            ParamSpec('discovery_interval', 0.2, 'seconds between topic discovery passes', 0.01, 10.0,
+                      read_only=True),
+            ParamSpec('flush_interval', 0.5, 'close and flush the MCAP chunk at least this often, s', 0.01, 60.0,
+                      read_only=True),
+            ParamSpec('status_file', '', 'write per-topic message counts as JSON here', read_only=True),
+        ])
+        self.bag = BagWriter(self.p['output'], self.p['flush_interval'])
+        self.wanted = {t for t in self.p['topics'] if t}
+        self.skipped: dict[str, str] = {}
+        self._subs: dict[str, object] = {}
+        # wall-clock timers: with use_sim_time a ROS-time timer would wait for a /clock that the
+        # plant only publishes once everything (this recorder included) is subscribed
+        wall = Clock(clock_type=ClockType.STEADY_TIME)
+        self.create_timer(self.p['discovery_interval'], self._discover, clock=wall)
+        self.create_timer(self.p['flush_interval'], self._flush, clock=wall)
+        self._discover()
+
+    def _discover(self) -> None:
+        for topic, types in self.get_topic_names_and_types():
+            if topic in self._subs or topic in self.skipped or (self.wanted and topic not in self.wanted):
+                continue
+            if len(types) != 1:
+                self.skipped[topic] = f'{len(types)} types'
+                continue
+            mtype = types[0]
+            if not self.bag.has_type(mtype):
+                self.skipped[topic] = f'type {mtype} unknown'
+                self.get_logger().warning(f'not recording {topic}: no definition for {mtype}')
+                continue
+            infos = self.get_publishers_info_by_topic(topic)
+            if not infos:
+                continue
+            offered = [i.qos_profile for i in infos]
+            reliable = all(q.reliability == ReliabilityPolicy.RELIABLE for q in offered)
+            latched = all(q.durability == DurabilityPolicy.TRANSIENT_LOCAL for q in offered)
+            qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=SIGNAL_DEPTH,
+                             reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
+                             durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
+            self.bag.add_topic(topic, mtype, [qos_from_rclpy(q) for q in offered])
+            self._subs[topic] = self.create_subscription(
+                message_class(mtype), topic, lambda data, t=topic: self._on_message(t, data), qos, raw=True)
+
+    def _on_message(self, topic: str, data: bytes) -> None:
+        self.bag.write(topic, self.get_clock().now().nanoseconds, data)
+
+    def _flush(self) -> None:
+        self.bag.flush()
+        self._status(closed=False)
+
+    def _status(self, closed: bool) -> None:
+        write_status(self.p['status_file'], {'closed': closed, 'counts': self.bag.counts, 'skipped': self.skipped,
+                                             'bag': str(self.bag.path)})
+
+    def destroy_node(self) -> None:
+        self.bag.close()
+        self._status(closed=True)
+        super().destroy_node()
+
+
+def main(args: list[str] | None = None) -> int:
+    return run_node(RecorderNode, args)
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())

@@ -1,0 +1,145 @@
+"""``setpoint`` and ``disturbance`` nodes: a time profile of pneuservo_sim published as messages.
+
+``setpoint`` publishes ``setpoint`` (sensor_msgs/JointState, name ``piston``, position[0] = piston
+setpoint m); ``disturbance`` publishes ``load_force`` (geometry_msgs/WrenchStamped, force.x = F_L
+N). The profile is a YAML mapping parameter (steps, step, pulse, sine, ramp, chirp, seeded random,
+timed sequence: :func:`pneuservo_sim.profiles.profile_from_dict`).
+
+Lockstep: driven by ``/clock``. For the clock at period ``k`` the node has published every sample
+up to ``k + lead`` (stamped ``t_j = j T``, value ``profile(j T)``), so consumers always find the
+sample of the current period and the loop does not wait on this node. Real time: a wall timer at
+``rate`` publishes ``profile(t - t_start)`` stamped now.
+"""
+from __future__ import annotations
+
+import math
+from typing import Any, Callable
+
+from geometry_msgs.msg import WrenchStamped
+from pneuservo_sim.errors import ParameterError
+from pneuservo_sim.profiles import Profile, profile_from_dict, profile_range
+from rclpy.node import Node
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import JointState
+
+from .common import (MODES, SIGNAL_QOS, Diagnostics, ParamSpec, declare_params, mapping_param, period_index,
+                     run_node, stamp_of)
+
+__all__ = ['SignalNode', 'main_setpoint', 'main_disturbance']
+
+
+def _setpoint_msg(value: float, stamp: Any) -> JointState:
+    m = JointState(name=['piston'], position=[value])
+    m.header.stamp = stamp
+    return m
+
+
+def _force_msg(value: float, stamp: Any) -> WrenchStamped:
+    m = WrenchStamped()
+    m.header.stamp = stamp
+    m.header.frame_id = 'piston'
+    m.wrench.force.x = value
+    return m
+
+
+class SignalNode(Node):
+    """Publishes ``profile(t)``; ``kind`` is ``'setpoint'`` or ``'disturbance'``."""
+
+    def __init__(self, kind: str) -> None:
+        super().__init__(kind)
+        self.kind = kind
+        default = '{type: constant, value: 0.0}'
+        specs = [
+            ParamSpec('profile', default, 'YAML mapping of the profile, e.g. "{type: steps, times: [0.5], '
+                      'values: [0.01]}"', check=self._check_profile),
+            ParamSpec('mode', 'lockstep', 'timing mode: lockstep (follows /clock) or realtime', choices=MODES,
+                      read_only=True),
+            ParamSpec('rate', 1000.0, 'sample rate, Hz (lockstep: the plant rate)', 1.0, 10000.0, read_only=True),
+            ParamSpec('lead', 20, 'lockstep: samples published ahead of /clock', 1, 100000, read_only=True),
+            ParamSpec('duration', 0.0, 'last sample time, s (0: no end)', 0.0, 1e6, read_only=True),
+        ]
+        if kind == 'setpoint':
+            specs.append(ParamSpec('stroke_limit', 0.025, 'profiles reaching beyond +/- this are refused, m',
+                                   1e-4, 1.0, read_only=True))
+        self.p: dict[str, Any] = {}
+        self.p = declare_params(self, specs, self._on_change)
+        err = self._check_profile(self.p['profile'])    # again, now that stroke_limit is known
+        if err:
+            raise ValueError(f'parameter {err}')
+        self.profile: Profile = self._build(self.p['profile'])
+        self.mode = self.p['mode']
+        self.dt = 1.0 / self.p['rate']
+        self.period_ns = int(round(1e9 * self.dt))
+        self.n_last = int(round(self.p['duration'] * self.p['rate'])) if self.p['duration'] > 0 else -1
+        topic, mtype = ('setpoint', JointState) if kind == 'setpoint' else ('load_force', WrenchStamped)
+        self._make: Callable[[float, Any], Any] = _setpoint_msg if kind == 'setpoint' else _force_msg
+        self._pub = self.create_publisher(mtype, topic, SIGNAL_QOS)
+        self.diag = Diagnostics(self, kind)
+        self.next_k = 0
+        self.published = 0
+        if self.mode == 'lockstep':
+            self.create_subscription(Clock, '/clock', self._on_clock,
+                                     QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE))
+        else:
+            self._t0 = None
+            self.create_timer(self.dt, self._on_timer)
+
+    # -- parameters ---------------------------------------------------------------------------
+    def _build(self, text: str) -> Profile:
+        return profile_from_dict(mapping_param(text, 'profile'), 'profile')
+
+    def _check_profile(self, text: str) -> str | None:
+        try:
+            prof = self._build(text)
+        except (ValueError, ParameterError) as exc:
+            return str(exc)
+        if self.kind == 'setpoint' and 'stroke_limit' in self.p:
+            horizon = self.p['duration'] or 60.0
+            lo, hi = profile_range(prof, horizon, max(1e-3, horizon / 1e5))
+            lim = self.p['stroke_limit']
+            if lo < -lim or hi > lim:
+                return f'profile: spans [{lo:g}, {hi:g}] m, outside the stroke +/-{lim:g} m'
+        return None
+
+    def _on_change(self, new: dict[str, Any]) -> str | None:
+        if 'profile' in new:
+            self.profile = self._build(new['profile'])
+        return None
+
+    # -- publishing ---------------------------------------------------------------------------
+    def _emit(self, k: int, ns: int, t: float) -> None:
+        v = self.profile(t)
+        if math.isfinite(v):
+            self._pub.publish(self._make(v, stamp_of(ns)))
+            self.published += 1
+
+    def _on_clock(self, msg: Clock) -> None:
+        k = period_index(msg.clock, self.period_ns)
+        last = k + self.p['lead'] if self.n_last < 0 else min(k + self.p['lead'], self.n_last)
+        while self.next_k <= last:
+            j = self.next_k
+            self._emit(j, j * self.period_ns, j * self.dt)   # t_j = j T, as the offline loop computes it
+            self.next_k += 1
+        self.diag.values.update(published=self.published, next_period=self.next_k)
+        self.diag.publish(stamp=msg.clock)
+
+    def _on_timer(self) -> None:
+        now = self.get_clock().now().nanoseconds
+        if self._t0 is None:
+            self._t0 = now
+        t = (now - self._t0) * 1e-9
+        if self.n_last >= 0 and t > self.p['duration']:
+            return
+        self._emit(self.next_k, now, t)
+        self.next_k += 1
+        self.diag.values.update(published=self.published)
+        self.diag.publish()
+
+
+def main_setpoint(args: list[str] | None = None) -> int:
+    return run_node(lambda: SignalNode('setpoint'), args)
+
+
+def main_disturbance(args: list[str] | None = None) -> int:
+    return run_node(lambda: SignalNode('disturbance'), args)

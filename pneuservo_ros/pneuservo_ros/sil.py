@@ -1,0 +1,226 @@
+"""``sil``: one scenario over ROS 2 topics, recorded and measured.
+
+``sil --scenario config/scenarios/<name>.yaml --out DIR [--run NAME] [--timeout S]``
+
+For each run of the scenario it writes ``DIR/<run>/params.yaml`` (one ``ros__parameters``
+section per node), starts the node executables of this install as processes in their own
+process groups (recorder, controller, setpoint, disturbance, then the plant, all in namespace
+``/pneuservo``), waits until the plant has finished and the recorder holds every state the plant
+published, stops the nodes with SIGINT (SIGKILL after a grace period) and checks their exit
+codes, then computes the metrics from the recorded bag: ``DIR/<run>/bag``, ``metrics.json``,
+``logs/``. ``DIR/summary.json`` and ``DIR/report.md`` cover all runs; a table is printed.
+
+Every child gets ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST`` whatever the caller's environment.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+from typing import Any, Sequence
+
+import yaml
+from pneuservo_design.scenario import RunSpec, Scenario, load_scenario
+
+from .bag_metrics import read_run, run_metrics
+
+__all__ = ['main', 'run_scenario', 'executable', 'NAMESPACE']
+
+NAMESPACE = '/pneuservo'
+NODES = ('recorder', 'controller', 'setpoint', 'disturbance', 'plant')
+
+
+def executable(name: str) -> Path:
+    """``<prefix>/lib/pneuservo_ros/<name>`` of the install that provides pneuservo_ros (as ``ros2 run``)."""
+    from ament_index_python.packages import get_package_prefix
+    exe = Path(get_package_prefix('pneuservo_ros')) / 'lib' / 'pneuservo_ros' / name
+    if not os.access(exe, os.X_OK):
+        raise FileNotFoundError(f'{exe}: no such executable; build with colcon first')
+    return exe
+
+
+def child_env() -> dict[str, str]:
+    """The caller's environment with DDS discovery forced to this machine."""
+    return dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST', PYTHONUNBUFFERED='1')
+
+
+def node_parameters(sc: Scenario, run: RunSpec, run_dir: Path) -> dict[str, Any]:
+    """The ``params.yaml`` document for one run."""
+    params = sc.plant_params(run)
+    lock = sc.mode == 'lockstep'
+    common = {'use_sim_time': lock}
+    mode = {'mode': sc.mode, 'rate': sc.rate}
+    overrides = {**sc.plant, **run.plant}
+    return {
+        '/**/plant': {'ros__parameters': {
+            **common, **mode, 'substeps': sc.substeps, 'duration': sc.duration,
+            'plant_config': sc.plant_config or '', 'plant': json.dumps(overrides),
+            'watchdog_timeout': sc.watchdog_timeout, 'min_subscribers': 2,
+            'status_file': str(run_dir / 'plant_status.json')}},
+        '/**/controller': {'ros__parameters': {
+            **common, **mode, 'controller': sc.controller, 'valve_limit': params.valve_limit,
+            'stroke_limit': params.half_stroke}},
+        '/**/setpoint': {'ros__parameters': {
+            **common, **mode, 'profile': json.dumps(dict(sc.setpoint)), 'duration': sc.duration,
+            'stroke_limit': params.half_stroke}},
+        '/**/disturbance': {'ros__parameters': {
+            **common, **mode, 'profile': json.dumps(dict(sc.disturbance)), 'duration': sc.duration}},
+        '/**/recorder': {'ros__parameters': {
+            **common, 'output': str(run_dir / 'bag'), 'status_file': str(run_dir / 'recorder_status.json'),
+            'topics': [f'{NAMESPACE}/{t}' for t in ('joint_state', 'setpoint', 'valve_command', 'load_force',
+                                                    'chamber_a/pressure', 'chamber_b/pressure')]
+            + ['/clock', '/diagnostics']}},
+    }
+
+
+class Child:
+    """A node process in its own process group, output to a log file."""
+
+    def __init__(self, name: str, argv: list[str], log: Path) -> None:
+        self.name = name
+        self.log = log
+        self._fh = open(log, 'wb')
+        self.proc = subprocess.Popen(argv, env=child_env(), stdout=self._fh, stderr=subprocess.STDOUT,
+                                     start_new_session=True)
+
+    def alive(self) -> bool:
+        return self.proc.poll() is None
+
+    def stop(self, grace: float = 10.0) -> int:
+        """SIGINT, then SIGKILL after ``grace`` s; returns the exit code."""
+        if self.proc.poll() is None:
+            os.killpg(self.proc.pid, signal.SIGINT)
+            try:
+                self.proc.wait(grace)
+            except subprocess.TimeoutExpired:
+                os.killpg(self.proc.pid, signal.SIGKILL)
+                self.proc.wait(5)
+        self._fh.close()
+        return self.proc.returncode
+
+
+def _read_json(path: Path) -> dict[str, Any]:
+    try:
+        return json.loads(path.read_text())
+    except (OSError, ValueError):
+        return {}
+
+
+def run_scenario_run(sc: Scenario, run: RunSpec, out: Path, timeout: float) -> dict[str, Any]:
+    """One run: spawn, wait, stop, measure. Raises RuntimeError with the reason if it fails."""
+    run_dir = out / run.name
+    if (run_dir / 'bag').exists():
+        shutil.rmtree(run_dir / 'bag')      # the bag of an earlier sil run into the same folder
+    (run_dir / 'logs').mkdir(parents=True, exist_ok=True)
+    for f in ('plant_status.json', 'recorder_status.json'):
+        (run_dir / f).unlink(missing_ok=True)
+    params_file = run_dir / 'params.yaml'
+    params_file.write_text(yaml.safe_dump(node_parameters(sc, run, run_dir), sort_keys=False))
+    children: dict[str, Child] = {}
+    t0 = time.monotonic()
+    try:
+        for name in NODES:
+            argv = [str(executable(name)), '--ros-args', '-r', f'__ns:={NAMESPACE}', '--params-file', str(params_file)]
+            children[name] = Child(name, argv, run_dir / 'logs' / f'{name}.log')
+        deadline = t0 + timeout
+        expected = None
+        while time.monotonic() < deadline:
+            for c in children.values():
+                if not c.alive():
+                    raise RuntimeError(f'{c.name} exited early with code {c.proc.returncode}; see {c.log}')
+            plant = _read_json(run_dir / 'plant_status.json')
+            if plant.get('finished'):
+                expected = plant['published']['joint_state']
+                rec = _read_json(run_dir / 'recorder_status.json').get('counts', {})
+                if rec.get(f'{NAMESPACE}/joint_state', 0) >= expected:
+                    break
+            time.sleep(0.05)
+        else:
+            raise RuntimeError(f'run {run.name!r} did not finish within {timeout:g} s '
+                               f'(plant status: {_read_json(run_dir / "plant_status.json")}); see {run_dir / "logs"}')
+    finally:
+        codes = {}
+        for name in ('plant', 'controller', 'setpoint', 'disturbance', 'recorder'):  # recorder last
+            if name in children:
+                codes[name] = children[name].stop()
+    bad = {n: c for n, c in codes.items() if c != 0}
+    if bad:
+        raise RuntimeError(f'run {run.name!r}: nodes exited with {bad}; see {run_dir / "logs"}')
+    wall = time.monotonic() - t0
+    params = sc.plant_params(run)
+    metrics = run_metrics(read_run(run_dir / 'bag', NAMESPACE), params.valve_limit)
+    plant = _read_json(run_dir / 'plant_status.json')
+    doc = {'scenario': sc.name, 'run': run.name, 'mode': sc.mode, 'controller': sc.controller,
+           'load_mass_kg': params.load_mass, 'plant_overrides': {**sc.plant, **run.plant},
+           'steps_simulated': plant.get('steps'), 'wall_time_s': wall, 'plant_counts': plant.get('counts'),
+           'timing': plant.get('timing'), 'bag': str(run_dir / 'bag'), 'metrics': metrics}
+    (run_dir / 'metrics.json').write_text(json.dumps(doc, indent=2))
+    return doc
+
+
+def _f(v: Any, spec: str) -> str:
+    return 'n/a' if v is None or (isinstance(v, float) and not math.isfinite(v)) else format(v, spec)
+
+
+def summary_table(docs: list[dict[str, Any]]) -> str:
+    """Markdown table: one line per step of every run."""
+    lines = ['| run | M kg | step | from→to mm | t_r0-90 s | t_r10-90 s | t_s2% s | OS % | e_ss mm | IAE mm·s |',
+             '|---|---|---|---|---|---|---|---|---|---|']
+    for d in docs:
+        m = d['metrics']
+        for i, s in enumerate(m['steps']):
+            lines.append(f'| {d["run"]} | {d["load_mass_kg"]:g} | {i + 1} | {1e3 * s["from"]:.1f}→{1e3 * s["to"]:.1f} '
+                         f'| {_f(s["rise_time_s"], ".3f")} | {_f(s["rise_time_10_90_s"], ".3f")} '
+                         f'| {_f(s["settling_time_s"], ".3f")} | {_f(s["overshoot_pct"], ".2f")} '
+                         f'| {_f(1e3 * s["steady_state_error"], ".3f")} | {_f(1e3 * m["iae"], ".3f")} |')
+    return '\n'.join(lines)
+
+
+def run_scenario(path: str, out: Path, run_name: str | None = None, timeout: float | None = None) -> list[dict[str, Any]]:
+    """All runs (or one) of a scenario; writes ``summary.json`` and ``report.md`` into ``out``."""
+    sc = load_scenario(path)
+    runs = [sc.run(run_name)] if run_name else list(sc.runs)
+    limit = timeout if timeout is not None else 60.0 + 30.0 * sc.duration
+    out.mkdir(parents=True, exist_ok=True)
+    docs = [run_scenario_run(sc, r, out, limit) for r in runs]
+    (out / 'summary.json').write_text(json.dumps(docs, indent=2))
+    table = summary_table(docs)
+    report = [f'# {sc.name}: {sc.description or "SIL run"}', '',
+              f'Controller `{sc.controller}`, {sc.mode}, {sc.rate:g} Hz, {sc.duration:g} s per run. '
+              'Metrics computed from the recorded bags.', '', table, '']
+    for d in docs:
+        report.append(f'- `{d["run"]}`: {d["steps_simulated"]} steps in {d["wall_time_s"]:.2f} s wall, bag `{d["bag"]}`, '
+                      f'pressures {_f(d["metrics"].get("pressure_min_pa"), ".0f")}–'
+                      f'{_f(d["metrics"].get("pressure_max_pa"), ".0f")} Pa, |u|max '
+                      f'{_f(d["metrics"].get("u_peak"), ".2f")} V')
+    (out / 'report.md').write_text('\n'.join(report) + '\n')
+    print(f'{sc.name}: {sc.mode}, controller {Path(sc.controller).stem}, {len(docs)} run(s)')
+    print(table)
+    print(f'(bags, metrics.json and report.md in {out})')
+    return docs
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog='sil', description=__doc__.splitlines()[0])
+    ap.add_argument('--scenario', required=True, help='scenario YAML or a name in config/scenarios')
+    ap.add_argument('--out', required=True, help='output folder')
+    ap.add_argument('--run', help='only this run of the scenario')
+    ap.add_argument('--timeout', type=float, help='wall-time limit per run, s (default 60 + 30 x duration)')
+    args = ap.parse_args(argv)
+    try:
+        run_scenario(args.scenario, Path(args.out), args.run, args.timeout)
+    except (ValueError, OSError, RuntimeError) as exc:
+        print(f'sil: error: {exc}', file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
