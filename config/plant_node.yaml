@@ -1,9 +1,18 @@
-# Parameters of the `plant` node (ros2 run pneuservo_ros plant --ros-args --params-file config/plant_node.yaml).
-# `/**/plant` matches the node in any namespace.
+# Parameters of the `plant` node:
+#   ros2 run pneuservo_ros plant --ros-args -r __ns:=/pneuservo --params-file config/plant_node.yaml
+# `/**/plant` matches the node in any namespace. Ranges are in the node's parameter descriptors.
 /**/plant:
   ros__parameters:
-    plant_config: ""        # empty: config/plant.yaml of the install
+    mode: realtime          # lockstep (plant owns /clock; set use_sim_time on every node) | realtime
     rate: 1000.0            # Hz
     substeps: 10            # RK4 sub-steps per period
-    load_mass: 0.0          # kg; 0 keeps the config's nominal mass
+    duration: 0.0           # s of simulated time, then stop stepping (0: run until stopped)
+    plant_config: ""        # empty: config/plant.yaml of the install
+    plant: ""               # YAML overrides, e.g. "{supply_pressure: 6.0e5, valve_model: orifice}"
+    load_mass: 0.0          # kg; 0 keeps the config's nominal mass; may change while running
+    initial_position: 0.0   # m from mid-stroke
+    watchdog_timeout: 0.1   # s without a command -> valve neutral (realtime) / error diagnostic (lockstep)
+    load_force_source: topic  # topic | none
+    min_subscribers: 1      # lockstep: start once joint_state has this many subscribers
     joint_name: piston
+    status_file: ""         # JSON status (steps, counts) written here when set

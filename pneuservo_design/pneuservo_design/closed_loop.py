@@ -59,12 +59,16 @@ def simulate(params: PlantParams, law: TwoDofLaw, setpoint: Profile, load_force:
     n = int(round(duration / dt))
     plant = Plant(params, substeps=substeps, position=initial_position)
     sensor = Potentiometer.from_params(params)
-    law.reset(initial_position, initial_position)  # at rest where the piston is; r(0) may already step
     out = np.empty((n, len(COLUMNS)))
     x = plant.state
+    ym = sensor.measure_position(x.position)
+    # bumpless start at the first *measured* position (all a controller can know; the ROS
+    # controller node does the same); r(0) may already step
+    law.reset(ym, ym)
     for k in range(n):
         t = k * dt
-        ym = sensor.measure_position(x.position)
+        if k:
+            ym = sensor.measure_position(x.position)
         r = setpoint(t)
         u = law.step(r, ym)
         fl = load_force(t)

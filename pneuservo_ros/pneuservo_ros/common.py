@@ -15,7 +15,7 @@ import rclpy
 from builtin_interfaces.msg import Time as TimeMsg
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.executors import Executor, ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -166,16 +166,39 @@ class Diagnostics:
         if changed:
             self.publish(force=True)
 
-    def publish(self, force: bool = False, stamp: TimeMsg | None = None) -> None:
+    def due(self) -> bool:
+        """Whether the next :meth:`publish` without ``force`` would publish."""
+        return time.monotonic() - self._last >= self.interval
+
+    def publish(self, force: bool = False, stamp: TimeMsg | None = None,
+                fill: Callable[[], Mapping[str, Any]] | None = None) -> None:
+        """Publish the status now if forced or due; ``fill`` (called only then) updates the values."""
         now = time.monotonic()
         if not force and now - self._last < self.interval:
             return
         self._last = now
+        if fill is not None:
+            self.values.update(fill())
         st = DiagnosticStatus(level=self.level, name=self.name, message=self.message, hardware_id=self.hardware_id,
                               values=[KeyValue(key=k, value=str(v)) for k, v in self.values.items()])
         msg = DiagnosticArray(status=[st])
         msg.header.stamp = stamp if stamp is not None else self._node.get_clock().now().to_msg()
         self._pub.publish(msg)
+
+
+def make_executor() -> Executor:
+    """The executor every node spins, one ``spin_once`` at a time.
+
+    rclpy 7.1.6's ``EventsExecutor`` runs callbacks with about a quarter less overhead per
+    message than ``SingleThreadedExecutor`` (measured: 3.0k vs 2.2k round trips/s between two
+    processes), but its ``spin()`` busy-spins without running callbacks, so nodes call
+    ``spin_once`` in a loop. ``PNEUSERVO_EXECUTOR=single`` selects the SingleThreadedExecutor.
+    """
+    import os
+    if os.environ.get('PNEUSERVO_EXECUTOR', 'events') == 'single':
+        return SingleThreadedExecutor()
+    from rclpy.experimental import EventsExecutor
+    return EventsExecutor()
 
 
 def run_node(factory: Callable[[], Node], args: list[str] | None = None,
@@ -190,10 +213,11 @@ def run_node(factory: Callable[[], Node], args: list[str] | None = None,
     code = 0
     try:
         node = factory()
-        executor = SingleThreadedExecutor()
+        executor = make_executor()
         executor.add_node(node)
         if loop is None:
-            executor.spin()
+            while True:
+                executor.spin_once(timeout_sec=0.1)
         else:
             loop(node, executor)
     except (KeyboardInterrupt, ExternalShutdownException):

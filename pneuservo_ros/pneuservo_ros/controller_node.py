@@ -156,8 +156,7 @@ class ControllerNode(Node):
         msg.header.stamp = stamp
         self._pub.publish(msg)
         self.counts['commands'] += 1
-        self.diag.values.update(self.counts, saturated=self.law.saturated)
-        self.diag.publish(stamp=stamp)
+        self.diag.publish(stamp=stamp, fill=lambda: {**self.counts, 'saturated': self.law.saturated})
 
 
 def main(args: list[str] | None = None) -> int:

@@ -107,6 +107,7 @@ class PlantNode(Node):
         self.counts = {'commands_refused': 0, 'commands_stale': 0, 'lockstep_waits_reported': 0,
                        'watchdog_trips': 0, 'deadline_misses': 0}
         self.period_errors: list[float] = []
+        self._wall_start = self._wall_run = 0.0
         self.watchdog_tripped = False
         self.diag.set(DiagnosticStatus.OK, f'{self.mode}: waiting to start')
 
@@ -158,6 +159,7 @@ class PlantNode(Node):
     def start(self) -> None:
         """Publish the initial state (and /clock) at t = 0."""
         self.started = True
+        self._wall_start = time.monotonic()
         self._wait_since = time.monotonic()
         self._publish(self.plant.state, 0 if self.mode == 'lockstep' else self.get_clock().now().nanoseconds)
         self.diag.set(DiagnosticStatus.OK, f'{self.mode}: running')
@@ -188,6 +190,7 @@ class PlantNode(Node):
             what = 'command' if self._u_k is None else 'load force'
             self.counts['lockstep_waits_reported'] += 1
             self._wait_since = time.monotonic()
+            self.diag.values.update(self._diag_values())
             self.diag.set(DiagnosticStatus.ERROR, f'lockstep: no {what} for t={self.k * self.dt:.6f} s after '
                           f'{waited:.3f} s wall; still waiting (not skipping)')
 
@@ -216,22 +219,25 @@ class PlantNode(Node):
 
     # -- output -------------------------------------------------------------------------------
     def _publish(self, s: PlantState, ns: int) -> None:
+        # joint_state first: the controller answers it while the plant publishes the rest
         stamp = stamp_of(ns)
-        if self._pub_clock is not None:
-            self._pub_clock.publish(Clock(clock=stamp))
         js = JointState(name=self._joint, position=[self.sensor.measure_position(s.position)],
                         velocity=[s.velocity], effort=[s.force])
         js.header.stamp = stamp
         self._pub_js.publish(js)
+        if self._pub_clock is not None:
+            self._pub_clock.publish(Clock(clock=stamp))
         for pub, value, frame in ((self._pub_pa, s.pressure_a, 'chamber_a'), (self._pub_pb, s.pressure_b, 'chamber_b')):
             m = FluidPressure(fluid_pressure=value)
             m.header.stamp = stamp
             m.header.frame_id = frame
             pub.publish(m)
         self.published += 1
-        self.diag.values.update(self.counts, step=self.k, time_s=f'{self.k * self.dt:.6f}',
-                                load_mass_kg=self.plant.params.load_mass, **self.timing())
-        self.diag.publish(stamp=stamp)
+        self.diag.publish(stamp=stamp, fill=self._diag_values)
+
+    def _diag_values(self) -> dict[str, object]:
+        return {**self.counts, 'step': self.k, 'time_s': f'{self.k * self.dt:.6f}',
+                'load_mass_kg': self.plant.params.load_mass, **self.timing()}
 
     def timing(self) -> dict[str, float]:
         """Real-time period error statistics (s): p50/p99/max of |error|."""
@@ -243,13 +249,16 @@ class PlantNode(Node):
 
     def _finish(self) -> None:
         self.finished = True
+        self._wall_run = time.monotonic() - self._wall_start
+        self.diag.values.update(self._diag_values())
         self.diag.set(DiagnosticStatus.OK, f'{self.mode}: finished after {self.k} steps')
         self.write_status()
 
     def write_status(self) -> None:
         write_status(self.p['status_file'], {
             'finished': self.finished, 'steps': self.k, 'mode': self.mode,
-            'published': {t: self.published for t in TOPICS}, 'counts': self.counts, 'timing': self.timing()})
+            'published': {t: self.published for t in TOPICS}, 'counts': self.counts, 'timing': self.timing(),
+            'run_wall_s': self._wall_run, 'steps_per_s': self.k / self._wall_run if self._wall_run else None})
 
     def destroy_node(self) -> None:
         self.write_status()

@@ -121,8 +121,7 @@ class SignalNode(Node):
             j = self.next_k
             self._emit(j, j * self.period_ns, j * self.dt)   # t_j = j T, as the offline loop computes it
             self.next_k += 1
-        self.diag.values.update(published=self.published, next_period=self.next_k)
-        self.diag.publish(stamp=msg.clock)
+        self.diag.publish(stamp=msg.clock, fill=lambda: {'published': self.published, 'next_period': self.next_k})
 
     def _on_timer(self) -> None:
         now = self.get_clock().now().nanoseconds
@@ -133,8 +132,7 @@ class SignalNode(Node):
             return
         self._emit(self.next_k, now, t)
         self.next_k += 1
-        self.diag.values.update(published=self.published)
-        self.diag.publish()
+        self.diag.publish(fill=lambda: {'published': self.published})
 
 
 def main_setpoint(args: list[str] | None = None) -> int:

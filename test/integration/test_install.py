@@ -24,7 +24,6 @@ def test_plant_node_publishes_and_stops_on_sigint(ros_context, spawn):
     from ament_index_python.packages import get_package_prefix
     from rclpy.node import Node
     from sensor_msgs.msg import FluidPressure, JointState
-    from std_msgs.msg import Float64
 
     exe = Path(get_package_prefix('pneuservo_ros')) / 'lib' / 'pneuservo_ros' / 'plant'
     params = ROOT / 'config' / 'plant_node.yaml'
@@ -33,7 +32,7 @@ def test_plant_node_publishes_and_stops_on_sigint(ros_context, spawn):
     got: dict[str, list] = {'js': [], 'pa': []}
     node.create_subscription(JointState, 'joint_state', got['js'].append, 10)
     node.create_subscription(FluidPressure, 'chamber_a/pressure', got['pa'].append, 10)
-    cmd = node.create_publisher(Float64, 'valve_command', 10)
+    cmd = node.create_publisher(JointState, 'valve_command', 10)
     from rclpy.executors import SingleThreadedExecutor
     ex = SingleThreadedExecutor(context=ros_context)
     ex.add_node(node)
@@ -45,7 +44,7 @@ def test_plant_node_publishes_and_stops_on_sigint(ros_context, spawn):
         assert abs(got['pa'][-1].fluid_pressure - 3.0e5) < 1.0
         # a positive valve command moves the piston towards +y
         n0 = len(got['js'])
-        assert spin_until(ex, lambda: (cmd.publish(Float64(data=1.0)) or True) and len(got['js']) > n0 + 40
+        assert spin_until(ex, lambda: (cmd.publish(JointState(name=['valve'], effort=[1.0])) or True) and len(got['js']) > n0 + 40
                         and got['js'][-1].position[0] > 1e-4, 20.0), proc.output()
         assert got['js'][-1].position[0] <= 0.025
     finally:

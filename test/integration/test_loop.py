@@ -1,0 +1,306 @@
+"""The nodes in the loop, as processes: start/stop, parameters, lockstep = offline, watchdog,
+recorder completeness, player timing, a whole ``sil`` scenario."""
+from __future__ import annotations
+
+import json
+import math
+import os
+import signal
+import subprocess
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from .procs import ENV_SH, spin_until
+
+NS = '/pneuservo'
+
+
+def exe(name: str) -> str:
+    from ament_index_python.packages import get_package_prefix
+    return str(Path(get_package_prefix('pneuservo_ros')) / 'lib' / 'pneuservo_ros' / name)
+
+
+def ros_args(*params: str) -> list[str]:
+    out = ['--ros-args', '-r', f'__ns:={NS}']
+    for p in params:
+        out += ['-p', p]
+    return out
+
+
+@pytest.fixture
+def probe(ros_context):
+    """A test node in /pneuservo with its own executor; yields (node, executor)."""
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.node import Node
+    node = Node('probe', namespace=NS, context=ros_context)
+    ex = SingleThreadedExecutor(context=ros_context)
+    ex.add_node(node)
+    yield node, ex
+    ex.shutdown()
+    node.destroy_node()
+
+
+def _scenario(tmp_path: Path, **over) -> Path:
+    doc = {
+        'name': 'itest', 'controller': 'small', 'mode': 'lockstep', 'rate': 1000.0, 'duration': 0.6,
+        'plant': {'sensor_noise_std': 0.002, 'sensor_seed': 7},
+        'setpoint': {'type': 'sequence', 'segments': [
+            {'at': 0.0, 'profile': {'type': 'constant', 'value': 0.0}},
+            {'at': 0.05, 'profile': {'type': 'sine', 'amplitude': 0.005, 'frequency': 2.0, 'start': 0.05}}]},
+        'disturbance': {'type': 'random', 'std': 30.0, 'hold': 0.02, 'duration': 0.6, 'seed': 3},
+        'runs': [{'name': 'a', 'plant': {'load_mass': 2.0}}],
+    }
+    doc.update(over)
+    p = tmp_path / 'itest.yaml'
+    p.write_text(yaml.safe_dump(doc))
+    return p
+
+
+def _sil(scenario: Path, out: Path, domain_id: int) -> subprocess.CompletedProcess:
+    env = dict(os.environ, ROS_DOMAIN_ID=str(domain_id), ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
+    return subprocess.run([str(ENV_SH), exe('sil'), '--scenario', str(scenario), '--out', str(out),
+                           '--timeout', '120'], env=env, capture_output=True, text=True, timeout=240)
+
+
+@pytest.fixture(scope='module')
+def sil_run(tmp_path_factory):
+    """One lockstep sil run of a short scenario (noise, sine setpoint, random load), shared."""
+    from ..conftest import _domains
+    tmp = tmp_path_factory.mktemp('sil')
+    sc = _scenario(tmp)
+    out = tmp / 'out'
+    proc = _sil(sc, out, 1 + next(_domains) % 101)
+    return sc, out, proc
+
+
+def test_sil_scenario_runs_and_writes_bag_metrics_report(sil_run):
+    sc, out, proc = sil_run
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    run = out / 'a'
+    doc = json.loads((run / 'metrics.json').read_text())
+    assert doc['steps_simulated'] == 600 and doc['mode'] == 'lockstep'
+    assert (run / 'bag' / 'metadata.yaml').is_file()
+    assert (out / 'report.md').read_text().startswith('# itest')
+    assert '| a | 2 |' in proc.stdout                       # the summary table
+    assert doc['metrics']['iae'] > 0 and doc['metrics']['u_peak'] <= 10.0
+
+
+def test_lockstep_samples_equal_the_offline_closed_loop(sil_run):
+    from pneuservo_design.scenario import load_scenario, run_offline
+    from pneuservo_ros.bag_metrics import read_run
+    sc_path, out, proc = sil_run
+    assert proc.returncode == 0, proc.stderr
+    sc = load_scenario(sc_path)
+    ref = run_offline(sc, sc.run('a'))
+    sig = read_run(out / 'a' / 'bag', NS)
+    n = ref.t.size
+    js = sig.values['joint_state']
+    pairs = {
+        'time': (sig.t['joint_state'][:n], ref.t),
+        'measured position': (js['position'][:n], ref.measured),
+        'velocity': (js['velocity'][:n], ref.velocity),
+        'pressure a': (sig.values['chamber_a/pressure']['pressure'][:n], ref.pressure_a),
+        'pressure b': (sig.values['chamber_b/pressure']['pressure'][:n], ref.pressure_b),
+        'command': (sig.values['valve_command']['u'][:n], ref.u),
+        'load force': (sig.values['load_force']['force'][:n], ref.load_force),
+        'setpoint': (sig.values['setpoint']['position'][:n], ref.setpoint),
+    }
+    for name, (ros, off) in pairs.items():
+        scale = max(1.0, float(np.max(np.abs(off))))
+        assert np.max(np.abs(ros - off)) <= 1e-9 * scale, name
+    assert np.ptp(ref.load_force) > 10 and np.ptp(ref.measured) > 1e-3    # the run did something
+
+
+def test_recorder_holds_every_published_message(sil_run):
+    from mcap.reader import make_reader
+    _, out, proc = sil_run
+    assert proc.returncode == 0, proc.stderr
+    run = out / 'a'
+    plant = json.loads((run / 'plant_status.json').read_text())
+    meta = yaml.safe_load((run / 'bag' / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
+    assert meta['version'] == 9 and meta['storage_identifier'] == 'mcap'
+    counts = {t['topic_metadata']['name']: t['message_count'] for t in meta['topics_with_message_count']}
+    n = plant['steps']
+    for topic in ('joint_state', 'chamber_a/pressure', 'chamber_b/pressure'):
+        assert counts[f'{NS}/{topic}'] == plant['published'][topic] == n + 1
+    # controller answers every state (n + 1), setpoint/disturbance publish t_0 .. t_n
+    for topic in ('valve_command', 'setpoint', 'load_force'):
+        assert counts[f'{NS}/{topic}'] == n + 1, topic
+    assert counts['/clock'] == n + 1
+    qos = [t['topic_metadata']['offered_qos_profiles'] for t in meta['topics_with_message_count']]
+    assert all(q for q in qos)
+    # an independent reader (mcap-ros2-support) sees the same messages and the stored schemas
+    mcap_file = next((run / 'bag').glob('*.mcap'))
+    with open(mcap_file, 'rb') as fh:
+        reader = make_reader(fh)
+        summary = reader.get_summary()
+        schemas = {s.name: s.encoding for s in summary.schemas.values()}
+        per_topic: dict[str, int] = {}
+        for _, channel, _ in reader.iter_messages():
+            per_topic[channel.topic] = per_topic.get(channel.topic, 0) + 1
+    assert schemas['sensor_msgs/msg/JointState'] == 'ros2msg'
+    assert per_topic == counts
+
+
+def test_every_node_starts_and_stops_cleanly(spawn, probe, tmp_path):
+    from diagnostic_msgs.msg import DiagnosticArray
+    node, ex = probe
+    seen: set[str] = set()
+    node.create_subscription(DiagnosticArray, '/diagnostics', lambda m: seen.update(s.name for s in m.status), 50)
+    procs = {
+        'plant': spawn(exe('plant'), *ros_args('mode:=realtime', 'rate:=200.0')),
+        'controller': spawn(exe('controller'), *ros_args('mode:=realtime', 'rate:=200.0', 'controller:=paper_small')),
+        'setpoint': spawn(exe('setpoint'), *ros_args('mode:=realtime', 'rate:=100.0')),
+        'disturbance': spawn(exe('disturbance'), *ros_args('mode:=realtime', 'rate:=100.0')),
+        'recorder': spawn(exe('recorder'), *ros_args(f'output:={tmp_path / "bag"}')),
+    }
+    want = {f'pneuservo: {NS}/{n}' for n in ('plant', 'controller', 'setpoint', 'disturbance')}
+    assert spin_until(ex, lambda: want <= seen, 60.0), (seen, {n: p.output() for n, p in procs.items()})
+    for name, p in procs.items():
+        assert p.proc.poll() is None, (name, p.output())
+        assert p.stop() == 0, (name, p.output())
+        assert 'Traceback' not in p.output(), (name, p.output())
+    assert (tmp_path / 'bag' / 'metadata.yaml').is_file()       # SIGINT closed the bag
+
+
+def _get(node, ex, target: str, name: str):
+    from rcl_interfaces.srv import GetParameters
+    from rclpy.parameter import parameter_value_to_python
+    cli = node.create_client(GetParameters, f'{NS}/{target}/get_parameters')
+    assert spin_until(ex, cli.service_is_ready, 30.0)
+    fut = cli.call_async(GetParameters.Request(names=[name]))
+    assert spin_until(ex, fut.done, 10.0)
+    return parameter_value_to_python(fut.result().values[0])
+
+
+def _set(node, ex, target: str, name: str, value):
+    from rcl_interfaces.srv import SetParameters
+    from rclpy.parameter import Parameter
+    cli = node.create_client(SetParameters, f'{NS}/{target}/set_parameters')
+    assert spin_until(ex, cli.service_is_ready, 30.0)
+    fut = cli.call_async(SetParameters.Request(parameters=[Parameter(name, value=value).to_parameter_msg()]))
+    assert spin_until(ex, fut.done, 10.0)
+    return fut.result().results[0]
+
+
+@pytest.mark.parametrize('target, name, bad, good', [
+    ('controller', 'stroke_limit', [-1.0, math.nan, math.inf, 'wide', 5], 0.02),
+    ('controller', 'rate', [500.0], None),                                  # read-only
+    ('plant', 'load_mass', [-1.0, 5000.0, math.nan, 'heavy'], 2.5),
+    ('plant', 'watchdog_timeout', [0.0, math.inf], 0.2),
+    ('setpoint', 'profile', ['{type: warp}', '[1, 2]', '{type: step, value: 0.5}', '{type: step'],
+     '{type: step, time: 0.1, value: 0.004}'),
+    ('disturbance', 'profile', ['{type: sine, amplitude: 1.0}', 'not: [valid'], '{type: constant, value: 3.0}'),
+])
+def test_invalid_parameter_updates_are_refused_with_a_reason(spawn, probe, target, name, bad, good):
+    node, ex = probe
+    extra = ('controller:=paper_small',) if target == 'controller' else ()
+    proc = spawn(exe(target), *ros_args('mode:=realtime', 'rate:=100.0', *extra))
+    before = _get(node, ex, target, name)
+    for v in bad:
+        res = _set(node, ex, target, name, v)
+        assert not res.successful and res.reason, (name, v)
+        assert proc.proc.poll() is None, proc.output()
+        assert _get(node, ex, target, name) == before, (name, v)
+    if good is not None:
+        res = _set(node, ex, target, name, good)
+        assert res.successful, res.reason
+        assert _get(node, ex, target, name) == good
+    assert proc.stop() == 0, proc.output()
+
+
+def test_invalid_start_up_parameters_stop_the_node_with_a_message(spawn):
+    p = spawn(exe('controller'), *ros_args('controller:=no_such_controller'))
+    assert p.proc.wait(60) == 2
+    assert 'no_such_controller' in p.output()
+    p = spawn(exe('setpoint'), *ros_args('profile:="{type: step, time: 0.1, value: 0.2}"'))   # beyond the stroke
+    assert p.proc.wait(60) == 2
+    assert 'outside the stroke' in p.output()
+
+
+def test_plant_watchdog_puts_the_valve_to_neutral(spawn, probe):
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+    from sensor_msgs.msg import JointState
+    node, ex = probe
+    diags: list[tuple[float, DiagnosticStatus]] = []
+    states: list[JointState] = []
+    node.create_subscription(DiagnosticArray, '/diagnostics', lambda m: diags.extend(
+        (time.monotonic(), s) for s in m.status if s.name.endswith('/plant')), 50)
+    node.create_subscription(JointState, 'joint_state', states.append, 100)
+    cmd = node.create_publisher(JointState, 'valve_command', 10)
+    proc = spawn(exe('plant'), *ros_args('mode:=realtime', 'rate:=500.0', 'watchdog_timeout:=0.05'))
+    assert spin_until(ex, lambda: len(states) > 10, 60.0), proc.output()
+    # commands keep it running: the piston moves, no error
+    end = time.monotonic() + 1.0
+    while time.monotonic() < end:
+        cmd.publish(JointState(name=['valve'], effort=[0.5]))
+        ex.spin_once(timeout_sec=0.005)
+    assert states[-1].position[0] > 1e-3
+    n_err = sum(s.level == DiagnosticStatus.ERROR for _, s in diags)
+    t_stop = time.monotonic()
+    assert spin_until(ex, lambda: sum(s.level == DiagnosticStatus.ERROR for _, s in diags) > n_err, 5.0)
+    t_err, err = next((t, s) for t, s in diags[::-1] if s.level == DiagnosticStatus.ERROR)
+    assert 'valve neutral' in err.message
+    assert t_err - t_stop < 0.05 + 0.5          # timeout plus delivery slack of this test process
+    # valve neutral: the piston slows down and stays inside the stroke
+    n0 = len(states)
+    assert spin_until(ex, lambda: len(states) > n0 + 200, 10.0)
+    assert abs(states[-1].velocity[0]) < abs(max(s.velocity[0] for s in states[:n0])) and abs(states[-1].position[0]) <= 0.025
+    assert proc.stop() == 0
+
+
+def test_player_replays_with_the_original_timing(spawn, probe, tmp_path):
+    from pneuservo_ros.bagio import TYPESTORE, BagWriter
+    from sensor_msgs.msg import JointState
+    node, ex = probe
+    bag = tmp_path / 'bag'
+    w = BagWriter(bag)
+    w.add_topic(f'{NS}/joint_state', 'sensor_msgs/msg/JointState')
+    JS = TYPESTORE.types['sensor_msgs/msg/JointState']
+    from rosbags.typesys.stores.ros2_jazzy import builtin_interfaces__msg__Time as T, std_msgs__msg__Header as H
+    for k in range(40):                                  # 40 messages, 20 ms apart
+        msg = JS(header=H(stamp=T(sec=0, nanosec=k * 20_000_000), frame_id=''), name=['piston'],
+                 position=np.array([float(k)]), velocity=np.array([]), effort=np.array([]))
+        w.write(f'{NS}/joint_state', k * 20_000_000, bytes(TYPESTORE.serialize_cdr(msg, JS.__msgtype__)))
+    w.close()
+    got: list[tuple[float, float]] = []
+    node.create_subscription(JointState, 'joint_state', lambda m: got.append((time.monotonic(), m.position[0])), 100)
+    proc = spawn(exe('player'), *ros_args(f'bag:={bag}', 'rate:=2.0', 'start_delay:=1.5'))
+    assert spin_until(ex, lambda: len(got) == 40, 60.0), proc.output()
+    assert [v for _, v in got] == [float(k) for k in range(40)]
+    gaps = np.diff([t for t, _ in got])
+    assert abs(float(np.median(gaps)) - 0.010) < 0.003      # 20 ms / rate 2
+    assert abs((got[-1][0] - got[0][0]) - 39 * 0.010) < 0.1
+    assert proc.proc.wait(30) == 0, proc.output()
+
+
+def test_recorder_killed_leaves_a_bag_readable_to_its_last_chunk(spawn, probe, tmp_path):
+    from mcap.exceptions import McapError
+    from mcap.stream_reader import StreamReader
+    from mcap.records import Message
+    node, ex = probe
+    plant = spawn(exe('plant'), *ros_args('mode:=realtime', 'rate:=500.0'))
+    rec = spawn(exe('recorder'), *ros_args(f'output:={tmp_path / "bag"}', 'flush_interval:=0.1',
+                                           f'status_file:={tmp_path / "rec.json"}'))
+
+    def recorded() -> int:
+        try:
+            return json.loads((tmp_path / 'rec.json').read_text())['counts'].get(f'{NS}/joint_state', 0)
+        except (OSError, ValueError, KeyError):
+            return 0
+    assert spin_until(ex, lambda: recorded() > 300, 60.0), rec.output()
+    os.killpg(rec.proc.pid, signal.SIGKILL)
+    rec.proc.wait(10)
+    n = 0
+    with open(next((tmp_path / 'bag').glob('*.mcap')), 'rb') as fh:
+        try:
+            for r in StreamReader(fh, skip_magic=False).records:
+                n += isinstance(r, Message)
+        except (McapError, EOFError, ValueError):
+            pass                                             # the torn tail
+    assert n >= 300
+    assert plant.stop() == 0
