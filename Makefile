@@ -28,12 +28,15 @@ build: install/.stamp
 test: build
 	$(ENV) python -m pytest test
 
+# The demo: config/scenarios/demo.yaml over ROS 2 topics in lockstep (plant, controller, setpoint,
+# disturbance and recorder as processes), bags + metrics + report in out/demo.
 demo: build
-	$(ENV) pneuservo-sim demo --out out/demo
+	$(ENV) sil --scenario config/scenarios/demo.yaml --out out/demo
 
 bench: build
 	$(ENV) python bench/plant_bench.py
 	$(ENV) python bench/design_bench.py
+	$(ENV) python bench/sil_bench.py
 
 # The full design run (a larger swarm than design.yaml's default, which `synthesize` and the bench
 # use): rewrites config/controllers/{small,wide}.yaml.

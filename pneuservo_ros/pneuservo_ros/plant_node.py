@@ -18,6 +18,7 @@ the valve to neutral (0 V) with an error diagnostic until commands come back.
 """
 from __future__ import annotations
 
+import gc
 import math
 import time
 
@@ -39,6 +40,7 @@ from .common import (CLOCK_QOS, LATEST_QOS, MODES, SIGNAL_QOS, Diagnostics, Para
 __all__ = ['PlantNode', 'main']
 
 TOPICS = ('joint_state', 'chamber_a/pressure', 'chamber_b/pressure')
+SPIN_MARGIN = 1e-3     # s before a real-time deadline after which no callback is started
 
 
 def _specs() -> list[ParamSpec]:
@@ -85,7 +87,12 @@ class PlantNode(Node):
         self.n_steps = int(round(self.p['duration'] * self.p['rate'])) if self.p['duration'] > 0 else -1
         self.plant = Plant(params, substeps=self.p['substeps'], position=self.p['initial_position'])
         self.sensor = Potentiometer.from_params(params)
-        self._joint = [self.p['joint_name']]
+        self._js = JointState(name=[self.p['joint_name']], position=[0.0], velocity=[0.0], effort=[0.0])
+        self._pa_msg = FluidPressure()
+        self._pa_msg.header.frame_id = 'chamber_a'
+        self._pb_msg = FluidPressure()
+        self._pb_msg.header.frame_id = 'chamber_b'
+        self._clock_msg = Clock()
         self._pub_js = self.create_publisher(JointState, 'joint_state', SIGNAL_QOS)
         self._pub_pa = self.create_publisher(FluidPressure, 'chamber_a/pressure', SIGNAL_QOS)
         self._pub_pb = self.create_publisher(FluidPressure, 'chamber_b/pressure', SIGNAL_QOS)
@@ -219,18 +226,21 @@ class PlantNode(Node):
 
     # -- output -------------------------------------------------------------------------------
     def _publish(self, s: PlantState, ns: int) -> None:
-        # joint_state first: the controller answers it while the plant publishes the rest
+        # joint_state first: the controller answers it while the plant publishes the rest. The
+        # message objects are reused (constructing rclpy messages costs more than filling them).
         stamp = stamp_of(ns)
-        js = JointState(name=self._joint, position=[self.sensor.measure_position(s.position)],
-                        velocity=[s.velocity], effort=[s.force])
+        js = self._js
         js.header.stamp = stamp
+        js.position[0] = self.sensor.measure_position(s.position)
+        js.velocity[0] = s.velocity
+        js.effort[0] = s.force
         self._pub_js.publish(js)
         if self._pub_clock is not None:
-            self._pub_clock.publish(Clock(clock=stamp))
-        for pub, value, frame in ((self._pub_pa, s.pressure_a, 'chamber_a'), (self._pub_pb, s.pressure_b, 'chamber_b')):
-            m = FluidPressure(fluid_pressure=value)
+            self._clock_msg.clock = stamp
+            self._pub_clock.publish(self._clock_msg)
+        for pub, m, value in ((self._pub_pa, self._pa_msg, s.pressure_a), (self._pub_pb, self._pb_msg, s.pressure_b)):
             m.header.stamp = stamp
-            m.header.frame_id = frame
+            m.fluid_pressure = value
             pub.publish(m)
         self.published += 1
         self.diag.publish(stamp=stamp, fill=self._diag_values)
@@ -282,20 +292,24 @@ def _loop(node: PlantNode, executor: SingleThreadedExecutor) -> None:
             executor.spin_once(timeout_sec=0.05)
             node.check_lockstep_wait()
             node.diag.publish()
-    # realtime: sleep in spin_once until ~1 ms before the deadline, then poll to it
+    # realtime: handle messages in spin_once until SPIN_MARGIN before the deadline (a callback
+    # then cannot run into it), busy-wait the rest, tick. The collector is frozen and paused so a
+    # collection cannot land on a deadline; it runs when the node stops.
+    gc.freeze()
+    gc.disable()
+    # (SCHED_FIFO was measured to make it worse: a busy-waiting FIFO thread hits the kernel's RT
+    # throttling, 50 ms stalls and ~5 % missed ticks, against ~0.1 % with normal scheduling.)
     node.start()
     period = node.dt
     nxt = time.monotonic() + period
     while True:
-        now = time.monotonic()
-        remaining = nxt - now
-        if remaining > 0.0012:
-            executor.spin_once(timeout_sec=remaining - 0.001)
+        remaining = nxt - time.monotonic()
+        if remaining > SPIN_MARGIN:
+            executor.spin_once(timeout_sec=remaining - SPIN_MARGIN)
             continue
-        if remaining > 0.0:
-            executor.spin_once(timeout_sec=0.0)
-            continue
-        late = -remaining
+        while time.monotonic() < nxt:
+            pass
+        late = time.monotonic() - nxt
         missed = int(late // period)
         node.counts['deadline_misses'] += missed
         if not node.finished:

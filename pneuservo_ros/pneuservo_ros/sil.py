@@ -80,6 +80,22 @@ def node_parameters(sc: Scenario, run: RunSpec, run_dir: Path) -> dict[str, Any]
     }
 
 
+def expected_counts(sc: Scenario, plant_status: dict[str, Any]) -> dict[str, int]:
+    """Messages the recorder must hold before the nodes are stopped.
+
+    Lockstep: the plant published states ``t_0 .. t_n`` (and ``/clock`` with each); the controller
+    answered each, the setpoint and disturbance nodes published ``t_0 .. t_n``: ``n + 1`` each.
+    Real time: the plant's own count of each of its topics (the others run free).
+    """
+    published = plant_status['published']
+    out = {f'{NAMESPACE}/{t}': n for t, n in published.items()}
+    if sc.mode == 'lockstep':
+        n = published['joint_state']
+        out.update({f'{NAMESPACE}/{t}': n for t in ('valve_command', 'setpoint', 'load_force')})
+        out['/clock'] = n
+    return out
+
+
 class Child:
     """A node process in its own process group, output to a log file."""
 
@@ -130,16 +146,14 @@ def run_scenario_run(sc: Scenario, run: RunSpec, out: Path, timeout: float) -> d
             argv = [str(executable(name)), '--ros-args', '-r', f'__ns:={NAMESPACE}', '--params-file', str(params_file)]
             children[name] = Child(name, argv, run_dir / 'logs' / f'{name}.log')
         deadline = t0 + timeout
-        expected = None
         while time.monotonic() < deadline:
             for c in children.values():
                 if not c.alive():
                     raise RuntimeError(f'{c.name} exited early with code {c.proc.returncode}; see {c.log}')
             plant = _read_json(run_dir / 'plant_status.json')
             if plant.get('finished'):
-                expected = plant['published']['joint_state']
                 rec = _read_json(run_dir / 'recorder_status.json').get('counts', {})
-                if rec.get(f'{NAMESPACE}/joint_state', 0) >= expected:
+                if all(rec.get(t, 0) >= n for t, n in expected_counts(sc, plant).items()):
                     break
             time.sleep(0.05)
         else:
