@@ -20,7 +20,7 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-__all__ = ['SIGNAL_QOS', 'LATEST_QOS', 'FEEDBACK_QOS', 'CLOCK_QOS', 'ParamSpec', 'declare_params', 'Diagnostics',
+__all__ = ['SIGNAL_QOS', 'LATEST_QOS', 'FEEDBACK_QOS', 'input_qos', 'CLOCK_QOS', 'ParamSpec', 'declare_params', 'Diagnostics',
            'period_index', 'stamp_of', 'run_node', 'mapping_param', 'write_status', 'message_class', 'MODES']
 
 MODES = ('lockstep', 'realtime')
@@ -36,6 +36,18 @@ LATEST_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100, reliability=
 # Controller feedback: the newest state, also for a controller that (re)starts mid-run.
 FEEDBACK_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
                           durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+def input_qos(mode: str, depth: int) -> QoSProfile:
+    """QoS of a node's input subscriptions.
+
+    Lockstep: transient local, so samples published before the subscription matched (the
+    setpoint lead, the state a restarted controller must answer) still arrive. Real time:
+    volatile, which matches any reliable publisher, e.g. ``ros2 topic pub`` with default QoS
+    (a transient-local subscription would be incompatible with it and receive nothing).
+    """
+    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=depth, reliability=ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.TRANSIENT_LOCAL if mode == 'lockstep' else DurabilityPolicy.VOLATILE)
 # /clock: reliable, latest one kept for late joiners; rclpy's TimeSource reads it best effort.
 CLOCK_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
                        durability=DurabilityPolicy.TRANSIENT_LOCAL)

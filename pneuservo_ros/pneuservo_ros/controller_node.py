@@ -26,7 +26,8 @@ from pneuservo_design.discrete import TwoDofLaw
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
-from .common import FEEDBACK_QOS, MODES, SIGNAL_QOS, Diagnostics, ParamSpec, declare_params, period_index, run_node
+from .common import (MODES, SIGNAL_DEPTH, SIGNAL_QOS, Diagnostics, ParamSpec, declare_params, input_qos,
+                     period_index, run_node)
 
 __all__ = ['ControllerNode', 'main']
 
@@ -58,9 +59,9 @@ class ControllerNode(Node):
         self.period_ns = int(round(1e9 / self.p['rate']))
         self._pub = self.create_publisher(JointState, 'valve_command', SIGNAL_QOS)
         # feedback: newest sample also for a late (re)start, so a restarted controller resumes
-        self.create_subscription(JointState, 'joint_state', self._on_feedback, FEEDBACK_QOS)
+        self.create_subscription(JointState, 'joint_state', self._on_feedback, input_qos(self.mode, 1))
         if self.p['setpoint_source'] == 'topic':
-            self.create_subscription(JointState, 'setpoint', self._on_setpoint, SIGNAL_QOS)
+            self.create_subscription(JointState, 'setpoint', self._on_setpoint, input_qos(self.mode, SIGNAL_DEPTH))
         self.diag = Diagnostics(self, 'controller')
         self.counts = {'commands': 0, 'setpoints_refused': 0, 'setpoints_clamped': 0, 'stale_feedback': 0}
         self._setpoints: dict[int, float] = {}  # lockstep: period -> setpoint

@@ -34,8 +34,8 @@ from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import FluidPressure, JointState
 
-from .common import (CLOCK_QOS, LATEST_QOS, MODES, SIGNAL_QOS, Diagnostics, ParamSpec, declare_params,
-                     mapping_param, period_index, run_node, stamp_of, write_status)
+from .common import (CLOCK_QOS, LATEST_QOS, MODES, SIGNAL_DEPTH, SIGNAL_QOS, Diagnostics, ParamSpec,
+                     declare_params, input_qos, mapping_param, period_index, run_node, stamp_of, write_status)
 
 __all__ = ['PlantNode', 'main']
 
@@ -99,7 +99,7 @@ class PlantNode(Node):
         self._pub_clock = self.create_publisher(Clock, '/clock', CLOCK_QOS) if self.mode == 'lockstep' else None
         self.create_subscription(JointState, 'valve_command', self._on_command, LATEST_QOS)
         if self.p['load_force_source'] == 'topic':
-            self.create_subscription(WrenchStamped, 'load_force', self._on_force, SIGNAL_QOS)
+            self.create_subscription(WrenchStamped, 'load_force', self._on_force, input_qos(self.mode, SIGNAL_DEPTH))
         self.diag = Diagnostics(self, 'plant')
         self.k = 0                      # period index of the state last published
         self.published = 0              # joint_state messages (each comes with two pressures)

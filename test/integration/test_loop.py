@@ -304,3 +304,58 @@ def test_recorder_killed_leaves_a_bag_readable_to_its_last_chunk(spawn, probe, t
             pass                                             # the torn tail
     assert n >= 300
     assert plant.stop() == 0
+
+
+def test_controller_refuses_nan_clamps_over_stroke_and_goes_neutral_on_stale_feedback(spawn, probe):
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+    from sensor_msgs.msg import JointState
+    node, ex = probe
+    diags: list[DiagnosticStatus] = []
+    cmds: list[float] = []
+    node.create_subscription(DiagnosticArray, '/diagnostics', lambda m: diags.extend(
+        s for s in m.status if s.name.endswith('/controller')), 50)
+    node.create_subscription(JointState, 'valve_command', lambda m: cmds.append(m.effort[0]), 100)
+    fb = node.create_publisher(JointState, 'joint_state', 10)
+    sp = node.create_publisher(JointState, 'setpoint', 10)
+    proc = spawn(exe('controller'), *ros_args('mode:=realtime', 'rate:=200.0', 'controller:=paper_small',
+                                              'feedback_timeout:=0.1'))
+
+    def feed(seconds: float, setpoints=()) -> None:
+        end = time.monotonic() + seconds
+        for r in setpoints:
+            sp.publish(JointState(name=['piston'], position=[r]))
+        while time.monotonic() < end:
+            fb.publish(JointState(name=['piston'], position=[0.0], velocity=[0.0], effort=[0.0]))
+            ex.spin_once(timeout_sec=0.005)
+
+    assert spin_until(ex, lambda: node.count_subscribers('joint_state') >= 1, 30.0)
+    feed(1.0)
+    assert cmds and all(c == 0.0 for c in cmds[-20:])           # at rest at the setpoint
+    feed(1.0, [math.nan, math.inf, 0.3])                       # refused, refused, clamped to 0.025
+    last = {kv.key: kv.value for kv in diags[-1].values}
+    assert last['setpoints_refused'] == '2' and last['setpoints_clamped'] == '1'
+    assert all(math.isfinite(c) for c in cmds) and cmds[-1] > 0.0    # drives towards +25 mm
+    assert spin_until(ex, lambda: any(s.level == DiagnosticStatus.WARN for s in diags), 5.0)  # feedback stopped
+    n = len(cmds)
+    assert spin_until(ex, lambda: len(cmds) > n + 10, 5.0)
+    assert cmds[-5:] == [0.0] * 5                                 # valve neutral
+    assert 'stale' in next(s.message for s in diags if s.level == DiagnosticStatus.WARN)
+    assert proc.stop() == 0, proc.output()
+
+
+def test_realtime_plant_is_paced_by_the_wall_clock_and_reports_its_timing(spawn, probe):
+    from diagnostic_msgs.msg import DiagnosticArray
+    from sensor_msgs.msg import JointState
+    node, ex = probe
+    stamps: list[float] = []
+    diag: dict[str, str] = {}
+    node.create_subscription(JointState, 'joint_state', lambda m: stamps.append(
+        m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec), 500)
+    node.create_subscription(DiagnosticArray, '/diagnostics', lambda m: [diag.update(
+        {kv.key: kv.value for kv in s.values}) for s in m.status if s.name.endswith('/plant')], 50)
+    proc = spawn(exe('plant'), *ros_args('mode:=realtime', 'rate:=200.0', 'watchdog_timeout:=10.0'))
+    assert spin_until(ex, lambda: len(stamps) > 300 and 'period_error_p99_s' in diag, 60.0), proc.output()
+    gaps = np.diff(stamps[50:])
+    assert abs(float(np.median(gaps)) - 0.005) < 5e-4           # wall-clock stamps one period apart
+    assert 'deadline_misses' in diag and float(diag['period_error_p50_s']) < 0.005
+    assert proc.stop() == 0, proc.output()
