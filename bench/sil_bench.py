@@ -14,7 +14,6 @@ from __future__ import annotations
 import json
 import os
 import random
-import signal
 import subprocess
 import sys
 import tempfile
@@ -35,13 +34,8 @@ def _exe(name: str) -> str:
 
 
 def _stop(p: subprocess.Popen) -> None:
-    if p.poll() is None:
-        os.killpg(p.pid, signal.SIGINT)
-        try:
-            p.wait(10)
-        except subprocess.TimeoutExpired:
-            os.killpg(p.pid, signal.SIGKILL)
-            p.wait(5)
+    from pneuservo_ros.sil import stop_group
+    stop_group(p)
 
 
 def pingpong_role(role: str, n: int) -> None:

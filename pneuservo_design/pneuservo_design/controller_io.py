@@ -100,12 +100,18 @@ def find_config(relative: str) -> Path | None:
     return None
 
 
-def controller_path(name_or_path: str) -> Path:
-    """Resolve ``paper_small`` or a path to a controller YAML (repo ``config/controllers`` or share)."""
+def named_config(name_or_path: str, folder: str) -> Path | None:
+    """A path (ends in .yaml/.yml or exists), else ``config/<folder>/<name>.yaml`` via
+    :func:`find_config`; ``None`` if neither."""
     p = Path(name_or_path)
     if p.suffix in ('.yaml', '.yml') or p.exists():
         return p
-    found = find_config(f'controllers/{name_or_path}.yaml')
+    return find_config(f'{folder}/{name_or_path}.yaml')
+
+
+def controller_path(name_or_path: str) -> Path:
+    """Resolve ``paper_small`` or a path to a controller YAML (repo ``config/controllers`` or share)."""
+    found = named_config(name_or_path, 'controllers')
     if found is None:
         raise ControllerConfigError(f'controller {name_or_path!r}: no such file, and no '
                                     f'{name_or_path}.yaml in config/controllers')

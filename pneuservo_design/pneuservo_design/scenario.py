@@ -33,7 +33,7 @@ from pneuservo_sim.profiles import Profile, profile_from_dict, profile_range
 from pneuservo_sim.yamlio import load_yaml
 
 from .closed_loop import ClosedLoopResult, simulate
-from .controller_io import ControllerSpec, controller_path, find_config, load_controller
+from .controller_io import ControllerSpec, controller_path, load_controller, named_config
 from .discrete import TwoDofLaw
 from .errors import ScenarioError
 
@@ -109,10 +109,7 @@ class Scenario:
 
 def scenario_path(name_or_path: str | os.PathLike[str]) -> Path:
     """A path, or a name in ``config/scenarios``."""
-    p = Path(name_or_path)
-    if p.suffix in ('.yaml', '.yml') or p.exists():
-        return p
-    found = find_config(f'scenarios/{name_or_path}.yaml')
+    found = named_config(str(name_or_path), 'scenarios')
     if found is None:
         raise ScenarioError(f'scenario {str(name_or_path)!r}: no such file, and no {name_or_path}.yaml in '
                             'config/scenarios')

@@ -31,7 +31,7 @@ from pneuservo_design.scenario import RunSpec, Scenario, load_scenario
 
 from .bag_metrics import read_run, run_metrics
 
-__all__ = ['main', 'run_scenario', 'executable', 'NAMESPACE']
+__all__ = ['main', 'run_scenario', 'executable', 'stop_group', 'child_env', 'NAMESPACE']
 
 NAMESPACE = '/pneuservo'
 NODES = ('recorder', 'controller', 'setpoint', 'disturbance', 'plant')
@@ -111,15 +111,22 @@ class Child:
 
     def stop(self, grace: float = 10.0) -> int:
         """SIGINT, then SIGKILL after ``grace`` s; returns the exit code."""
-        if self.proc.poll() is None:
-            os.killpg(self.proc.pid, signal.SIGINT)
-            try:
-                self.proc.wait(grace)
-            except subprocess.TimeoutExpired:
-                os.killpg(self.proc.pid, signal.SIGKILL)
-                self.proc.wait(5)
+        code = stop_group(self.proc, grace)
         self._fh.close()
-        return self.proc.returncode
+        return code
+
+
+def stop_group(proc: subprocess.Popen, grace: float = 10.0) -> int:
+    """Stop a child started with ``start_new_session=True``: SIGINT to its process group, SIGKILL
+    after ``grace`` s if it is still running; returns the exit code."""
+    if proc.poll() is None:
+        os.killpg(proc.pid, signal.SIGINT)
+        try:
+            proc.wait(grace)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait(5)
+    return proc.returncode
 
 
 def _read_json(path: Path) -> dict[str, Any]:

@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import os
-import signal
 import subprocess
 import time
 from pathlib import Path
@@ -23,15 +22,10 @@ class NodeProcess:
 
     def stop(self, grace: float = 10.0) -> int:
         """SIGINT, wait up to ``grace`` s, then SIGKILL the group; returns the exit code."""
-        if self.proc.poll() is None:
-            os.killpg(self.proc.pid, signal.SIGINT)
-            try:
-                self.proc.wait(grace)
-            except subprocess.TimeoutExpired:
-                os.killpg(self.proc.pid, signal.SIGKILL)
-                self.proc.wait(5)
+        from pneuservo_ros.sil import stop_group
+        code = stop_group(self.proc, grace)
         self._fh.close()
-        return self.proc.returncode
+        return code
 
     def output(self) -> str:
         if not self._fh.closed:
