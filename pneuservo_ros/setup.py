@@ -28,6 +28,8 @@ setup(
             'recorder = pneuservo_ros.recorder_node:main',
             'player = pneuservo_ros.player_node:main',
             'sil = pneuservo_ros.sil:main',
+            'metrics = pneuservo_ros.metrics_cli:main',
+            'pneuservo-metrics = pneuservo_ros.metrics_cli:main',
         ],
     },
 )

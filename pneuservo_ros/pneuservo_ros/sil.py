@@ -7,8 +7,8 @@ section per node), starts the node executables of this install as processes in t
 process groups (recorder, controller, setpoint, disturbance, then the plant, all in namespace
 ``/pneuservo``), waits until the plant has finished and the recorder holds every state the plant
 published, stops the nodes with SIGINT (SIGKILL after a grace period) and checks their exit
-codes, then computes the metrics from the recorded bag: ``DIR/<run>/bag``, ``metrics.json``,
-``logs/``. ``DIR/summary.json`` and ``DIR/report.md`` cover all runs; a table is printed.
+codes, then runs the metrics step of ``pneuservo-metrics`` on the recorded bag: ``DIR/<run>/bag``,
+``metrics.json``, ``report.md``, ``plots/``, ``logs/``. ``DIR/summary.json`` and ``DIR/report.md`` cover all runs; a table is printed.
 
 Every child gets ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST`` whatever the caller's environment.
 """
@@ -29,7 +29,7 @@ from typing import Any, Sequence
 import yaml
 from pneuservo_design.scenario import RunSpec, Scenario, load_scenario
 
-from .bag_metrics import read_run, run_metrics
+from .metrics_cli import analyse
 
 __all__ = ['main', 'run_scenario', 'executable', 'stop_group', 'child_env', 'NAMESPACE']
 
@@ -176,12 +176,16 @@ def run_scenario_run(sc: Scenario, run: RunSpec, out: Path, timeout: float) -> d
         raise RuntimeError(f'run {run.name!r}: nodes exited with {bad}; see {run_dir / "logs"}')
     wall = time.monotonic() - t0
     params = sc.plant_params(run)
-    metrics = run_metrics(read_run(run_dir / 'bag', NAMESPACE), params.valve_limit)
+    analysed = analyse(run_dir / 'bag', case=sc.controller_spec().case, namespace=NAMESPACE,
+                       valve_limit=params.valve_limit, half_stroke=params.half_stroke, plots=run_dir / 'plots',
+                       report=run_dir / 'report.md', title=f'{sc.name} / {run.name}')
+    metrics = analysed['metrics']
     plant = _read_json(run_dir / 'plant_status.json')
     doc = {'scenario': sc.name, 'run': run.name, 'mode': sc.mode, 'controller': sc.controller,
            'load_mass_kg': params.load_mass, 'plant_overrides': {**sc.plant, **run.plant},
            'steps_simulated': plant.get('steps'), 'wall_time_s': wall, 'plant_counts': plant.get('counts'),
-           'timing': plant.get('timing'), 'bag': str(run_dir / 'bag'), 'metrics': metrics}
+           'timing': plant.get('timing'), 'bag': str(run_dir / 'bag'), 'report': analysed['report'],
+           'plots': analysed['plots'], 'metrics': metrics}
     (run_dir / 'metrics.json').write_text(json.dumps(doc, indent=2))
     return doc
 
@@ -192,7 +196,7 @@ def _f(v: Any, spec: str) -> str:
 
 def summary_table(docs: list[dict[str, Any]]) -> str:
     """Markdown table: one line per step of every run."""
-    lines = ['| run | M kg | step | from→to mm | t_r0-90 s | t_r10-90 s | t_s2% s | OS % | e_ss mm | IAE mm·s |',
+    lines = ['| run | M kg | step | from→to mm | t_r0-90 s | t_r10-90 s | t_s2% s | OS % | e_ss mm | in QFT envelope |',
              '|---|---|---|---|---|---|---|---|---|---|']
     for d in docs:
         m = d['metrics']
@@ -200,8 +204,23 @@ def summary_table(docs: list[dict[str, Any]]) -> str:
             lines.append(f'| {d["run"]} | {d["load_mass_kg"]:g} | {i + 1} | {1e3 * s["from"]:.1f}→{1e3 * s["to"]:.1f} '
                          f'| {_f(s["rise_time_s"], ".3f")} | {_f(s["rise_time_10_90_s"], ".3f")} '
                          f'| {_f(s["settling_time_s"], ".3f")} | {_f(s["overshoot_pct"], ".2f")} '
-                         f'| {_f(1e3 * s["steady_state_error"], ".3f")} | {_f(1e3 * m["iae"], ".3f")} |')
+                         f'| {_f(1e3 * s["steady_state_error"], ".3f")} | {_envelope_cell(s.get("envelope"))} |')
+    dist = [(d, e) for d in docs for e in d['metrics']['disturbances']]
+    if dist:
+        lines += ['', '| run | load event N | peak deviation mm | recovery (2 % band) s |', '|---|---|---|---|']
+        for d, e in dist:
+            lines.append(f'| {d["run"]} | {e["from_n"]:g}→{e["to_n"]:g} at {e["t_s"]:.2f} s '
+                         f'| {_f(1e3 * e["peak_deviation_m"], ".3f")} | {_f(e["recovery_time_s"], ".3f")} |')
     return '\n'.join(lines)
+
+
+def _envelope_cell(env: dict[str, Any] | None) -> str:
+    if env is None:
+        return 'n/a'
+    if env['inside']:
+        return 'yes'
+    return f'no: {env["max_violation_pct"]:.1f} % of the step at +{env["max_violation_at_s"]:.2f} s'
+
 
 
 def run_scenario(path: str, out: Path, run_name: str | None = None, timeout: float | None = None) -> list[dict[str, Any]]:

@@ -331,9 +331,15 @@ def test_controller_refuses_nan_clamps_over_stroke_and_goes_neutral_on_stale_fee
     assert spin_until(ex, lambda: node.count_subscribers('joint_state') >= 1, 30.0)
     feed(1.0)
     assert cmds and all(c == 0.0 for c in cmds[-20:])           # at rest at the setpoint
-    feed(1.0, [math.nan, math.inf, 0.3])                       # refused, refused, clamped to 0.025
-    last = {kv.key: kv.value for kv in diags[-1].values}
-    assert last['setpoints_refused'] == '2' and last['setpoints_clamped'] == '1'
+    feed(0.5, [math.nan, math.inf, 0.3])                       # refused, refused, clamped to 0.025
+
+    def counted() -> bool:
+        last = {kv.key: kv.value for kv in diags[-1].values} if diags else {}
+        return last.get('setpoints_refused') == '2' and last.get('setpoints_clamped') == '1'
+    end = time.monotonic() + 5.0                                 # diagnostics come at 1 Hz
+    while not counted() and time.monotonic() < end:
+        feed(0.1)
+    assert counted(), [(kv.key, kv.value) for kv in diags[-1].values]
     assert all(math.isfinite(c) for c in cmds) and cmds[-1] > 0.0    # drives towards +25 mm
     assert spin_until(ex, lambda: any(s.level == DiagnosticStatus.WARN for s in diags), 5.0)  # feedback stopped
     n = len(cmds)
@@ -359,3 +365,41 @@ def test_realtime_plant_is_paced_by_the_wall_clock_and_reports_its_timing(spawn,
     assert abs(float(np.median(gaps)) - 0.005) < 5e-4           # wall-clock stamps one period apart
     assert 'deadline_misses' in diag and float(diag['period_error_p50_s']) < 0.005
     assert proc.stop() == 0, proc.output()
+
+
+def test_recorder_bag_bulk_decoding_equals_mcap_ros2_sample_by_sample(sil_run):
+    from mcap_ros2.decoder import DecoderFactory
+    from mcap.reader import make_reader
+    from pneuservo_ros.bagread import open_bag, read_topics
+    _, out, proc = sil_run
+    assert proc.returncode == 0, proc.stderr
+    bag = open_bag(out / 'a' / 'bag')
+    topics = [f'{NS}/{t}' for t in ('joint_state', 'valve_command', 'load_force', 'chamber_a/pressure')]
+    sig, stats = read_topics(bag, topics)
+    assert stats == {'bulk': 4 * 601, 'per_message': 0}
+    ref: dict[str, list] = {t: [] for t in topics}
+    with open(bag.files[0], 'rb') as fh:
+        for _, channel, message, msg in make_reader(fh, decoder_factories=[DecoderFactory()]).iter_decoded_messages(
+                topics=topics):
+            ref[channel.topic].append((message.log_time, msg))
+    for t in topics:
+        ref[t].sort(key=lambda x: x[0])
+    js = [m for _, m in ref[f'{NS}/joint_state']]
+    assert np.array_equal(sig[f'{NS}/joint_state']['position0'], [m.position[0] for m in js])
+    assert np.array_equal(sig[f'{NS}/joint_state']['effort0'], [m.effort[0] for m in js])
+    assert np.array_equal(sig[f'{NS}/joint_state']['stamp'], [m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec
+                                                             for m in js])
+    assert np.array_equal(sig[f'{NS}/valve_command']['effort0'], [m.effort[0] for _, m in ref[f'{NS}/valve_command']])
+    assert np.array_equal(sig[f'{NS}/load_force']['force.x'], [m.wrench.force.x for _, m in ref[f'{NS}/load_force']])
+    assert np.array_equal(sig[f'{NS}/chamber_a/pressure']['fluid_pressure'],
+                          [m.fluid_pressure for _, m in ref[f'{NS}/chamber_a/pressure']])
+    assert np.array_equal(sig[f'{NS}/joint_state']['log_time'], [t for t, _ in ref[f'{NS}/joint_state']])
+
+
+def test_sil_metrics_come_from_the_metrics_step(sil_run):
+    _, out, proc = sil_run
+    doc = json.loads((out / 'a' / 'metrics.json').read_text())
+    assert doc['metrics']['decoded']['bulk'] > 0 and doc['metrics']['envelope_case'] == 'small'
+    assert (out / 'a' / 'report.md').read_text().startswith('# itest / a')
+    assert {Path(p).name for p in doc['plots']} >= {'overview.png'}
+    assert all((out / 'a' / 'plots' / Path(p).name).is_file() for p in doc['plots'])

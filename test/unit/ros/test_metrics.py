@@ -1,0 +1,228 @@
+"""pneuservo-metrics on synthetic bags with known responses, on the real rosbag2 bags of
+../shared/data/bags, and the bulk decoder against rosbags' deserialiser."""
+from __future__ import annotations
+
+import json
+import math
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+NS = '/pneuservo'
+SHARED_BAGS = Path(__file__).resolve().parents[4] / 'shared' / 'data' / 'bags'
+
+
+def _ser(msgtype: str, **kw) -> bytes:
+    from pneuservo_ros.bagio import TYPESTORE
+    return bytes(TYPESTORE.serialize_cdr(TYPESTORE.types[msgtype](**kw), msgtype))
+
+
+def _header(t: float):
+    from rosbags.typesys.stores.ros2_jazzy import builtin_interfaces__msg__Time as T
+    from rosbags.typesys.stores.ros2_jazzy import std_msgs__msg__Header as H
+    ns = int(round(t * 1e9))
+    return H(stamp=T(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000), frame_id='')
+
+
+def _js(t: float, pos: float, name: str = 'piston', effort: float = 0.0) -> bytes:
+    return _ser('sensor_msgs/msg/JointState', header=_header(t), name=[name], position=np.array([pos]),
+                velocity=np.array([0.0]), effort=np.array([effort]))
+
+
+def _force(t: float, f: float) -> bytes:
+    from rosbags.typesys.stores.ros2_jazzy import geometry_msgs__msg__Vector3 as V
+    from rosbags.typesys.stores.ros2_jazzy import geometry_msgs__msg__Wrench as W
+    return _ser('geometry_msgs/msg/WrenchStamped', header=_header(t),
+                wrench=W(force=V(x=f, y=0.0, z=0.0), torque=V(x=0.0, y=0.0, z=0.0)))
+
+
+def write_bag(path: Path, t: np.ndarray, y: np.ndarray, r: np.ndarray, f: np.ndarray | None = None,
+              storage: str = 'mcap', compression: str = '') -> Path:
+    """A bag of joint_state y(t), setpoint r(t) (and load_force f(t)) in one of rosbag2's storages."""
+    from pneuservo_ros.bagio import TYPESTORE
+    from rosbags.rosbag2 import StoragePlugin, Writer
+    w = Writer(path, version=9, storage_plugin=StoragePlugin.MCAP if storage == 'mcap' else StoragePlugin.SQLITE3)
+    if compression:
+        from rosbags.rosbag2.enums import CompressionFormat, CompressionMode
+        w.set_compression(CompressionMode[compression.upper()], CompressionFormat.ZSTD)
+    w.open()
+    cj = w.add_connection(f'{NS}/joint_state', 'sensor_msgs/msg/JointState', typestore=TYPESTORE)
+    cs = w.add_connection(f'{NS}/setpoint', 'sensor_msgs/msg/JointState', typestore=TYPESTORE)
+    cf = w.add_connection(f'{NS}/load_force', 'geometry_msgs/msg/WrenchStamped', typestore=TYPESTORE) \
+        if f is not None else None
+    for k, tk in enumerate(t):
+        ns = int(round(tk * 1e9))
+        w.write(cj, ns, _js(tk, y[k]))
+        w.write(cs, ns, _js(tk, r[k]))
+        if cf is not None:
+            w.write(cf, ns, _force(tk, f[k]))
+    w.close()
+    return path
+
+
+def first_order(t0=0.5, tau=0.1, amp=0.01, n=3000, dt=1e-3):
+    t = np.arange(n) * dt
+    r = np.where(t >= t0, amp, 0.0)
+    y = np.where(t >= t0, amp * (1 - np.exp(-(t - t0) / tau)), 0.0)
+    return t, y, r
+
+
+@pytest.mark.parametrize('storage, compression', [('mcap', ''), ('sqlite3', ''), ('sqlite3', 'message'),
+                                                  ('mcap', 'file')])
+def test_first_order_step_has_the_analytic_metrics(tmp_path, storage, compression):
+    from pneuservo_ros.metrics_cli import analyse
+    t, y, r = first_order()
+    bag = write_bag(tmp_path / 'bag', t, y, r, storage=storage, compression=compression)
+    m = analyse(bag)['metrics']
+    (s,) = m['steps']
+    tau = 0.1
+    assert s['rise_time_s'] == pytest.approx(tau * math.log(10), abs=1.5e-3)
+    assert s['rise_time_10_90_s'] == pytest.approx(tau * math.log(9), abs=1.5e-3)
+    assert s['settling_time_s'] == pytest.approx(tau * math.log(50), abs=1.5e-3)
+    assert s['overshoot_pct'] == 0.0 and s['t_start_s'] == pytest.approx(0.5)
+    # trapezoidal IAE: the analytic integral plus half a sample at the jump of e
+    assert m['iae'] == pytest.approx(0.01 * tau * (1 - math.exp(-2.499 / tau)) + 0.5e-3 * 0.01, rel=1e-3)
+    assert m['counts'] == {'joint_state': 3000, 'setpoint': 3000}
+    bulk = m['decoded']['bulk']
+    assert bulk == 6000 or (storage == 'mcap' and compression == 'file' and bulk + m['decoded']['per_message'] == 6000)
+
+
+def test_second_order_step_overshoot_and_peak_time(tmp_path):
+    from pneuservo_ros.metrics_cli import analyse
+    zeta, wn, t0, amp = 0.5, 20.0, 0.2, -0.008
+    t = np.arange(2000) * 1e-3
+    tau = np.clip(t - t0, 0, None)
+    wd = wn * math.sqrt(1 - zeta ** 2)
+    unit = 1 - np.exp(-zeta * wn * tau) * (np.cos(wd * tau) + zeta / math.sqrt(1 - zeta ** 2) * np.sin(wd * tau))
+    y, r = amp * unit, np.where(t >= t0, amp, 0.0)
+    s = analyse(write_bag(tmp_path / 'bag', t, y, r))['metrics']['steps'][0]
+    assert s['overshoot_pct'] == pytest.approx(100 * math.exp(-zeta * math.pi / math.sqrt(1 - zeta ** 2)), abs=0.05)
+    assert s['peak_time_s'] == pytest.approx(math.pi / wd, abs=1.5e-3)
+    assert s['from'] == 0.0 and s['to'] == amp
+
+
+def test_load_event_peak_deviation_and_recovery(tmp_path):
+    from pneuservo_ros.metrics_cli import analyse
+    t, y, r = first_order(t0=0.2, tau=0.05, amp=0.01, n=3000)
+    te, d, tau_d = 1.5, 0.002, 0.1
+    y = y - np.where(t >= te, d * np.exp(-(t - te) / tau_d), 0.0)
+    f = np.where(t >= te, 80.0, 0.0)
+    m = analyse(write_bag(tmp_path / 'bag', t, y, r, f))['metrics']
+    (ev,) = m['disturbances']
+    assert ev['t_s'] == pytest.approx(te) and ev['to_n'] == 80.0
+    assert ev['peak_deviation_m'] == pytest.approx(-d, rel=1e-3) and ev['peak_at_s'] == pytest.approx(0.0, abs=1e-9)
+    band = 0.02 * 0.01
+    assert ev['band_m'] == pytest.approx(band)
+    assert ev['recovery_time_s'] == pytest.approx(tau_d * math.log(d / band), abs=1.5e-3)
+
+
+def test_qft_envelope_check_inside_and_leaving(tmp_path):
+    from pneuservo_ros.bag_metrics import case_envelope
+    from pneuservo_ros.metrics_cli import analyse
+    env = case_envelope('small')
+    t = np.arange(3000) * 1e-3
+    t0, amp = 0.1, 0.01
+    r = np.where(t >= t0, amp, 0.0)
+    mid = amp * 0.5 * (env.lower(np.clip(t - t0, 0, None)) + env.upper(np.clip(t - t0, 0, None)))
+    inside = analyse(write_bag(tmp_path / 'a', t, np.where(t >= t0, mid, 0.0), r), case='small')['metrics']
+    assert inside['all_steps_inside_envelope'] and inside['steps'][0]['envelope']['inside']
+    jump = analyse(write_bag(tmp_path / 'b', t, r.copy(), r), case='small')['metrics']   # instant jump: too fast
+    e = jump['steps'][0]['envelope']
+    assert not e['inside'] and e['first_exit_side'] == 'above' and e['first_exit_s'] == pytest.approx(0.0, abs=2e-3)
+    assert e['max_violation_pct'] > 50 and not jump['all_steps_inside_envelope']
+
+
+def test_bulk_decoder_equals_rosbags_and_falls_back_on_other_layouts():
+    from pneuservo_ros.bagread import _decode, _per_message
+    msgs = [_js(0.001 * k, 1e-4 * k, effort=-float(k)) for k in range(50)]
+    stats = {'bulk': 0, 'per_message': 0}
+    bulk = _decode('sensor_msgs/msg/JointState', msgs, stats)
+    ref = _per_message('sensor_msgs/msg/JointState', msgs)
+    assert stats == {'bulk': 50, 'per_message': 0}
+    for k in ('stamp', 'position0', 'velocity0', 'effort0'):
+        assert np.array_equal(bulk[k], ref[k]), k
+    # one message with another joint name (same length): structural bytes differ -> per message
+    odd = msgs[:10] + [_js(0.5, 0.3, name='pistoN')] + msgs[10:]
+    stats = {'bulk': 0, 'per_message': 0}
+    out = _decode('sensor_msgs/msg/JointState', odd, stats)
+    assert stats['per_message'] == 51 and out['position0'][10] == 0.3
+    f = [_force(0.1 * k, 3.0 * k) for k in range(5)]
+    stats = {'bulk': 0, 'per_message': 0}
+    assert np.array_equal(_decode('geometry_msgs/msg/WrenchStamped', f, stats)['force.x'], [0, 3, 6, 9, 12])
+    assert stats['bulk'] == 5
+
+
+@pytest.mark.parametrize('name', ['mcap_cdr_test_v7', 'db3_cdr_test_v7', 'mcap_wbag_split5_v4',
+                                  'db3_zstd_message_split4_v4', 'bare_mcap/evo_nav2_turtlebot.mcap'])
+def test_real_rosbag2_bags_open_list_and_report_no_pneuservo_topics(name, capsys):
+    from pneuservo_ros.bagread import open_bag, read_topics
+    from pneuservo_ros.metrics_cli import main
+    bag = open_bag(SHARED_BAGS / name)
+    assert bag.topics and all(t.msgtype for t in bag.topics.values())
+    if name == 'mcap_wbag_split5_v4':
+        assert len(bag.files) == 5 and sum(t.count for t in bag.topics.values()) == 6074
+    assert main([str(SHARED_BAGS / name)]) == 2
+    err = capsys.readouterr().err
+    assert 'no pneuservo topics' in err and 'Traceback' not in err
+    # a foreign topic of a known type decodes through the per-message path
+    if name == 'db3_zstd_message_split4_v4':
+        sig, stats = read_topics(bag, ['/topic'])
+        assert stats['per_message'] == 369 and sig['/topic']['log_time'].size == 369
+
+
+def test_metrics_cli_writes_json_report_and_plots(tmp_path):
+    from pneuservo_ros.metrics_cli import main
+    t, y, r = first_order()
+    bag = write_bag(tmp_path / 'bag', t, y, r)
+    out = tmp_path / 'o'
+    out.mkdir()
+    assert main([str(bag), '--case', 'small', '--json', str(out / 'm.json'), '--plots', str(out / 'plots'),
+                 '--report', str(out / 'report.md')]) == 0
+    doc = json.loads((out / 'm.json').read_text())
+    assert set(doc) >= {'bag', 'case', 'metrics', 'plots', 'report'}
+    assert {Path(p).name for p in doc['plots']} == {'overview.png', 'step_1.png'}
+    assert '| 1 | 0.500 |' in (out / 'report.md').read_text()
+    assert main([str(bag), '--topic', 'joint_state']) == 2            # malformed override
+
+
+def test_truncated_mcap_still_gives_metrics_for_what_it_holds(tmp_path):
+    from pneuservo_ros.bagio import BagWriter
+    from pneuservo_ros.metrics_cli import analyse
+    t, y, r = first_order(n=3000)
+    w = BagWriter(tmp_path / 'full', flush_interval=0.0)
+    w.add_topic(f'{NS}/joint_state', 'sensor_msgs/msg/JointState')
+    w.add_topic(f'{NS}/setpoint', 'sensor_msgs/msg/JointState')
+    for k, tk in enumerate(t):
+        w.write(f'{NS}/joint_state', int(tk * 1e9), _js(tk, y[k]))
+        w.write(f'{NS}/setpoint', int(tk * 1e9), _js(tk, r[k]))
+        if k % 100 == 99:
+            w.flush()
+    w.close()
+    src = next((tmp_path / 'full').glob('*.mcap'))
+    cut = tmp_path / 'cut'
+    cut.mkdir()
+    data = src.read_bytes()
+    (cut / src.name).write_bytes(data[:int(0.6 * len(data))])     # no summary, no footer, torn chunk
+    doc = analyse(cut)
+    m = doc['metrics']
+    assert 1000 < m['counts']['joint_state'] < 3000
+    assert any('no metadata.yaml' in n for n in m['notes'])
+    assert any(n.startswith('WARNING') and 'footer' in n for n in m['notes'])
+    assert m['steps'][0]['rise_time_s'] == pytest.approx(0.1 * math.log(10), abs=1.5e-3)
+
+
+def test_paths_that_are_not_bags_are_refused_by_name(tmp_path):
+    from pneuservo_ros.bagread import BagError, open_bag
+    (tmp_path / 'x.txt').write_text('hi')
+    for p, word in ((tmp_path / 'x.txt', 'expected a rosbag2 folder'), (tmp_path, 'not a bag'),
+                    (tmp_path / 'nope', 'no such file')):
+        with pytest.raises(BagError, match=word):
+            open_bag(p)
+    bad = tmp_path / 'b'
+    bad.mkdir()
+    (bad / 'metadata.yaml').write_text('rosbag2_bagfile_information: {storage_identifier: bogus}')
+    with pytest.raises(BagError, match='bogus'):
+        open_bag(bad)
+    shutil.rmtree(bad)
