@@ -37,6 +37,7 @@ bench: build
 	$(ENV) python bench/plant_bench.py
 	$(ENV) python bench/design_bench.py
 	$(ENV) python bench/sil_bench.py
+	$(ENV) python bench/metrics_bench.py
 
 # The full design run (a larger swarm than design.yaml's default, which `synthesize` and the bench
 # use): rewrites config/controllers/{small,wide}.yaml.

@@ -226,3 +226,32 @@ def test_paths_that_are_not_bags_are_refused_by_name(tmp_path):
     with pytest.raises(BagError, match='bogus'):
         open_bag(bad)
     shutil.rmtree(bad)
+
+
+def test_foreign_topics_are_skipped_with_a_note_never_parsed(tmp_path):
+    """A service-event topic with .srv text as its schema, and a type nobody knows, next to ours."""
+    from pneuservo_ros.bagio import TYPESTORE
+    from pneuservo_ros.metrics_cli import analyse
+    from rosbags.rosbag2 import StoragePlugin, Writer
+    t, y, r = first_order(n=800)
+    w = Writer(tmp_path / 'bag', version=9, storage_plugin=StoragePlugin.MCAP)
+    w.open()
+    cj = w.add_connection(f'{NS}/joint_state', 'sensor_msgs/msg/JointState', typestore=TYPESTORE)
+    cs = w.add_connection(f'{NS}/setpoint', 'sensor_msgs/msg/JointState', typestore=TYPESTORE)
+    srv = w.add_connection('/adder/_service_event', 'example_interfaces/srv/AddTwoInts_Event',
+                           msgdef='int64 a\nint64 b\n---\nint64 sum\n', rihs01='RIHS01_' + '0' * 64)
+    odd = w.add_connection('/odd', 'nobody_msgs/msg/Thing', msgdef='this is not a message definition {{',
+                           rihs01='RIHS01_' + '1' * 64)
+    w.add_connection('/empty', 'std_msgs/msg/Float64', typestore=TYPESTORE)
+    for k, tk in enumerate(t):
+        ns = int(tk * 1e9)
+        w.write(cj, ns, _js(tk, y[k]))
+        w.write(cs, ns, _js(tk, r[k]))
+        if k % 100 == 0:
+            w.write(srv, ns, b'\x00\x01\x00\x00not cdr at all')
+            w.write(odd, ns, b'\xff' * 7)
+    w.close()
+    m = analyse(tmp_path / 'bag')['metrics']
+    assert m['steps'] and m['counts']['joint_state'] == 800
+    note = next(n for n in m['notes'] if n.startswith('not needed'))
+    assert '/adder/_service_event' in note and '/odd' in note and '/empty' in note
