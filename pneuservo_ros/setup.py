@@ -27,6 +27,7 @@ setup(
             'disturbance = pneuservo_ros.signal_node:main_disturbance',
             'recorder = pneuservo_ros.recorder_node:main',
             'player = pneuservo_ros.player_node:main',
+            'relay = pneuservo_ros.relay_node:main',
             'sil = pneuservo_ros.sil:main',
             'metrics = pneuservo_ros.metrics_cli:main',
             'pneuservo-metrics = pneuservo_ros.metrics_cli:main',

@@ -15,6 +15,7 @@ more runs, each with its own plant overrides (for example a load-mass change bet
     runs:
       - {name: light, plant: {load_mass: 1.0}}
       - {name: heavy, plant: {load_mass: 50.0}}
+    relay: {drop_fraction: 0.1, delay: 0, seed: 1}   # optional: a lossy link controller -> plant
 
 :func:`run_offline` runs one of them through :func:`pneuservo_design.closed_loop.simulate`; the
 ``sil`` command of pneuservo_ros runs the same file over ROS topics.
@@ -41,7 +42,7 @@ __all__ = ['RunSpec', 'Scenario', 'load_scenario', 'scenario_path', 'run_offline
 
 MODES = ('lockstep', 'realtime')
 _KEYS = {'name', 'description', 'controller', 'mode', 'rate', 'duration', 'substeps', 'plant', 'plant_config',
-         'setpoint', 'disturbance', 'runs', 'watchdog_timeout'}
+         'setpoint', 'disturbance', 'runs', 'watchdog_timeout', 'relay'}
 
 
 @dataclass(frozen=True)
@@ -70,6 +71,7 @@ class Scenario:
     watchdog_timeout: float = 0.1
     description: str = ''
     plant: Mapping[str, Any] = field(default_factory=dict)
+    relay: Mapping[str, Any] = field(default_factory=dict)
 
     @property
     def dt(self) -> float:
@@ -130,6 +132,22 @@ def _mapping(where: str, v: Any) -> dict[str, Any]:
     return dict(v)
 
 
+def _relay(where: str, v: Any) -> dict[str, Any]:
+    """``relay: {drop_fraction: 0..1, delay: periods, seed: int}`` (a lossy link controller -> plant)."""
+    d = _mapping(where, v)
+    unknown = sorted(set(d) - {'drop_fraction', 'delay', 'seed'})
+    if unknown:
+        raise ScenarioError(f'{where}: unknown key(s) {unknown}; allowed: drop_fraction, delay, seed')
+    if d:
+        d['drop_fraction'] = _number(f'{where}.drop_fraction', d.get('drop_fraction', 0.0), 0.0, 1.0)
+        for key in ('delay', 'seed'):
+            val = d.get(key, 0)
+            if isinstance(val, bool) or not isinstance(val, int) or val < 0:
+                raise ScenarioError(f'{where}.{key}: expected an integer >= 0, got {val!r}')
+            d[key] = val
+    return d
+
+
 def load_scenario(path: str | os.PathLike[str]) -> Scenario:
     """Load and validate a scenario YAML.
 
@@ -184,7 +202,8 @@ def load_scenario(path: str | os.PathLike[str]) -> Scenario:
         disturbance=_mapping(f'{p}: disturbance', doc.get('disturbance')) or {'type': 'constant', 'value': 0.0},
         runs=tuple(runs), watchdog_timeout=_number(f'{p}: watchdog_timeout', doc.get('watchdog_timeout', 0.1),
                                                    1e-3, 60.0),
-        description=str(doc.get('description', '')), plant=_mapping(f'{p}: plant', doc.get('plant')))
+        description=str(doc.get('description', '')), plant=_mapping(f'{p}: plant', doc.get('plant')),
+        relay=_relay(f'{p}: relay', doc.get('relay')))
     try:
         sp = sc.setpoint_profile()
         sc.disturbance_profile()

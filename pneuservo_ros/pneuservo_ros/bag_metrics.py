@@ -76,6 +76,9 @@ def read_run(bag: str | Path | Bag, namespace: str = '/pneuservo',
         info = b.topics.get(topic)
         if info is None:
             out.missing.append(topic)
+        elif info.serialization != 'cdr':
+            out.missing.append(topic)
+            out.notes.append(f'{topic}: serialization format {info.serialization!r}, expected cdr; not used')
         elif info.msgtype not in _TYPES[key]:
             out.missing.append(topic)
             out.notes.append(f'{topic}: type {info.msgtype}, expected {" or ".join(_TYPES[key])}; not used')

@@ -63,13 +63,15 @@ class ControllerNode(Node):
         if self.p['setpoint_source'] == 'topic':
             self.create_subscription(JointState, 'setpoint', self._on_setpoint, input_qos(self.mode, SIGNAL_DEPTH))
         self.diag = Diagnostics(self, 'controller')
-        self.counts = {'commands': 0, 'setpoints_refused': 0, 'setpoints_clamped': 0, 'stale_feedback': 0}
+        self.counts = {'commands': 0, 'commands_resent': 0, 'setpoints_refused': 0, 'setpoints_clamped': 0,
+                       'stale_feedback': 0}
         self._setpoints: dict[int, float] = {}  # lockstep: period -> setpoint
         self._setpoint: float | None = None     # latest valid setpoint
         self._pending: list[tuple[int, float, object]] = []   # lockstep: states waiting for a setpoint
         self._y: float | None = None
         self._y_wall = -math.inf
         self._last_k = -1
+        self._last_cmd: float | None = None
         self._stale = False
         if self.mode == 'realtime':
             self.create_timer(1.0 / self.p['rate'], self._on_timer)
@@ -117,6 +119,10 @@ class ControllerNode(Node):
             if k > self._last_k:
                 self._pending.append((k, y, msg.header.stamp))
                 self._drain()
+            elif k == self._last_k and self._last_cmd is not None:
+                # the plant sent this state again (our command was lost): the same command again
+                self.counts['commands_resent'] += 1
+                self._publish(self._last_cmd, msg.header.stamp)
 
     def _drain(self) -> None:
         """Lockstep: answer every pending state whose setpoint is known, in order."""
@@ -133,7 +139,8 @@ class ControllerNode(Node):
             for old in [j for j in self._setpoints if j < k]:
                 del self._setpoints[old]
             self._last_k = k
-            self._publish(self.law.step(r, y), stamp)
+            self._last_cmd = self.law.step(r, y)
+            self._publish(self._last_cmd, stamp)
 
     def _on_timer(self) -> None:
         if self._y is None:

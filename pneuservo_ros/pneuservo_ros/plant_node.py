@@ -102,7 +102,6 @@ class PlantNode(Node):
             self.create_subscription(WrenchStamped, 'load_force', self._on_force, input_qos(self.mode, SIGNAL_DEPTH))
         self.diag = Diagnostics(self, 'plant')
         self.k = 0                      # period index of the state last published
-        self.published = 0              # joint_state messages (each comes with two pressures)
         self.started = False
         self.finished = False
         self._u = 0.0
@@ -112,7 +111,8 @@ class PlantNode(Node):
         self._last_cmd_wall = time.monotonic()
         self._wait_since = time.monotonic()
         self.counts = {'commands_refused': 0, 'commands_stale': 0, 'lockstep_waits_reported': 0,
-                       'watchdog_trips': 0, 'deadline_misses': 0}
+                       'states_resent': 0, 'watchdog_trips': 0, 'deadline_misses': 0}
+        self.published_topics = {t: 0 for t in TOPICS}
         self.period_errors: list[float] = []
         self._wall_start = self._wall_run = 0.0
         self.watchdog_tripped = False
@@ -197,9 +197,17 @@ class PlantNode(Node):
             what = 'command' if self._u_k is None else 'load force'
             self.counts['lockstep_waits_reported'] += 1
             self._wait_since = time.monotonic()
+            action = 'still waiting'
+            if self._u_k is None:
+                # the command may have been lost: send the state again; the controller answers a
+                # repeated state with the command it computed for it (its law does not step twice)
+                self._pub_js.publish(self._js)
+                self.published_topics['joint_state'] += 1
+                self.counts['states_resent'] += 1
+                action = 'state re-sent, waiting'
             self.diag.values.update(self._diag_values())
             self.diag.set(DiagnosticStatus.ERROR, f'lockstep: no {what} for t={self.k * self.dt:.6f} s after '
-                          f'{waited:.3f} s wall; still waiting (not skipping)')
+                          f'{waited:.3f} s wall; {action} (not skipping)')
 
     # -- realtime -----------------------------------------------------------------------------
     def tick(self, period_error: float) -> None:
@@ -210,7 +218,7 @@ class PlantNode(Node):
             if not self.watchdog_tripped:
                 self.watchdog_tripped = True
                 self.counts['watchdog_trips'] += 1
-                self.diag.set(DiagnosticStatus.ERROR, f'watchdog: no valve command for {silent:.3f} s '
+                self.diag.set(DiagnosticStatus.ERROR, f'watchdog: no valve command for {silent:.4f} s '
                               f'(> {self.p["watchdog_timeout"]} s): valve neutral')
             u = 0.0
         else:
@@ -242,7 +250,8 @@ class PlantNode(Node):
             m.header.stamp = stamp
             m.fluid_pressure = value
             pub.publish(m)
-        self.published += 1
+        for t in TOPICS:
+            self.published_topics[t] += 1
         self.diag.publish(stamp=stamp, fill=self._diag_values)
 
     def _diag_values(self) -> dict[str, object]:
@@ -267,7 +276,7 @@ class PlantNode(Node):
     def write_status(self) -> None:
         write_status(self.p['status_file'], {
             'finished': self.finished, 'steps': self.k, 'mode': self.mode,
-            'published': {t: self.published for t in TOPICS}, 'counts': self.counts, 'timing': self.timing(),
+            'published': dict(self.published_topics), 'counts': self.counts, 'timing': self.timing(),
             'run_wall_s': self._wall_run, 'steps_per_s': self.k / self._wall_run if self._wall_run else None})
 
     def destroy_node(self) -> None:

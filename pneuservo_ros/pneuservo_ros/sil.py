@@ -58,7 +58,7 @@ def node_parameters(sc: Scenario, run: RunSpec, run_dir: Path) -> dict[str, Any]
     common = {'use_sim_time': lock}
     mode = {'mode': sc.mode, 'rate': sc.rate}
     overrides = {**sc.plant, **run.plant}
-    return {
+    doc = {
         '/**/plant': {'ros__parameters': {
             **common, **mode, 'substeps': sc.substeps, 'duration': sc.duration,
             'plant_config': sc.plant_config or '', 'plant': json.dumps(overrides),
@@ -76,8 +76,11 @@ def node_parameters(sc: Scenario, run: RunSpec, run_dir: Path) -> dict[str, Any]
             **common, 'output': str(run_dir / 'bag'), 'status_file': str(run_dir / 'recorder_status.json'),
             'topics': [f'{NAMESPACE}/{t}' for t in ('joint_state', 'setpoint', 'valve_command', 'load_force',
                                                     'chamber_a/pressure', 'chamber_b/pressure')]
-            + ['/clock', '/diagnostics']}},
+            + ['/clock', '/diagnostics', f'{NAMESPACE}/valve_command_raw']}},
     }
+    if sc.relay:
+        doc['/**/relay'] = {'ros__parameters': {**common, 'mode': sc.mode, **dict(sc.relay)}}
+    return doc
 
 
 def expected_counts(sc: Scenario, plant_status: dict[str, Any]) -> dict[str, int]:
@@ -90,9 +93,11 @@ def expected_counts(sc: Scenario, plant_status: dict[str, Any]) -> dict[str, int
     published = plant_status['published']
     out = {f'{NAMESPACE}/{t}': n for t, n in published.items()}
     if sc.mode == 'lockstep':
-        n = published['joint_state']
-        out.update({f'{NAMESPACE}/{t}': n for t in ('valve_command', 'setpoint', 'load_force')})
+        n = plant_status['steps'] + 1        # states re-sent after a lost command come on top
+        out.update({f'{NAMESPACE}/{t}': n for t in ('setpoint', 'load_force')})
         out['/clock'] = n
+        if not sc.relay:                     # through a lossy relay the command count varies
+            out[f'{NAMESPACE}/valve_command'] = n
     return out
 
 
@@ -149,8 +154,10 @@ def run_scenario_run(sc: Scenario, run: RunSpec, out: Path, timeout: float) -> d
     children: dict[str, Child] = {}
     t0 = time.monotonic()
     try:
-        for name in NODES:
+        for name in NODES[:1] + (('relay',) if sc.relay else ()) + NODES[1:]:
             argv = [str(executable(name)), '--ros-args', '-r', f'__ns:={NAMESPACE}', '--params-file', str(params_file)]
+            if name == 'controller' and sc.relay:
+                argv += ['-r', 'valve_command:=valve_command_raw']      # through the lossy relay
             children[name] = Child(name, argv, run_dir / 'logs' / f'{name}.log')
         deadline = t0 + timeout
         while time.monotonic() < deadline:
@@ -168,7 +175,7 @@ def run_scenario_run(sc: Scenario, run: RunSpec, out: Path, timeout: float) -> d
                                f'(plant status: {_read_json(run_dir / "plant_status.json")}); see {run_dir / "logs"}')
     finally:
         codes = {}
-        for name in ('plant', 'controller', 'setpoint', 'disturbance', 'recorder'):  # recorder last
+        for name in ('plant', 'controller', 'relay', 'setpoint', 'disturbance', 'recorder'):  # recorder last
             if name in children:
                 codes[name] = children[name].stop()
     bad = {n: c for n, c in codes.items() if c != 0}
@@ -182,7 +189,7 @@ def run_scenario_run(sc: Scenario, run: RunSpec, out: Path, timeout: float) -> d
     metrics = analysed['metrics']
     plant = _read_json(run_dir / 'plant_status.json')
     doc = {'scenario': sc.name, 'run': run.name, 'mode': sc.mode, 'controller': sc.controller,
-           'load_mass_kg': params.load_mass, 'plant_overrides': {**sc.plant, **run.plant},
+           'load_mass_kg': params.load_mass, 'plant_overrides': {**sc.plant, **run.plant}, 'relay': dict(sc.relay),
            'steps_simulated': plant.get('steps'), 'wall_time_s': wall, 'plant_counts': plant.get('counts'),
            'timing': plant.get('timing'), 'bag': str(run_dir / 'bag'), 'report': analysed['report'],
            'plots': analysed['plots'], 'metrics': metrics}

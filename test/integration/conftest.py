@@ -14,6 +14,19 @@ def ros_context(domain_id):
 
 
 @pytest.fixture
+def probe(ros_context):
+    """A test node in /pneuservo with its own executor; yields (node, executor)."""
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.node import Node
+    node = Node('probe', namespace='/pneuservo', context=ros_context)
+    ex = SingleThreadedExecutor(context=ros_context)
+    ex.add_node(node)
+    yield node, ex
+    ex.shutdown()
+    node.destroy_node()
+
+
+@pytest.fixture
 def spawn(domain_id, tmp_path):
     """Start node executables; every one started is stopped (SIGINT, then SIGKILL) at teardown."""
     from .procs import NodeProcess
@@ -27,3 +40,63 @@ def spawn(domain_id, tmp_path):
     yield _spawn
     for p in started:
         p.stop()
+
+
+class DdsCapture:
+    """tcpdump on every non-loopback interface that is up, for DDS/RTPS traffic: UDP to the
+    multicast group 239.255.0.1 or to the RTPS port range of the domains the tests use
+    (7400 + 250 * domain + offsets, domains 1..101 -> below 33000)."""
+
+    FILTER = 'udp and (dst host 239.255.0.1 or dst portrange 7400-33000 or src portrange 7400-33000)'
+
+    def __init__(self, folder) -> None:
+        import shutil
+        import subprocess
+        import time
+        from pathlib import Path
+        if shutil.which('tcpdump') is None:
+            # the test set-up installs it from Debian's packages when missing
+            subprocess.run(['apt-get', 'install', '-y', '-q', 'tcpdump'], capture_output=True, timeout=300)
+        self.error = None if shutil.which('tcpdump') else 'tcpdump is not installed and apt-get could not install it'
+        self.procs = {}
+        self.files = {}
+        if self.error:
+            return
+        ifaces = [p.name for p in Path('/sys/class/net').iterdir() if p.name != 'lo'
+                  and (p / 'operstate').read_text().strip() in ('up', 'unknown')]
+        for iface in ifaces:
+            f = Path(folder) / f'{iface}.pcap'
+            log = Path(folder) / f'{iface}.log'
+            self.files[iface] = (f, log)
+            self.procs[iface] = subprocess.Popen(['tcpdump', '-i', iface, '-n', '-U', '-w', str(f), self.FILTER],
+                                                 stdout=subprocess.DEVNULL, stderr=open(log, 'wb'))
+        deadline = time.monotonic() + 20
+        for iface, p in self.procs.items():
+            while 'listening on' not in self.files[iface][1].read_text(errors='replace'):
+                if p.poll() is not None or time.monotonic() > deadline:
+                    self.error = f'tcpdump on {iface} did not start: {self.files[iface][1].read_text()}'
+                    break
+                time.sleep(0.05)
+        if not ifaces:
+            self.error = 'no non-loopback interface to capture on'
+
+    def stop(self) -> dict[str, int]:
+        """Stop the captures; packets seen per interface."""
+        import subprocess
+        counts = {}
+        for iface, p in self.procs.items():
+            if p.poll() is None:
+                p.terminate()
+                p.wait(10)
+            out = subprocess.run(['tcpdump', '-n', '-r', str(self.files[iface][0])], capture_output=True, text=True)
+            counts[iface] = len([ln for ln in out.stdout.splitlines() if ln.strip()])
+        self.procs = {}
+        return counts
+
+
+@pytest.fixture(scope='session', autouse=True)
+def dds_capture(tmp_path_factory):
+    """Runs for the whole integration session; test_zz_network checks it saw nothing."""
+    cap = DdsCapture(tmp_path_factory.mktemp('pcap'))
+    yield cap
+    cap.stop()

@@ -10,6 +10,30 @@ ROOT = Path(__file__).resolve().parents[2]
 ENV_SH = ROOT / 'env.sh'
 
 
+NS = '/pneuservo'
+
+
+def exe(name: str) -> str:
+    """``<prefix>/lib/pneuservo_ros/<name>`` of the colcon install (what ``ros2 run`` starts)."""
+    from ament_index_python.packages import get_package_prefix
+    return str(Path(get_package_prefix('pneuservo_ros')) / 'lib' / 'pneuservo_ros' / name)
+
+
+def ros_args(*params: str) -> list[str]:
+    """``--ros-args`` in the /pneuservo namespace with ``-p`` for each ``name:=value``."""
+    out = ['--ros-args', '-r', f'__ns:={NS}']
+    for p in params:
+        out += ['-p', p]
+    return out
+
+
+def run_sil(scenario: Path, out: Path, domain_id: int) -> subprocess.CompletedProcess:
+    """Run the ``sil`` executable on a scenario (bounded) and return the finished process."""
+    env = dict(os.environ, ROS_DOMAIN_ID=str(domain_id), ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
+    return subprocess.run([str(ENV_SH), exe('sil'), '--scenario', str(scenario), '--out', str(out),
+                           '--timeout', '120'], env=env, capture_output=True, text=True, timeout=240)
+
+
 class NodeProcess:
     """A node started through ``env.sh`` in its own process group; :meth:`stop` always reaps it."""
 
@@ -19,6 +43,7 @@ class NodeProcess:
         self._fh = open(log, 'wb')
         self.proc = subprocess.Popen([str(ENV_SH), *argv], env=env, stdout=self._fh, stderr=subprocess.STDOUT,
                                      start_new_session=True)
+        check_environment(self.proc.pid, argv[0])
 
     def stop(self, grace: float = 10.0) -> int:
         """SIGINT, wait up to ``grace`` s, then SIGKILL the group; returns the exit code."""
@@ -31,6 +56,52 @@ class NodeProcess:
         if not self._fh.closed:
             self._fh.flush()
         return self.log.read_text(errors='replace')
+
+
+ENV_VIOLATIONS: list[str] = []     # processes seen without ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
+ENV_CHECKED: list[int] = []
+
+
+def process_environment(pid: int) -> dict[str, str] | None:
+    """The environment of a running process (None if it is gone)."""
+    try:
+        raw = Path(f'/proc/{pid}/environ').read_bytes()
+    except OSError:
+        return None
+    return dict(kv.split('=', 1) for kv in raw.decode(errors='replace').split('\0') if '=' in kv)
+
+
+def check_environment(pid: int, what: str, timeout: float = 5.0) -> None:
+    """Record ``pid`` as checked, or as a violation if its environment (once env.sh has exec'd into
+    the node) lacks ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST."""
+    deadline = time.monotonic() + timeout
+    env = process_environment(pid)
+    while env is not None and '_ROS_WHEELS_BOOTSTRAP_COMPLETE' not in env and time.monotonic() < deadline:
+        time.sleep(0.01)                     # still the shell of env.sh, not yet the node
+        env = process_environment(pid)
+    if env is None:
+        return
+    ENV_CHECKED.append(pid)
+    if env.get('ROS_AUTOMATIC_DISCOVERY_RANGE') != 'LOCALHOST':
+        ENV_VIOLATIONS.append(f'{what} (pid {pid}): ROS_AUTOMATIC_DISCOVERY_RANGE='
+                              f'{env.get("ROS_AUTOMATIC_DISCOVERY_RANGE")!r}')
+
+
+def descendants(pid: int) -> list[int]:
+    """PIDs of all running descendants of ``pid``."""
+    children: dict[int, list[int]] = {}
+    for st in Path('/proc').glob('[0-9]*/stat'):
+        try:
+            parts = st.read_text().rsplit(')', 1)[1].split()
+        except OSError:
+            continue
+        children.setdefault(int(parts[1]), []).append(int(st.parent.name))
+    out, todo = [], [pid]
+    while todo:
+        for c in children.get(todo.pop(), []):
+            out.append(c)
+            todo.append(c)
+    return out
 
 
 def spin_until(executor, predicate, timeout: float) -> bool:

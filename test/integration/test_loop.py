@@ -6,7 +6,6 @@ import json
 import math
 import os
 import signal
-import subprocess
 import time
 from pathlib import Path
 
@@ -14,35 +13,7 @@ import numpy as np
 import pytest
 import yaml
 
-from .procs import ENV_SH, spin_until
-
-NS = '/pneuservo'
-
-
-def exe(name: str) -> str:
-    from ament_index_python.packages import get_package_prefix
-    return str(Path(get_package_prefix('pneuservo_ros')) / 'lib' / 'pneuservo_ros' / name)
-
-
-def ros_args(*params: str) -> list[str]:
-    out = ['--ros-args', '-r', f'__ns:={NS}']
-    for p in params:
-        out += ['-p', p]
-    return out
-
-
-@pytest.fixture
-def probe(ros_context):
-    """A test node in /pneuservo with its own executor; yields (node, executor)."""
-    from rclpy.executors import SingleThreadedExecutor
-    from rclpy.node import Node
-    node = Node('probe', namespace=NS, context=ros_context)
-    ex = SingleThreadedExecutor(context=ros_context)
-    ex.add_node(node)
-    yield node, ex
-    ex.shutdown()
-    node.destroy_node()
-
+from .procs import NS, exe, ros_args, run_sil as _sil, spin_until
 
 def _scenario(tmp_path: Path, **over) -> Path:
     doc = {
@@ -58,12 +29,6 @@ def _scenario(tmp_path: Path, **over) -> Path:
     p = tmp_path / 'itest.yaml'
     p.write_text(yaml.safe_dump(doc))
     return p
-
-
-def _sil(scenario: Path, out: Path, domain_id: int) -> subprocess.CompletedProcess:
-    env = dict(os.environ, ROS_DOMAIN_ID=str(domain_id), ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
-    return subprocess.run([str(ENV_SH), exe('sil'), '--scenario', str(scenario), '--out', str(out),
-                           '--timeout', '120'], env=env, capture_output=True, text=True, timeout=240)
 
 
 @pytest.fixture(scope='module')

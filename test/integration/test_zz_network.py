@@ -1,0 +1,40 @@
+"""Network isolation, checked last (file name): no DDS packet left this machine during the
+integration tests, and every process they spawned had ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST."""
+from __future__ import annotations
+
+import os
+import subprocess
+import time
+
+import yaml
+
+from .procs import ENV_CHECKED, ENV_VIOLATIONS, check_environment, descendants, exe
+
+
+def test_sil_children_run_with_localhost_discovery(tmp_path, domain_id):
+    sc = tmp_path / 's.yaml'
+    sc.write_text(yaml.safe_dump({'controller': 'paper_small', 'duration': 0.3, 'mode': 'lockstep',
+                                  'setpoint': {'type': 'step', 'time': 0.05, 'value': 0.005}}))
+    env = dict(os.environ, ROS_DOMAIN_ID=str(domain_id))
+    env.pop('ROS_AUTOMATIC_DISCOVERY_RANGE')          # sil must set it for its children itself
+    proc = subprocess.Popen([exe('sil'), '--scenario', str(sc), '--out', str(tmp_path / 'o')], env=env,
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, start_new_session=True)
+    seen: set[int] = set()
+    deadline = time.monotonic() + 120
+    while proc.poll() is None and time.monotonic() < deadline:
+        for pid in descendants(proc.pid):
+            if pid not in seen:
+                seen.add(pid)
+                check_environment(pid, f'sil child {pid}', timeout=2.0)
+        time.sleep(0.05)
+    out = proc.communicate(timeout=60)[0].decode()
+    assert proc.returncode == 0, out
+    assert len(seen) >= 5, seen                        # recorder, controller, setpoint, disturbance, plant
+    assert not ENV_VIOLATIONS, ENV_VIOLATIONS
+
+
+def test_no_dds_packet_left_the_machine(dds_capture):
+    assert dds_capture.error is None, dds_capture.error    # a capture that cannot run fails the test
+    counts = dds_capture.stop()
+    assert counts and all(n == 0 for n in counts.values()), counts
+    assert len(ENV_CHECKED) >= 10 and not ENV_VIOLATIONS, (len(ENV_CHECKED), ENV_VIOLATIONS)
