@@ -6,7 +6,7 @@ ENV := ./env.sh
 PKGS := pneuservo_sim pneuservo_design pneuservo_ros
 SRC := $(shell find $(PKGS) config -type f -not -path '*/__pycache__/*' 2>/dev/null)
 
-.PHONY: all demo test bench design build clean
+.PHONY: all demo test bench faults design build clean
 
 all: build
 
@@ -38,6 +38,10 @@ bench: build
 	$(ENV) python bench/design_bench.py
 	$(ENV) python bench/sil_bench.py
 	$(ENV) python bench/metrics_bench.py
+
+# The counted fault campaign (bench/faults.py): prints a table of case, tried, outcome.
+faults: build
+	$(ENV) python bench/faults.py
 
 # The full design run (a larger swarm than design.yaml's default, which `synthesize` and the bench
 # use): rewrites config/controllers/{small,wide}.yaml.

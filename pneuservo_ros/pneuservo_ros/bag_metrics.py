@@ -51,7 +51,7 @@ class RunSignals:
     notes: list[str] = field(default_factory=list)
     decode: dict[str, int] = field(default_factory=dict)
     topics: dict[str, str] = field(default_factory=dict)
-    bag_topics: list[str] = field(default_factory=list)
+    bag_topics: dict[str, int | None] = field(default_factory=dict)
 
 
 def resolve_topics(namespace: str = '/pneuservo', overrides: Mapping[str, str] | None = None) -> dict[str, str]:
@@ -70,7 +70,7 @@ def read_run(bag: str | Path | Bag, namespace: str = '/pneuservo',
     """Decode the loop topics of ``bag`` (path or :class:`Bag`); other topics are never decoded."""
     b = bag if isinstance(bag, Bag) else open_bag(bag)
     names = resolve_topics(namespace, overrides)
-    out = RunSignals(topics=names, bag_topics=sorted(b.topics))
+    out = RunSignals(topics=names, bag_topics={t: b.topics[t].count for t in sorted(b.topics)})
     usable = {}
     for key, topic in names.items():
         info = b.topics.get(topic)
@@ -200,10 +200,11 @@ def run_metrics(sig: RunSignals, valve_limit: float = 10.0, half_stroke: float =
     """
     missing_req = [sig.topics.get(k, k) for k in REQUIRED if k not in sig.t]
     if missing_req:
-        present = ', '.join(sig.bag_topics) or 'none'
+        present = ', '.join(f'{t} x{n}' if n is not None else t for t, n in sig.bag_topics.items()) or 'nothing'
         what = 'no pneuservo topics' if len(missing_req) == len(REQUIRED) else 'not all pneuservo topics'
-        raise MetricsError(f'{what}: the bag has no {", ".join(missing_req)} (it holds: {present}); use '
-                           '--namespace or --topic NAME=TOPIC if they are named differently')
+        why = ''.join(f'; {n}' for n in sig.notes if 'expected' in n)
+        raise MetricsError(f'{what}: the bag has no usable messages on {", ".join(missing_req)} (it holds: '
+                           f'{present}){why}; use --namespace or --topic NAME=TOPIC if they are named differently')
     t = sig.t['joint_state']
     y = sig.values['joint_state']['position']
     if t.size < 2:

@@ -255,3 +255,24 @@ def test_foreign_topics_are_skipped_with_a_note_never_parsed(tmp_path):
     assert m['steps'] and m['counts']['joint_state'] == 800
     note = next(n for n in m['notes'] if n.startswith('not needed'))
     assert '/adder/_service_event' in note and '/odd' in note and '/empty' in note
+
+
+def test_empty_bags_and_a_wrong_serialisation_format_exit_2_with_the_reason(tmp_path, capsys):
+    from pneuservo_ros.metrics_cli import main
+    t, y, r = first_order(n=300)
+    good = write_bag(tmp_path / 'good', t, y, r)
+    wrong = tmp_path / 'wrong'
+    shutil.copytree(good, wrong)
+    meta = wrong / 'metadata.yaml'
+    meta.write_text(meta.read_text().replace('serialization_format: cdr', 'serialization_format: ros1'))
+    (tmp_path / 'e').mkdir()
+    (tmp_path / 'e' / 'x.mcap').write_bytes(b'')
+    from pneuservo_ros.bagio import BagWriter
+    w = BagWriter(tmp_path / 'nomsgs')
+    w.add_topic(f'{NS}/joint_state', 'sensor_msgs/msg/JointState')
+    w.close()
+    for path, words in ((wrong, "serialization format 'ros1'"), (tmp_path / 'e' / 'x.mcap', 'holds: nothing'),
+                        (tmp_path / 'nomsgs', 'joint_state x0')):
+        assert main([str(path)]) == 2
+        err = capsys.readouterr().err
+        assert words in err and 'Traceback' not in err, err
