@@ -327,7 +327,7 @@ def bags_campaign(tmp: Path) -> None:
 def recorder_kills(tmp: Path, kills: int = 20) -> None:
     from pneuservo_ros.bagread import open_bag, read_topics
     domain = _next_domain()
-    plant = _spawn('plant', domain, 'mode:=realtime', 'rate:=500.0', 'watchdog_timeout:=100.0')
+    plant = _spawn('plant', domain, 'mode:=realtime', 'rate:=500.0', 'watchdog_timeout:=50.0')
     rng = random.Random(3)
     losses, readable = [], 0
     try:

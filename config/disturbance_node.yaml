@@ -7,3 +7,4 @@
     rate: 1000.0
     lead: 20
     duration: 0.0
+    start_on: now

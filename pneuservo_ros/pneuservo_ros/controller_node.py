@@ -116,9 +116,11 @@ class ControllerNode(Node):
         self._y_wall = time.monotonic()
         if self.mode == 'lockstep':
             k = period_index(msg.header.stamp, self.period_ns)
-            if k > self._last_k:
+            if k > self._last_k and (not self._pending or k > self._pending[-1][0]):
                 self._pending.append((k, y, msg.header.stamp))
                 self._drain()
+            elif k > self._last_k:
+                pass            # a re-sent state that is already waiting for its setpoint
             elif k == self._last_k and self._last_cmd is not None:
                 # the plant sent this state again (our command was lost): the same command again
                 self.counts['commands_resent'] += 1

@@ -58,6 +58,9 @@ class SignalNode(Node):
             ParamSpec('rate', 1000.0, 'sample rate, Hz (lockstep: the plant rate)', 1.0, 10000.0, read_only=True),
             ParamSpec('lead', 20, 'lockstep: samples published ahead of /clock', 1, 100000, read_only=True),
             ParamSpec('duration', 0.0, 'last sample time, s (0: no end)', 0.0, 1e6, read_only=True),
+            ParamSpec('start_on', 'now', 'realtime: t = 0 at start-up (now) or at the first plant state '
+                      '(joint_state), so the profile lines up with the run', choices=('now', 'joint_state'),
+                      read_only=True),
         ]
         if kind == 'setpoint':
             specs.append(ParamSpec('stroke_limit', 0.025, 'profiles reaching beyond +/- this are refused, m',
@@ -83,6 +86,10 @@ class SignalNode(Node):
                                      QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE))
         else:
             self._t0 = None
+            self._armed = self.p['start_on'] == 'now'
+            if not self._armed:
+                self.create_subscription(JointState, 'joint_state', self._on_plant_state,
+                                         QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE))
             self.create_timer(self.dt, self._on_timer)
 
     # -- parameters ---------------------------------------------------------------------------
@@ -123,7 +130,12 @@ class SignalNode(Node):
             self.next_k += 1
         self.diag.publish(stamp=msg.clock, fill=lambda: {'published': self.published, 'next_period': self.next_k})
 
+    def _on_plant_state(self, _: JointState) -> None:
+        self._armed = True
+
     def _on_timer(self) -> None:
+        if not self._armed:
+            return                                   # the plant has not started yet
         now = self.get_clock().now().nanoseconds
         if self._t0 is None:
             self._t0 = now

@@ -69,9 +69,10 @@ def node_parameters(sc: Scenario, run: RunSpec, run_dir: Path) -> dict[str, Any]
             'stroke_limit': params.half_stroke}},
         '/**/setpoint': {'ros__parameters': {
             **common, **mode, 'profile': json.dumps(dict(sc.setpoint)), 'duration': sc.duration,
-            'stroke_limit': params.half_stroke}},
+            'stroke_limit': params.half_stroke, 'start_on': 'now' if lock else 'joint_state'}},
         '/**/disturbance': {'ros__parameters': {
-            **common, **mode, 'profile': json.dumps(dict(sc.disturbance)), 'duration': sc.duration}},
+            **common, **mode, 'profile': json.dumps(dict(sc.disturbance)), 'duration': sc.duration,
+            'start_on': 'now' if lock else 'joint_state'}},
         '/**/recorder': {'ros__parameters': {
             **common, 'output': str(run_dir / 'bag'), 'status_file': str(run_dir / 'recorder_status.json'),
             'topics': [f'{NAMESPACE}/{t}' for t in ('joint_state', 'setpoint', 'valve_command', 'load_force',
