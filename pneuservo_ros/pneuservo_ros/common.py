@@ -228,7 +228,7 @@ def run_node(factory: Callable[[], Node], args: list[str] | None = None,
         executor = make_executor()
         executor.add_node(node)
         if loop is None:
-            while True:
+            while node.context.ok():       # SIGINT shuts the context down
                 executor.spin_once(timeout_sec=0.1)
         else:
             loop(node, executor)

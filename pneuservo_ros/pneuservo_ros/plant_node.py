@@ -295,12 +295,15 @@ def _ready_to_start(node: PlantNode) -> bool:
 def _loop(node: PlantNode, executor: SingleThreadedExecutor) -> None:
     if node.mode == 'lockstep':
         while not _ready_to_start(node):
+            if not node.context.ok():
+                return
             executor.spin_once(timeout_sec=0.02)
         node.start()
-        while True:
+        while node.context.ok():           # SIGINT shuts the context down
             executor.spin_once(timeout_sec=0.05)
             node.check_lockstep_wait()
             node.diag.publish()
+        return
     # realtime: handle messages in spin_once until SPIN_MARGIN before the deadline (a callback
     # then cannot run into it), busy-wait the rest, tick. The collector is frozen and paused so a
     # collection cannot land on a deadline; it runs when the node stops.
@@ -311,7 +314,7 @@ def _loop(node: PlantNode, executor: SingleThreadedExecutor) -> None:
     node.start()
     period = node.dt
     nxt = time.monotonic() + period
-    while True:
+    while node.context.ok():               # SIGINT shuts the context down
         remaining = nxt - time.monotonic()
         if remaining > SPIN_MARGIN:
             executor.spin_once(timeout_sec=remaining - SPIN_MARGIN)
