@@ -27,7 +27,8 @@ def test_sil_children_run_with_localhost_discovery(tmp_path, domain_id):
                 cmd = open(f'/proc/{pid}/cmdline', 'rb').read().decode(errors='replace')
             except OSError:
                 continue
-            if pid not in seen and 'lib/pneuservo_ros/' in cmd:     # a node (not e.g. ldconfig)
+            # the nodes (not e.g. ldconfig, nor a re-exec of sil itself, which creates no participant)
+            if pid not in seen and 'lib/pneuservo_ros/' in cmd and 'lib/pneuservo_ros/sil' not in cmd:
                 seen.add(pid)
                 check_environment(pid, f'sil child {pid}: {cmd[:80]!r}', timeout=2.0)
         time.sleep(0.05)
