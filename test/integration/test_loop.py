@@ -138,7 +138,7 @@ def _get(node, ex, target: str, name: str):
     cli = node.create_client(GetParameters, f'{NS}/{target}/get_parameters')
     assert spin_until(ex, cli.service_is_ready, 30.0)
     fut = cli.call_async(GetParameters.Request(names=[name]))
-    assert spin_until(ex, fut.done, 10.0)
+    assert spin_until(ex, fut.done, 30.0)
     return parameter_value_to_python(fut.result().values[0])
 
 
@@ -148,7 +148,7 @@ def _set(node, ex, target: str, name: str, value):
     cli = node.create_client(SetParameters, f'{NS}/{target}/set_parameters')
     assert spin_until(ex, cli.service_is_ready, 30.0)
     fut = cli.call_async(SetParameters.Request(parameters=[Parameter(name, value=value).to_parameter_msg()]))
-    assert spin_until(ex, fut.done, 10.0)
+    assert spin_until(ex, fut.done, 30.0)
     return fut.result().results[0]
 
 

@@ -11,7 +11,10 @@ import numpy as np
 import pytest
 
 NS = '/pneuservo'
-SHARED_BAGS = Path(__file__).resolve().parents[4] / 'shared' / 'data' / 'bags'
+_REPO = Path(__file__).resolve().parents[3]
+# ../shared next to the checkout (the workspace layout), else the machine's /work/shared
+SHARED_BAGS = next((p for p in (_REPO.parent / 'shared' / 'data' / 'bags', Path('/work/shared/data/bags'))
+                    if p.is_dir()), _REPO.parent / 'shared' / 'data' / 'bags')
 
 
 def _ser(msgtype: str, **kw) -> bytes:
