@@ -104,7 +104,9 @@ def loss_and_delay(tmp: Path) -> None:
     results = {}
     for drop, delay in ((0.0, 0), (0.1, 0), (0.3, 0), (0.0, 5), (0.3, 5)):
         relay = {'relay': {'drop_fraction': drop, 'delay': delay, 'seed': 2}} if (drop or delay) else {}
-        proc, out = _sil({**base, 'mode': 'realtime', 'duration': 2.0, 'watchdog_timeout': 0.1, **relay}, tmp,
+        # 200 Hz: at 1 kHz the real-time loop starves on a 2-core machine even without loss
+        proc, out = _sil({**base, 'mode': 'realtime', 'rate': 200.0, 'duration': 2.0, 'watchdog_timeout': 0.1,
+                          **relay}, tmp,
                          f'rt{drop}_{delay}')
         if proc.returncode != 0:
             results[(drop, delay)] = f'FAILED: {proc.stderr[-200:]}'
@@ -112,9 +114,10 @@ def loss_and_delay(tmp: Path) -> None:
         m = json.loads((out / 'a' / 'metrics.json').read_text())['metrics']
         s = m['steps'][0] if m['steps'] else {}
         results[(drop, delay)] = (f'IAE {1e3 * m["iae"]:.2f} mm·s, OS {s.get("overshoot_pct", math.nan):.2f} %, '
-                                  f't_r {s.get("rise_time_s") or math.nan:.3f} s')
+                                  f't_r {s.get("rise_time_s") or math.nan:.3f} s, '
+                                  f't_s {s.get("settling_time_s") or math.nan:.3f} s')
     for (drop, delay), text in results.items():
-        row(f'real time, {drop:.0%} dropped, delay {delay} periods', 1, f'kept running; {text}')
+        row(f'real time 200 Hz, {drop:.0%} dropped, delay {delay} periods', 1, f'kept running; {text}')
 
 
 # -- 2./3. parameters and setpoints ---------------------------------------------------------------
