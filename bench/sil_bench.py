@@ -41,7 +41,8 @@ def _stop(p: subprocess.Popen) -> None:
 def pingpong_role(role: str, n: int) -> None:
     """One side of the ping-pong (run as a child process)."""
     import rclpy
-    from pneuservo_ros.common import FEEDBACK_QOS, SIGNAL_QOS, make_executor
+    from pneuservo_ros.common import SIGNAL_QOS, input_qos, make_executor
+    feedback_qos = input_qos('lockstep', 1)         # what the controller subscribes with in lockstep
     from rclpy.node import Node
     from sensor_msgs.msg import JointState
     rclpy.init()
@@ -51,7 +52,7 @@ def pingpong_role(role: str, n: int) -> None:
     if role == 'pong':               # like the controller: answer every state
         pub = node.create_publisher(JointState, 'b', SIGNAL_QOS)
         node.create_subscription(JointState, 'a', lambda m: pub.publish(JointState(name=['valve'], effort=[1.0])),
-                                 FEEDBACK_QOS)
+                                 feedback_qos)
         try:
             while True:
                 ex.spin_once(timeout_sec=0.1)
@@ -70,7 +71,7 @@ def pingpong_role(role: str, n: int) -> None:
             state['t0'] = time.perf_counter()
         pub.publish(JointState(name=['piston'], position=[0.0], velocity=[0.0], effort=[0.0]))
 
-    node.create_subscription(JointState, 'b', on_reply, FEEDBACK_QOS)
+    node.create_subscription(JointState, 'b', on_reply, feedback_qos)
     while node.count_subscribers('a') < 1 or node.count_publishers('b') < 1:
         ex.spin_once(timeout_sec=0.02)
     end = time.monotonic() + 1.0

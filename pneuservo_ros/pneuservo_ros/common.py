@@ -20,8 +20,9 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-__all__ = ['SIGNAL_QOS', 'LATEST_QOS', 'FEEDBACK_QOS', 'input_qos', 'CLOCK_QOS', 'ParamSpec', 'declare_params', 'Diagnostics',
-           'period_index', 'stamp_of', 'run_node', 'mapping_param', 'write_status', 'message_class', 'MODES']
+__all__ = ['SIGNAL_QOS', 'LATEST_QOS', 'input_qos', 'CLOCK_QOS', 'ParamSpec', 'declare_params', 'Diagnostics',
+           'period_index', 'stamp_of', 'run_node', 'make_executor', 'mapping_param', 'write_status',
+           'message_class', 'MODES']
 
 MODES = ('lockstep', 'realtime')
 
@@ -33,11 +34,6 @@ SIGNAL_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=SIGNAL_DEPTH, rel
 # Readers that only need the newest sample (controller feedback, plant inputs).
 LATEST_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100, reliability=ReliabilityPolicy.RELIABLE,
                         durability=DurabilityPolicy.VOLATILE)
-# Controller feedback: the newest state, also for a controller that (re)starts mid-run.
-FEEDBACK_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
-
-
 def input_qos(mode: str, depth: int) -> QoSProfile:
     """QoS of a node's input subscriptions.
 
