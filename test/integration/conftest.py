@@ -52,7 +52,6 @@ class DdsCapture:
     def __init__(self, folder) -> None:
         import shutil
         import subprocess
-        import time
         from pathlib import Path
         if shutil.which('tcpdump') is None:
             # the test set-up installs it from Debian's packages when missing
@@ -70,13 +69,12 @@ class DdsCapture:
             self.files[iface] = (f, log)
             self.procs[iface] = subprocess.Popen(['tcpdump', '-i', iface, '-n', '-U', '-w', str(f), self.FILTER],
                                                  stdout=subprocess.DEVNULL, stderr=open(log, 'wb'))
-        deadline = time.monotonic() + 20
+        from .procs import wait_until
         for iface, p in self.procs.items():
-            while 'listening on' not in self.files[iface][1].read_text(errors='replace'):
-                if p.poll() is not None or time.monotonic() > deadline:
-                    self.error = f'tcpdump on {iface} did not start: {self.files[iface][1].read_text()}'
-                    break
-                time.sleep(0.05)
+            log = self.files[iface][1]
+            if not wait_until(lambda: 'listening on' in log.read_text(errors='replace') or p.poll() is not None,
+                              20.0) or p.poll() is not None:
+                self.error = f'tcpdump on {iface} did not start: {log.read_text()}'
         if not ifaces:
             self.error = 'no non-loopback interface to capture on'
 

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import os
 import subprocess
+import threading
 import time
 from pathlib import Path
 
@@ -71,14 +72,28 @@ def process_environment(pid: int) -> dict[str, str] | None:
     return dict(kv.split('=', 1) for kv in raw.decode(errors='replace').split('\0') if '=' in kv)
 
 
+def wait_until(predicate, timeout: float, interval: float = 0.02) -> bool:
+    """Poll ``predicate()`` every ``interval`` s until it holds or ``timeout`` s pass (for
+    conditions outside ROS: files, processes); returns whether it held."""
+    deadline = time.monotonic() + timeout
+    pause = threading.Event()
+    while not predicate():
+        if time.monotonic() >= deadline:
+            return bool(predicate())
+        pause.wait(interval)
+    return True
+
+
 def check_environment(pid: int, what: str, timeout: float = 5.0) -> None:
     """Record ``pid`` as checked, or as a violation if its environment (once env.sh has exec'd into
     the node) lacks ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST."""
-    deadline = time.monotonic() + timeout
-    env = process_environment(pid)
-    while env is not None and '_ROS_WHEELS_BOOTSTRAP_COMPLETE' not in env and time.monotonic() < deadline:
-        time.sleep(0.01)                     # still the shell of env.sh, not yet the node
-        env = process_environment(pid)
+    seen: list[dict[str, str] | None] = [None]
+
+    def exec_done() -> bool:               # gone, or the node's environment (not mid-exec: empty)
+        seen[0] = process_environment(pid)
+        return seen[0] is None or '_ROS_WHEELS_BOOTSTRAP_COMPLETE' in seen[0]
+    wait_until(exec_done, timeout, 0.01)
+    env = seen[0]
     if env is None:
         return
     ENV_CHECKED.append(pid)

@@ -46,10 +46,12 @@ def test_controller_killed_watchdog_neutral_then_bumpless_restart(spawn, probe, 
                       and recorded('valve_command') > 100, 60.0), (ctl.output(), plant.output(), rec.output())
     os.killpg(ctl.proc.pid, signal.SIGKILL)
     ctl.proc.wait(10)
-    n_err = len(errors)
-    assert spin_until(ex, lambda: len(errors) > n_err, 5.0), plant.output()
     t_last_cmd = max(t for t, _ in cmds)
-    t_trip, msg = errors[-1]
+    # the trip the kill caused: the first ERROR stamped after the last command (the plant also
+    # tripped at start-up, before the controller ran, and that report may arrive late)
+    after = lambda: [e for e in errors if e[0] > t_last_cmd]   # noqa: E731
+    assert spin_until(ex, lambda: bool(after()), 5.0), plant.output()
+    t_trip, msg = after()[0]
     assert 'valve neutral' in msg
     # the plant's own measure: the command it last received was this old when the valve went to
     # neutral, at most the timeout plus two control periods
@@ -86,3 +88,55 @@ def test_controller_killed_watchdog_neutral_then_bumpless_restart(spawn, probe, 
     t_cmd = np.sort(sig[f'{NS}/valve_command']['stamp'])
     gap = np.diff(t_cmd)
     assert gap.max() > 0.5 and t_cmd[np.argmax(gap)] == pytest.approx(t_last_cmd, abs=1e-6)   # the absence
+
+
+def test_lockstep_lost_commands_are_re_requested_never_skipped(tmp_path, domain_id):
+    from pneuservo_design.scenario import load_scenario, run_offline
+    from pneuservo_ros.bag_metrics import read_run
+    sc = tmp_path / 'lossy.yaml'
+    sc.write_text(yaml.safe_dump({
+        'name': 'lossy', 'controller': 'small', 'mode': 'lockstep', 'duration': 0.3, 'watchdog_timeout': 0.01,
+        'setpoint': {'type': 'step', 'time': 0.05, 'value': 0.01},
+        'disturbance': {'type': 'step', 'time': 0.2, 'value': 30.0},
+        'relay': {'drop_fraction': 0.2, 'seed': 5}, 'runs': [{'name': 'a'}]}))
+    proc = _sil(sc, tmp_path / 'o', domain_id)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    status = json.loads((tmp_path / 'o' / 'a' / 'plant_status.json').read_text())
+    assert status['steps'] == 300
+    assert status['counts']['states_resent'] > 20 and status['counts']['lockstep_waits_reported'] > 20
+    # nothing skipped: the trajectory equals the loss-free offline loop
+    ref = run_offline(load_scenario(sc))
+    sig = read_run(tmp_path / 'o' / 'a' / 'bag')
+    t, y = sig.t['joint_state'], sig.values['joint_state']['position']
+    keep = np.concatenate([[True], np.diff(t) > 0])            # re-sent states appear twice
+    assert np.array_equal(y[keep][:ref.t.size], ref.measured)
+
+
+def test_recorder_killed_at_random_moments_keeps_everything_flushed(spawn, probe, tmp_path):
+    from pneuservo_ros.bagread import open_bag, read_topics
+    node, ex = probe
+    plant = spawn(exe('plant'), *ros_args('mode:=realtime', 'rate:=500.0', 'watchdog_timeout:=10.0'))
+    rng = random.Random(11)
+    for i in range(5):
+        status = tmp_path / f'rec{i}.json'
+        rec = spawn(exe('recorder'), *ros_args(f'output:={tmp_path / f"bag{i}"}', 'flush_interval:=0.2',
+                                               f'status_file:={status}', f'topics:=["{NS}/joint_state"]'))
+
+        def flushed() -> int:
+            try:
+                return json.loads(status.read_text())['counts'].get(f'{NS}/joint_state', 0)
+            except (OSError, ValueError, KeyError):
+                return 0
+        assert spin_until(ex, lambda: flushed() > 0, 60.0), rec.output()
+        end = time.monotonic() + rng.uniform(0.3, 1.5)
+        while time.monotonic() < end:                          # a random moment, spinning meanwhile
+            ex.spin_once(timeout_sec=0.02)
+        at_last_flush = flushed()
+        os.killpg(rec.proc.pid, signal.SIGKILL)
+        rec.proc.wait(10)
+        sig, _ = read_topics(open_bag(tmp_path / f'bag{i}'), [f'{NS}/joint_state'])
+        n = sig[f'{NS}/joint_state']['log_time'].size
+        assert n >= at_last_flush, (i, n, at_last_flush)      # lost at most the unflushed tail
+        assert np.all(np.diff(sig[f'{NS}/joint_state']['stamp']) > 0)
+    assert plant.stop() == 0
+    assert Path(tmp_path / 'bag0').is_dir()

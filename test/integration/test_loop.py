@@ -63,16 +63,22 @@ def test_lockstep_samples_equal_the_offline_closed_loop(sil_run):
     ref = run_offline(sc, sc.run('a'))
     sig = read_run(out / 'a' / 'bag', NS)
     n = ref.t.size
-    js = sig.values['joint_state']
+
+    def once(topic: str, field: str) -> np.ndarray:
+        """One sample per period: a state the plant re-sent while it waited (and the controller's
+        repeated answer to it) appears twice in the bag with the same stamp."""
+        t = sig.t[topic]
+        first = np.concatenate([[True], np.diff(t) > 0])
+        return (t if field == 't' else sig.values[topic][field])[first][:n]
     pairs = {
-        'time': (sig.t['joint_state'][:n], ref.t),
-        'measured position': (js['position'][:n], ref.measured),
-        'velocity': (js['velocity'][:n], ref.velocity),
-        'pressure a': (sig.values['chamber_a/pressure']['pressure'][:n], ref.pressure_a),
-        'pressure b': (sig.values['chamber_b/pressure']['pressure'][:n], ref.pressure_b),
-        'command': (sig.values['valve_command']['u'][:n], ref.u),
-        'load force': (sig.values['load_force']['force'][:n], ref.load_force),
-        'setpoint': (sig.values['setpoint']['position'][:n], ref.setpoint),
+        'time': (once('joint_state', 't'), ref.t),
+        'measured position': (once('joint_state', 'position'), ref.measured),
+        'velocity': (once('joint_state', 'velocity'), ref.velocity),
+        'pressure a': (once('chamber_a/pressure', 'pressure'), ref.pressure_a),
+        'pressure b': (once('chamber_b/pressure', 'pressure'), ref.pressure_b),
+        'command': (once('valve_command', 'u'), ref.u),
+        'load force': (once('load_force', 'force'), ref.load_force),
+        'setpoint': (once('setpoint', 'position'), ref.setpoint),
     }
     for name, (ros, off) in pairs.items():
         scale = max(1.0, float(np.max(np.abs(off))))
@@ -90,10 +96,14 @@ def test_recorder_holds_every_published_message(sil_run):
     assert meta['version'] == 9 and meta['storage_identifier'] == 'mcap'
     counts = {t['topic_metadata']['name']: t['message_count'] for t in meta['topics_with_message_count']}
     n = plant['steps']
-    for topic in ('joint_state', 'chamber_a/pressure', 'chamber_b/pressure'):
+    resent = plant['counts']['states_resent']      # states sent again while the plant waited
+    assert counts[f'{NS}/joint_state'] == plant['published']['joint_state'] == n + 1 + resent
+    for topic in ('chamber_a/pressure', 'chamber_b/pressure'):
         assert counts[f'{NS}/{topic}'] == plant['published'][topic] == n + 1
-    # controller answers every state (n + 1), setpoint/disturbance publish t_0 .. t_n
-    for topic in ('valve_command', 'setpoint', 'load_force'):
+    # the controller answers every state (n + 1, plus at most one repeat per re-sent state);
+    # setpoint and disturbance publish t_0 .. t_n
+    assert n + 1 <= counts[f'{NS}/valve_command'] <= n + 1 + resent
+    for topic in ('setpoint', 'load_force'):
         assert counts[f'{NS}/{topic}'] == n + 1, topic
     assert counts['/clock'] == n + 1
     qos = [t['topic_metadata']['offered_qos_profiles'] for t in meta['topics_with_message_count']]
@@ -341,7 +351,8 @@ def test_recorder_bag_bulk_decoding_equals_mcap_ros2_sample_by_sample(sil_run):
     bag = open_bag(out / 'a' / 'bag')
     topics = [f'{NS}/{t}' for t in ('joint_state', 'valve_command', 'load_force', 'chamber_a/pressure')]
     sig, stats = read_topics(bag, topics)
-    assert stats == {'bulk': 4 * 601, 'per_message': 0}
+    assert stats == {'bulk': sum(bag.topics[t].count for t in topics), 'per_message': 0}
+    assert all(bag.topics[t].count >= 601 for t in topics)
     ref: dict[str, list] = {t: [] for t in topics}
     with open(bag.files[0], 'rb') as fh:
         for _, channel, message, msg in make_reader(fh, decoder_factories=[DecoderFactory()]).iter_decoded_messages(

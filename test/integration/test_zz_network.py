@@ -31,7 +31,10 @@ def test_sil_children_run_with_localhost_discovery(tmp_path, domain_id):
             if pid not in seen and 'lib/pneuservo_ros/' in cmd and 'lib/pneuservo_ros/sil' not in cmd:
                 seen.add(pid)
                 check_environment(pid, f'sil child {pid}: {cmd[:80]!r}', timeout=2.0)
-        time.sleep(0.05)
+        try:
+            proc.wait(0.05)                            # bounded: returns as soon as sil exits
+        except subprocess.TimeoutExpired:
+            pass
     out = proc.communicate(timeout=60)[0].decode()
     assert proc.returncode == 0, out
     assert len(seen) >= 5, seen                        # recorder, controller, setpoint, disturbance, plant
