@@ -41,27 +41,23 @@ def _stop(p: subprocess.Popen) -> None:
 def pingpong_role(role: str, n: int) -> None:
     """One side of the ping-pong (run as a child process)."""
     import rclpy
-    from pneuservo_ros.common import SIGNAL_QOS, input_qos, make_executor
+    from pneuservo_ros.common import SIGNAL_QOS, input_qos, make_executor, run_node
     feedback_qos = input_qos('lockstep', 1)         # what the controller subscribes with in lockstep
     from rclpy.node import Node
     from sensor_msgs.msg import JointState
+    if role == 'pong':               # like the controller: answer every state, until SIGINT
+        def pong() -> Node:
+            node = Node('pong')
+            pub = node.create_publisher(JointState, 'b', SIGNAL_QOS)
+            node.create_subscription(JointState, 'a', lambda m: pub.publish(
+                JointState(name=['valve'], effort=[1.0])), feedback_qos)
+            return node
+        run_node(pong)
+        return
     rclpy.init()
     node = Node(role)
     ex = make_executor()
     ex.add_node(node)
-    if role == 'pong':               # like the controller: answer every state
-        pub = node.create_publisher(JointState, 'b', SIGNAL_QOS)
-        node.create_subscription(JointState, 'a', lambda m: pub.publish(JointState(name=['valve'], effort=[1.0])),
-                                 feedback_qos)
-        try:
-            while True:
-                ex.spin_once(timeout_sec=0.1)
-        except KeyboardInterrupt:
-            pass
-        finally:
-            node.destroy_node()
-            rclpy.try_shutdown()
-        return
     pub = node.create_publisher(JointState, 'a', SIGNAL_QOS)
     state = {'k': 0, 't0': 0.0}
 

@@ -21,7 +21,7 @@ from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 __all__ = ['SIGNAL_QOS', 'LATEST_QOS', 'input_qos', 'CLOCK_QOS', 'ParamSpec', 'declare_params', 'Diagnostics',
-           'period_index', 'stamp_of', 'run_node', 'make_executor', 'mapping_param', 'write_status',
+           'period_index', 'stamp_of', 'run_node', 'running', 'make_executor', 'mapping_param', 'write_status',
            'message_class', 'MODES']
 
 MODES = ('lockstep', 'realtime')
@@ -209,14 +209,45 @@ def make_executor() -> Executor:
     return EventsExecutor()
 
 
+class _StopRequest:
+    """SIGINT/SIGTERM, seen by the spin loops between two ``spin_once`` calls.
+
+    rclpy's own handlers shut the context down from inside the signal, which with rclpy 7.1.6's
+    EventsExecutor races the wait in ``spin_once``: measured here, about 1 stop in 25 raised
+    ``RuntimeError: Unable to convert call argument '0' to Python object`` out of ``spin_once``,
+    and one SIGINT in ten runs was lost altogether (the node ran on). So the nodes install a
+    Python handler that only sets a flag; the loop ends within one ``spin_once`` timeout and
+    the node is destroyed and the context shut down in order. A second signal raises
+    ``KeyboardInterrupt`` at once, for a node stuck in a callback.
+    """
+
+    requested = 0
+
+    @classmethod
+    def handle(cls, signum: int, frame: object) -> None:
+        cls.requested += 1
+        if cls.requested > 1:
+            raise KeyboardInterrupt
+
+
+def running(node: Node) -> bool:
+    """True until the node is asked to stop (SIGINT/SIGTERM) or its context is shut down."""
+    return not _StopRequest.requested and node.context.ok()
+
+
 def run_node(factory: Callable[[], Node], args: list[str] | None = None,
              loop: Callable[[Node, SingleThreadedExecutor], None] | None = None) -> int:
     """``main()`` of every node, as in the Jazzy demos: init, build, spin, clean shutdown.
 
-    ``loop`` replaces ``executor.spin()`` for nodes that pace themselves. A node that cannot start
-    (bad parameter, bad file) logs the reason and returns exit code 2.
+    ``loop`` replaces ``executor.spin()`` for nodes that pace themselves; it runs while
+    :func:`running`. A node that cannot start (bad parameter, bad file) logs the reason and
+    returns exit code 2.
     """
-    rclpy.init(args=args)
+    import signal
+    from rclpy.signals import SignalHandlerOptions
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, _StopRequest.handle)
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     node = None
     code = 0
     try:
@@ -224,7 +255,7 @@ def run_node(factory: Callable[[], Node], args: list[str] | None = None,
         executor = make_executor()
         executor.add_node(node)
         if loop is None:
-            while node.context.ok():       # SIGINT shuts the context down
+            while running(node):
                 executor.spin_once(timeout_sec=0.1)
         else:
             loop(node, executor)

@@ -35,7 +35,8 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import FluidPressure, JointState
 
 from .common import (CLOCK_QOS, LATEST_QOS, MODES, SIGNAL_DEPTH, SIGNAL_QOS, Diagnostics, ParamSpec,
-                     declare_params, input_qos, mapping_param, period_index, run_node, stamp_of, write_status)
+                     declare_params, input_qos, mapping_param, period_index, run_node, running, stamp_of,
+                     write_status)
 
 __all__ = ['PlantNode', 'main']
 
@@ -295,11 +296,11 @@ def _ready_to_start(node: PlantNode) -> bool:
 def _loop(node: PlantNode, executor: SingleThreadedExecutor) -> None:
     if node.mode == 'lockstep':
         while not _ready_to_start(node):
-            if not node.context.ok():
+            if not running(node):
                 return
             executor.spin_once(timeout_sec=0.02)
         node.start()
-        while node.context.ok():           # SIGINT shuts the context down
+        while running(node):
             executor.spin_once(timeout_sec=0.05)
             node.check_lockstep_wait()
             node.diag.publish()
@@ -314,7 +315,7 @@ def _loop(node: PlantNode, executor: SingleThreadedExecutor) -> None:
     node.start()
     period = node.dt
     nxt = time.monotonic() + period
-    while node.context.ok():               # SIGINT shuts the context down
+    while running(node):
         remaining = nxt - time.monotonic()
         if remaining > SPIN_MARGIN:
             executor.spin_once(timeout_sec=remaining - SPIN_MARGIN)

@@ -122,11 +122,11 @@ class Child:
         return code
 
 
-def stop_group(proc: subprocess.Popen, grace: float = 10.0) -> int:
-    """Stop a child started with ``start_new_session=True``: SIGINT to its process group, SIGKILL
-    after ``grace`` s if it is still running; returns the exit code."""
+def stop_group(proc: subprocess.Popen, grace: float = 10.0, sig: int = signal.SIGINT) -> int:
+    """Stop a child started with ``start_new_session=True``: ``sig`` (SIGINT) to its process group,
+    SIGKILL after ``grace`` s if it is still running; returns the exit code."""
     if proc.poll() is None:
-        os.killpg(proc.pid, signal.SIGINT)
+        os.killpg(proc.pid, sig)
         try:
             proc.wait(grace)
         except subprocess.TimeoutExpired:

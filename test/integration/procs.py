@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import os
+import signal
 import subprocess
 import threading
 import time
@@ -46,10 +47,10 @@ class NodeProcess:
                                      start_new_session=True)
         check_environment(self.proc.pid, argv[0])
 
-    def stop(self, grace: float = 10.0) -> int:
-        """SIGINT, wait up to ``grace`` s, then SIGKILL the group; returns the exit code."""
+    def stop(self, grace: float = 10.0, sig: int = signal.SIGINT) -> int:
+        """``sig`` (SIGINT), wait up to ``grace`` s, then SIGKILL the group; returns the exit code."""
         from pneuservo_ros.sil import stop_group
-        code = stop_group(self.proc, grace)
+        code = stop_group(self.proc, grace, sig)
         self._fh.close()
         return code
 

@@ -42,8 +42,11 @@ def test_controller_killed_watchdog_neutral_then_bumpless_restart(spawn, probe, 
             return json.loads(rec_status.read_text())['counts'].get(f'{NS}/{topic}', 0)
         except (OSError, ValueError, KeyError):
             return 0
-    assert spin_until(ex, lambda: len(cmds) > 200 and states and abs(states[-1].position[0] - 0.008) < 5e-4
-                      and recorded('valve_command') > 100, 60.0), (ctl.output(), plant.output(), rec.output())
+    # kill once the loop has settled at the setpoint (the last 0.2 s within 0.5 mm), not while the
+    # piston passes it: the plant holds the last command for the watchdog timeout
+    settled = lambda: len(states) > 40 and all(abs(s.position[0] - 0.008) < 5e-4 for s in states[-40:])  # noqa: E731
+    assert spin_until(ex, lambda: len(cmds) > 200 and settled() and recorded('valve_command') > 100, 60.0), (
+        ctl.output(), plant.output(), rec.output())
     os.killpg(ctl.proc.pid, signal.SIGKILL)
     ctl.proc.wait(10)
     t_last_cmd = max(t for t, _ in cmds)
@@ -65,13 +68,18 @@ def test_controller_killed_watchdog_neutral_then_bumpless_restart(spawn, probe, 
         ex.spin_once(timeout_sec=0.02)
     assert max(abs(s.position[0]) for s in states) <= 0.025
     # restart: bumpless, the first command is ~0 V and the loop holds the setpoint again
-    n_cmd = len(cmds)
+    n_cmd, n_state = len(cmds), len(states)
     y_before = states[-1].position[0]
     ctl2 = spawn(exe('controller'), *ros_args(*args))
     assert spin_until(ex, lambda: len(cmds) > n_cmd + 200, 60.0), ctl2.output()
     first = cmds[n_cmd][1]
     assert abs(first) < 0.05, first
-    assert abs(states[-1].position[0] - 0.008) < 1e-3 and abs(states[-1].position[0] - y_before) < 2e-3
+    # no kick: from where the neutral valve left it, the piston goes back to the setpoint without
+    # leaving the band between the two by more than 1 mm
+    assert spin_until(ex, lambda: settled() and len(states) > n_state + 40, 30.0), states[-1].position[0]
+    lo, hi = min(y_before, 0.008) - 1e-3, max(y_before, 0.008) + 1e-3
+    path = [s.position[0] for s in states[n_state:]]
+    assert lo <= min(path) and max(path) <= hi, (y_before, min(path), max(path))
     for p in (ctl2, sp, plant, rec):
         assert p.stop() == 0, p.output()
     # the bag holds it: the gap in the commands and the plant's ERROR diagnostic
@@ -87,7 +95,10 @@ def test_controller_killed_watchdog_neutral_then_bumpless_restart(spawn, probe, 
     sig, _ = read_topics(open_bag(tmp_path / 'bag'), [f'{NS}/valve_command'])
     t_cmd = np.sort(sig[f'{NS}/valve_command']['stamp'])
     gap = np.diff(t_cmd)
-    assert gap.max() > 0.5 and t_cmd[np.argmax(gap)] == pytest.approx(t_last_cmd, abs=1e-6)   # the absence
+    # the absence starts at the last command: the probe's last one, or one period or two later when
+    # the killed writer's final samples reached the recorder but not the probe
+    t_gap = t_cmd[np.argmax(gap)]
+    assert gap.max() > 0.5 and t_last_cmd - 1e-6 <= t_gap <= t_last_cmd + 2 / rate + 1e-6, (t_gap, t_last_cmd)
 
 
 def test_lockstep_lost_commands_are_re_requested_never_skipped(tmp_path, domain_id):

@@ -137,7 +137,8 @@ def test_every_node_starts_and_stops_cleanly(spawn, probe, tmp_path):
     assert spin_until(ex, lambda: want <= seen, 60.0), (seen, {n: p.output() for n, p in procs.items()})
     for name, p in procs.items():
         assert p.proc.poll() is None, (name, p.output())
-        assert p.stop() == 0, (name, p.output())
+        # SIGINT (Ctrl-C) for most, SIGTERM (what systemd and docker send) for the setpoint node
+        assert p.stop(sig=signal.SIGTERM if name == 'setpoint' else signal.SIGINT) == 0, (name, p.output())
         assert 'Traceback' not in p.output(), (name, p.output())
     assert (tmp_path / 'bag' / 'metadata.yaml').is_file()       # SIGINT closed the bag
 
