@@ -16,6 +16,9 @@ export PNEUSERVO_ROOT="$_ps_root"
 export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
 export ROS_DOMAIN_ID="${ROS_DOMAIN_ID:-${PNEUSERVO_DOMAIN_ID:-42}}"
 export RMW_IMPLEMENTATION=rmw_fastrtps_cpp
+# discovery timing only (see the file); Fast DDS 2.x reads the first name, 3.x the second
+export FASTRTPS_DEFAULT_PROFILES_FILE="$_ps_root/config/fastdds.xml"
+export FASTDDS_DEFAULT_PROFILES_FILE="$_ps_root/config/fastdds.xml"
 export ROS_HOME="$_ps_root/build/ros_home"
 export ROS_LOG_DIR="$_ps_root/build/ros_log"
 export NUMBA_CACHE_DIR="$_ps_root/build/numba_cache"

@@ -36,6 +36,7 @@ ROOT = Path(__file__).resolve().parents[1]
 NS = '/pneuservo'
 ROWS: list[tuple[str, int, str]] = []
 _domain = random.SystemRandom().randrange(150, 200)
+REPEATS = 3                # real-time runs per loss/delay case
 
 
 def _next_domain() -> int:
@@ -101,23 +102,38 @@ def loss_and_delay(tmp: Path) -> None:
         row(f'lockstep, {drop:.0%} of commands dropped', 1,
             f'{st["counts"]["states_resent"]} losses detected and reported, state re-sent each time, '
             f'{st["steps"]} steps, none skipped, max deviation from the loss-free loop {dev:.1e} m')
-    results = {}
+    # real time: each case REPEATS times (wall-clock runs on a shared 2-core machine vary), median
+    # [min-max]; 200 Hz, since at 1 kHz the loop starves here even without loss
     for drop, delay in ((0.0, 0), (0.1, 0), (0.3, 0), (0.0, 5), (0.3, 5)):
         relay = {'relay': {'drop_fraction': drop, 'delay': delay, 'seed': 2}} if (drop or delay) else {}
-        # 200 Hz: at 1 kHz the real-time loop starves on a 2-core machine even without loss
-        proc, out = _sil({**base, 'mode': 'realtime', 'rate': 200.0, 'duration': 2.0, 'watchdog_timeout': 0.1,
-                          **relay}, tmp,
-                         f'rt{drop}_{delay}')
-        if proc.returncode != 0:
-            results[(drop, delay)] = f'FAILED: {proc.stderr[-200:]}'
-            continue
-        m = json.loads((out / 'a' / 'metrics.json').read_text())['metrics']
-        s = m['steps'][0] if m['steps'] else {}
-        results[(drop, delay)] = (f'IAE {1e3 * m["iae"]:.2f} mm·s, OS {s.get("overshoot_pct", math.nan):.2f} %, '
-                                  f't_r {s.get("rise_time_s") or math.nan:.3f} s, '
-                                  f't_s {s.get("settling_time_s") or math.nan:.3f} s')
-    for (drop, delay), text in results.items():
-        row(f'real time 200 Hz, {drop:.0%} dropped, delay {delay} periods', 1, f'kept running; {text}')
+        runs: list[dict[str, float]] = []
+        failed: list[str] = []
+        for rep in range(REPEATS):
+            proc, out = _sil({**base, 'mode': 'realtime', 'rate': 200.0, 'duration': 2.0, 'watchdog_timeout': 0.1,
+                              **relay}, tmp, f'rt{drop}_{delay}_{rep}')
+            if proc.returncode != 0:
+                failed.append(proc.stderr[-200:])
+                continue
+            m = json.loads((out / 'a' / 'metrics.json').read_text())['metrics']
+            counts = json.loads((out / 'a' / 'plant_status.json').read_text())['counts']
+            s = m['steps'][0] if m['steps'] else {}
+            runs.append({'iae': 1e3 * m['iae'], 'os': s.get('overshoot_pct', math.nan),
+                         't_s': s.get('settling_time_s') or math.nan,
+                         'lost': 100 * (m.get('command_missing_fraction') or 0.0),
+                         'age': 1e3 * m['command_age_p50_s'] if m.get('command_age_p50_s') is not None else math.nan,
+                         'trips': counts['watchdog_trips'], 'misses': counts['deadline_misses']})
+        text = f'{len(runs)} kept running'
+        if runs:
+            def rng(key: str, spec: str) -> str:
+                v = np.array([r[key] for r in runs], dtype=float)
+                return f'{np.median(v):{spec}} [{np.min(v):{spec}}-{np.max(v):{spec}}]'
+            text += (f'; IAE {rng("iae", ".2f")} mm·s, OS {rng("os", ".1f")} %, t_s {rng("t_s", ".3f")} s '
+                     f'(nan: not settled); periods without a command {rng("lost", ".1f")} %, command age p50 '
+                     f'{rng("age", ".1f")} ms; plant: watchdog trips {rng("trips", ".0f")}, '
+                     f'deadlines missed {rng("misses", ".0f")}')
+        if failed:
+            text += f'; {len(failed)} FAILED: {failed[0]}'
+        row(f'real time 200 Hz, {drop:.0%} dropped, delay {delay} periods', REPEATS, text)
 
 
 # -- 2./3. parameters and setpoints ---------------------------------------------------------------

@@ -13,6 +13,7 @@
     initial_position: 0.0   # m from mid-stroke
     watchdog_timeout: 0.1   # s without a command -> valve neutral (realtime) / error diagnostic (lockstep)
     load_force_source: topic  # topic | none
-    min_subscribers: 1      # lockstep: start once joint_state has this many subscribers
+    min_subscribers: 1      # start once joint_state has this many subscribers (and valve_command a publisher)
+    wait_for_loop: false    # realtime: wait for that too (true) or start the clock at once (false)
     joint_name: piston
     status_file: ""         # JSON status (steps, counts) written here when set

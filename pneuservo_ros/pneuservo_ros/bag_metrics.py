@@ -11,7 +11,10 @@ stamps. :func:`run_metrics` then computes, with the one step-metric implementati
   setpoint and the recovery time back into the 2 % band, the band being 2 % of the latest setpoint
   step (of the half stroke if there was none);
 * per run: IAE/ISE/ITAE, control effort (RMS, peak, % of samples saturated), chamber pressure
-  range, position range.
+  range, position range;
+* the command link (:func:`command_link`): control periods without a command, the longest gap,
+  and, when the stamps are wall-clock times (real time), the age of each command when the
+  recorder received it, which is what a delaying link adds.
 """
 from __future__ import annotations
 
@@ -26,7 +29,7 @@ from pneuservo_design.metrics import control_effort, step_segments, tracking_err
 
 from .bagread import Bag, open_bag, read_topics
 
-__all__ = ['RunSignals', 'read_run', 'run_metrics', 'LOOP_TOPICS', 'REQUIRED', 'Envelope', 'case_envelope']
+__all__ = ['RunSignals', 'read_run', 'run_metrics', 'command_link', 'LOOP_TOPICS', 'REQUIRED', 'Envelope', 'case_envelope']
 
 # topic (relative to the namespace) -> (field in the bag, name in RunSignals)
 LOOP_TOPICS: dict[str, dict[str, str]] = {
@@ -45,6 +48,7 @@ class RunSignals:
     """Arrays per topic (times in s from the header stamps); what is missing and what was noted."""
 
     t: dict[str, np.ndarray] = field(default_factory=dict)
+    received: dict[str, np.ndarray] = field(default_factory=dict)   # recorder's log times, s, in stamp order
     values: dict[str, dict[str, np.ndarray]] = field(default_factory=dict)
     counts: dict[str, int] = field(default_factory=dict)
     missing: list[str] = field(default_factory=list)
@@ -97,6 +101,7 @@ def read_run(bag: str | Path | Bag, namespace: str = '/pneuservo',
         t = d['stamp'] if 'stamp' in d else d['log_time'] * 1e-9
         order = np.argsort(t, kind='stable')
         out.t[key] = t[order]
+        out.received[key] = d['log_time'][order] * 1e-9
         out.values[key] = {name: d[f][order] for f, name in LOOP_TOPICS[key].items() if f in d}
         out.counts[key] = int(t.size)
     return out
@@ -184,6 +189,49 @@ def _disturbance_events(t: np.ndarray, y: np.ndarray, r: np.ndarray, tf: np.ndar
     return events
 
 
+def command_link(t_cmd: np.ndarray, received: np.ndarray | None, period: float) -> dict[str, Any]:
+    r"""What the link between controller and plant did to the commands.
+
+    With command stamps :math:`t_i` (sorted) at control period :math:`T`, the periods that had no
+    command are :math:`\sum_i \max(0, \operatorname{round}((t_{i+1} - t_i)/T) - 1)`, out of
+    :math:`\operatorname{round}((t_n - t_0)/T) + 1` expected. If the stamps are wall-clock times
+    (after the year 2001, i.e. a real-time run) the age of a command on arrival at the recorder
+    is :math:`a_i = t^{rx}_i - t_i`; in lockstep the stamps are simulated time and no age is given.
+
+    Parameters
+    ----------
+    t_cmd : array
+        Header stamps of the commands, s.
+    received : array or None
+        The recorder's receive times of the same messages, s (same order).
+    period : float
+        Control period T, s.
+
+    Returns
+    -------
+    dict
+        ``commands``, ``command_periods_expected``, ``command_periods_missing``,
+        ``command_missing_fraction``, ``command_gap_max_s``, and ``command_age_p50_s``,
+        ``command_age_p99_s``, ``command_age_max_s`` (``None`` when not wall-clock stamps).
+    """
+    t = np.unique(np.asarray(t_cmd, dtype=float))      # a command re-sent for the same state counts once
+    out: dict[str, Any] = {'commands': int(t.size), 'command_periods_expected': 0, 'command_periods_missing': 0,
+                           'command_missing_fraction': None, 'command_gap_max_s': None,
+                           'command_age_p50_s': None, 'command_age_p99_s': None, 'command_age_max_s': None}
+    if t.size < 2 or not period > 0:
+        return out
+    gaps = np.diff(t)
+    missing = int(np.maximum(np.rint(gaps / period) - 1, 0).sum())
+    expected = int(np.rint((t[-1] - t[0]) / period)) + 1
+    out.update({'command_periods_expected': expected, 'command_periods_missing': missing,
+                'command_missing_fraction': missing / expected, 'command_gap_max_s': float(gaps.max())})
+    if received is not None and np.size(received) == np.size(t_cmd) and float(np.min(t_cmd)) > 1e9:
+        age = np.asarray(received, dtype=float) - np.asarray(t_cmd, dtype=float)
+        out.update({'command_age_p50_s': float(np.percentile(age, 50)),
+                    'command_age_p99_s': float(np.percentile(age, 99)), 'command_age_max_s': float(age.max())})
+    return out
+
+
 def _finite_or_none(d: dict[str, Any]) -> dict[str, Any]:
     return {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in d.items()}
 
@@ -223,6 +271,8 @@ def run_metrics(sig: RunSignals, valve_limit: float = 10.0, half_stroke: float =
     out.update(tracking_errors(t, r, y))
     if 'valve_command' in sig.t:
         out.update(control_effort(sig.values['valve_command']['u'], valve_limit))
+        period = float(np.median(np.diff(t)))                 # the plant's period: one state per period
+        out.update(command_link(sig.t['valve_command'], sig.received.get('valve_command'), period))
     pa = sig.values.get('chamber_a/pressure', {}).get('pressure')
     pb = sig.values.get('chamber_b/pressure', {}).get('pressure')
     if pa is not None and pb is not None:

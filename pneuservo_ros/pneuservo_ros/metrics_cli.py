@@ -97,6 +97,13 @@ def report_markdown(doc: dict[str, Any], title: str = '') -> str:
               f'{_fmt(m.get("u_rms"), ".3f")} V, saturated {_fmt(m.get("saturated_fraction"), ".1f", 100)} %; '
               f'pressures {_fmt(m.get("pressure_min_pa"), ".0f")}–{_fmt(m.get("pressure_max_pa"), ".0f")} Pa; '
               f'position {_fmt(m["position_min_m"], ".2f", 1e3)}…{_fmt(m["position_max_m"], ".2f", 1e3)} mm.']
+    if m.get('command_periods_expected'):
+        lines += ['', f'Commands: {m["commands"]} for {m["command_periods_expected"]} periods, '
+                  f'{m["command_periods_missing"]} periods without one '
+                  f'({_fmt(m["command_missing_fraction"], ".1f", 100)} %), longest gap '
+                  f'{_fmt(m["command_gap_max_s"], ".1f", 1e3)} ms; age on arrival at the recorder p50 '
+                  f'{_fmt(m["command_age_p50_s"], ".1f", 1e3)} ms, p99 {_fmt(m["command_age_p99_s"], ".1f", 1e3)} ms, '
+                  f'max {_fmt(m["command_age_max_s"], ".1f", 1e3)} ms.']
     if m['missing_topics'] or m['notes']:
         lines += ['', '## Notes', ''] + [f'- missing: `{t}`' for t in m['missing_topics']] + [f'- {n}' for n in m['notes']]
     if doc.get('plots'):
@@ -132,7 +139,8 @@ def write_plots(sig: RunSignals, m: dict[str, Any], envelope: Envelope | None, o
         if key in sig.t:
             ax[2].plot(sig.t[key], 1e-5 * sig.values[key]['pressure'], label=label)
     ax[2].set_ylabel('bar (abs)')
-    ax[2].legend(loc='upper right')
+    if ax[2].get_legend_handles_labels()[0]:
+        ax[2].legend(loc='upper right')
     if 'load_force' in sig.t:
         ax[3].step(sig.t['load_force'], sig.values['load_force']['force'], where='post')
     ax[3].set_ylabel('load force N')

@@ -63,7 +63,11 @@ def _specs() -> list[ParamSpec]:
                   'lockstep: waiting this long (wall) for a command -> error diagnostic, s', 1e-3, 60.0),
         ParamSpec('load_force_source', 'topic', 'topic: F_L from load_force (lockstep waits for it); none: F_L = 0',
                   choices=('topic', 'none'), read_only=True),
-        ParamSpec('min_subscribers', 1, 'lockstep: start once joint_state has this many subscribers', 0, 100,
+        ParamSpec('min_subscribers', 1, 'start once joint_state has this many subscribers and valve_command a '
+                  'publisher (lockstep always; realtime with wait_for_loop)', 0, 100,
+                  read_only=True),
+        ParamSpec('wait_for_loop', False, 'realtime: start the clock only once the loop is connected '
+                  '(min_subscribers, a valve_command publisher); false: at once, controller or not',
                   read_only=True),
         ParamSpec('joint_name', 'piston', 'JointState joint name', read_only=True),
         ParamSpec('status_file', '', 'write a JSON status (steps, messages published) here', read_only=True),
@@ -168,7 +172,7 @@ class PlantNode(Node):
         """Publish the initial state (and /clock) at t = 0."""
         self.started = True
         self._wall_start = time.monotonic()
-        self._wait_since = time.monotonic()
+        self._wait_since = self._last_cmd_wall = time.monotonic()   # the watchdog counts from the start
         self._publish(self.plant.state, 0 if self.mode == 'lockstep' else self.get_clock().now().nanoseconds)
         self.diag.set(DiagnosticStatus.OK, f'{self.mode}: running')
 
@@ -286,6 +290,8 @@ class PlantNode(Node):
 
 
 def _ready_to_start(node: PlantNode) -> bool:
+    if node.mode == 'realtime' and not node.p['wait_for_loop']:
+        return True
     if node.count_publishers('valve_command') < 1:
         return False
     if node.p['load_force_source'] == 'topic' and node.mode == 'lockstep' and node.count_publishers('load_force') < 1:
@@ -293,12 +299,25 @@ def _ready_to_start(node: PlantNode) -> bool:
     return node.count_subscribers('joint_state') >= node.p['min_subscribers']
 
 
+def _wait_for_loop(node: PlantNode, executor: SingleThreadedExecutor) -> bool:
+    """Spin until the loop is connected (:func:`_ready_to_start`); False if asked to stop first.
+
+    Lockstep always waits; real time with ``wait_for_loop`` (``sil`` sets it): a real-time plant
+    that starts its clock before the controller has loaded runs its first seconds with the valve
+    neutral (measured: a 2 s SIL run on this machine ended before the setpoint node had started).
+    """
+    while not _ready_to_start(node):
+        if not running(node):
+            return False
+        executor.spin_once(timeout_sec=0.02)
+        node.diag.publish()
+    return True
+
+
 def _loop(node: PlantNode, executor: SingleThreadedExecutor) -> None:
+    if not _wait_for_loop(node, executor):
+        return
     if node.mode == 'lockstep':
-        while not _ready_to_start(node):
-            if not running(node):
-                return
-            executor.spin_once(timeout_sec=0.02)
         node.start()
         while running(node):
             executor.spin_once(timeout_sec=0.05)

@@ -40,6 +40,7 @@ class RecorderNode(Node):
         self.wanted = {t for t in self.p['topics'] if t}
         self.skipped: dict[str, str] = {}
         self._subs: dict[str, object] = {}
+        self._passes = 0
         # wall-clock timers: with use_sim_time a ROS-time timer would wait for a /clock that the
         # plant only publishes once everything (this recorder included) is subscribed
         wall = Clock(clock_type=ClockType.STEADY_TIME)
@@ -48,6 +49,7 @@ class RecorderNode(Node):
         self._discover()
 
     def _discover(self) -> None:
+        self._passes += 1
         for topic, types in self.get_topic_names_and_types():
             if topic in self._subs or topic in self.skipped or (self.wanted and topic not in self.wanted):
                 continue
@@ -80,8 +82,9 @@ class RecorderNode(Node):
         self._status(closed=False)
 
     def _status(self, closed: bool) -> None:
-        write_status(self.p['status_file'], {'closed': closed, 'counts': self.bag.counts, 'skipped': self.skipped,
-                                             'bag': str(self.bag.path)})
+        write_status(self.p['status_file'], {
+            'closed': closed, 'counts': self.bag.counts, 'skipped': self.skipped, 'bag': str(self.bag.path),
+            'discovery_passes': self._passes, 'not_yet_seen': sorted(self.wanted - set(self._subs) - set(self.skipped))})
 
     def destroy_node(self) -> None:
         self.bag.close()

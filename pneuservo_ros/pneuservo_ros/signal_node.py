@@ -130,7 +130,9 @@ class SignalNode(Node):
             self.next_k += 1
         self.diag.publish(stamp=msg.clock, fill=lambda: {'published': self.published, 'next_period': self.next_k})
 
-    def _on_plant_state(self, _: JointState) -> None:
+    def _on_plant_state(self, msg: JointState) -> None:
+        if not self._armed:                          # t = 0 is the plant's first state
+            self._t0 = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
         self._armed = True
 
     def _on_timer(self) -> None:

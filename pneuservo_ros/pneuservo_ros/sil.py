@@ -62,7 +62,10 @@ def node_parameters(sc: Scenario, run: RunSpec, run_dir: Path) -> dict[str, Any]
         '/**/plant': {'ros__parameters': {
             **common, **mode, 'substeps': sc.substeps, 'duration': sc.duration,
             'plant_config': sc.plant_config or '', 'plant': json.dumps(overrides),
-            'watchdog_timeout': sc.watchdog_timeout, 'min_subscribers': 2,
+            'watchdog_timeout': sc.watchdog_timeout,
+            # who reads joint_state before the plant starts: controller and recorder; in real time
+            # also the setpoint and disturbance nodes, which start their profiles on the first state
+            'min_subscribers': 2 if lock else 4, 'wait_for_loop': True,
             'status_file': str(run_dir / 'plant_status.json')}},
         '/**/controller': {'ros__parameters': {
             **common, **mode, 'controller': sc.controller, 'valve_limit': params.valve_limit,
@@ -89,10 +92,13 @@ def expected_counts(sc: Scenario, plant_status: dict[str, Any]) -> dict[str, int
 
     Lockstep: the plant published states ``t_0 .. t_n`` (and ``/clock`` with each); the controller
     answered each, the setpoint and disturbance nodes published ``t_0 .. t_n``: ``n + 1`` each.
-    Real time: the plant's own count of each of its topics (the others run free).
+    Real time: the plant's own count of each of its topics, and at least one message from each of
+    the others, which run free (a run whose bag lacks commands or setpoints is not a result).
     """
     published = plant_status['published']
     out = {f'{NAMESPACE}/{t}': n for t, n in published.items()}
+    if sc.mode != 'lockstep':
+        out.update({f'{NAMESPACE}/{t}': 1 for t in ('setpoint', 'load_force', 'valve_command')})
     if sc.mode == 'lockstep':
         n = plant_status['steps'] + 1        # states re-sent after a lost command come on top
         out.update({f'{NAMESPACE}/{t}': n for t in ('setpoint', 'load_force')})
@@ -172,8 +178,13 @@ def run_scenario_run(sc: Scenario, run: RunSpec, out: Path, timeout: float) -> d
                     break
             time.sleep(0.05)
         else:
-            raise RuntimeError(f'run {run.name!r} did not finish within {timeout:g} s '
-                               f'(plant status: {_read_json(run_dir / "plant_status.json")}); see {run_dir / "logs"}')
+            plant = _read_json(run_dir / 'plant_status.json')
+            rec = _read_json(run_dir / 'recorder_status.json').get('counts', {})
+            short = {t: f'{rec.get(t, 0)}/{n}' for t, n in expected_counts(sc, plant).items()
+                     if rec.get(t, 0) < n} if plant.get('published') else 'plant never started'
+            raise RuntimeError(f'run {run.name!r} did not finish within {timeout:g} s (plant finished: '
+                               f'{bool(plant.get("finished"))}; recorded/expected short: {short}); '
+                               f'see {run_dir / "logs"}')
     finally:
         codes = {}
         for name in ('plant', 'controller', 'relay', 'setpoint', 'disturbance', 'recorder'):  # recorder last

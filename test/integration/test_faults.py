@@ -123,6 +123,28 @@ def test_lockstep_lost_commands_are_re_requested_never_skipped(tmp_path, domain_
     assert np.array_equal(y[keep][:ref.t.size], ref.measured)
 
 
+def test_real_time_loss_and_delay_keep_the_loop_running_and_show_in_the_metrics(tmp_path, domain_id):
+    rate, drop, delay = 200.0, 0.3, 5
+    sc = tmp_path / 'lossy_rt.yaml'
+    sc.write_text(yaml.safe_dump({
+        'name': 'lossy_rt', 'controller': 'small', 'mode': 'realtime', 'rate': rate, 'duration': 2.0,
+        'watchdog_timeout': 0.1, 'setpoint': {'type': 'step', 'time': 0.1, 'value': 0.01},
+        'relay': {'drop_fraction': drop, 'delay': delay, 'seed': 2}, 'runs': [{'name': 'a'}]}))
+    proc = _sil(sc, tmp_path / 'o', domain_id)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    status = json.loads((tmp_path / 'o' / 'a' / 'plant_status.json').read_text())
+    m = json.loads((tmp_path / 'o' / 'a' / 'metrics.json').read_text())['metrics']
+    # the plant ran its whole 2 s on the commands that got through
+    assert status['finished'] and status['steps'] == 400
+    assert m['counts']['joint_state'] == status['published']['joint_state']
+    # the loss shows: about 30 % of the periods without a command (seeded draws; a late controller
+    # tick adds a little), and the delay: no command arrives sooner than 5 periods after its stamp
+    assert 0.22 <= m['command_missing_fraction'] <= 0.40, m['command_missing_fraction']
+    assert m['command_age_p50_s'] >= delay / rate, m['command_age_p50_s']
+    assert -0.025 <= m['position_min_m'] and m['position_max_m'] <= 0.025
+    assert len(m['steps']) == 1 and m['steps'][0]['to'] == pytest.approx(0.01)
+
+
 def test_recorder_killed_at_random_moments_keeps_everything_flushed(spawn, probe, tmp_path):
     from pneuservo_ros.bagread import open_bag, read_topics
     node, ex = probe

@@ -121,6 +121,37 @@ def test_load_event_peak_deviation_and_recovery(tmp_path):
     assert ev['recovery_time_s'] == pytest.approx(tau_d * math.log(d / band), abs=1.5e-3)
 
 
+@pytest.mark.parametrize('t_base', [0.0, 1.8e9])     # simulated time (lockstep) / wall clock (real time)
+def test_command_link_counts_lost_periods_and_the_age_of_late_commands(tmp_path, t_base):
+    from pneuservo_ros.bagio import TYPESTORE
+    from pneuservo_ros.metrics_cli import analyse
+    from rosbags.rosbag2 import Writer
+    dt, n, age = 5e-3, 400, 0.025                       # 200 Hz, commands arrive 5 periods late
+    t = t_base + np.arange(n) * dt
+    lost = set(range(7, n, 10)) | {200, 201, 202, 203}  # every tenth, and a burst of four more
+    w = Writer(tmp_path / 'bag', version=9)
+    w.open()
+    cj = w.add_connection(f'{NS}/joint_state', 'sensor_msgs/msg/JointState', typestore=TYPESTORE)
+    cs = w.add_connection(f'{NS}/setpoint', 'sensor_msgs/msg/JointState', typestore=TYPESTORE)
+    cu = w.add_connection(f'{NS}/valve_command', 'sensor_msgs/msg/JointState', typestore=TYPESTORE)
+    for k, tk in enumerate(t):
+        ns = int(round(tk * 1e9))
+        w.write(cj, ns, _js(tk, 0.0))
+        w.write(cs, ns, _js(tk, 0.0))
+        if k not in lost:
+            w.write(cu, ns + int(age * 1e9), _js(tk, 0.0, name='valve', effort=1.0))
+    w.close()
+    m = analyse(tmp_path / 'bag')['metrics']
+    assert m['commands'] == n - len(lost) and m['command_periods_expected'] == n
+    assert m['command_periods_missing'] == len(lost)
+    assert m['command_missing_fraction'] == pytest.approx(len(lost) / n)
+    assert m['command_gap_max_s'] == pytest.approx(5 * dt, abs=1e-6)          # 199 -> 204
+    if t_base:
+        assert m['command_age_p50_s'] == pytest.approx(age, abs=1e-6) == m['command_age_max_s']
+    else:
+        assert m['command_age_p50_s'] is None                                  # sim time: no age
+
+
 def test_qft_envelope_check_inside_and_leaving(tmp_path):
     from pneuservo_ros.bag_metrics import case_envelope
     from pneuservo_ros.metrics_cli import analyse
