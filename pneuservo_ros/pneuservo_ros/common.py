@@ -214,8 +214,8 @@ class _StopRequest:
 
     rclpy's own handlers shut the context down from inside the signal, which with rclpy 7.1.6's
     EventsExecutor races the wait in ``spin_once``: measured here, about 1 stop in 25 raised
-    ``RuntimeError: Unable to convert call argument '0' to Python object`` out of ``spin_once``,
-    and one SIGINT in ten runs was lost altogether (the node ran on). So the nodes install a
+    ``RuntimeError: Unable to convert call argument '0' to Python object`` out of ``spin_once``
+    (the node then exits 1 with a traceback). So the nodes install a
     Python handler that only sets a flag; the loop ends within one ``spin_once`` timeout and
     the node is destroyed and the context shut down in order. A second signal raises
     ``KeyboardInterrupt`` at once, for a node stuck in a callback.
