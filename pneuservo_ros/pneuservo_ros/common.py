@@ -44,8 +44,10 @@ def input_qos(mode: str, depth: int) -> QoSProfile:
     """
     return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=depth, reliability=ReliabilityPolicy.RELIABLE,
                       durability=DurabilityPolicy.TRANSIENT_LOCAL if mode == 'lockstep' else DurabilityPolicy.VOLATILE)
-# /clock: reliable, latest one kept for late joiners; rclpy's TimeSource reads it best effort.
-CLOCK_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
+# /clock: kept like the logged signals, so a lagging recorder loses no tick (with a depth of 1 one
+# test run's bag lacked 1 of 301). rclpy's TimeSource subscribes best effort and volatile, so the
+# nodes' clocks only ever see the newest ticks, never the history.
+CLOCK_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=SIGNAL_DEPTH, reliability=ReliabilityPolicy.RELIABLE,
                        durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
