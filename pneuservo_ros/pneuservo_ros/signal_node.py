@@ -19,7 +19,7 @@ from geometry_msgs.msg import WrenchStamped
 from pneuservo_sim.errors import ParameterError
 from pneuservo_sim.profiles import Profile, profile_from_dict, profile_range
 from rclpy.node import Node
-from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
@@ -82,8 +82,12 @@ class SignalNode(Node):
         self.next_k = 0
         self.published = 0
         if self.mode == 'lockstep':
+            # transient local: a node that comes up after the plant published t = 0 still gets that
+            # tick (volatile, it missed it, and the plant waited for its samples for ever: seen once
+            # in `make demo`); the plant's /clock (CLOCK_QOS) keeps its history for this
             self.create_subscription(Clock, '/clock', self._on_clock,
-                                     QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE))
+                                     QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
+                                                durability=DurabilityPolicy.TRANSIENT_LOCAL))
         else:
             self._t0 = None
             self._armed = self.p['start_on'] == 'now'

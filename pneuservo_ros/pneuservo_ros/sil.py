@@ -181,7 +181,7 @@ def run_scenario_run(sc: Scenario, run: RunSpec, out: Path, timeout: float) -> d
             plant = _read_json(run_dir / 'plant_status.json')
             rec = _read_json(run_dir / 'recorder_status.json').get('counts', {})
             short = {t: f'{rec.get(t, 0)}/{n}' for t, n in expected_counts(sc, plant).items()
-                     if rec.get(t, 0) < n} if plant.get('published') else 'plant never started'
+                     if rec.get(t, 0) < n} if plant.get('published') else 'no plant status'
             raise RuntimeError(f'run {run.name!r} did not finish within {timeout:g} s (plant finished: '
                                f'{bool(plant.get("finished"))}; recorded/expected short: {short}); '
                                f'see {run_dir / "logs"}')
