@@ -29,7 +29,8 @@ from pneuservo_design.metrics import control_effort, step_segments, tracking_err
 
 from .bagread import Bag, open_bag, read_topics
 
-__all__ = ['RunSignals', 'read_run', 'run_metrics', 'command_link', 'LOOP_TOPICS', 'REQUIRED', 'Envelope', 'case_envelope']
+__all__ = ['RunSignals', 'read_run', 'run_metrics', 'command_link', 'LOOP_TOPICS', 'REQUIRED', 'Envelope',
+           'case_envelope']
 
 # topic (relative to the namespace) -> (field in the bag, name in RunSignals)
 LOOP_TOPICS: dict[str, dict[str, str]] = {

@@ -84,7 +84,8 @@ class RecorderNode(Node):
     def _status(self, closed: bool) -> None:
         write_status(self.p['status_file'], {
             'closed': closed, 'counts': self.bag.counts, 'skipped': self.skipped, 'bag': str(self.bag.path),
-            'discovery_passes': self._passes, 'not_yet_seen': sorted(self.wanted - set(self._subs) - set(self.skipped))})
+            'discovery_passes': self._passes,
+            'not_yet_seen': sorted(self.wanted - set(self._subs) - set(self.skipped))})
 
     def destroy_node(self) -> None:
         self.bag.close()
