@@ -6,7 +6,7 @@ ENV := ./env.sh
 PKGS := pneuservo_sim pneuservo_design pneuservo_ros
 SRC := $(shell find $(PKGS) config -type f -not -path '*/__pycache__/*' 2>/dev/null)
 
-.PHONY: all demo test bench faults design build clean
+.PHONY: all demo test bench faults design frontier build clean
 
 all: build
 
@@ -45,7 +45,7 @@ faults: build
 
 # The full design run (a larger swarm than design.yaml's default, which `synthesize` and the bench
 # use): rewrites config/controllers/{small,wide}.yaml.
-DESIGN_PSO := --swarm 16 --iterations 80 --no-progress
+DESIGN_PSO := --swarm 16 --iterations 80 --refine --no-progress
 design: build
 	mkdir -p out/design
 	$(ENV) pneuservo-design verify-paper --json out/design/verify_paper.json
@@ -53,6 +53,10 @@ design: build
 	$(ENV) pneuservo-design synthesize --case wide $(DESIGN_PSO) --json out/design/wide.json
 	$(ENV) pneuservo-design report --controller config/controllers/small.yaml --out out/design/report_small
 	$(ENV) pneuservo-design report --controller config/controllers/wide.yaml --out out/design/report_wide
+
+# Which of issue 3's goal sets a global fixed-order search can meet together (~15 min per case).
+frontier: build
+	$(ENV) python bench/design_frontier.py --case small
 
 clean:
 	rm -rf build install log out

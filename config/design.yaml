@@ -59,3 +59,6 @@ pso:
   # recursion divergent, so velocities are clamped to vmax x (box width) and positions to the box.
   paper: {inertia: 2.0, c1: 2.0, c2: 2.0, swarm: 10, iterations: 100, vmax: 0.2}
   constricted: {chi: 0.7298, c1: 2.05, c2: 2.05}
+  # synthesize --refine: fixed-order refinement of the chosen design (pneuservo_design/refine.py), a PSO of
+  # swarm x iterations in a box of +/- window (log units) around it, then polish Nelder-Mead iterations
+  refine: {swarm: 12, iterations: 30, window: 0.7, polish: 400}

@@ -3,13 +3,13 @@
 case: small
 sensor_gain: 400.0
 K:
-  num: [0.00844536948, -6.189137078, 7234.535544, 40589.68774]
-  den: [1.0, 1655.387211, 57261.83057, 232771.4985]
+  num: [0.0078855416, 2.544096739, 6459.284596, 34416.77648]
+  den: [1.0, 1754.894467, 54321.77949, 208381.3342]
 F:
-  num: [0.0263325303, 1.0]
-  den: [0.00344196144, 0.1495947456, 1.0]
-source: {K: 'pneuservo-design synthesize (H-infinity, reduced from order 9)', F: 'pneuservo-design prefilter fit
-    (QFT tracking bounds, both domains)'}
+  num: [0.03005636242, 1.0]
+  den: [0.003153156798, 0.1500161677, 1.0]
+source: {K: 'pneuservo-design synthesize (H-infinity, reduced from order 9), then refined: keep what is met (refine.py)',
+  F: 'pneuservo-design prefilter fit (QFT tracking bounds, both domains), then refined: keep what is met'}
 design:
   weights: {beta: 80.61192088053865, a: 0.0014299580050425105, wc: 18.086084831377228, zeta1: 2.910296691706843,
     zeta2: 11.13981355505975, wbc: 29.4208236672187, Mu: 23.625800884995716}
@@ -25,23 +25,23 @@ design:
     swarm: 16
     iterations: 80
     evaluations: 1296
-    date: '2026-12-14'
+    date: '2026-12-15'
     python: 3.11.7
     packages: {control: 0.10.2, slycot: 0.7.1, scipy: 1.17.1, numpy: 2.4.6}
   verification:
-    nominal: {rise_time_s: 0.34346086479445825, rise_time_10_90_s: 0.26428125274815956, settling_time_s: 0.470147647132437,
-      overshoot_pct: 0.174681789680875, peak_s: 1.26165992525122, peak_t: 1.0209878456260308, wm_t_inf: 0.9076314306330912,
-      wp_s_inf: 0.6307716863164877, wu_ks_inf: 8.216646012192118, gm_db: 30.29392383872166, pm_deg: 65.20988917852156,
+    nominal: {rise_time_s: 0.3456368523443792, rise_time_10_90_s: 0.26704181443390584, settling_time_s: 0.4669052634896643,
+      overshoot_pct: 0.21626023272400818, peak_s: 1.2585154968046863, peak_t: 1.0234604520054613, wm_t_inf: 0.7829998458771822,
+      wp_s_inf: 0.6734999128871537, wu_ks_inf: 7.645196415455065, gm_db: 35.7136465510029, pm_deg: 64.79699807292118,
       order: 3}
-    worst: {rise_time_s: 0.40290751903195443, rise_time_10_90_s: 0.3124865021402415, settling_time_s: 0.5249989665295186,
-      overshoot_pct: 0.6026528362117256, peak_s: 1.6526175671174552, peak_t: 1.0954672624540664, wm_t_inf: 9.425617279315228,
-      wp_s_inf: 0.8360178308561481, wu_ks_inf: 8.216648361463513, gm_db: 10.125775567662583, pm_deg: 55.17022720616873,
+    worst: {rise_time_s: 0.40966541960647207, rise_time_10_90_s: 0.3195015755281382, settling_time_s: 0.529995380287122,
+      overshoot_pct: 0.7309033738234216, peak_s: 1.5425645719689733, peak_t: 1.0986544360449708, wm_t_inf: 8.067796585792928,
+      wp_s_inf: 0.8879292387855707, wu_ks_inf: 7.645197854985967, gm_db: 11.138417666623994, pm_deg: 55.21308933075855,
       order: 3}
-    bounds: {freq_ok: true, time_ok: false, freq_worst_db: -3.9762035797252793e-07, freq_worst_at_rad_s: 78.66681790071581,
-      time_worst: 0.0035198706927775424, time_worst_at_s: 0.049, freq_failing_plants: 0, time_failing_plants: 97}
-    robust_stability: {wm_t_inf: 0.9076314306330912, certified: true}
+    bounds: {freq_ok: true, time_ok: false, freq_worst_db: -1.619583059892039e-05, freq_worst_at_rad_s: 0.01, time_worst: 0.0020446880873901787,
+      time_worst_at_s: 0.043000000000000003, freq_failing_plants: 0, time_failing_plants: 97}
+    robust_stability: {wm_t_inf: 0.7829998458771822, certified: true}
   tradeoff:
-  - label: chosen (least cost)
+  - label: H-infinity design (refined below)
     worst: {rise_time_s: 0.40290751903195443, rise_time_10_90_s: 0.3124865021402415, settling_time_s: 0.5249989665295186,
       overshoot_pct: 0.6026528362117256, peak_s: 1.6526175671174552, peak_t: 1.0954672624540664, wm_t_inf: 9.425617279315228,
       wp_s_inf: 0.8360178308561481, wu_ks_inf: 8.216648361463513, gm_db: 10.125775567662583, pm_deg: 55.17022720616873,
@@ -56,6 +56,38 @@ design:
     F:
       num: [0.0263325303, 1.0]
       den: [0.00344196144, 0.1495947456, 1.0]
+  - label: 'refined: keep what is met (chosen)'
+    worst: {rise_time_s: 0.40966541960647207, rise_time_10_90_s: 0.3195015755281382, settling_time_s: 0.529995380287122,
+      overshoot_pct: 0.7309033738234216, peak_s: 1.5425645719689733, peak_t: 1.0986544360449708, wm_t_inf: 8.067796585792928,
+      wp_s_inf: 0.8879292387855707, wu_ks_inf: 7.645197854985967, gm_db: 11.138417666623994, pm_deg: 55.21308933075855,
+      order: 3}
+    beats: {rise_time_s: false, settling_time_s: true, overshoot_pct: false, gm_db: true, pm_deg: true, order: true}
+    bounds: {freq_ok: true, time_ok: false}
+    weights: {beta: 80.61192088053865, a: 0.0014299580050425105, wc: 18.086084831377228, zeta1: 2.910296691706843,
+      zeta2: 11.13981355505975, wbc: 29.4208236672187, Mu: 23.625800884995716}
+    K:
+      num: [0.0078855416, 2.544096739, 6459.284596, 34416.77648]
+      den: [1.0, 1754.894467, 54321.77949, 208381.3342]
+    F:
+      num: [0.03005636242, 1.0]
+      den: [0.003153156798, 0.1500161677, 1.0]
+    hard_goals: [freq_bounds, gm_db, pm_deg, robust, settling_time_s, time_bounds]
+  - label: 'refined: Table 3 rows first'
+    worst: {rise_time_s: 0.3249993739940978, rise_time_10_90_s: 0.2439435086723416, settling_time_s: 0.45499201080476576,
+      overshoot_pct: 1.4819752722344592, peak_s: 1.6601405701881846, peak_t: 1.2922334750677866, wm_t_inf: 8.404603110573161,
+      wp_s_inf: 0.7753416531362363, wu_ks_inf: 10.105259077325005, gm_db: 11.16921235554208, pm_deg: 45.57495915576666,
+      order: 3}
+    beats: {rise_time_s: false, settling_time_s: true, overshoot_pct: false, gm_db: true, pm_deg: false, order: true}
+    bounds: {freq_ok: false, time_ok: false}
+    weights: {beta: 80.61192088053865, a: 0.0014299580050425105, wc: 18.086084831377228, zeta1: 2.910296691706843,
+      zeta2: 11.13981355505975, wbc: 29.4208236672187, Mu: 23.625800884995716}
+    K:
+      num: [0.01038850887, -7.588805027, 7211.943007, 47080.79344]
+      den: [1.0, 1760.304063, 51485.33531, 212206.3171]
+    F:
+      num: [0.05210611903, 1.0]
+      den: [0.004740683825, 0.1590755991, 1.0]
+    hard_goals: [robust]
   - label: fastest (least worst rise time)
     worst: {rise_time_s: 0.3949938257438169, rise_time_10_90_s: 0.3053621319878963, settling_time_s: 0.5184241126388087,
       overshoot_pct: 1.2829565308730695, peak_s: 1.6104692229620274, peak_t: 1.1793785895499658, wm_t_inf: 8.517043026464858,

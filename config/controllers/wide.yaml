@@ -3,13 +3,13 @@
 case: wide
 sensor_gain: 400.0
 K:
-  num: [-0.002961812994, 8.503582389, 480.4894723, 835049.4486, 6333247.504, 521484779.6]
-  den: [1.0, 402.7272188, 201978.3467, 45223029.93, 4758533892.0, 15806794110.0]
+  num: [-0.002407929171, 8.524309276, 1249.485194, 755069.0634, -1121776.536, 472150356.6]
+  den: [1.0, 604.76223, 214842.5807, 39805017.54, 3272020937.0, 14308201150.0]
 F:
-  num: [0.01410764248, 1.0]
-  den: [0.01592002758, 0.2523512982, 1.0]
-source: {K: 'pneuservo-design synthesize (H-infinity, reduced from order 9)', F: 'pneuservo-design prefilter fit
-    (QFT tracking bounds, both domains)'}
+  num: [0.01416405302, 1.0]
+  den: [0.008530471125, 0.1847515433, 1.0]
+source: {K: 'pneuservo-design synthesize (H-infinity, reduced from order 9), then refined: keep what is met (refine.py)',
+  F: 'pneuservo-design prefilter fit (QFT tracking bounds, both domains), then refined: keep what is met'}
 design:
   weights: {beta: 1.0697624493095723, a: 0.5, wc: 0.5, zeta1: 10.000000000000002, zeta2: 29.30622997902391, wbc: 99.99887378988264,
     Mu: 1.0}
@@ -25,23 +25,23 @@ design:
     swarm: 16
     iterations: 80
     evaluations: 1296
-    date: '2026-12-14'
+    date: '2026-12-15'
     python: 3.11.7
     packages: {control: 0.10.2, slycot: 0.7.1, scipy: 1.17.1, numpy: 2.4.6}
   verification:
-    nominal: {rise_time_s: 1.0647130933146796, rise_time_10_90_s: 0.7296041062911017, settling_time_s: 2.2849500943386896,
-      overshoot_pct: 8.715982444519677, peak_s: 1.3566024857949752, peak_t: 1.0515108433602538, wm_t_inf: 0.7745412549053002,
-      wp_s_inf: 0.5050106725200605, wu_ks_inf: 2.8090056734688305, gm_db: 37.530626841518135, pm_deg: 58.459465930545946,
+    nominal: {rise_time_s: 0.9460486683632685, rise_time_10_90_s: 0.6600060459710078, settling_time_s: 1.9776312488886902,
+      overshoot_pct: 6.125084771021605, peak_s: 1.330469388279834, peak_t: 1.011537554403667, wm_t_inf: 0.9798430421677458,
+      wp_s_inf: 0.5077685709255609, wu_ks_inf: 2.33361337899501, gm_db: 31.19342688532739, pm_deg: 62.0863045951931,
       order: 5}
-    worst: {rise_time_s: 1.3388990887048455, rise_time_10_90_s: 0.9572614750606293, settling_time_s: 2.6828252473174152,
-      overshoot_pct: 14.884322490988744, peak_s: 1.7635623470590285, peak_t: 1.2215415870350033, wm_t_inf: 87.27356853388726,
-      wp_s_inf: 0.7832794269556019, wu_ks_inf: 2.8090056911475054, gm_db: 9.639531198585233, pm_deg: 48.58668414942653,
+    worst: {rise_time_s: 1.2335508173918663, rise_time_10_90_s: 0.907272693117761, settling_time_s: 2.1319047044828983,
+      overshoot_pct: 13.593306618407631, peak_s: 1.8103309467110569, peak_t: 1.1602246575786506, wm_t_inf: 65.83869546298172,
+      wp_s_inf: 0.8305080432974101, wu_ks_inf: 2.3336133940364787, gm_db: 9.509407171375354, pm_deg: 51.21631535628313,
       order: 5}
-    bounds: {freq_ok: false, time_ok: false, freq_worst_db: 2.243518075903417, freq_worst_at_rad_s: 18.644085339704873,
-      time_worst: 0.09622917271672765, time_worst_at_s: 0.459, freq_failing_plants: 113, time_failing_plants: 113}
-    robust_stability: {wm_t_inf: 0.7745412549053002, certified: true}
+    bounds: {freq_ok: false, time_ok: false, freq_worst_db: 4.016569835807363, freq_worst_at_rad_s: 18.644085339704873,
+      time_worst: 0.04936031024037345, time_worst_at_s: 0.316, freq_failing_plants: 113, time_failing_plants: 113}
+    robust_stability: {wm_t_inf: 0.9798430421677458, certified: true}
   tradeoff:
-  - label: chosen (least cost)
+  - label: H-infinity design (refined below)
     worst: {rise_time_s: 1.3388990887048455, rise_time_10_90_s: 0.9572614750606293, settling_time_s: 2.6828252473174152,
       overshoot_pct: 14.884322490988744, peak_s: 1.7635623470590285, peak_t: 1.2215415870350033, wm_t_inf: 87.27356853388726,
       wp_s_inf: 0.7832794269556019, wu_ks_inf: 2.8090056911475054, gm_db: 9.639531198585233, pm_deg: 48.58668414942653,
@@ -56,6 +56,38 @@ design:
     F:
       num: [0.01410764248, 1.0]
       den: [0.01592002758, 0.2523512982, 1.0]
+  - label: 'refined: keep what is met (chosen)'
+    worst: {rise_time_s: 1.2335508173918663, rise_time_10_90_s: 0.907272693117761, settling_time_s: 2.1319047044828983,
+      overshoot_pct: 13.593306618407631, peak_s: 1.8103309467110569, peak_t: 1.1602246575786506, wm_t_inf: 65.83869546298172,
+      wp_s_inf: 0.8305080432974101, wu_ks_inf: 2.3336133940364787, gm_db: 9.509407171375354, pm_deg: 51.21631535628313,
+      order: 5}
+    beats: {rise_time_s: false, settling_time_s: false, overshoot_pct: false, gm_db: true, pm_deg: false, order: true}
+    bounds: {freq_ok: false, time_ok: false}
+    weights: {beta: 1.0697624493095723, a: 0.5, wc: 0.5, zeta1: 10.000000000000002, zeta2: 29.30622997902391, wbc: 99.99887378988264,
+      Mu: 1.0}
+    K:
+      num: [-0.002407929171, 8.524309276, 1249.485194, 755069.0634, -1121776.536, 472150356.6]
+      den: [1.0, 604.76223, 214842.5807, 39805017.54, 3272020937.0, 14308201150.0]
+    F:
+      num: [0.01416405302, 1.0]
+      den: [0.008530471125, 0.1847515433, 1.0]
+    hard_goals: [freq_bounds, gm_db, robust, time_bounds]
+  - label: 'refined: Table 3 rows first'
+    worst: {rise_time_s: 1.4287157828136072, rise_time_10_90_s: 1.1025969902561052, settling_time_s: 1.8876341606254692,
+      overshoot_pct: 7.805890669325177, peak_s: 1.8816881865705788, peak_t: 1.1680907184246887, wm_t_inf: 112.44329284229035,
+      wp_s_inf: 0.8632439150221364, wu_ks_inf: 5.341252067296673, gm_db: 7.660699538433908, pm_deg: 58.62242513404098,
+      order: 5}
+    beats: {rise_time_s: false, settling_time_s: false, overshoot_pct: false, gm_db: false, pm_deg: true, order: true}
+    bounds: {freq_ok: false, time_ok: false}
+    weights: {beta: 1.0697624493095723, a: 0.5, wc: 0.5, zeta1: 10.000000000000002, zeta2: 29.30622997902391, wbc: 99.99887378988264,
+      Mu: 1.0}
+    K:
+      num: [-0.00572753231, 12.58759766, 100.3939348, 1371998.329, 8869943.976, 854979644.4]
+      den: [1.0, 367.6824162, 235631.2474, 46641266.31, 6210007133.0, 29568080140.0]
+    F:
+      num: [0.01416006375, 1.0]
+      den: [0.008567049398, 0.1963534064, 1.0]
+    hard_goals: [robust]
   - label: fastest (least worst rise time)
     worst: {rise_time_s: 1.3092919596554566, rise_time_10_90_s: 0.921230477933757, settling_time_s: 2.707567714823821,
       overshoot_pct: 16.272953807065726, peak_s: 1.8175391978894628, peak_t: 1.2652813832096712, wm_t_inf: 93.30241325449914,

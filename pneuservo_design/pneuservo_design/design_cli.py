@@ -1,7 +1,7 @@
 """``pneuservo-design``: verify the paper, synthesise controllers, write reports.
 
 ``pneuservo-design verify-paper [--json OUT]``
-``pneuservo-design synthesize --case small|wide [--seed N] [--out FILE] [--json OUT] [--iterations N] ...``
+``pneuservo-design synthesize --case small|wide [--seed N] [--out FILE] [--json OUT] [--iterations N] [--refine] ...``
 ``pneuservo-design report --controller FILE --out DIR``
 
 Exit codes: 0 success, 2 bad input (config, controller file, arguments), 3 synthesis failed.
@@ -20,7 +20,8 @@ import control
 from .controller_io import load_controller
 from .design_config import DesignCase, load_design_config
 from .errors import ControllerConfigError, DesignConfigError, FitError, SynthesisError
-from .pipeline import beats_table3, controller_document, design_case, tradeoff, write_controller
+from .pipeline import (beats_table3, controller_document, design_case, keeps_everything, refined_candidates,
+                       tradeoff, write_controller)
 from .qft import bound_dc_report
 from .verify import verify
 from .weights import printed_wm_check
@@ -161,14 +162,25 @@ def cmd_synthesize(args: argparse.Namespace) -> int:
     res = design_case(design, args.case, seed=args.seed, swarm=args.swarm, iterations=args.iterations,
                       method=args.method, workers=args.workers, progress=not args.no_progress)
     plant_cfg = DesignCase(design, ctx_case).plant_config
-    doc = controller_document(res, plant_cfg.nominal.sensor_gain)
     cands = tradeoff(design, args.case, res, limit=args.tradeoff)
+    adopted = None
+    if args.refine:
+        refined = refined_candidates(design, args.case, res, workers=args.workers, progress=not args.no_progress)
+        cands[1:1] = refined
+        chosen = {**cands[0], 'robust_stability': res.verification['robust_stability']}
+        if keeps_everything(chosen, refined[0]):
+            adopted = refined[0]
+    doc = controller_document(res, plant_cfg.nominal.sensor_gain, adopted)
+    if adopted is not None:
+        cands[0]['label'] = 'H-infinity design (refined below)'
+        adopted['label'] += ' (chosen)'
     doc['design']['tradeoff'] = [{'label': c['label'], 'worst': c['worst'], 'beats': c['beats'],
                                   'bounds': {'freq_ok': c['bounds']['freq_ok'], 'time_ok': c['bounds']['time_ok']},
-                                  'weights': c['weights'], 'K': c['K'], 'F': c['F']} for c in cands]
+                                  'weights': c['weights'], 'K': c['K'], 'F': c['F'],
+                                  **({'hard_goals': c['hard_goals']} if 'hard_goals' in c else {})} for c in cands]
     out = args.out or f'config/controllers/{args.case}.yaml'
     write_controller(out, doc)
-    v = res.verification
+    v = res.verification if adopted is None else adopted['verification']
     rows = compare_rows(dict(ctx_case.table3), v)
     print(f'\n{args.case}: gamma = {res.candidate.gamma:.4f}, K order {res.candidate.k_full.nstates} -> '
           f'{v["nominal"]["order"]}, {res.pso.evaluations} evaluations; written {out}')
@@ -216,6 +228,8 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument('--method', choices=('constricted', 'paper'), default=None)
     s.add_argument('--workers', type=int, default=None, help='parallel processes (default: all cores)')
     s.add_argument('--tradeoff', type=int, default=3, help='extra candidate designs in the trade-off table')
+    s.add_argument('--refine', action='store_true',
+                   help='add two fixed-order refinements of the chosen design to the trade-off (pso.refine settings)')
     s.add_argument('--no-progress', action='store_true', help='no progress bar')
     r = sub.add_parser('report', help='plots and a markdown report for a controller file')
     r.add_argument('--controller', required=True)

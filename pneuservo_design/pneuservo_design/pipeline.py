@@ -7,16 +7,17 @@ import platform
 from dataclasses import dataclass
 from importlib import metadata
 from pathlib import Path
-from typing import Any
+from typing import Any, Mapping
 
 import control
 import numpy as np
 import yaml
 
 from .design_config import DesignCase, DesignConfig
-from .errors import SynthesisError
+from .errors import DesignConfigError, SynthesisError
 from .pso import PsoResult, default_workers, pso_minimize
 from .freq import tf_response
+from .refine import GoalEvaluator, Goals, refine
 from .qft import Prefilter, TrackingProblem, fit_prefilter, prefilter_tf, tracking_penalty
 from .synthesis import reduce_controller, synthesize
 from .timeresp import step_family
@@ -24,7 +25,7 @@ from .verify import frequency_checks, verify
 from .weights import WEIGHT_NAMES, WeightParams
 
 __all__ = ['Candidate', 'evaluate_weights', 'candidate_cost', 'DesignResult', 'design_case', 'finish_candidate',
-           'tradeoff', 'beats_table3', 'controller_document', 'write_controller']
+           'tradeoff', 'refined_candidates', 'refine_settings', 'keeps_everything', 'REFINE_DEFAULTS', 'beats_table3', 'controller_document', 'write_controller']
 
 PENALTY = 1e3
 
@@ -227,15 +228,93 @@ def tradeoff(design: DesignConfig, case: str, result: DesignResult, limit: int =
     return out
 
 
+REFINE_DEFAULTS = {'swarm': 12, 'iterations': 20, 'window': 0.7, 'polish': 300}
+
+
+def refine_settings(pso: Mapping[str, Any]) -> dict[str, float]:
+    """design.yaml's ``pso.refine`` over :data:`REFINE_DEFAULTS`, validated.
+
+    Raises
+    ------
+    DesignConfigError
+        An unknown key, or a value that is not a number >= 0 (``window`` > 0).
+    """
+    given = pso.get('refine') or {}
+    if not isinstance(given, Mapping):
+        raise DesignConfigError(f'pso.refine = {given!r}: expected a mapping of {sorted(REFINE_DEFAULTS)}')
+    cfg = {**REFINE_DEFAULTS, **given}
+    for key, val in cfg.items():
+        bad = (key not in REFINE_DEFAULTS or isinstance(val, bool) or not isinstance(val, (int, float))
+               or not math.isfinite(val) or val < 0 or (key == 'window' and val <= 0))
+        if bad:
+            raise DesignConfigError(f'pso.refine.{key} = {val!r}: expected one of {sorted(REFINE_DEFAULTS)} '
+                                    'with a finite value >= 0 (window > 0)')
+    return cfg
+
+
+def refined_candidates(design: DesignConfig, case: str, result: DesignResult, *, workers: int | None = None,
+                       progress: bool = False) -> list[dict[str, Any]]:
+    """Two fixed-order refinements (:func:`pneuservo_design.refine.refine`) of the chosen design.
+
+    * ``refined: keep what is met``: every goal the chosen design meets (robust stability, bounds,
+      Table 3 rows: at the case's ``constraints``, or at Table 3 itself where only that is met)
+      is hard, the others are improved;
+    * ``refined: Table 3 rows first``: only robust stability is hard, the bounds become soft.
+
+    Settings: design.yaml's ``pso.refine`` (``swarm``, ``iterations``, ``window``, ``polish``),
+    defaults :data:`REFINE_DEFAULTS`. Rows in the format of :func:`tradeoff`, verified exactly.
+    """
+    cfg = refine_settings(design.pso)
+    ctx = DesignCase(design, design.case(case))
+    pf = result.prefilter
+    taus = (*pf.tau_zeros, *pf.tau_poles)
+    table3 = dict(ctx.case.table3)
+    targets = dict(ctx.case.constraints)
+    start_v, _ = GoalEvaluator(ctx, Goals(targets))(result.candidate.k, pf.tf)
+    # a row that misses its target (Table 3 plus a margin) but beats Table 3 itself is kept at Table 3
+    relaxed = {key: table3[key] for key in targets if key in table3 and start_v.get(key, -1.0) > 0}
+    if relaxed:
+        v_t3, _ = GoalEvaluator(ctx, Goals({**targets, **relaxed}))(result.candidate.k, pf.tf)
+        targets.update({key: val for key, val in relaxed.items() if v_t3[key] <= 0})
+    base = Goals(targets)
+    start_v, _ = GoalEvaluator(ctx, base)(result.candidate.k, pf.tf)
+    out = []
+    for label, goals in (('refined: keep what is met', base.keep_met(start_v)),
+                         ('refined: Table 3 rows first', Goals(base.targets, frozenset({'robust'})))):
+        r = refine(ctx, result.candidate.k, taus, goals, swarm=int(cfg['swarm']), iterations=int(cfg['iterations']),
+                   window=float(cfg['window']), polish=int(cfg['polish']), seed=result.seed,
+                   workers=default_workers() if workers is None else workers, progress=progress)
+        ver = verify(ctx, r.k, r.f, result.candidate.weights)
+        out.append({'label': label, 'worst': ver['worst'], 'beats': beats_table3(table3, ver['worst']),
+                    'bounds': ver['bounds'], 'weights': result.candidate.weights.as_dict(), 'K': _coeffs(r.k),
+                    'F': _coeffs(r.f), 'hard_goals': sorted(goals.hard), 'robust_stability': ver['robust_stability'],
+                    'evaluations': r.evaluations, 'verification': ver})
+    return out
+
+
 def _coeffs(tf: control.TransferFunction) -> dict[str, list[float]]:
     return {'num': [float(f'{c:.10g}') for c in np.real(tf.num[0][0])],
             'den': [float(f'{c:.10g}') for c in np.real(tf.den[0][0])]}
 
 
-def controller_document(result: DesignResult, sensor_gain: float) -> dict[str, Any]:
-    """The controller YAML content: ``case``, ``sensor_gain``, ``K``, ``F`` plus design provenance."""
+def keeps_everything(chosen: Mapping[str, Any], other: Mapping[str, Any]) -> bool:
+    """Does trade-off row ``other`` keep every Table 3 row, bound and the robust-stability
+    certificate that row ``chosen`` has (``beats``, ``bounds``, ``robust_stability``)? Used to adopt
+    a refinement of the chosen design: its objective is lower by construction, this guards the rest."""
+    rows = all(other['beats'].get(k, False) for k, ok in chosen['beats'].items() if ok)
+    bounds = all(other['bounds'][k] for k in ('freq_ok', 'time_ok') if chosen['bounds'][k])
+    return rows and bounds and bool(other.get('robust_stability', {}).get('certified', False))
+
+
+def controller_document(result: DesignResult, sensor_gain: float,
+                        adopted: Mapping[str, Any] | None = None) -> dict[str, Any]:
+    """The controller YAML content: ``case``, ``sensor_gain``, ``K``, ``F`` plus design provenance.
+
+    ``adopted`` (a row of :func:`refined_candidates`) replaces K, F and the verification by the
+    refined ones; weights, gamma and provenance stay those of the synthesis it started from.
+    """
     c = result.candidate
-    k = _coeffs(c.k)
+    k = _coeffs(c.k) if adopted is None else dict(adopted['K'])
     lead = k['den'][0]
     k = {'num': [v / lead for v in k['num']], 'den': [v / lead for v in k['den']]}
     versions = {}
@@ -244,11 +323,16 @@ def controller_document(result: DesignResult, sensor_gain: float) -> dict[str, A
             versions[pkg] = metadata.version(pkg)
         except metadata.PackageNotFoundError:   # pragma: no cover
             versions[pkg] = 'unknown'
-    v = result.verification
+    v = result.verification if adopted is None else adopted['verification']
+    src_k = f'pneuservo-design synthesize (H-infinity, reduced from order {c.k_full.nstates})'
+    src_f = 'pneuservo-design prefilter fit (QFT tracking bounds, both domains)'
+    if adopted is not None:
+        src_k += f', then {adopted["label"]} (refine.py)'
+        src_f += f', then {adopted["label"]}'
     return {
-        'case': result.case, 'sensor_gain': float(sensor_gain), 'K': k, 'F': _coeffs(result.prefilter.tf),
-        'source': {'K': f'pneuservo-design synthesize (H-infinity, reduced from order {c.k_full.nstates})',
-                   'F': 'pneuservo-design prefilter fit (QFT tracking bounds, both domains)'},
+        'case': result.case, 'sensor_gain': float(sensor_gain), 'K': k,
+        'F': _coeffs(result.prefilter.tf) if adopted is None else dict(adopted['F']),
+        'source': {'K': src_k, 'F': src_f},
         'design': {
             'weights': c.weights.as_dict(), 'gamma': c.gamma, 'cost': c.cost,
             'wm': {'num': v['robust_stability']['wm']['num'], 'den': v['robust_stability']['wm']['den'],

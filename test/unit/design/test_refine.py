@@ -1,0 +1,129 @@
+from __future__ import annotations
+
+import math
+
+import control
+import numpy as np
+import pytest
+from pneuservo_design.controller_io import load_controller
+from pneuservo_design.design_config import DesignCase, load_design_config
+from pneuservo_design.errors import DesignConfigError, FitError
+from pneuservo_design.pipeline import keeps_everything, refine_settings
+from pneuservo_design.refine import GoalEvaluator, Goals, RootForm, objective, refine
+from pneuservo_design.verify import verify
+
+
+@pytest.fixture(scope='module')
+def small():
+    design = load_design_config()
+    ctx = DesignCase(design, design.case('small'))
+    spec = load_controller('small')
+    k, f = control.tf(spec.K.num, spec.K.den), control.tf(spec.F.num, spec.F.den)
+    taus = [spec.F.num[0]] + sorted(float(-1 / r.real) for r in np.roots(spec.F.den))
+    return ctx, k, f, taus
+
+
+@pytest.mark.parametrize('num, den', [
+    ([0.0084, -6.19, 7234.5, 40589.7], [1.0, 1655.4, 57261.8, 232771.5]),    # RHP complex zeros
+    ([2.0, 3.0], np.polymul([1.0, 0.4, 4.0], [1.0, 10.0])),                   # complex poles, real zero
+    ([-1.5, 0.5], [1.0, 3.0]),                                                # negative gain, RHP zero
+])
+def test_root_form_round_trips(num, den):
+    tf = control.tf(num, den)
+    form, x = RootForm.from_tf(tf)
+    back = form.tf(x)
+    lead = den[0]
+    np.testing.assert_allclose(np.real(back.num[0][0]), np.asarray(num) / lead, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(np.real(back.den[0][0]), np.asarray(den) / lead, rtol=1e-9)
+
+
+def test_goal_figures_equal_the_verification(small):
+    ctx, k, f, _ = small
+    v, raw = GoalEvaluator(ctx, Goals(dict(ctx.case.constraints)), dt=ctx.design.dt)(k, f)
+    ver = verify(ctx, k, f)
+    assert raw['wm_t_inf'] == pytest.approx(ver['robust_stability']['wm_t_inf'], rel=1e-9)
+    assert raw['gm_db'] == pytest.approx(ver['worst']['gm_db'], rel=1e-9)
+    assert raw['pm_deg'] == pytest.approx(ver['worst']['pm_deg'], rel=1e-9)
+    assert raw['freq_violation_db'] == pytest.approx(ver['bounds']['freq_worst_db'], abs=1e-9)
+    assert raw['time_violation'] == pytest.approx(ver['bounds']['time_worst'], abs=1e-9)
+    # sample-instant rise/settling (no interpolation) are within one sample of the interpolated ones
+    assert abs(raw['rise_time_s'] - ver['worst']['rise_time_s']) <= ctx.design.dt
+    assert abs(raw['settling_time_s'] - ver['worst']['settling_time_s']) <= ctx.design.dt
+    assert (v['time_bounds'] > 0) == (not ver['bounds']['time_ok'])
+    assert (v['robust'] < 0) == (raw['wm_t_inf'] < 0.98)
+
+
+def test_hard_goals_dominate_soft_ones():
+    soft_bad = {'unstable': -1.0, 'robust': -0.1, 'rise_time_s': 0.5}
+    hard_bad = {'unstable': -1.0, 'robust': 0.02, 'rise_time_s': -0.5}
+    assert objective(hard_bad, frozenset()) > objective(soft_bad, frozenset())
+    assert objective({'unstable': 2.0}, frozenset()) > objective(hard_bad, frozenset())
+    # a goal made hard weighs more than when soft
+    assert objective(soft_bad, frozenset({'rise_time_s'})) > objective(soft_bad, frozenset())
+
+
+def test_refinement_keeps_order_met_goals_and_never_gets_worse(small):
+    ctx, k, f, taus = small
+    base = Goals(dict(ctx.case.constraints))
+    start_v, _ = GoalEvaluator(ctx, base)(k, f)
+    goals = base.keep_met(start_v)
+    assert 'robust' in goals.hard and 'freq_bounds' in goals.hard
+    r = refine(ctx, k, taus, goals, swarm=4, iterations=2, polish=30)
+    assert r.cost <= r.start_cost
+    assert len(r.k.den[0][0]) == len(k.den[0][0]) and len(r.f.den[0][0]) == len(f.den[0][0])
+    met = [key for key in goals.hard if start_v.get(key, 1.0) <= 0]
+    assert {'robust', 'freq_bounds', 'gm_db', 'pm_deg'} <= set(met)
+    for key in met:
+        assert r.violations[key] <= 0, key
+    assert r.evaluations >= 4 * 3 + 1
+
+
+def test_refinement_rejects_bad_prefilter_constants(small):
+    ctx, k, _, _ = small
+    with pytest.raises(FitError, match=r'\[0.1, -0.2\].*3 positive'):
+        refine(ctx, k, [0.1, -0.2], Goals({}), swarm=0, polish=0)
+
+
+@pytest.mark.parametrize('given, word', [({'swarms': 3}, 'swarms'), ({'window': 0}, 'window'),
+                                         ({'polish': -1}, 'polish'), ({'iterations': math.nan}, 'iterations'),
+                                         ([1, 2], 'mapping')])
+def test_refine_settings_name_the_bad_value(given, word):
+    with pytest.raises(DesignConfigError, match=word):
+        refine_settings({'refine': given})
+    assert refine_settings({})['swarm'] >= 1
+
+
+def _row(beats: dict, freq: bool, time: bool, certified: bool = True) -> dict:
+    return {'beats': beats, 'bounds': {'freq_ok': freq, 'time_ok': time}, 'robust_stability': {'certified': certified}}
+
+
+def test_a_refinement_is_adopted_only_if_it_keeps_everything_the_design_had():
+    chosen = _row({'gm_db': True, 'pm_deg': True, 'rise_time_s': False}, True, False)
+    assert keeps_everything(chosen, _row({'gm_db': True, 'pm_deg': True, 'rise_time_s': True}, True, False))
+    assert keeps_everything(chosen, _row({'gm_db': True, 'pm_deg': True, 'rise_time_s': False}, True, True))
+    assert not keeps_everything(chosen, _row({'gm_db': True, 'pm_deg': False, 'rise_time_s': True}, True, True))
+    assert not keeps_everything(chosen, _row({'gm_db': True, 'pm_deg': True, 'rise_time_s': True}, False, True))
+    assert not keeps_everything(chosen, _row({'gm_db': True, 'pm_deg': True}, True, False, certified=False))
+
+
+def test_synthesize_refine_adds_two_verified_refinements(tmp_path, capsys):
+    import yaml
+    from pneuservo_design.design_cli import main
+    from pneuservo_design.design_config import default_design_path
+    doc = yaml.safe_load(default_design_path().read_text())
+    doc['pso']['refine'] = {'swarm': 3, 'iterations': 1, 'window': 0.3, 'polish': 10}
+    dy = tmp_path / 'design.yaml'
+    dy.write_text(yaml.safe_dump(doc))
+    out = tmp_path / 'c.yaml'
+    assert main(['--design', str(dy), 'synthesize', '--case', 'small', '--seed', '2', '--swarm', '3',
+                 '--iterations', '1', '--workers', '1', '--tradeoff', '0', '--refine', '--out', str(out),
+                 '--no-progress']) == 0
+    text = capsys.readouterr().out
+    assert 'refined: keep what is met' in text and 'refined: Table 3 rows first' in text
+    spec = load_controller(str(out))
+    rows = spec.extra['design']['tradeoff']
+    labels = [r['label'] for r in rows]
+    assert any(lab.startswith('refined: Table 3 rows first') for lab in labels)
+    hard = next(r['hard_goals'] for r in rows if r['label'].startswith('refined: keep'))
+    assert 'robust' in hard
+    assert spec.K.order <= 3
