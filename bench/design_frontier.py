@@ -27,7 +27,7 @@ import numpy as np
 import scipy.optimize
 from pneuservo_design.design_config import DesignCase, load_design_config
 from pneuservo_design.pipeline import beats_table3
-from pneuservo_design.pso import _pool, default_workers
+from pneuservo_design.pso import default_workers, process_pool
 from pneuservo_design.qft import prefilter_tf
 from pneuservo_design.refine import GoalEvaluator, Goals, objective
 from pneuservo_design.verify import verify
@@ -90,7 +90,7 @@ def main() -> None:
           f'{args.popsize * len(_box(order))} members')
     for label, goals in sets:
         t0 = time.perf_counter()
-        pool = _pool(default_workers(), _init, (args.case, goals))
+        pool = process_pool(default_workers(), _init, (args.case, goals))
         try:
             r = scipy.optimize.differential_evolution(_cost, _box(order), seed=args.seed, maxiter=args.iterations,
                                                       popsize=args.popsize, polish=False, tol=1e-8,

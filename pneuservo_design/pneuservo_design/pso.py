@@ -29,7 +29,7 @@ import numpy as np
 
 from .errors import DesignConfigError
 
-__all__ = ['PsoResult', 'pso_minimize', 'default_workers']
+__all__ = ['PsoResult', 'pso_minimize', 'default_workers', 'process_pool']
 
 
 @dataclass(frozen=True)
@@ -83,7 +83,7 @@ def pso_minimize(fn: Callable[[np.ndarray], float], bounds: Sequence[tuple[float
     else:
         chi, c1, c2 = cfg.get('chi', 0.7298), cfg.get('c1', 2.05), cfg.get('c2', 2.05)
 
-    pool = _pool(workers, initializer, initargs) if workers > 1 else None
+    pool = process_pool(workers, initializer, initargs) if workers > 1 else None
     if pool is None and initializer is not None:
         initializer(*initargs)
 
@@ -138,7 +138,7 @@ def pso_minimize(fn: Callable[[np.ndarray], float], bounds: Sequence[tuple[float
 _THREAD_VARS = ('OPENBLAS_NUM_THREADS', 'OMP_NUM_THREADS', 'MKL_NUM_THREADS')
 
 
-def _pool(workers: int, initializer: Callable[..., None] | None, initargs: tuple) -> ProcessPoolExecutor:
+def process_pool(workers: int, initializer: Callable[..., None] | None, initargs: tuple) -> ProcessPoolExecutor:
     """Spawned workers with single-threaded BLAS. Forked workers inherit a multi-threaded OpenBLAS
     and oversubscribe the cores: 2 forked workers ran a PSO 4x *slower* than one process."""
     saved = {k: os.environ.get(k) for k in _THREAD_VARS}
