@@ -128,3 +128,20 @@ def spin_until(executor, predicate, timeout: float) -> bool:
             return True
         executor.spin_once(timeout_sec=0.05)
     return bool(predicate())
+
+
+def call_service(node, ex, srv_type, service: str, request):
+    """Call a service, re-sending after 5 s without a reply (up to 6 tries). service_is_ready()
+    only says the server's request reader matched; a reply sent before the server's writer has
+    matched this client's reader is dropped (Fast DDS), so one call can wait for ever."""
+    cli = node.create_client(srv_type, service)
+    try:
+        assert spin_until(ex, cli.service_is_ready, 30.0), service
+        for _ in range(6):
+            fut = cli.call_async(request)
+            if spin_until(ex, fut.done, 5.0):
+                return fut.result()
+            cli.remove_pending_request(fut)
+        raise AssertionError(f'{service}: no reply to 6 requests in 30 s')
+    finally:
+        node.destroy_client(cli)

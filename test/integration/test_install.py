@@ -5,7 +5,7 @@ import os
 import signal
 from pathlib import Path
 
-from .procs import ROOT, spin_until
+from .procs import ROOT, call_service, spin_until
 
 
 def test_ament_index_resolves_the_packages():
@@ -68,16 +68,11 @@ def test_plant_node_refuses_invalid_load_mass_and_keeps_running(ros_context, spa
     node = Node('probe_params', context=ros_context)
     ex = SingleThreadedExecutor(context=ros_context)
     ex.add_node(node)
-    cli = node.create_client(SetParameters, '/plant/set_parameters')
     try:
-        assert spin_until(ex, cli.service_is_ready, 30.0), proc.output()
-
         def set_mass(v: float):
             req = SetParameters.Request(parameters=[ParamMsg(name='load_mass', value=ParameterValue(
                 type=ParameterType.PARAMETER_DOUBLE, double_value=v))])
-            fut = cli.call_async(req)
-            assert spin_until(ex, fut.done, 10.0)
-            return fut.result().results[0]
+            return call_service(node, ex, SetParameters, '/plant/set_parameters', req).results[0]
 
         for bad, word in ((-1.0, 'range'), (5000.0, 'range'), (float('nan'), 'nan')):
             r = set_mass(bad)

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 import yaml
 
-from .procs import NS, exe, ros_args, run_sil as _sil, spin_until
+from .procs import NS, call_service, exe, ros_args, run_sil as _sil, spin_until
 
 def _scenario(tmp_path: Path, **over) -> Path:
     doc = {
@@ -146,21 +146,15 @@ def test_every_node_starts_and_stops_cleanly(spawn, probe, tmp_path):
 def _get(node, ex, target: str, name: str):
     from rcl_interfaces.srv import GetParameters
     from rclpy.parameter import parameter_value_to_python
-    cli = node.create_client(GetParameters, f'{NS}/{target}/get_parameters')
-    assert spin_until(ex, cli.service_is_ready, 30.0)
-    fut = cli.call_async(GetParameters.Request(names=[name]))
-    assert spin_until(ex, fut.done, 30.0)
-    return parameter_value_to_python(fut.result().values[0])
+    res = call_service(node, ex, GetParameters, f'{NS}/{target}/get_parameters', GetParameters.Request(names=[name]))
+    return parameter_value_to_python(res.values[0])
 
 
 def _set(node, ex, target: str, name: str, value):
     from rcl_interfaces.srv import SetParameters
     from rclpy.parameter import Parameter
-    cli = node.create_client(SetParameters, f'{NS}/{target}/set_parameters')
-    assert spin_until(ex, cli.service_is_ready, 30.0)
-    fut = cli.call_async(SetParameters.Request(parameters=[Parameter(name, value=value).to_parameter_msg()]))
-    assert spin_until(ex, fut.done, 30.0)
-    return fut.result().results[0]
+    req = SetParameters.Request(parameters=[Parameter(name, value=value).to_parameter_msg()])
+    return call_service(node, ex, SetParameters, f'{NS}/{target}/set_parameters', req).results[0]
 
 
 @pytest.mark.parametrize('target, name, bad, good', [
