@@ -54,9 +54,10 @@ design: build
 	$(ENV) pneuservo-design report --controller config/controllers/small.yaml --out out/design/report_small
 	$(ENV) pneuservo-design report --controller config/controllers/wide.yaml --out out/design/report_wide
 
-# Which of issue 3's goal sets a global fixed-order search can meet together (~15 min per case).
+# Which of issue 3's goal sets a global fixed-order search can meet together (10 + 17 min).
 frontier: build
 	$(ENV) python bench/design_frontier.py --case small
+	$(ENV) python bench/design_frontier.py --case wide
 
 clean:
 	rm -rf build install log out

@@ -229,7 +229,8 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument('--workers', type=int, default=None, help='parallel processes (default: all cores)')
     s.add_argument('--tradeoff', type=int, default=3, help='extra candidate designs in the trade-off table')
     s.add_argument('--refine', action='store_true',
-                   help='add two fixed-order refinements of the chosen design to the trade-off (pso.refine settings)')
+                   help='add two fixed-order refinements to the trade-off and adopt the first if it keeps every row, '
+                        'bound and certificate the H-infinity design has (pso.refine settings)')
     s.add_argument('--no-progress', action='store_true', help='no progress bar')
     r = sub.add_parser('report', help='plots and a markdown report for a controller file')
     r.add_argument('--controller', required=True)

@@ -25,7 +25,8 @@ from .verify import frequency_checks, verify
 from .weights import WEIGHT_NAMES, WeightParams
 
 __all__ = ['Candidate', 'evaluate_weights', 'candidate_cost', 'DesignResult', 'design_case', 'finish_candidate',
-           'tradeoff', 'refined_candidates', 'refine_settings', 'keeps_everything', 'REFINE_DEFAULTS', 'beats_table3', 'controller_document', 'write_controller']
+           'tradeoff', 'refined_candidates', 'refine_settings', 'keeps_everything', 'REFINE_DEFAULTS', 'beats_table3',
+           'controller_document', 'write_controller']
 
 PENALTY = 1e3
 

@@ -4,15 +4,17 @@ The H-infinity step optimises one weighted norm on the *nominal* plant; Table 3'
 tracking bounds are worst-case figures over the grid. This step tunes the reduced controller's
 poles, zeros and gain and the prefilter's time constants directly, in the spirit of structured
 H-infinity tuning (``systune``/``hinfstruct``): hard goals (closed-loop stability of every plant,
-robust stability :math:`\\|W_m T_0\\|_\\infty < 1`, optionally the tracking bounds) and soft goals
-(the case's ``constraints``: worst rise/settling time, overshoot, GM, PM) are turned into
-normalised violations :math:`v_j` (<= 0 when met) and
+robust stability :math:`\\|W_m T_0\\|_\\infty < 1`, and whichever of the others :class:`Goals`
+names hard) and soft goals (the rest of: tracking bounds, worst rise/settling time, overshoot, GM,
+PM against the case's ``constraints``) are turned into normalised violations :math:`v_j`
+(<= 0 when met) and
 
 .. math:: J = \\max_{soft} v_j + w_h \\textstyle\\sum_{hard} \\max(v_k, 0)
           + 10^{-2}\\textstyle\\sum_{soft} \\max(v_j, 0)
 
-is minimised by a seeded PSO in a box around the start, polished by Nelder-Mead. The controller keeps its order and its pole/zero
-pattern (real roots stay real, pairs stay pairs), so Table 3's order row is kept by construction.
+with :math:`w_h` = 100 is minimised by a seeded PSO in a box around the start, polished by
+Nelder-Mead. The controller keeps its order and its pole/zero pattern (real roots stay real,
+pairs stay pairs), so Table 3's order row is kept by construction.
 """
 from __future__ import annotations
 
