@@ -30,7 +30,7 @@ from .design_config import DesignCase
 from .errors import FitError
 from .freq import tf_response
 from .pso import pso_minimize
-from .qft import family_speed, prefilter_tf
+from .qft import check_frequency_bounds, check_time_bounds, family_speed, prefilter_tf
 from .timeresp import step_family
 from .verify import frequency_checks
 
@@ -127,11 +127,7 @@ class GoalEvaluator:
     def __init__(self, ctx: DesignCase, goals: Goals, dt: float | None = None) -> None:
         self.ctx, self.goals = ctx, goals
         self.dt = dt or ctx.design.pso_dt
-        om = ctx.omega
-        self.wm = np.abs(tf_response(ctx.wm.tf, om))
-        lo, up = ctx.case.bounds.magnitudes(om)
-        self.band = lo >= ctx.case.bounds.floor
-        self.lo_db, self.up_db = 20 * np.log10(lo), 20 * np.log10(up)
+        self.wm = np.abs(tf_response(ctx.wm.tf, ctx.omega))
         n = int(round(ctx.case.horizon / self.dt))
         self.yl, self.yu = ctx.case.bounds.steps(np.arange(n + 1) * self.dt)
 
@@ -158,12 +154,9 @@ class GoalEvaluator:
             return v, raw
         raw['wm_t_inf'] = float(np.max(self.wm * fc.t_mag[0]))
         v['robust'] = raw['wm_t_inf'] - (1.0 - self.goals.wm_margin)
-        m = 20 * np.log10(np.abs(fc.t_resp * tf_response(f, ctx.omega)[None, :]))
-        vf = float((m - self.up_db[None, :]).max())
-        if self.band.any():
-            vf = max(vf, float((self.lo_db[self.band][None, :] - m[:, self.band]).max()))
+        vf = check_frequency_bounds(ctx.omega, fc.t_resp * tf_response(f, ctx.omega)[None, :], ctx.case.bounds).worst
         t, y = step_family(ctx.plants, control.ss(k), control.ss(f), ctx.case.horizon, self.dt)
-        vt = float(np.maximum(y - self.yu[None, :], self.yl[None, :] - y).max()) - ctx.design.time_tolerance
+        vt = check_time_bounds(t, y, self.yl, self.yu, ctx.design.time_tolerance).worst
         tr, ts, os_ = family_speed(t, y[1:])
         raw.update({'freq_violation_db': vf, 'time_violation': vt, 'rise_time_s': tr, 'settling_time_s': ts,
                     'overshoot_pct': os_, 'gm_db': float(fc.gm_db[1:].min()), 'pm_deg': float(fc.pm_deg[1:].min())})
