@@ -301,7 +301,7 @@ def _coeffs(tf: control.TransferFunction) -> dict[str, list[float]]:
 def keeps_everything(chosen: Mapping[str, Any], other: Mapping[str, Any]) -> bool:
     """Does trade-off row ``other`` keep every Table 3 row, bound and the robust-stability
     certificate that row ``chosen`` has (``beats``, ``bounds``, ``robust_stability``)? Used to adopt
-    a refinement of the chosen design: its objective is lower by construction, this guards the rest."""
+    a refinement of the chosen design: its objective is never higher, this guards the rest."""
     rows = all(other['beats'].get(k, False) for k, ok in chosen['beats'].items() if ok)
     bounds = all(other['bounds'][k] for k in ('freq_ok', 'time_ok') if chosen['bounds'][k])
     return rows and bounds and bool(other.get('robust_stability', {}).get('certified', False))

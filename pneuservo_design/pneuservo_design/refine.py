@@ -108,8 +108,9 @@ class Goals:
     """Targets of the refinement (the case's ``constraints``) and which goals are hard.
 
     ``hard`` names violation keys of :class:`GoalEvaluator` (``robust`` is always hard); the others
-    are soft. :meth:`keep_met` makes every goal a start point already meets hard, so the result is
-    no worse than the start on any of them.
+    are soft. :meth:`keep_met` makes every goal a start point already meets hard: losing one then
+    costs 100x its violation (a penalty, not a barrier; callers that must not lose any check the
+    result, as :func:`pneuservo_design.pipeline.keeps_everything` does).
     """
 
     targets: Mapping[str, float]
@@ -209,7 +210,6 @@ class _Problem:
         self.x0 = np.concatenate([xk, np.log(taus)])
         self.lo_t, self.hi_t = (math.log(v) for v in ctx.case.tau_range)
         self.evaluator = GoalEvaluator(ctx, goals, dt)
-        self.hard = goals.hard
 
     def unpack(self, x: np.ndarray) -> tuple[control.TransferFunction, control.TransferFunction, np.ndarray]:
         tt = np.exp(np.clip(x[self.nk:], self.lo_t, self.hi_t))
@@ -218,7 +218,7 @@ class _Problem:
     def cost(self, x: np.ndarray) -> float:
         try:
             k, f, _ = self.unpack(x)
-            c = objective(self.evaluator(k, f)[0], self.hard)
+            c = objective(self.evaluator(k, f)[0], self.evaluator.goals.hard)
         except (ValueError, ArithmeticError, np.linalg.LinAlgError):
             return 1e6
         return c if math.isfinite(c) else 1e6
