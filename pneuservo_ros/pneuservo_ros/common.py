@@ -1,5 +1,5 @@
-"""What every pneuservo node shares: QoS profiles, parameter declaration and validation, diagnostics,
-the lockstep period index, and the ``main()`` of the Jazzy demos.
+"""What every pneuservo node shares: parameter declaration and validation, ``--help``, diagnostics,
+the lockstep period index, and the ``main()`` of the Jazzy demos (topics and QoS: :mod:`.contract`).
 
 Nodes stay thin: they declare parameters here, build a library object (plant, control law,
 profile) and convert messages to ``step()`` calls and back.
@@ -18,37 +18,19 @@ from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescri
 from rclpy.executors import Executor, ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-__all__ = ['SIGNAL_QOS', 'LATEST_QOS', 'input_qos', 'CLOCK_QOS', 'ParamSpec', 'declare_params', 'Diagnostics',
-           'period_index', 'stamp_of', 'run_node', 'running', 'make_executor', 'mapping_param', 'write_status',
-           'message_class', 'MODES']
+__all__ = ['ParamSpec', 'declare_params', 'Diagnostics', 'period_index', 'stamp_of', 'run_node', 'running',
+           'make_executor', 'mapping_param', 'write_status', 'message_class', 'help_text', 'StartupError']
 
-MODES = ('lockstep', 'realtime')
+class StartupError(ValueError):
+    """A node cannot start: an invalid start-up parameter or file (exit code 2, one line)."""
 
-# Logged signals: reliable, and the last SIGNAL_DEPTH samples kept for late-joining readers
-# (transient local), so a recorder that starts or falls behind by less than that loses nothing.
-SIGNAL_DEPTH = 20000
-SIGNAL_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=SIGNAL_DEPTH, reliability=ReliabilityPolicy.RELIABLE,
-                        durability=DurabilityPolicy.TRANSIENT_LOCAL)
-# Readers that only need the newest sample (controller feedback, plant inputs).
-LATEST_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100, reliability=ReliabilityPolicy.RELIABLE,
-                        durability=DurabilityPolicy.VOLATILE)
-def input_qos(mode: str, depth: int) -> QoSProfile:
-    """QoS of a node's input subscriptions.
 
-    Lockstep: transient local, so samples published before the subscription matched (the
-    setpoint lead, the state a restarted controller must answer) still arrive. Real time:
-    volatile, which matches any reliable publisher, e.g. ``ros2 topic pub`` with default QoS
-    (a transient-local subscription would be incompatible with it and receive nothing).
-    """
-    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=depth, reliability=ReliabilityPolicy.RELIABLE,
-                      durability=DurabilityPolicy.TRANSIENT_LOCAL if mode == 'lockstep' else DurabilityPolicy.VOLATILE)
-# /clock: kept like the logged signals, so a lagging recorder loses no tick (with a depth of 1 one
-# test run's bag lacked 1 of 301). rclpy's TimeSource subscribes best effort and volatile, so the
-# nodes' clocks only ever see the newest ticks, never the history.
-CLOCK_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=SIGNAL_DEPTH, reliability=ReliabilityPolicy.RELIABLE,
-                       durability=DurabilityPolicy.TRANSIENT_LOCAL)
+_TYPE_NAMES = {float: 'double', int: 'integer', bool: 'bool', str: 'string', list: 'string array'}
+
+
+def _type_name(value: Any) -> str:
+    return _TYPE_NAMES.get(type(value), type(value).__name__)
 
 
 @dataclass(frozen=True)
@@ -56,7 +38,8 @@ class ParamSpec:
     """One ROS parameter: default, description, range (numbers) or choices (strings).
 
     ``check`` (optional) validates a new value beyond type and range and returns an error text or
-    ``None``; ``read_only`` parameters are fixed at start-up.
+    ``None``; ``read_only`` parameters are fixed at start-up. An integer given for a double
+    parameter is taken as that double (``-p rate:=200`` means 200.0), at start-up and at run time.
     """
 
     name: str
@@ -68,6 +51,20 @@ class ParamSpec:
     read_only: bool = False
     check: Callable[[Any], str | None] | None = None
 
+    @property
+    def type_name(self) -> str:
+        """The ROS parameter type: double, integer, bool, string, string array."""
+        return _type_name(self.default)
+
+    def expected(self) -> str:
+        """What a valid value is, in words (for messages and ``--help``)."""
+        article = 'an' if self.type_name == 'integer' else 'a'
+        if self.choices:
+            return f'one of {", ".join(self.choices)}'
+        if self.lo is not None:
+            return f'{article} {self.type_name} in [{self.lo:g}, {self.hi:g}]'
+        return f'{article} {self.type_name}'
+
     def descriptor(self) -> ParameterDescriptor:
         d = ParameterDescriptor(description=self.description, read_only=self.read_only)
         if self.choices:
@@ -78,15 +75,20 @@ class ParamSpec:
             d.integer_range = [IntegerRange(from_value=int(self.lo), to_value=int(self.hi), step=1)]
         return d
 
+    def coerce(self, value: Any) -> Any:
+        """``value`` as this parameter's type where ROS users expect it (int -> double)."""
+        if isinstance(self.default, float) and isinstance(value, int) and not isinstance(value, bool):
+            return float(value)
+        return value
+
     def validate(self, value: Any) -> str | None:
         """Error text for ``value`` or ``None``: type, NaN/inf, range, choices, custom check."""
+        value = self.coerce(value)
         want = type(self.default)
-        if want is float and isinstance(value, int) and not isinstance(value, bool):
-            value = float(value)
-        if type(value) is not want:
-            return f'{self.name}: expected a {want.__name__}, got {value!r} ({type(value).__name__})'
+        if type(value) is not want or (want is list and not all(isinstance(v, str) for v in value)):
+            return f'{self.name}: expected {self.expected()}, got {value!r} ({_type_name(value)})'
         if want is float and not math.isfinite(value):
-            return f'{self.name}: expected a finite number, got {value!r}'
+            return f'{self.name}: expected a finite number ({self.expected()}), got {value!r}'
         if self.lo is not None and not self.lo <= value <= self.hi:
             return f'{self.name}: {value!r} is outside [{self.lo:g}, {self.hi:g}]'
         if self.choices and value not in self.choices:
@@ -94,15 +96,56 @@ class ParamSpec:
         return self.check(value) if self.check else None
 
 
+def help_text(executable: str, summary: str, specs: list[ParamSpec]) -> str:
+    """What ``-h``/``--help`` prints: usage and every parameter (type, default, range, description)."""
+    lines = [f'usage: ros2 run pneuservo_ros {executable} [-h] [--ros-args [-r __ns:=NS] [-p NAME:=VALUE ...] '
+             '[--params-file FILE]]', '', summary.replace('``', ''), '',
+             'parameters (set with -p NAME:=VALUE or in config/<node>_node.yaml; integers are accepted for doubles):']
+    rows = [(s.name, s.type_name, repr(s.default) if isinstance(s.default, str) else str(s.default),
+             s.expected() + (', read-only' if s.read_only else ''), s.description) for s in specs]
+    widths = [max(len(r[i]) for r in rows) for i in range(3)]
+    for r in rows:
+        lines.append(f'  {r[0]:<{widths[0]}}  {r[1]:<{widths[1]}}  {r[2]:<{widths[2]}}  {r[3]}')
+        lines.append(f'      {r[4]}')
+    lines.append('')
+    lines.append('Invalid start-up values exit with code 2 and a message; invalid updates are refused with a reason.')
+    return '\n'.join(lines)
+
+
+def _coerce_overrides(node: Node, specs: list[ParamSpec]) -> None:
+    """Validate the start-up values (``-p``, ``--params-file``) before rclpy sees them.
+
+    rclpy raises its own exceptions (a traceback) for a value of the wrong type or outside the
+    descriptor's range; here each is checked against its spec first and refused with a
+    :class:`StartupError` that names parameter, value and what is expected. Integers given for
+    double parameters are replaced by the double. rclpy keeps the overrides in
+    ``Node._parameter_overrides`` (the same attribute since Foxy).
+    """
+    overrides = getattr(node, '_parameter_overrides', None)
+    if not isinstance(overrides, dict):
+        return
+    for s in specs:
+        ov = overrides.get(s.name)
+        if ov is None:
+            continue
+        err = s.validate(ov.value)
+        if err:
+            raise StartupError(f'parameter {err}')
+        value = s.coerce(ov.value)
+        if value is not ov.value:
+            overrides[s.name] = Parameter(s.name, Parameter.Type.DOUBLE, value)
+
+
 def declare_params(node: Node, specs: list[ParamSpec],
                    on_change: Callable[[dict[str, Any]], str | None] | None = None) -> dict[str, Any]:
-    """Declare ``specs`` on ``node`` and install the validating set-parameters callback.
+    """Declare ``specs`` on ``node`` and install the validating set-parameters callbacks.
 
     Start-up values (defaults, ``--params-file``, ``-p``) are validated like updates; an invalid one
-    raises ``ValueError`` naming it, so the node does not start on a bad value. At run time an
-    update that fails validation, touches a read-only parameter or is refused by ``on_change``
-    (which receives ``{name: value}`` and returns an error text or ``None``) is rejected with
-    that reason and every parameter keeps its old value.
+    raises :class:`StartupError` naming it, so the node does not start on a bad value. At run time
+    an integer for a double parameter is converted (pre-set callback); an update that fails
+    validation, touches a read-only parameter or is refused by ``on_change`` (which receives
+    ``{name: value}`` and returns an error text or ``None``) is rejected with that reason, logged
+    as a WARN, and every parameter keeps its old value.
 
     Returns
     -------
@@ -110,14 +153,28 @@ def declare_params(node: Node, specs: list[ParamSpec],
         The current values, kept up to date on every accepted change.
     """
     by_name = {s.name: s for s in specs}
+    _coerce_overrides(node, specs)
     values: dict[str, Any] = {}
     for s in specs:
         node.declare_parameter(s.name, s.default, s.descriptor())
         v = node.get_parameter(s.name).value
         err = s.validate(v)
         if err:
-            raise ValueError(f'parameter {err}')
-        values[s.name] = float(v) if isinstance(s.default, float) else v
+            raise StartupError(f'parameter {err}')
+        values[s.name] = s.coerce(v)
+
+    def _pre(params: list[Parameter]) -> list[Parameter]:
+        out = []
+        for p in params:
+            spec = by_name.get(p.name)
+            if spec is not None and p.type_ == Parameter.Type.INTEGER and isinstance(spec.default, float):
+                p = Parameter(p.name, Parameter.Type.DOUBLE, float(p.value))
+            out.append(p)
+        return out
+
+    def _refuse(reason: str) -> SetParametersResult:
+        node.get_logger().warning(f'refused parameter update: {reason}')
+        return SetParametersResult(successful=False, reason=reason)
 
     def _callback(params: list[Parameter]) -> SetParametersResult:
         new: dict[str, Any] = {}
@@ -126,20 +183,23 @@ def declare_params(node: Node, specs: list[ParamSpec],
             if spec is None:
                 continue  # use_sim_time and other rclpy-owned parameters
             if spec.read_only:
-                return SetParametersResult(successful=False, reason=f'{p.name} is read-only (fixed at start-up)')
+                return _refuse(f'{p.name} is read-only (fixed at start-up)')
             if p.type_ == Parameter.Type.NOT_SET:
-                return SetParametersResult(successful=False, reason=f'{p.name} cannot be undeclared')
+                return _refuse(f'{p.name} cannot be undeclared')
             err = spec.validate(p.value)
             if err:
-                return SetParametersResult(successful=False, reason=err)
-            new[p.name] = float(p.value) if isinstance(spec.default, float) else p.value
+                return _refuse(err)
+            new[p.name] = spec.coerce(p.value)
         if new and on_change is not None:
             err = on_change(new)
             if err:
-                return SetParametersResult(successful=False, reason=err)
+                return _refuse(err)
         values.update(new)
+        if new:
+            node.get_logger().info('parameters set: ' + ', '.join(f'{k}={v!r}' for k, v in new.items()))
         return SetParametersResult(successful=True)
 
+    node.add_pre_set_parameters_callback(_pre)
     node.add_on_set_parameters_callback(_callback)
     return values
 
@@ -237,16 +297,42 @@ def running(node: Node) -> bool:
     return not _StopRequest.requested and node.context.ok()
 
 
+def _user_args(args: list[str] | None) -> list[str]:
+    """The command-line words that are not ROS arguments (``--ros-args ... [--]``)."""
+    import sys
+    from rclpy.utilities import remove_ros_args
+    return remove_ros_args(list(sys.argv if args is None else args))[1:]
+
+
 def run_node(factory: Callable[[], Node], args: list[str] | None = None,
-             loop: Callable[[Node, SingleThreadedExecutor], None] | None = None) -> int:
+             loop: Callable[[Node, Executor], None] | None = None, *,
+             name: str = 'node', help: Callable[[], str] | None = None) -> int:
     """``main()`` of every node, as in the Jazzy demos: init, build, spin, clean shutdown.
 
-    ``loop`` replaces ``executor.spin()`` for nodes that pace themselves; it runs while
-    :func:`running`. A node that cannot start (bad parameter, bad file) logs the reason and
-    returns exit code 2.
+    ``-h``/``--help`` prints ``help()`` (the parameters) and returns 0 without creating a node; any
+    other word outside ``--ros-args`` is refused with exit code 2. ``loop`` replaces
+    ``executor.spin()`` for nodes that pace themselves; it runs while :func:`running`. A node that
+    cannot start (bad parameter, bad file: :class:`ValueError`, :class:`OSError`) logs one ERROR
+    line through the logger named ``name`` and returns exit code 2. The node logs INFO when it
+    stops, with its ``stop_summary()`` if it has one.
     """
     import signal
+    import sys
     from rclpy.signals import SignalHandlerOptions
+    argv = list(sys.argv if args is None else args)
+    if any(a in ('-h', '--help') for a in argv[1:]):
+        print(help() if help is not None else f'{name}: no help')
+        return 0
+    try:
+        extra = _user_args(argv)
+    except Exception as exc:            # rclpy's UnknownROSArgsError: a traceback otherwise
+        print(f'[ERROR] [{name}]: unknown ROS argument(s) {exc}: after --ros-args, use -r FROM:=TO, '
+              '-p NAME:=VALUE, --params-file FILE, --log-level LEVEL (see --help)', file=sys.stderr, flush=True)
+        return 2
+    if extra:
+        print(f'[ERROR] [{name}]: unexpected argument {extra[0]!r}: parameters are set with '
+              f'--ros-args -p NAME:=VALUE (see --help)', file=sys.stderr, flush=True)
+        return 2
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, _StopRequest.handle)
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
@@ -264,27 +350,35 @@ def run_node(factory: Callable[[], Node], args: list[str] | None = None,
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except (ValueError, OSError) as exc:
-        import sys
-        print(f'[pneuservo] error: {exc}', file=sys.stderr, flush=True)
+        # one line, no traceback; the node (if any) logs it so that it also reaches /rosout
+        logger = node.get_logger() if node is not None else rclpy.logging.get_logger(name)
+        logger.error(f'cannot start: {exc}' if node is None else str(exc))
         code = 2
     finally:
         if node is not None:
+            if code == 0:
+                summary = getattr(node, 'stop_summary', None)
+                node.get_logger().info('stopping' + (f': {summary()}' if summary is not None else ''))
             node.destroy_node()
         rclpy.try_shutdown()
     return code
 
 
 def mapping_param(text: str, where: str) -> Mapping[str, Any]:
-    """Parse a YAML/JSON mapping given as a string parameter (profiles, plant overrides)."""
-    import yaml
+    """Parse a YAML/JSON mapping given as a string parameter (profiles, plant overrides).
+
+    Numbers are read as YAML 1.2 does (``6e5`` is a float, not the string PyYAML's YAML 1.1
+    makes of it), as in every config file of the project.
+    """
+    from pneuservo_sim.errors import ConfigError
+    from pneuservo_sim.yamlio import parse_yaml
     try:
-        v = yaml.safe_load(text) if text.strip() else {}
-    except yaml.YAMLError as exc:
-        raise ValueError(f'{where}: not valid YAML: {exc}') from None
+        v = parse_yaml(text, where) if text.strip() else {}
+    except ConfigError as exc:
+        raise ValueError(str(exc)) from None
     if not isinstance(v, Mapping):
         raise ValueError(f'{where}: expected a mapping, got {v!r}')
     return v
-
 
 
 def write_status(path: str, doc: Mapping[str, Any]) -> None:

@@ -22,33 +22,37 @@ import gc
 import math
 import time
 
-import numpy as np
 from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import WrenchStamped
 from pneuservo_sim.errors import ConfigError, ParameterError
 from pneuservo_sim.params import PlantParams, load_plant_config
 from pneuservo_sim.plant import Plant, PlantState
 from pneuservo_sim.sensor import Potentiometer
-from rclpy.executors import SingleThreadedExecutor
+from rclpy.executors import Executor
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import FluidPressure, JointState
 
-from .common import (CLOCK_QOS, LATEST_QOS, MODES, SIGNAL_DEPTH, SIGNAL_QOS, Diagnostics, ParamSpec,
-                     declare_params, input_qos, mapping_param, period_index, run_node, running, stamp_of,
-                     write_status)
+from . import contract as c
+from .common import (Diagnostics, ParamSpec, declare_params, help_text, mapping_param, period_index, run_node,
+                     running, stamp_of, write_status)
+from .pacing import SPIN_MARGIN, Pacer
 
-__all__ = ['PlantNode', 'main']
+__all__ = ['PlantNode', 'main', 'params']
 
-TOPICS = ('joint_state', 'chamber_a/pressure', 'chamber_b/pressure')
-SPIN_MARGIN = 1e-3     # s before a real-time deadline after which no callback is started
+TOPICS = (c.JOINT_STATE, c.PRESSURE_A, c.PRESSURE_B)
+WARN_THROTTLE = 2.0    # s between two WARN lines of the same kind
 
 
-def _specs() -> list[ParamSpec]:
+def params() -> list[ParamSpec]:
+    """The plant node's parameters."""
     return [
         ParamSpec('mode', 'lockstep', 'timing mode: lockstep (plant owns /clock) or realtime (wall clock)',
-                  choices=MODES, read_only=True),
+                  choices=c.MODES, read_only=True),
         ParamSpec('rate', 1000.0, 'control/step rate, Hz', 1.0, 10000.0, read_only=True),
+        ParamSpec('clock_every', 1, 'lockstep: publish /clock every this many periods (the stamps stay '
+                  'exact; like ros2 bag play --clock, nodes then see time in steps of this many periods)', 1,
+                  1000, read_only=True),
         ParamSpec('substeps', 10, 'RK4 sub-steps per period', 1, 1000, read_only=True),
         ParamSpec('duration', 0.0, 'stop stepping after this much simulated time, s (0: run until stopped)',
                   0.0, 1e6, read_only=True),
@@ -79,32 +83,36 @@ class PlantNode(Node):
 
     def __init__(self) -> None:
         super().__init__('plant')
-        self.p = declare_params(self, _specs(), self._on_change)
+        self.p = declare_params(self, params(), self._on_change)
         try:
             overrides = dict(mapping_param(self.p['plant'], 'plant'))
             self._cfg = load_plant_config(self.p['plant_config'] or None, overrides)
-            params = self._params_with_mass(self.p['load_mass'])
+            pp = self._params_with_mass(self.p['load_mass'])
         except (ConfigError, ParameterError) as exc:
-            raise ValueError(str(exc)) from None
+            raise ValueError(f'plant configuration: {exc}') from None
         self.mode = self.p['mode']
         self.dt = 1.0 / self.p['rate']
         self.period_ns = int(round(1e9 * self.dt))
         self.n_steps = int(round(self.p['duration'] * self.p['rate'])) if self.p['duration'] > 0 else -1
-        self.plant = Plant(params, substeps=self.p['substeps'], position=self.p['initial_position'])
-        self.sensor = Potentiometer.from_params(params)
+        self.plant = Plant(pp, substeps=self.p['substeps'], position=self.p['initial_position'])
+        self.sensor = Potentiometer.from_params(pp)
         self._js = JointState(name=[self.p['joint_name']], position=[0.0], velocity=[0.0], effort=[0.0])
         self._pa_msg = FluidPressure()
         self._pa_msg.header.frame_id = 'chamber_a'
         self._pb_msg = FluidPressure()
         self._pb_msg.header.frame_id = 'chamber_b'
         self._clock_msg = Clock()
-        self._pub_js = self.create_publisher(JointState, 'joint_state', SIGNAL_QOS)
-        self._pub_pa = self.create_publisher(FluidPressure, 'chamber_a/pressure', SIGNAL_QOS)
-        self._pub_pb = self.create_publisher(FluidPressure, 'chamber_b/pressure', SIGNAL_QOS)
-        self._pub_clock = self.create_publisher(Clock, '/clock', CLOCK_QOS) if self.mode == 'lockstep' else None
-        self.create_subscription(JointState, 'valve_command', self._on_command, LATEST_QOS)
+        qos = c.signal_qos(self.mode)
+        self._pub_js = self.create_publisher(JointState, c.JOINT_STATE, qos)
+        self._pub_pa = self.create_publisher(FluidPressure, c.PRESSURE_A, qos)
+        self._pub_pb = self.create_publisher(FluidPressure, c.PRESSURE_B, qos)
+        self._pub_clock = self.create_publisher(Clock, c.CLOCK, c.clock_qos()) if self.mode == 'lockstep' else None
+        self._clock_every = self.p['clock_every']
+        # commands: volatile in both modes (a restarted controller's stale answers are refused by stamp)
+        self.create_subscription(JointState, c.VALVE_COMMAND, self._on_command, c.input_qos('realtime', 100))
         if self.p['load_force_source'] == 'topic':
-            self.create_subscription(WrenchStamped, 'load_force', self._on_force, input_qos(self.mode, SIGNAL_DEPTH))
+            self.create_subscription(WrenchStamped, c.LOAD_FORCE, self._on_force,
+                                     c.input_qos(self.mode, c.LOCKSTEP_DEPTH))
         self.diag = Diagnostics(self, 'plant')
         self.k = 0                      # period index of the state last published
         self.started = False
@@ -115,13 +123,25 @@ class PlantNode(Node):
         self._forces: dict[int, float] = {}
         self._last_cmd_wall = time.monotonic()
         self._wait_since = time.monotonic()
-        self.counts = {'commands_refused': 0, 'commands_stale': 0, 'lockstep_waits_reported': 0,
-                       'states_resent': 0, 'watchdog_trips': 0, 'deadline_misses': 0}
+        self.counts = {'commands_received': 0, 'commands_refused': 0, 'commands_stale': 0,
+                       'periods_with_command': 0, 'lockstep_waits_reported': 0, 'states_resent': 0,
+                       'watchdog_trips': 0, 'deadline_misses': 0}
         self.published_topics = {t: 0 for t in TOPICS}
-        self.period_errors: list[float] = []
+        self.pacer = Pacer(self.dt, SPIN_MARGIN) if self.mode == 'realtime' else None
+        self._cmd_new = False
+        self._first_cmd_tick: int | None = None
         self._wall_start = self._wall_run = 0.0
         self.watchdog_tripped = False
         self.diag.set(DiagnosticStatus.OK, f'{self.mode}: waiting to start')
+        self.get_logger().info(
+            f'{self.mode} at {self.p["rate"]:g} Hz in {self.get_namespace()}: plant config '
+            f'{self._cfg.source}'
+            f', load mass {pp.load_mass:g} kg, valve {pp.valve_model}, {self.p["substeps"]} RK4 sub-steps, '
+            f'watchdog {self.p["watchdog_timeout"]:g} s, load force from '
+            f'{"topic" if self.p["load_force_source"] == "topic" else "none"}'
+            + (f', /clock every {self._clock_every} period(s)' if self.mode == 'lockstep' else
+               f', deadline loop busy-waits the last {1e6 * self.pacer.margin:.0f} us of each period')
+            + (f', {self.n_steps} steps' if self.n_steps > 0 else ''))
 
     # -- parameters ---------------------------------------------------------------------------
     def _params_with_mass(self, load_mass: float) -> PlantParams:
@@ -131,10 +151,10 @@ class PlantNode(Node):
     def _on_change(self, new: dict[str, float]) -> str | None:
         if 'load_mass' in new:
             try:
-                params = self._params_with_mass(new['load_mass'])
+                pp = self._params_with_mass(new['load_mass'])
             except ParameterError as exc:
                 return str(exc)
-            self.plant.set_params(params)      # from the next step on, state kept
+            self.plant.set_params(pp)      # from the next step on, state kept
         return None
 
     # -- inputs -------------------------------------------------------------------------------
@@ -142,10 +162,15 @@ class PlantNode(Node):
         u = msg.effort[0] if len(msg.effort) == 1 else math.nan
         if not math.isfinite(u):
             self.counts['commands_refused'] += 1
+            self.get_logger().warning(f'refused valve command {list(msg.effort)!r}: expected one finite '
+                                      f'effort (V); holding {self._u:g} V ({self.counts["commands_refused"]} refused)',
+                                      throttle_duration_sec=WARN_THROTTLE)
             return
+        self.counts['commands_received'] += 1
         self._last_cmd_wall = time.monotonic()
         if self.mode == 'realtime':
             self._u = u
+            self._cmd_new = True
             return
         k = period_index(msg.header.stamp, self.period_ns)
         if k != self.k or not self.started or self.finished:
@@ -158,6 +183,8 @@ class PlantNode(Node):
         f = msg.wrench.force.x
         if not math.isfinite(f):
             self.counts['commands_refused'] += 1
+            self.get_logger().warning(f'refused load force {f!r}: expected a finite force (N); holding {self._fl:g} N',
+                                      throttle_duration_sec=WARN_THROTTLE)
             return
         if self.mode == 'realtime':
             self._fl = f
@@ -187,6 +214,7 @@ class PlantNode(Node):
             fl = 0.0
         u = self._u_k
         self._u_k = None
+        self.counts['periods_with_command'] += 1
         s = self.plant.step(u, fl, self.dt)
         self.k += 1
         self._wait_since = time.monotonic()
@@ -207,30 +235,38 @@ class PlantNode(Node):
                 # the command may have been lost: send the state again; the controller answers a
                 # repeated state with the command it computed for it (its law does not step twice)
                 self._pub_js.publish(self._js)
-                self.published_topics['joint_state'] += 1
+                self.published_topics[c.JOINT_STATE] += 1
                 self.counts['states_resent'] += 1
                 action = 'state re-sent, waiting'
             self.diag.values.update(self._diag_values())
-            self.diag.set(DiagnosticStatus.ERROR, f'lockstep: no {what} for t={self.k * self.dt:.6f} s after '
-                          f'{waited:.3f} s wall; {action} (not skipping)')
+            text = f'lockstep: no {what} for t={self.k * self.dt:.6f} s after {waited:.3f} s wall; {action} (not skipping)'
+            self.diag.set(DiagnosticStatus.ERROR, text)
+            self.get_logger().warning(text, throttle_duration_sec=WARN_THROTTLE)
 
     # -- realtime -----------------------------------------------------------------------------
-    def tick(self, period_error: float) -> None:
-        """One real-time period: watchdog, step with the held command, publish."""
-        self.period_errors.append(period_error)
+    def tick(self) -> None:
+        """One real-time period (the pacer has accounted its deadline): watchdog, step with the held
+        command, publish."""
         silent = time.monotonic() - self._last_cmd_wall
         if silent > self.p['watchdog_timeout']:
             if not self.watchdog_tripped:
                 self.watchdog_tripped = True
                 self.counts['watchdog_trips'] += 1
-                self.diag.set(DiagnosticStatus.ERROR, f'watchdog: no valve command for {silent:.4f} s '
-                              f'(> {self.p["watchdog_timeout"]} s): valve neutral')
+                text = f'watchdog: no valve command for {silent:.4f} s (> {self.p["watchdog_timeout"]} s): valve neutral'
+                self.diag.set(DiagnosticStatus.ERROR, text)
+                self.get_logger().error(text, throttle_duration_sec=WARN_THROTTLE)
             u = 0.0
         else:
             if self.watchdog_tripped:
                 self.watchdog_tripped = False
                 self.diag.set(DiagnosticStatus.OK, 'realtime: commands back')
+                self.get_logger().info('valve commands back: watchdog cleared')
             u = self._u
+        if self._cmd_new:
+            self.counts['periods_with_command'] += 1
+            self._cmd_new = False
+            if self._first_cmd_tick is None:
+                self._first_cmd_tick = self.k
         s = self.plant.step(u, self._fl, self.dt)
         self.k += 1
         self._publish(s, self.get_clock().now().nanoseconds)
@@ -248,7 +284,7 @@ class PlantNode(Node):
         js.velocity[0] = s.velocity
         js.effort[0] = s.force
         self._pub_js.publish(js)
-        if self._pub_clock is not None:
+        if self._pub_clock is not None and self.k % self._clock_every == 0:
             self._clock_msg.clock = stamp
             self._pub_clock.publish(self._clock_msg)
         for pub, m, value in ((self._pub_pa, self._pa_msg, s.pressure_a), (self._pub_pb, self._pb_msg, s.pressure_b)):
@@ -264,24 +300,44 @@ class PlantNode(Node):
                 'load_mass_kg': self.plant.params.load_mass, **self.timing()}
 
     def timing(self) -> dict[str, float]:
-        """Real-time period error statistics (s): p50/p99/max of |error|."""
-        if not self.period_errors:
+        """Real-time period errors (s, how late each tick was): p50/p99 of the last 10000 ticks, max
+        and count of all; bounded memory whatever the run length."""
+        if self.pacer is None:
             return {}
-        e = np.abs(np.asarray(self.period_errors))
-        return {'period_error_p50_s': float(np.percentile(e, 50)), 'period_error_p99_s': float(np.percentile(e, 99)),
-                'period_error_max_s': float(e.max())}
+        self.counts['deadline_misses'] = self.pacer.missed
+        out: dict[str, float] = dict(self.pacer.errors.summary('period_error'))
+        if self._first_cmd_tick is not None:
+            # periods that applied a new command, from the first command on (before it, the
+            # controller had not yet matched the plant's state topic)
+            periods = self.k - self._first_cmd_tick
+            out['first_command_step'] = self._first_cmd_tick
+            out['command_fraction'] = self.counts['periods_with_command'] / periods if periods > 0 else 1.0
+        return out
+
+    def stop_summary(self) -> str:
+        t = self.timing()
+        t = self.timing()
+        text = (f'{self.k} steps ({self.k * self.dt:.3f} s simulated), {self.counts["periods_with_command"]} periods '
+                f'with a new command' + (f' ({100 * t["command_fraction"]:.1f} % from the first one)'
+                                         if 'command_fraction' in t else '')
+                + f', {self.counts["watchdog_trips"]} watchdog trips')
+        if 'period_error_p99_s' in t:
+            text += (f', period error p99 {1e6 * t["period_error_p99_s"]:.1f} us, '
+                     f'{self.counts["deadline_misses"]} deadlines missed')
+        return text
 
     def _finish(self) -> None:
         self.finished = True
         self._wall_run = time.monotonic() - self._wall_start
         self.diag.values.update(self._diag_values())
         self.diag.set(DiagnosticStatus.OK, f'{self.mode}: finished after {self.k} steps')
+        self.get_logger().info(f'finished: {self.stop_summary()}')
         self.write_status()
 
     def write_status(self) -> None:
         write_status(self.p['status_file'], {
             'finished': self.finished, 'steps': self.k, 'mode': self.mode,
-            'published': dict(self.published_topics), 'counts': self.counts, 'timing': self.timing(),
+            'published': dict(self.published_topics), 'timing': self.timing(), 'counts': self.counts,
             'run_wall_s': self._wall_run, 'steps_per_s': self.k / self._wall_run if self._wall_run else None})
 
     def destroy_node(self) -> None:
@@ -292,14 +348,14 @@ class PlantNode(Node):
 def _ready_to_start(node: PlantNode) -> bool:
     if node.mode == 'realtime' and not node.p['wait_for_loop']:
         return True
-    if node.count_publishers('valve_command') < 1:
+    if node.count_publishers(c.VALVE_COMMAND) < 1:
         return False
-    if node.p['load_force_source'] == 'topic' and node.mode == 'lockstep' and node.count_publishers('load_force') < 1:
+    if node.p['load_force_source'] == 'topic' and node.mode == 'lockstep' and node.count_publishers(c.LOAD_FORCE) < 1:
         return False
-    return node.count_subscribers('joint_state') >= node.p['min_subscribers']
+    return node.count_subscribers(c.JOINT_STATE) >= node.p['min_subscribers']
 
 
-def _wait_for_loop(node: PlantNode, executor: SingleThreadedExecutor) -> bool:
+def _wait_for_loop(node: PlantNode, executor: Executor) -> bool:
     """Spin until the loop is connected (:func:`_ready_to_start`); False if asked to stop first.
 
     Lockstep always waits; real time with ``wait_for_loop`` (``sil`` sets it): a real-time plant
@@ -314,7 +370,7 @@ def _wait_for_loop(node: PlantNode, executor: SingleThreadedExecutor) -> bool:
     return True
 
 
-def _loop(node: PlantNode, executor: SingleThreadedExecutor) -> None:
+def _loop(node: PlantNode, executor: Executor) -> None:
     if not _wait_for_loop(node, executor):
         return
     if node.mode == 'lockstep':
@@ -324,33 +380,32 @@ def _loop(node: PlantNode, executor: SingleThreadedExecutor) -> None:
             node.check_lockstep_wait()
             node.diag.publish()
         return
-    # realtime: handle messages in spin_once until SPIN_MARGIN before the deadline (a callback
-    # then cannot run into it), busy-wait the rest, tick. The collector is frozen and paused so a
-    # collection cannot land on a deadline; it runs when the node stops.
+    # realtime (pacing.Pacer): wait for callbacks in spin_once while the budget lasts, at least
+    # once per period however short it is, busy-wait the margin, tick at the deadline. The
+    # collector is frozen and paused so a collection cannot land on a deadline; it runs when the
+    # node stops. (SCHED_FIFO was measured to make it worse: a busy-waiting FIFO thread hits the
+    # kernel's RT throttling, 50 ms stalls and ~5 % missed ticks.)
     gc.freeze()
     gc.disable()
-    # (SCHED_FIFO was measured to make it worse: a busy-waiting FIFO thread hits the kernel's RT
-    # throttling, 50 ms stalls and ~5 % missed ticks, against ~0.1 % with normal scheduling.)
+    pacer = node.pacer
     node.start()
-    period = node.dt
-    nxt = time.monotonic() + period
+    pacer.start()
     while running(node):
-        remaining = nxt - time.monotonic()
-        if remaining > SPIN_MARGIN:
-            executor.spin_once(timeout_sec=remaining - SPIN_MARGIN)
-            continue
-        while time.monotonic() < nxt:
-            pass
-        late = time.monotonic() - nxt
-        missed = int(late // period)
-        node.counts['deadline_misses'] += missed
+        budget = pacer.budget()
+        if budget > 0 or pacer.must_spin():
+            executor.spin_once(timeout_sec=max(budget, 0.0))
+            pacer.spun()
+            if budget > 0:
+                continue
+        pacer.wait()
+        pacer.tick()
         if not node.finished:
-            node.tick(late)
-        nxt += (missed + 1) * period
+            node.tick()
 
 
 def main(args: list[str] | None = None) -> int:
-    return run_node(PlantNode, args, _loop)
+    return run_node(PlantNode, args, _loop, name='plant',
+                    help=lambda: help_text('plant', __doc__.splitlines()[0], params()))
 
 
 if __name__ == '__main__':

@@ -16,17 +16,15 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosbags.highlevel import AnyReader
 from rosgraph_msgs.msg import Clock
 
-from .common import CLOCK_QOS, ParamSpec, declare_params, message_class, run_node, stamp_of, write_status
+from . import contract as c
+from .common import ParamSpec, declare_params, help_text, message_class, run_node, stamp_of, write_status
 
-__all__ = ['PlayerNode', 'main']
+__all__ = ['PlayerNode', 'main', 'params']
 
 
-class PlayerNode(Node):
-    """Thin wrapper: rosbags reader -> raw publishers, paced by the wall clock."""
-
-    def __init__(self) -> None:
-        super().__init__('player')
-        self.p = declare_params(self, [
+def params() -> list[ParamSpec]:
+    """The player node's parameters."""
+    return [
             ParamSpec('bag', '', 'bag folder (metadata.yaml + storage files) or a bare .mcap', read_only=True,
                       check=lambda v: None if v else 'bag: a bag path is required'),
             ParamSpec('rate', 1.0, 'replay speed factor (2 = twice as fast)', 0.001, 1000.0, read_only=True),
@@ -35,36 +33,54 @@ class PlayerNode(Node):
             ParamSpec('start_delay', 0.5, 'wall seconds to wait for subscribers before the first message', 0.0,
                       60.0, read_only=True),
             ParamSpec('status_file', '', 'write the per-topic replay counts as JSON here', read_only=True),
-        ])
+    ]
+
+
+class PlayerNode(Node):
+    """Thin wrapper: rosbags reader -> raw publishers, paced by the wall clock."""
+
+    def __init__(self) -> None:
+        super().__init__('player')
+        self.p = declare_params(self, params())
         from pathlib import Path
-        self.reader = AnyReader([Path(self.p['bag'])])
-        self.reader.open()
+
+        from rosbags.highlevel import AnyReaderError
+        bag = Path(self.p['bag'])
+        if not bag.exists():
+            raise ValueError(f'bag {str(bag)!r}: no such file or folder (expected a rosbag2 folder or a .mcap file)')
+        try:
+            self.reader = AnyReader([bag])
+            self.reader.open()
+        except AnyReaderError as exc:
+            raise ValueError(f'bag {str(bag)!r}: not a readable rosbag2 bag ({exc})') from None
         wanted = {t for t in self.p['topics'] if t}
         self.pubs: dict[int, object] = {}
         self.counts: dict[str, int] = {}
-        for c in self.reader.connections:
-            if (wanted and c.topic not in wanted) or c.topic == '/clock' and self.p['clock']:
+        for conn in self.reader.connections:
+            if (wanted and conn.topic not in wanted) or conn.topic == '/clock' and self.p['clock']:
                 continue
             try:
-                cls = message_class(c.msgtype)
+                cls = message_class(conn.msgtype)
             except (ImportError, AttributeError, ValueError):
-                self.get_logger().warning(f'skipping {c.topic}: no Python message class for {c.msgtype}')
+                self.get_logger().warning(f'skipping {conn.topic}: no Python message class for {conn.msgtype}')
                 continue
-            offered = getattr(c.ext, 'offered_qos_profiles', None) or []
+            offered = getattr(conn.ext, 'offered_qos_profiles', None) or []
             reliable = not offered or all(q.reliability.name == 'RELIABLE' for q in offered)
             latched = bool(offered) and all(q.durability.name == 'TRANSIENT_LOCAL' for q in offered)
             qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE if reliable else
                              ReliabilityPolicy.BEST_EFFORT,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
-            self.pubs[c.id] = self.create_publisher(cls, c.topic, qos)
-            self.counts.setdefault(c.topic, 0)
-        self.clock_pub = self.create_publisher(Clock, '/clock', CLOCK_QOS) if self.p['clock'] else None
+            self.pubs[conn.id] = self.create_publisher(cls, conn.topic, qos)
+            self.counts.setdefault(conn.topic, 0)
+        self.clock_pub = self.create_publisher(Clock, c.CLOCK, c.clock_qos()) if self.p['clock'] else None
+        self.get_logger().info(f'replaying {str(bag)!r}: {len(self.pubs)} topic(s) at {self.p["rate"]:g}x'
+                               + (', with /clock' if self.p['clock'] else ''))
 
     def play(self, executor: SingleThreadedExecutor) -> None:
         deadline = time.monotonic() + self.p['start_delay']
         while time.monotonic() < deadline:
             executor.spin_once(timeout_sec=0.01)
-        conns = [c for c in self.reader.connections if c.id in self.pubs]
+        conns = [x for x in self.reader.connections if x.id in self.pubs]
         first = None
         wall0 = time.monotonic()
         for conn, t_ns, data in self.reader.messages(connections=conns):
@@ -83,13 +99,17 @@ class PlayerNode(Node):
         while time.monotonic() < end:
             executor.spin_once(timeout_sec=0.05)
 
+    def stop_summary(self) -> str:
+        return f'{sum(self.counts.values())} messages replayed'
+
     def destroy_node(self) -> None:
         self.reader.close()
         super().destroy_node()
 
 
 def main(args: list[str] | None = None) -> int:
-    return run_node(PlayerNode, args, lambda node, ex: node.play(ex))
+    return run_node(PlayerNode, args, lambda node, ex: node.play(ex), name='player',
+                    help=lambda: help_text('player', __doc__.splitlines()[0], params()))
 
 
 if __name__ == '__main__':

@@ -14,18 +14,16 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
+from . import contract as c
 from .bagio import BagWriter, qos_from_rclpy
-from .common import SIGNAL_DEPTH, ParamSpec, declare_params, message_class, run_node, write_status
+from .common import ParamSpec, declare_params, help_text, message_class, run_node, write_status
 
-__all__ = ['RecorderNode', 'main']
+__all__ = ['RecorderNode', 'main', 'params']
 
 
-class RecorderNode(Node):
-    """Thin wrapper: discovered topics -> raw subscriptions -> :class:`BagWriter`."""
-
-    def __init__(self) -> None:
-        super().__init__('recorder')
-        self.p = declare_params(self, [
+def params() -> list[ParamSpec]:
+    """The recorder node's parameters."""
+    return [
             ParamSpec('output', '', 'bag folder to create (must not exist)', read_only=True,
                       check=lambda v: None if v else 'output: a bag folder path is required'),
             ParamSpec('topics', [''], 'topics to record (fully qualified); [""] = every topic discovered',
@@ -35,7 +33,15 @@ class RecorderNode(Node):
             ParamSpec('flush_interval', 0.5, 'close and flush the MCAP chunk at least this often, s', 0.01, 60.0,
                       read_only=True),
             ParamSpec('status_file', '', 'write per-topic message counts as JSON here', read_only=True),
-        ])
+    ]
+
+
+class RecorderNode(Node):
+    """Thin wrapper: discovered topics -> raw subscriptions -> :class:`BagWriter`."""
+
+    def __init__(self) -> None:
+        super().__init__('recorder')
+        self.p = declare_params(self, params())
         self.bag = BagWriter(self.p['output'], self.p['flush_interval'])
         self.wanted = {t for t in self.p['topics'] if t}
         self.skipped: dict[str, str] = {}
@@ -46,6 +52,8 @@ class RecorderNode(Node):
         wall = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(self.p['discovery_interval'], self._discover, clock=wall)
         self.create_timer(self.p['flush_interval'], self._flush, clock=wall)
+        self.get_logger().info(f'recording {", ".join(sorted(self.wanted)) if self.wanted else "every topic"} '
+                               f'into {self.bag.path} (MCAP, flushed every {self.p["flush_interval"]:g} s)')
         self._discover()
 
     def _discover(self) -> None:
@@ -55,6 +63,7 @@ class RecorderNode(Node):
                 continue
             if len(types) != 1:
                 self.skipped[topic] = f'{len(types)} types'
+                self.get_logger().warning(f'not recording {topic}: it has {len(types)} types {types}')
                 continue
             mtype = types[0]
             if not self.bag.has_type(mtype):
@@ -67,12 +76,14 @@ class RecorderNode(Node):
             offered = [i.qos_profile for i in infos]
             reliable = all(q.reliability == ReliabilityPolicy.RELIABLE for q in offered)
             latched = all(q.durability == DurabilityPolicy.TRANSIENT_LOCAL for q in offered)
-            qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=SIGNAL_DEPTH,
+            qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=c.RECORDER_DEPTH,
                              reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
             self.bag.add_topic(topic, mtype, [qos_from_rclpy(q) for q in offered])
             self._subs[topic] = self.create_subscription(
                 message_class(mtype), topic, lambda data, t=topic: self._on_message(t, data), qos, raw=True)
+            self.get_logger().info(f'recording {topic} ({mtype}, {"reliable" if reliable else "best effort"}, '
+                                   f'{"transient local" if latched else "volatile"})')
 
     def _on_message(self, topic: str, data: bytes) -> None:
         self.bag.write(topic, self.get_clock().now().nanoseconds, data)
@@ -87,6 +98,9 @@ class RecorderNode(Node):
             'discovery_passes': self._passes,
             'not_yet_seen': sorted(self.wanted - set(self._subs) - set(self.skipped))})
 
+    def stop_summary(self) -> str:
+        return f'{sum(self.bag.counts.values())} messages on {len(self.bag.counts)} topics in {self.bag.path}'
+
     def destroy_node(self) -> None:
         self.bag.close()
         self._status(closed=True)
@@ -94,7 +108,8 @@ class RecorderNode(Node):
 
 
 def main(args: list[str] | None = None) -> int:
-    return run_node(RecorderNode, args)
+    return run_node(RecorderNode, args, name='recorder',
+                    help=lambda: help_text('recorder', __doc__.splitlines()[0], params()))
 
 
 if __name__ == '__main__':

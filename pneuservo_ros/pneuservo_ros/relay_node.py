@@ -17,9 +17,22 @@ from diagnostic_msgs.msg import DiagnosticStatus
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
-from .common import MODES, SIGNAL_QOS, Diagnostics, ParamSpec, declare_params, input_qos, run_node
+from . import contract as c
+from .common import Diagnostics, ParamSpec, declare_params, help_text, run_node
 
-__all__ = ['RelayNode', 'main']
+__all__ = ['RelayNode', 'main', 'params']
+
+
+def params() -> list[ParamSpec]:
+    """The relay node's parameters."""
+    return [
+        ParamSpec('input', 'valve_command_raw', 'topic to read', read_only=True),
+        ParamSpec('output', 'valve_command', 'topic to write', read_only=True),
+        ParamSpec('drop_fraction', 0.0, 'probability of dropping each message', 0.0, 1.0),
+        ParamSpec('delay', 0, 'messages held back before forwarding (periods at the control rate)', 0, 10000),
+        ParamSpec('seed', 0, 'seed of the drop decisions', 0, 2**31 - 1, read_only=True),
+        ParamSpec('mode', 'lockstep', 'lockstep or realtime (QoS of the input)', choices=c.MODES, read_only=True),
+    ]
 
 
 class RelayNode(Node):
@@ -27,21 +40,16 @@ class RelayNode(Node):
 
     def __init__(self) -> None:
         super().__init__('relay')
-        self.p = declare_params(self, [
-            ParamSpec('input', 'valve_command_raw', 'topic to read', read_only=True),
-            ParamSpec('output', 'valve_command', 'topic to write', read_only=True),
-            ParamSpec('drop_fraction', 0.0, 'probability of dropping each message', 0.0, 1.0),
-            ParamSpec('delay', 0, 'messages held back before forwarding (periods at the control rate)', 0, 10000),
-            ParamSpec('seed', 0, 'seed of the drop decisions', 0, 2**31 - 1, read_only=True),
-            ParamSpec('mode', 'lockstep', 'lockstep or realtime (QoS of the input)', choices=MODES, read_only=True),
-        ])
+        self.p = declare_params(self, params())
         self._rng = np.random.default_rng(self.p['seed'])
         self._fifo: deque[JointState] = deque()
-        self._pub = self.create_publisher(JointState, self.p['output'], SIGNAL_QOS)
-        self.create_subscription(JointState, self.p['input'], self._on_msg, input_qos(self.p['mode'], 1000))
+        self._pub = self.create_publisher(JointState, self.p['output'], c.signal_qos(self.p['mode']))
+        self.create_subscription(JointState, self.p['input'], self._on_msg, c.input_qos(self.p['mode'], 1000))
         self.diag = Diagnostics(self, 'relay')
         self.counts = {'forwarded': 0, 'dropped': 0}
         self.diag.set(DiagnosticStatus.OK, f'drop {self.p["drop_fraction"]:g}, delay {self.p["delay"]}')
+        self.get_logger().info(f'relaying {self.p["input"]} -> {self.p["output"]}: drop {self.p["drop_fraction"]:g} '
+                               f'(seed {self.p["seed"]}), delay {self.p["delay"]} message(s)')
 
     def _on_msg(self, msg: JointState) -> None:
         if self._rng.random() < self.p['drop_fraction']:
@@ -55,7 +63,7 @@ class RelayNode(Node):
 
 
 def main(args: list[str] | None = None) -> int:
-    return run_node(RelayNode, args)
+    return run_node(RelayNode, args, name='relay', help=lambda: help_text('relay', __doc__.splitlines()[0], params()))
 
 
 if __name__ == '__main__':

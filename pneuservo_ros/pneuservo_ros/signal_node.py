@@ -19,28 +19,54 @@ from geometry_msgs.msg import WrenchStamped
 from pneuservo_sim.errors import ParameterError
 from pneuservo_sim.profiles import Profile, profile_from_dict, profile_range
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
-from .common import (MODES, SIGNAL_QOS, Diagnostics, ParamSpec, declare_params, mapping_param, period_index,
-                     run_node, stamp_of)
+from . import contract as c
+from .common import Diagnostics, ParamSpec, declare_params, help_text, mapping_param, period_index, run_node, stamp_of
 
-__all__ = ['SignalNode', 'main_setpoint', 'main_disturbance']
+__all__ = ['SignalNode', 'main_setpoint', 'main_disturbance', 'params']
 
 
-def _setpoint_msg(value: float, stamp: Any) -> JointState:
-    m = JointState(name=['piston'], position=[value])
+def _setpoint_msg() -> JointState:
+    return JointState(name=['piston'], position=[0.0])
+
+
+def _set_setpoint(m: JointState, value: float, stamp: Any) -> None:
+    m.position[0] = value
     m.header.stamp = stamp
-    return m
 
 
-def _force_msg(value: float, stamp: Any) -> WrenchStamped:
+def _force_msg() -> WrenchStamped:
     m = WrenchStamped()
-    m.header.stamp = stamp
     m.header.frame_id = 'piston'
-    m.wrench.force.x = value
     return m
+
+
+def _set_force(m: WrenchStamped, value: float, stamp: Any) -> None:
+    m.wrench.force.x = value
+    m.header.stamp = stamp
+
+
+def params(kind: str, check: Callable[[str], str | None] | None = None) -> list[ParamSpec]:
+    """The parameters of the ``setpoint`` or ``disturbance`` node (``check`` validates a profile)."""
+    specs = [
+        ParamSpec('profile', '{type: constant, value: 0.0}', 'YAML mapping of the profile, e.g. "{type: steps, '
+                  'times: [0.5], values: [0.01]}"', check=check),
+        ParamSpec('mode', 'lockstep', 'timing mode: lockstep (follows /clock) or realtime', choices=c.MODES,
+                  read_only=True),
+        ParamSpec('rate', 1000.0, 'sample rate, Hz (lockstep: the plant rate)', 1.0, 10000.0, read_only=True),
+        ParamSpec('lead', 20, "lockstep: samples published ahead of /clock (at least the plant's clock_every)",
+                  1, 100000, read_only=True),
+        ParamSpec('duration', 0.0, 'last sample time, s (0: no end)', 0.0, 1e6, read_only=True),
+        ParamSpec('start_on', 'now', 'realtime: t = 0 at start-up (now) or at the first plant state '
+                  '(joint_state), so the profile lines up with the run', choices=('now', 'joint_state'),
+                  read_only=True),
+    ]
+    if kind == 'setpoint':
+        specs.append(ParamSpec('stroke_limit', 0.025, 'profiles reaching beyond +/- this are refused, m',
+                               1e-4, 1.0, read_only=True))
+    return specs
 
 
 class SignalNode(Node):
@@ -49,22 +75,7 @@ class SignalNode(Node):
     def __init__(self, kind: str) -> None:
         super().__init__(kind)
         self.kind = kind
-        default = '{type: constant, value: 0.0}'
-        specs = [
-            ParamSpec('profile', default, 'YAML mapping of the profile, e.g. "{type: steps, times: [0.5], '
-                      'values: [0.01]}"', check=self._check_profile),
-            ParamSpec('mode', 'lockstep', 'timing mode: lockstep (follows /clock) or realtime', choices=MODES,
-                      read_only=True),
-            ParamSpec('rate', 1000.0, 'sample rate, Hz (lockstep: the plant rate)', 1.0, 10000.0, read_only=True),
-            ParamSpec('lead', 20, 'lockstep: samples published ahead of /clock', 1, 100000, read_only=True),
-            ParamSpec('duration', 0.0, 'last sample time, s (0: no end)', 0.0, 1e6, read_only=True),
-            ParamSpec('start_on', 'now', 'realtime: t = 0 at start-up (now) or at the first plant state '
-                      '(joint_state), so the profile lines up with the run', choices=('now', 'joint_state'),
-                      read_only=True),
-        ]
-        if kind == 'setpoint':
-            specs.append(ParamSpec('stroke_limit', 0.025, 'profiles reaching beyond +/- this are refused, m',
-                                   1e-4, 1.0, read_only=True))
+        specs = params(kind, self._check_profile)
         self.p: dict[str, Any] = {}
         self.p = declare_params(self, specs, self._on_change)
         err = self._check_profile(self.p['profile'])    # again, now that stroke_limit is known
@@ -75,9 +86,10 @@ class SignalNode(Node):
         self.dt = 1.0 / self.p['rate']
         self.period_ns = int(round(1e9 * self.dt))
         self.n_last = int(round(self.p['duration'] * self.p['rate'])) if self.p['duration'] > 0 else -1
-        topic, mtype = ('setpoint', JointState) if kind == 'setpoint' else ('load_force', WrenchStamped)
-        self._make: Callable[[float, Any], Any] = _setpoint_msg if kind == 'setpoint' else _force_msg
-        self._pub = self.create_publisher(mtype, topic, SIGNAL_QOS)
+        topic, mtype = (c.SETPOINT, JointState) if kind == 'setpoint' else (c.LOAD_FORCE, WrenchStamped)
+        self._msg = _setpoint_msg() if kind == 'setpoint' else _force_msg()     # reused for every sample
+        self._fill: Callable[[Any, float, Any], None] = _set_setpoint if kind == 'setpoint' else _set_force
+        self._pub = self.create_publisher(mtype, topic, c.signal_qos(self.mode))
         self.diag = Diagnostics(self, kind)
         self.next_k = 0
         self.published = 0
@@ -85,16 +97,18 @@ class SignalNode(Node):
             # transient local: a node that comes up after the plant published t = 0 still gets that
             # tick (volatile, it missed it, and the plant waited for its samples for ever: seen once
             # in `make demo`); the plant's /clock (CLOCK_QOS) keeps its history for this
-            self.create_subscription(Clock, '/clock', self._on_clock,
-                                     QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
-                                                durability=DurabilityPolicy.TRANSIENT_LOCAL))
+            self.create_subscription(Clock, c.CLOCK, self._on_clock, c.input_qos('lockstep', 100))
         else:
             self._t0 = None
             self._armed = self.p['start_on'] == 'now'
             if not self._armed:
-                self.create_subscription(JointState, 'joint_state', self._on_plant_state,
-                                         QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE))
+                self.create_subscription(JointState, c.JOINT_STATE, self._on_plant_state, c.input_qos('realtime', 1))
             self.create_timer(self.dt, self._on_timer)
+        self.get_logger().info(
+            f'{self.mode} at {self.p["rate"]:g} Hz in {self.get_namespace()}: {topic} profile {self.p["profile"]}'
+            + (f', {self.p["lead"]} samples ahead of /clock' if self.mode == 'lockstep' else
+               f', t = 0 at {"start-up" if self.p["start_on"] == "now" else "the first plant state"}')
+            + (f', until {self.p["duration"]:g} s' if self.p['duration'] > 0 else ''))
 
     # -- parameters ---------------------------------------------------------------------------
     def _build(self, text: str) -> Profile:
@@ -118,11 +132,15 @@ class SignalNode(Node):
             self.profile = self._build(new['profile'])
         return None
 
+    def stop_summary(self) -> str:
+        return f'{self.published} samples published'
+
     # -- publishing ---------------------------------------------------------------------------
     def _emit(self, k: int, ns: int, t: float) -> None:
         v = self.profile(t)
         if math.isfinite(v):
-            self._pub.publish(self._make(v, stamp_of(ns)))
+            self._fill(self._msg, v, stamp_of(ns))
+            self._pub.publish(self._msg)
             self.published += 1
 
     def _on_clock(self, msg: Clock) -> None:
@@ -153,9 +171,15 @@ class SignalNode(Node):
         self.diag.publish(fill=lambda: {'published': self.published})
 
 
+def _main(kind: str, args: list[str] | None) -> int:
+    summary = {'setpoint': 'setpoint node: the setpoint profile published as sensor_msgs/JointState (m)',
+               'disturbance': 'disturbance node: the load-force profile published as geometry_msgs/WrenchStamped (N)'}
+    return run_node(lambda: SignalNode(kind), args, name=kind, help=lambda: help_text(kind, summary[kind], params(kind)))
+
+
 def main_setpoint(args: list[str] | None = None) -> int:
-    return run_node(lambda: SignalNode('setpoint'), args)
+    return _main('setpoint', args)
 
 
 def main_disturbance(args: list[str] | None = None) -> int:
-    return run_node(lambda: SignalNode('disturbance'), args)
+    return _main('disturbance', args)

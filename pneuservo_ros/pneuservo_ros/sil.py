@@ -29,6 +29,7 @@ from typing import Any, Sequence
 import yaml
 from pneuservo_design.scenario import RunSpec, Scenario, load_scenario
 
+from . import contract as c
 from .metrics_cli import analyse
 
 __all__ = ['main', 'run_scenario', 'executable', 'stop_group', 'child_env', 'NAMESPACE']
@@ -78,9 +79,8 @@ def node_parameters(sc: Scenario, run: RunSpec, run_dir: Path) -> dict[str, Any]
             'start_on': 'now' if lock else 'joint_state'}},
         '/**/recorder': {'ros__parameters': {
             **common, 'output': str(run_dir / 'bag'), 'status_file': str(run_dir / 'recorder_status.json'),
-            'topics': [f'{NAMESPACE}/{t}' for t in ('joint_state', 'setpoint', 'valve_command', 'load_force',
-                                                    'chamber_a/pressure', 'chamber_b/pressure')]
-            + ['/clock', '/diagnostics', f'{NAMESPACE}/valve_command_raw']}},
+            'topics': [f'{NAMESPACE}/{t}' for t in c.LOOP_TOPICS]
+            + [c.CLOCK, c.DIAGNOSTICS, c.ROSOUT, f'{NAMESPACE}/valve_command_raw']}},
     }
     if sc.relay:
         doc['/**/relay'] = {'ros__parameters': {**common, 'mode': sc.mode, **dict(sc.relay)}}
@@ -98,11 +98,11 @@ def expected_counts(sc: Scenario, plant_status: dict[str, Any]) -> dict[str, int
     published = plant_status['published']
     out = {f'{NAMESPACE}/{t}': n for t, n in published.items()}
     if sc.mode != 'lockstep':
-        out.update({f'{NAMESPACE}/{t}': 1 for t in ('setpoint', 'load_force', 'valve_command')})
+        out.update({f'{NAMESPACE}/{t}': 1 for t in (c.SETPOINT, c.LOAD_FORCE, c.VALVE_COMMAND)})
     if sc.mode == 'lockstep':
         n = plant_status['steps'] + 1        # states re-sent after a lost command come on top
-        out.update({f'{NAMESPACE}/{t}': n for t in ('setpoint', 'load_force')})
-        out['/clock'] = n
+        out.update({f'{NAMESPACE}/{t}': n for t in (c.SETPOINT, c.LOAD_FORCE)})
+        out[c.CLOCK] = n
         if not sc.relay:                     # through a lossy relay the command count varies
             out[f'{NAMESPACE}/valve_command'] = n
     return out

@@ -10,9 +10,10 @@ import pytest
     (1.0, 0.0, 2.0, (), 3.0, ['outside', '[0, 2]']),
     (1.0, 0.0, 2.0, (), math.nan, ['finite', 'nan']),
     (1.0, 0.0, 2.0, (), math.inf, ['finite', 'inf']),
-    (1.0, 0.0, 2.0, (), 'x', ['expected a float', "'x'"]),
-    (1.0, 0.0, 2.0, (), True, ['expected a float', 'True']),
-    (3, 1, 5, (), 2.5, ['expected a int', '2.5']),
+    (1.0, 0.0, 2.0, (), 'x', ['expected a double in [0, 2]', "'x'", '(string)']),
+    (1.0, 0.0, 2.0, (), True, ['expected a double', 'True', '(bool)']),
+    (3, 1, 5, (), 2.5, ['expected an integer in [1, 5]', '2.5', '(double)']),
+    ([''], None, None, (), [1], ['expected a string array', '[1]']),
     ('a', None, None, ('a', 'b'), 'c', ['not one of', 'a, b']),
 ])
 def test_paramspec_rejects_with_the_value_and_what_was_expected(default, lo, hi, choices, value, words):
@@ -25,7 +26,10 @@ def test_paramspec_rejects_with_the_value_and_what_was_expected(default, lo, hi,
 
 def test_paramspec_accepts_valid_values_and_ints_for_floats():
     from pneuservo_ros.common import ParamSpec
-    assert ParamSpec('p', 1.0, 'd', 0.0, 2.0).validate(2) is None
+    spec = ParamSpec('p', 1.0, 'd', 0.0, 2.0)
+    assert spec.validate(2) is None
+    assert spec.coerce(2) == 2.0 and type(spec.coerce(2)) is float
+    assert ParamSpec('p', 1, 'd', 0, 5).coerce(2) == 2 and ParamSpec('p', True, 'd').coerce(True) is True
     assert ParamSpec('p', 'a', 'd', choices=('a', 'b')).validate('b') is None
     assert ParamSpec('p', 1.0, 'd', check=lambda v: 'too round' if v == 1.0 else None).validate(1.0) == 'too round'
     d = ParamSpec('p', 1.0, 'a rate', 0.5, 2.0, read_only=True).descriptor()
@@ -35,11 +39,27 @@ def test_paramspec_accepts_valid_values_and_ints_for_floats():
 def test_every_config_node_file_matches_the_declared_parameters():
     """config/<node>_node.yaml holds exactly the node's parameters, each valid."""
     import yaml
-    from pneuservo_ros import controller_node, plant_node
+    from pneuservo_ros import controller_node, plant_node, player_node, recorder_node, signal_node
     from ...conftest import ROOT
-    for name, specs in (('plant', plant_node._specs()), ('controller', controller_node._specs())):
+    nodes = (('plant', plant_node.params()), ('controller', controller_node.params()),
+             ('setpoint', signal_node.params('setpoint')), ('disturbance', signal_node.params('disturbance')),
+             ('recorder', recorder_node.params()), ('player', player_node.params()))
+    for name, specs in nodes:
         doc = yaml.safe_load((ROOT / 'config' / f'{name}_node.yaml').read_text())
         params = doc[f'/**/{name}']['ros__parameters']
         assert set(params) == {s.name for s in specs}, name
         for s in specs:
             assert s.validate(params[s.name]) is None, (name, s.name)
+
+
+def test_help_lists_every_parameter_with_type_default_and_range():
+    from pneuservo_ros import plant_node
+    from pneuservo_ros.common import help_text
+    specs = plant_node.params()
+    text = help_text('plant', 'the plant', specs)
+    assert text.startswith('usage: ros2 run pneuservo_ros plant')
+    for s in specs:
+        line = next(ln for ln in text.splitlines() if ln.startswith(f'  {s.name} '))
+        assert s.type_name in line and s.expected().split(' in ')[0].split(', ')[0] in line, line
+    rate = next(ln for ln in text.splitlines() if ln.startswith('  rate '))
+    assert 'double' in rate and '1000.0' in rate and '[1, 10000]' in rate and 'read-only' in rate

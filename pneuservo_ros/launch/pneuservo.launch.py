@@ -1,0 +1,72 @@
+"""The pneuservo loop on a real ROS 2 Jazzy install: plant, controller, setpoint, disturbance and,
+with ``record:=true``, the recorder.
+
+    ros2 launch pneuservo_ros pneuservo.launch.py mode:=realtime rate:=1000.0
+    ros2 launch pneuservo_ros pneuservo.launch.py mode:=lockstep controller:=small duration:=5.0 record:=true
+
+The arguments are those of a scenario (config/scenarios/*.yaml): mode, rate, controller, namespace,
+the setpoint and disturbance profiles, duration. Each node starts from its parameter file in
+share/pneuservo_ros/config and gets these on top, the way ``sil`` sets them: in lockstep every
+node uses simulated time (``/clock`` from the plant); in real time the plant's clock starts once
+the controller is connected and the profiles start at the plant's first state.
+"""
+from launch import LaunchDescription
+from launch.actions import DeclareLaunchArgument
+from launch.conditions import IfCondition
+from launch.substitutions import LaunchConfiguration, PathJoinSubstitution, PythonExpression
+from launch_ros.actions import Node
+from launch_ros.parameter_descriptions import ParameterValue
+from launch_ros.substitutions import FindPackageShare
+
+
+def generate_launch_description() -> LaunchDescription:
+    mode = LaunchConfiguration('mode')
+    rate = LaunchConfiguration('rate')
+    namespace = LaunchConfiguration('namespace')
+    duration = LaunchConfiguration('duration')
+    lockstep = PythonExpression(["'", mode, "' == 'lockstep'"])
+    start_on = PythonExpression(["'now' if '", mode, "' == 'lockstep' else 'joint_state'"])
+    config = PathJoinSubstitution([FindPackageShare('pneuservo_ros'), 'config'])
+
+    def node_file(name: str) -> PathJoinSubstitution:
+        return PathJoinSubstitution([config, f'{name}_node.yaml'])
+
+    common = {'use_sim_time': lockstep, 'mode': mode, 'rate': rate}
+    arguments = [
+        DeclareLaunchArgument('mode', default_value='realtime', choices=['lockstep', 'realtime'],
+                              description='lockstep: the plant owns /clock; realtime: wall clock at rate'),
+        DeclareLaunchArgument('rate', default_value='1000.0', description='control and step rate, Hz'),
+        DeclareLaunchArgument('controller', default_value='wide',
+                              description='controller YAML: a name in config/controllers or a path'),
+        DeclareLaunchArgument('namespace', default_value='pneuservo', description='namespace of the loop'),
+        DeclareLaunchArgument('setpoint_profile', default_value='{type: steps, times: [1.0, 3.0], values: [0.01, -0.01]}',
+                              description='setpoint profile (YAML mapping, m)'),
+        DeclareLaunchArgument('disturbance_profile', default_value='{type: constant, value: 0.0}',
+                              description='load-force profile (YAML mapping, N)'),
+        DeclareLaunchArgument('duration', default_value='0.0',
+                              description='simulated seconds, then the plant stops stepping (0: no end)'),
+        DeclareLaunchArgument('load_mass', default_value='0.0', description='load mass, kg (0: plant.yaml nominal)'),
+        DeclareLaunchArgument('record', default_value='false', description='also start the recorder'),
+        DeclareLaunchArgument('bag', default_value='pneuservo_run', description='bag folder the recorder creates'),
+    ]
+    nodes = [
+        Node(package='pneuservo_ros', executable='plant', name='plant', namespace=namespace, output='screen',
+             parameters=[node_file('plant'), {**common, 'duration': duration, 'wait_for_loop': True,
+                                              'load_mass': LaunchConfiguration('load_mass')}]),
+        Node(package='pneuservo_ros', executable='controller', name='controller', namespace=namespace,
+             output='screen',
+             parameters=[node_file('controller'), {**common, 'controller': LaunchConfiguration('controller')}]),
+        Node(package='pneuservo_ros', executable='setpoint', name='setpoint', namespace=namespace, output='screen',
+             parameters=[node_file('setpoint'), {
+                 **common, 'start_on': start_on, 'duration': duration,
+                 'profile': ParameterValue(LaunchConfiguration('setpoint_profile'), value_type=str)}]),
+        Node(package='pneuservo_ros', executable='disturbance', name='disturbance', namespace=namespace,
+             output='screen',
+             parameters=[node_file('disturbance'), {
+                 **common, 'start_on': start_on, 'duration': duration,
+                 'profile': ParameterValue(LaunchConfiguration('disturbance_profile'), value_type=str)}]),
+        Node(package='pneuservo_ros', executable='recorder', name='recorder', namespace=namespace, output='screen',
+             condition=IfCondition(LaunchConfiguration('record')),
+             parameters=[node_file('recorder'), {'use_sim_time': lockstep, 'output': LaunchConfiguration('bag')}]),
+    ]
+    return LaunchDescription(arguments + nodes)

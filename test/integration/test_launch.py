@@ -1,0 +1,121 @@
+"""launch/pneuservo.launch.py, checked without the launch package (not installable from PyPI): the
+file parses, is installed to share/pneuservo_ros/launch, and every executable, parameter file and
+parameter it names exists with a value of the right type for the defaults of its arguments."""
+from __future__ import annotations
+
+import ast
+import os
+from pathlib import Path
+
+import pytest
+import yaml
+
+from .procs import ROOT
+
+LAUNCH = ROOT / 'pneuservo_ros' / 'launch' / 'pneuservo.launch.py'
+
+
+def _call_name(node: ast.AST) -> str:
+    f = node.func if isinstance(node, ast.Call) else node
+    return f.id if isinstance(f, ast.Name) else f.attr if isinstance(f, ast.Attribute) else ''
+
+
+def _kw(call: ast.Call, name: str) -> ast.AST | None:
+    return next((k.value for k in call.keywords if k.arg == name), None)
+
+
+@pytest.fixture(scope='module')
+def parsed():
+    tree = ast.parse(LAUNCH.read_text())
+    calls = [n for n in ast.walk(tree) if isinstance(n, ast.Call)]
+    args = {ast.literal_eval(c.args[0]): c for c in calls if _call_name(c) == 'DeclareLaunchArgument'}
+    nodes = [c for c in calls if _call_name(c) == 'Node']
+    return tree, args, nodes
+
+
+def _specs(executable: str):
+    from pneuservo_ros import controller_node, plant_node, player_node, recorder_node, signal_node
+    return {'plant': plant_node.params, 'controller': controller_node.params, 'recorder': recorder_node.params,
+            'player': player_node.params, 'setpoint': lambda: signal_node.params('setpoint'),
+            'disturbance': lambda: signal_node.params('disturbance')}[executable]()
+
+
+def _value(expr: ast.AST, args: dict[str, ast.Call], mode: str):
+    """What launch_ros would hand the node for ``expr`` with every argument at its default and
+    ``mode`` set: a LaunchConfiguration is its default, YAML-parsed unless wrapped in
+    ParameterValue(..., value_type=str); a PythonExpression on the mode is evaluated."""
+    if isinstance(expr, ast.Constant):
+        return expr.value
+    if isinstance(expr, ast.Name):                        # a local bound to a substitution
+        return _value(_locals[expr.id], args, mode)
+    name = _call_name(expr)
+    if name == 'LaunchConfiguration':
+        arg = ast.literal_eval(expr.args[0])
+        assert arg in args, f'LaunchConfiguration({arg!r}) has no DeclareLaunchArgument'
+        default = mode if arg == 'mode' else ast.literal_eval(_kw(args[arg], 'default_value'))
+        return yaml.safe_load(default)
+    if name == 'ParameterValue':
+        inner = expr.args[0]
+        assert ast.unparse(_kw(expr, 'value_type')) == 'str'
+        arg = ast.literal_eval(inner.args[0])
+        return ast.literal_eval(_kw(args[arg], 'default_value'))
+    if name == 'PythonExpression':
+        parts = [mode if isinstance(p, ast.Name) else ast.literal_eval(p)
+                 for p in expr.args[0].elts]
+        return yaml.safe_load(str(eval(''.join(parts))))  # noqa: S307 (our own file's expression)
+    raise AssertionError(f'unexpected parameter expression {ast.unparse(expr)}')
+
+
+_locals: dict[str, ast.AST] = {}
+
+
+def test_launch_file_is_installed_and_declares_the_scenario_arguments(parsed):
+    from ament_index_python.packages import get_package_share_directory
+    tree, args, nodes = parsed
+    installed = Path(get_package_share_directory('pneuservo_ros')) / 'launch' / LAUNCH.name
+    assert installed.read_text() == LAUNCH.read_text()
+    assert {'mode', 'rate', 'controller', 'namespace', 'setpoint_profile', 'disturbance_profile', 'duration',
+            'record'} <= set(args)
+    assert ast.literal_eval(_kw(args['mode'], 'choices')) == ['lockstep', 'realtime']
+    assert any(isinstance(n, ast.FunctionDef) and n.name == 'generate_launch_description' for n in tree.body)
+    imports = {a.name for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) for a in n.names}
+    assert {'Node', 'DeclareLaunchArgument', 'LaunchConfiguration'} <= imports
+
+
+@pytest.mark.parametrize('mode', ['realtime', 'lockstep'])
+def test_every_node_parameter_exists_with_a_valid_value(parsed, mode):
+    from ament_index_python.packages import get_package_prefix, get_package_share_directory
+    tree, args, nodes = parsed
+    for n in ast.walk(tree):
+        if isinstance(n, ast.Assign) and len(n.targets) == 1 and isinstance(n.targets[0], ast.Name):
+            _locals[n.targets[0].id] = n.value
+    share = Path(get_package_share_directory('pneuservo_ros'))
+    seen = set()
+    for call in nodes:
+        exe = ast.literal_eval(_kw(call, 'executable'))
+        assert ast.literal_eval(_kw(call, 'package')) == 'pneuservo_ros'
+        path = Path(get_package_prefix('pneuservo_ros')) / 'lib' / 'pneuservo_ros' / exe
+        assert path.is_file() and os.access(path, os.X_OK), exe
+        specs = {s.name: s for s in _specs(exe)}
+        files, overrides = _kw(call, 'parameters').elts
+        assert f"node_file('{exe}')" == ast.unparse(files)
+        doc = yaml.safe_load((share / 'config' / f'{exe}_node.yaml').read_text())
+        values = dict(doc[f'/**/{exe}']['ros__parameters'])
+        items = []
+        for k, v in zip(overrides.keys, overrides.values):
+            if k is None:                                   # **common
+                items += list(zip(_locals[v.id].keys, _locals[v.id].values))
+            else:
+                items.append((k, v))
+        for k, v in items:
+            name = ast.literal_eval(k)
+            value = _value(v, args, mode)
+            if name == 'use_sim_time':
+                assert value is (mode == 'lockstep')
+                continue
+            assert name in specs, f'{exe} has no parameter {name!r}'
+            values[name] = value
+        for name, value in values.items():
+            assert specs[name].validate(value) is None, (exe, name, value)
+        seen.add(exe)
+    assert seen == {'plant', 'controller', 'setpoint', 'disturbance', 'recorder'}
