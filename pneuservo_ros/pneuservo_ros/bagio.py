@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any, Iterable, Mapping
 
 from rosbags.interfaces import Qos, QosDurability, QosHistory, QosLiveliness, QosReliability, QosTime
-from rosbags.rosbag2 import StoragePlugin, Writer
+from rosbags.rosbag2 import StoragePlugin, Writer, WriterError
 from rosbags.typesys import Stores, get_typestore
 
 __all__ = ['BagWriter', 'qos_from_rclpy', 'TYPESTORE', 'METADATA_VERSION']
@@ -49,8 +49,14 @@ class BagWriter:
 
     def __init__(self, path: str | Path, flush_interval: float = 0.5) -> None:
         self.path = Path(path)
-        self._writer = Writer(self.path, version=METADATA_VERSION, storage_plugin=StoragePlugin.MCAP)
-        self._writer.open()
+        if self.path.exists():
+            raise FileExistsError(f'output {str(self.path)!r} exists already: the recorder creates a new bag '
+                                  'folder and never overwrites one')
+        try:
+            self._writer = Writer(self.path, version=METADATA_VERSION, storage_plugin=StoragePlugin.MCAP)
+            self._writer.open()
+        except WriterError as exc:
+            raise OSError(f'output {str(self.path)!r}: {exc}') from None
         self._conns: dict[str, Any] = {}
         self.counts: dict[str, int] = {}
         self.flush_interval = flush_interval

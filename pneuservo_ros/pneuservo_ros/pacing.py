@@ -124,9 +124,14 @@ class Pacer:
         self.next = self.clock() + self.period
         self._spun = False
 
-    def budget(self) -> float:
-        """Seconds the loop may still wait for callbacks before it must busy-wait (<= 0: none)."""
-        return self.next - self.margin - self.clock()
+    def budget(self, waiting: bool = False) -> float:
+        """Seconds the loop may still wait for callbacks before it must busy-wait (<= 0: none).
+
+        ``waiting``: an input the period needs has not arrived yet (the plant's valve command);
+        the loop then waits for callbacks up to the deadline itself, accepting that ``spin_once``
+        may overshoot it, rather than busy-waiting while the command sits unread.
+        """
+        return self.next - (0.0 if waiting else self.margin) - self.clock()
 
     def must_spin(self) -> bool:
         """True if no callback has been handled in this period yet."""

@@ -53,6 +53,9 @@ def params() -> list[ParamSpec]:
         ParamSpec('clock_every', 1, 'lockstep: publish /clock every this many periods (the stamps stay '
                   'exact; like ros2 bag play --clock, nodes then see time in steps of this many periods)', 1,
                   1000, read_only=True),
+        ParamSpec('spin_margin', SPIN_MARGIN, 'realtime: the last this many seconds before each deadline are '
+                  'busy-waited instead of waiting in spin_once (which overshoots its timeout by ~0.1 ms)',
+                  0.0, 0.01, read_only=True),
         ParamSpec('substeps', 10, 'RK4 sub-steps per period', 1, 1000, read_only=True),
         ParamSpec('duration', 0.0, 'stop stepping after this much simulated time, s (0: run until stopped)',
                   0.0, 1e6, read_only=True),
@@ -127,7 +130,7 @@ class PlantNode(Node):
                        'periods_with_command': 0, 'lockstep_waits_reported': 0, 'states_resent': 0,
                        'watchdog_trips': 0, 'deadline_misses': 0}
         self.published_topics = {t: 0 for t in TOPICS}
-        self.pacer = Pacer(self.dt, SPIN_MARGIN) if self.mode == 'realtime' else None
+        self.pacer = Pacer(self.dt, self.p['spin_margin']) if self.mode == 'realtime' else None
         self._cmd_new = False
         self._first_cmd_tick: int | None = None
         self._wall_start = self._wall_run = 0.0
@@ -336,7 +339,7 @@ class PlantNode(Node):
 
     def write_status(self) -> None:
         write_status(self.p['status_file'], {
-            'finished': self.finished, 'steps': self.k, 'mode': self.mode,
+            'finished': self.finished, 'steps': self.k, 'mode': self.mode, 'position_m': self.plant.state.position,
             'published': dict(self.published_topics), 'timing': self.timing(), 'counts': self.counts,
             'run_wall_s': self._wall_run, 'steps_per_s': self.k / self._wall_run if self._wall_run else None})
 
@@ -381,7 +384,9 @@ def _loop(node: PlantNode, executor: Executor) -> None:
             node.diag.publish()
         return
     # realtime (pacing.Pacer): wait for callbacks in spin_once while the budget lasts, at least
-    # once per period however short it is, busy-wait the margin, tick at the deadline. The
+    # once per period however short it is, busy-wait the margin, tick at the deadline. Until the
+    # period's command is in, the wait goes on to the deadline itself (a late command is applied in
+    # its period at the cost of a tick up to ~0.1 ms late, instead of one period late). The
     # collector is frozen and paused so a collection cannot land on a deadline; it runs when the
     # node stops. (SCHED_FIFO was measured to make it worse: a busy-waiting FIFO thread hits the
     # kernel's RT throttling, 50 ms stalls and ~5 % missed ticks.)
@@ -391,7 +396,7 @@ def _loop(node: PlantNode, executor: Executor) -> None:
     node.start()
     pacer.start()
     while running(node):
-        budget = pacer.budget()
+        budget = pacer.budget(waiting=not node._cmd_new)
         if budget > 0 or pacer.must_spin():
             executor.spin_once(timeout_sec=max(budget, 0.0))
             pacer.spun()

@@ -42,7 +42,11 @@ class RecorderNode(Node):
     def __init__(self) -> None:
         super().__init__('recorder')
         self.p = declare_params(self, params())
-        self.bag = BagWriter(self.p['output'], self.p['flush_interval'])
+        try:
+            self.bag = BagWriter(self.p['output'], self.p['flush_interval'])
+        except OSError as exc:
+            raise ValueError(f'parameter output: cannot create the bag {self.p["output"]!r}: '
+                             f'{exc.strerror or exc}') from None
         self.wanted = {t for t in self.p['topics'] if t}
         self.skipped: dict[str, str] = {}
         self._subs: dict[str, object] = {}

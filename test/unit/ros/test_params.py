@@ -63,3 +63,15 @@ def test_help_lists_every_parameter_with_type_default_and_range():
         assert s.type_name in line and s.expected().split(' in ')[0].split(', ')[0] in line, line
     rate = next(ln for ln in text.splitlines() if ln.startswith('  rate '))
     assert 'double' in rate and '1000.0' in rate and '[1, 10000]' in rate and 'read-only' in rate
+
+
+def test_mapping_parameters_read_numbers_as_yaml_1_2():
+    """-p 'plant:="{supply_pressure: 6e5}"': PyYAML's YAML 1.1 made 6e5 a string."""
+    from pneuservo_ros.common import mapping_param
+    v = mapping_param('{supply_pressure: 6e5, x: 6.0e5, n: 3, s: abc}', 'plant')
+    assert v == {'supply_pressure': 6e5, 'x': 6e5, 'n': 3, 's': 'abc'}
+    assert isinstance(v['supply_pressure'], float)
+    with pytest.raises(ValueError, match='plant: expected a mapping'):
+        mapping_param('[1, 2]', 'plant')
+    with pytest.raises(ValueError, match='plant: not valid YAML'):
+        mapping_param('{a: [1,', 'plant')

@@ -1,0 +1,106 @@
+"""Real time as a ROS user runs it: the loop at 1 kHz applies a command every period and answers its
+parameter services; a late recorder or echo sees live data, not history."""
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+
+from .procs import NS, call_service, exe, ros_args, spin_until, wait_until
+
+
+def _get_parameter(node, ex, fqn: str, name: str):
+    from rcl_interfaces.srv import GetParameters
+    reply = call_service(node, ex, GetParameters, f'{fqn}/get_parameters', GetParameters.Request(names=[name]))
+    return reply.values[0]
+
+
+def test_realtime_loop_at_1khz_applies_commands_reaches_the_setpoint_and_answers_parameters(spawn, probe, tmp_path):
+    """Plant and controller at 1 kHz for 5 s of wall time (the README's recipe). The plant counts
+    the periods in which it applied a new valve command; before the fix it never handled a
+    callback at 1 kHz (no command, no parameter service)."""
+    node, ex = probe
+    status = tmp_path / 'plant.json'
+    rt = ('mode:=realtime', 'rate:=1000.0')
+    ctl = spawn(exe('controller'), *ros_args(*rt, 'controller:=small'))
+    sp = spawn(exe('setpoint'), *ros_args('mode:=realtime', 'rate:=100.0', 'start_on:=joint_state',
+                                          'profile:="{type: step, time: 0.5, value: 0.005}"'))
+    plant = spawn(exe('plant'), *ros_args(*rt, 'duration:=5.0', 'load_force_source:=none', 'wait_for_loop:=true',
+                                          'min_subscribers:=2', f'status_file:={status}'))
+    # the parameter services answer while the loop runs (the old loop starved them)
+    rate = _get_parameter(node, ex, f'{NS}/plant', 'rate')
+    assert rate.double_value == 1000.0
+    assert _get_parameter(node, ex, f'{NS}/controller', 'controller').string_value == 'small'
+
+    def finished() -> bool:
+        try:
+            return json.loads(status.read_text()).get('finished', False)
+        except (OSError, ValueError):
+            return False
+    # a light poll (no spinning, no forks) so the test itself does not load the 2 cores
+    assert wait_until(finished, 90.0, interval=0.5), plant.output()
+    doc = json.loads(status.read_text())
+    t, counts = doc['timing'], doc['counts']
+    assert doc['steps'] == 5000
+    assert t['command_fraction'] >= 0.99, (t, counts)
+    assert t['first_command_step'] < 200, t                     # the loop was connected at once
+    assert counts['periods_with_command'] >= 0.99 * (5000 - t['first_command_step'])
+    assert abs(doc['position_m'] - 0.005) < 2e-4, doc['position_m']   # 4.5 s after the step
+    for p in (plant, ctl, sp):
+        assert p.stop() == 0, p.output()
+        assert 'Traceback' not in p.output()
+    assert 'realtime at 1000 Hz in /pneuservo' in plant.output()
+    assert 'latency compute p50/p99' in ctl.output()
+
+
+def test_late_recorder_and_echo_see_live_data_only(spawn, probe, tmp_path):
+    """Volatile signals in real time: a recorder started 3 s into a running loop records every loop
+    topic, only samples stamped after it started, at the full rate; a late subscriber's first
+    sample is fresh (with the old transient-local depth of 20000 it was 26 s old)."""
+    from rosbags.highlevel import AnyReader
+    from sensor_msgs.msg import JointState
+    node, ex = probe
+    rate = 500.0
+    rt = ('mode:=realtime', f'rate:={rate}')
+    spawn(exe('controller'), *ros_args(*rt, 'controller:=small'))
+    spawn(exe('setpoint'), *ros_args('mode:=realtime', 'rate:=50.0',
+                                     'profile:="{type: sine, amplitude: 0.004, frequency: 1.0}"'))
+    plant = spawn(exe('plant'), *ros_args(*rt, 'load_force_source:=none', 'wait_for_loop:=true'))
+    got: list[JointState] = []
+    seen = node.create_subscription(JointState, 'joint_state', got.append, 10)
+    assert spin_until(ex, lambda: len(got) > 50, 60.0), plant.output()    # the loop runs
+    node.destroy_subscription(seen)
+    spin_until(ex, lambda: False, 3.0)
+    t_start = time.time()
+    late: list[JointState] = []
+    node.create_subscription(JointState, 'joint_state', late.append, 10)   # like `ros2 topic echo --once`
+    rec_status = tmp_path / 'rec.json'
+    bag = tmp_path / 'bag'
+    topics = [f'{NS}/{t}' for t in ('joint_state', 'valve_command', 'setpoint', 'chamber_a/pressure',
+                                    'chamber_b/pressure')]
+    rec = spawn(exe('recorder'), '--ros-args', '-p', f'output:={bag}', '-p', f'status_file:={rec_status}',
+                '-p', f'topics:={json.dumps(topics)}')
+    assert spin_until(ex, lambda: bool(late), 10.0)
+    first = late[0].header.stamp.sec + 1e-9 * late[0].header.stamp.nanosec
+    assert first >= t_start - 0.05, f'late subscriber got a sample {t_start - first:.3f} s old'
+
+    def recorded() -> dict:
+        try:
+            return json.loads(rec_status.read_text()).get('counts', {})
+        except (OSError, ValueError):
+            return {}
+    assert spin_until(ex, lambda: all(recorded().get(t, 0) > 1000 for t in topics[:2]), 60.0), rec.output()
+    assert rec.stop() == 0, rec.output()
+    with AnyReader([bag]) as reader:
+        stamps: dict[str, list[float]] = {t: [] for t in topics}
+        for conn, _, raw in reader.messages():
+            msg = reader.deserialize(raw, conn.msgtype)
+            stamps[conn.topic].append(msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec)
+    for topic, ts in stamps.items():
+        assert ts, f'{topic}: nothing recorded'
+        assert min(ts) >= t_start, f'{topic}: a sample stamped {t_start - min(ts):.3f} s before the recorder started'
+    js = sorted(stamps[f'{NS}/joint_state'])
+    span = js[-1] - js[0]
+    assert len(js) >= 0.97 * span * rate, (len(js), span)        # the full rate, nothing lost
+    assert max(b - a for a, b in zip(js, js[1:])) < 20 / rate
+    assert Path(plant.log).exists()
