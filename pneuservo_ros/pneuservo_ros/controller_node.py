@@ -7,7 +7,8 @@ The law is built at start-up from a controller YAML written by ``pneuservo-desig
 synthesised) at the node's own ``rate``.
 
 Lockstep: every plant state stamped ``t_k`` gets exactly one command stamped ``t_k``, computed from
-that state and the setpoint stamped ``t_k`` (the setpoint node publishes ahead). Real time: the
+that state and the setpoint of period ``k``: the latest setpoint stamped ``<= t_k``, known once a
+setpoint stamped ``>= t_k`` has arrived (the setpoint node publishes ahead, a held stream). Real time: the
 law steps once per feedback sample, as soon as it arrives (sample-triggered, as a controller on
 hardware runs on its sensor's sample), with the latest setpoint; the law is discretised at
 ``rate``, so the plant must sample at that rate (a mismatch is warned about). Its latency is
@@ -25,6 +26,7 @@ from __future__ import annotations
 import gc
 import math
 import time
+from collections import deque
 
 from diagnostic_msgs.msg import DiagnosticStatus
 from pneuservo_design.controller_io import load_controller
@@ -65,7 +67,10 @@ class ControllerNode(Node):
     def __init__(self) -> None:
         super().__init__('controller')
         self.p = declare_params(self, params())
-        spec = load_controller(self.p['controller'])           # ControllerConfigError is a ValueError
+        try:
+            spec = load_controller(self.p['controller'])
+        except ValueError as exc:                                # ControllerConfigError
+            raise ValueError(f'parameter controller: {exc}') from None
         self.law = TwoDofLaw(spec, rate=self.p['rate'], valve_limit=self.p['valve_limit'])
         self.mode = self.p['mode']
         self.period_ns = int(round(1e9 / self.p['rate']))
@@ -84,7 +89,8 @@ class ControllerNode(Node):
         self._rate_warned = False
         self.counts = {'commands': 0, 'commands_resent': 0, 'setpoints_refused': 0, 'setpoints_clamped': 0,
                        'stale_feedback': 0}
-        self._setpoints: dict[int, float] = {}  # lockstep: period -> setpoint
+        self._setpoints: deque[tuple[int, float]] = deque()   # lockstep: (period, setpoint) not yet due
+        self._sp_horizon = -1                   # lockstep: newest setpoint period seen
         self._setpoint: float | None = None     # latest valid setpoint
         self._pending: list[tuple[int, float, object]] = []   # lockstep: states waiting for a setpoint
         self._y: float | None = None
@@ -129,10 +135,9 @@ class ControllerNode(Node):
                 self._setpoint = r
             return
         k = period_index(msg.header.stamp, self.period_ns)
-        if r is None:  # refused: the period still gets a setpoint (the previous valid one)
-            r = self._setpoints.get(k - 1, self._setpoint)
-        if r is not None:
-            self._setpoints[k] = r
+        self._sp_horizon = max(self._sp_horizon, k)
+        if r is not None:           # refused: the previous valid setpoint holds
+            self._setpoints.append((k, r))
         self._drain()
 
     # -- feedback -----------------------------------------------------------------------------
@@ -196,16 +201,13 @@ class ControllerNode(Node):
         """Lockstep: answer every pending state whose setpoint is known, in order."""
         while self._pending:
             k, y, stamp = self._pending[0]
-            if self.p['setpoint_source'] == 'hold':
-                r = self._setpoint
-            elif k in self._setpoints:
-                r = self._setpoints.pop(k)
-                self._setpoint = r
-            else:
-                return
+            if self.p['setpoint_source'] == 'topic':
+                if self._sp_horizon < k:
+                    return                  # the setpoint of period k is not known yet
+                while self._setpoints and self._setpoints[0][0] <= k:
+                    self._setpoint = self._setpoints.popleft()[1]
+            r = self._setpoint
             self._pending.pop(0)
-            for old in [j for j in self._setpoints if j < k]:
-                del self._setpoints[old]
             self._last_k = k
             self._last_cmd = self.law.step(r, y)
             self._publish(self._last_cmd, stamp)

@@ -21,6 +21,7 @@ from __future__ import annotations
 import gc
 import math
 import time
+from collections import deque
 
 from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import WrenchStamped
@@ -92,7 +93,7 @@ class PlantNode(Node):
             self._cfg = load_plant_config(self.p['plant_config'] or None, overrides)
             pp = self._params_with_mass(self.p['load_mass'])
         except (ConfigError, ParameterError) as exc:
-            raise ValueError(f'plant configuration: {exc}') from None
+            raise ValueError(f'parameter plant_config/plant: {exc}') from None
         self.mode = self.p['mode']
         self.dt = 1.0 / self.p['rate']
         self.period_ns = int(round(1e9 * self.dt))
@@ -123,7 +124,8 @@ class PlantNode(Node):
         self._u = 0.0
         self._fl = 0.0
         self._u_k: float | None = None  # lockstep: command for period k
-        self._forces: dict[int, float] = {}
+        self._forces: deque[tuple[int, float]] = deque()   # lockstep: (period, F_L) not yet due
+        self._force_horizon = -1                # lockstep: newest load-force period seen
         self._last_cmd_wall = time.monotonic()
         self._wait_since = time.monotonic()
         self.counts = {'commands_received': 0, 'commands_refused': 0, 'commands_stale': 0,
@@ -186,16 +188,20 @@ class PlantNode(Node):
         f = msg.wrench.force.x
         if not math.isfinite(f):
             self.counts['commands_refused'] += 1
+            if self.mode == 'lockstep':             # the previous force holds for this period
+                self._force_horizon = max(self._force_horizon, period_index(msg.header.stamp, self.period_ns))
+                self._advance()
             self.get_logger().warning(f'refused load force {f!r}: expected a finite force (N); holding {self._fl:g} N',
                                       throttle_duration_sec=WARN_THROTTLE)
             return
         if self.mode == 'realtime':
             self._fl = f
             return
-        k = period_index(msg.header.stamp, self.period_ns)
-        if k >= self.k:
-            self._forces[k] = f
-            self._advance()
+        # lockstep: a held stream; the force of period k is the latest stamped <= t_k, known once
+        # one stamped >= t_k has arrived (see signal_node)
+        self._forces.append((period_index(msg.header.stamp, self.period_ns), f))
+        self._force_horizon = max(self._force_horizon, self._forces[-1][0])
+        self._advance()
 
     # -- lockstep -----------------------------------------------------------------------------
     def start(self) -> None:
@@ -210,9 +216,11 @@ class PlantNode(Node):
         if self._u_k is None:
             return
         if self._pub_clock is not None and self.p['load_force_source'] == 'topic':
-            if self.k not in self._forces:
+            if self._force_horizon < self.k:
                 return
-            fl = self._forces.pop(self.k)
+            while self._forces and self._forces[0][0] <= self.k:
+                self._fl = self._forces.popleft()[1]
+            fl = self._fl
         else:
             fl = 0.0
         u = self._u_k

@@ -5,9 +5,14 @@ setpoint m); ``disturbance`` publishes ``load_force`` (geometry_msgs/WrenchStamp
 N). The profile is a YAML mapping parameter (steps, step, pulse, sine, ramp, chirp, seeded random,
 timed sequence: :func:`pneuservo_sim.profiles.profile_from_dict`).
 
-Lockstep: driven by ``/clock``. For the clock at period ``k`` the node has published every sample
-up to ``k + lead`` (stamped ``t_j = j T``, value ``profile(j T)``), so consumers always find the
-sample of the current period and the loop does not wait on this node. Real time: a wall timer at
+Lockstep: driven by ``/clock``. The signal is a held (zero-order-hold) stream: a sample stamped
+``t_j = j T`` with value ``profile(j T)`` holds until the next sample. For the clock at period
+``k`` the node has covered every period up to ``k + lead``: it publishes a sample where the value
+changes, and always the one at ``k + lead``, which tells the consumers that nothing changed
+before it. A consumer thus knows the value of period ``i`` as soon as it holds a sample stamped
+``>= t_i`` (one reliable writer delivers in order): the latest one stamped ``<= t_i``. A constant
+stretch costs one message per ``/clock`` tick instead of one per period; the loop never waits on
+this node. Real time: a wall timer at
 ``rate`` publishes ``profile(t - t_start)`` stamped now.
 """
 from __future__ import annotations
@@ -23,7 +28,8 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
 from . import contract as c
-from .common import Diagnostics, ParamSpec, declare_params, help_text, mapping_param, period_index, run_node, stamp_of
+from .common import (Diagnostics, ParamSpec, declare_params, help_text, mapping_param, period_index, run_node,
+                     stamp_of, write_status)
 
 __all__ = ['SignalNode', 'main_setpoint', 'main_disturbance', 'params']
 
@@ -62,6 +68,8 @@ def params(kind: str, check: Callable[[str], str | None] | None = None) -> list[
         ParamSpec('start_on', 'now', 'realtime: t = 0 at start-up (now) or at the first plant state '
                   '(joint_state), so the profile lines up with the run', choices=('now', 'joint_state'),
                   read_only=True),
+        ParamSpec('status_file', '', 'write a JSON status (samples published; lockstep: finished) here',
+                  read_only=True),
     ]
     if kind == 'setpoint':
         specs.append(ParamSpec('stroke_limit', 0.025, 'profiles reaching beyond +/- this are refused, m',
@@ -93,6 +101,8 @@ class SignalNode(Node):
         self.diag = Diagnostics(self, kind)
         self.next_k = 0
         self.published = 0
+        self._done = False
+        self._last_value: float | None = None    # lockstep: value of the last sample published
         if self.mode == 'lockstep':
             # transient local: a node that comes up after the plant published t = 0 still gets that
             # tick (volatile, it missed it, and the plant waited for its samples for ever: seen once
@@ -133,24 +143,34 @@ class SignalNode(Node):
         return None
 
     def stop_summary(self) -> str:
+        self._status()
         return f'{self.published} samples published'
 
     # -- publishing ---------------------------------------------------------------------------
-    def _emit(self, k: int, ns: int, t: float) -> None:
-        v = self.profile(t)
-        if math.isfinite(v):
-            self._fill(self._msg, v, stamp_of(ns))
-            self._pub.publish(self._msg)
-            self.published += 1
-
     def _on_clock(self, msg: Clock) -> None:
         k = period_index(msg.clock, self.period_ns)
         last = k + self.p['lead'] if self.n_last < 0 else min(k + self.p['lead'], self.n_last)
         while self.next_k <= last:
             j = self.next_k
-            self._emit(j, j * self.period_ns, j * self.dt)   # t_j = j T, as the offline loop computes it
+            v = self.profile(j * self.dt)                   # t_j = j T, as the offline loop computes it
+            if j == last or v != self._last_value:          # a change, or the batch's end
+                self._send(v, j * self.period_ns)
             self.next_k += 1
+        if self.n_last >= 0 and self.next_k > self.n_last and not self._done:
+            self._done = True
+            self._status()
         self.diag.publish(stamp=msg.clock, fill=lambda: {'published': self.published, 'next_period': self.next_k})
+
+    def _send(self, v: float, ns: int) -> None:
+        if math.isfinite(v):
+            self._fill(self._msg, v, stamp_of(ns))
+            self._pub.publish(self._msg)
+            self.published += 1
+            self._last_value = v
+
+    def _status(self) -> None:
+        write_status(self.p['status_file'], {'published': self.published, 'finished': self._done,
+                                             'next_period': self.next_k})
 
     def _on_plant_state(self, msg: JointState) -> None:
         if not self._armed:                          # t = 0 is the plant's first state
@@ -166,7 +186,7 @@ class SignalNode(Node):
         t = (now - self._t0) * 1e-9
         if self.n_last >= 0 and t > self.p['duration']:
             return
-        self._emit(self.next_k, now, t)
+        self._send(self.profile(t), now)
         self.next_k += 1
         self.diag.publish(fill=lambda: {'published': self.published})
 

@@ -36,6 +36,12 @@ __all__ = ['main', 'run_scenario', 'executable', 'stop_group', 'child_env', 'NAM
 
 NAMESPACE = '/pneuservo'
 NODES = ('recorder', 'controller', 'setpoint', 'disturbance', 'plant')
+# Lockstep: /clock every CLOCK_EVERY periods (100 Hz at 1 kHz, like `ros2 bag play --clock 100`);
+# the messages keep their exact stamps. Every node with use_sim_time subscribes /clock, so at one
+# tick per period /clock was 7 of the loop's 17 deliveries per step. The setpoint and disturbance
+# nodes publish LEAD samples ahead, which must cover a clock interval.
+CLOCK_EVERY = 10
+LEAD = 2 * CLOCK_EVERY
 
 
 def executable(name: str) -> Path:
@@ -61,7 +67,7 @@ def node_parameters(sc: Scenario, run: RunSpec, run_dir: Path) -> dict[str, Any]
     overrides = {**sc.plant, **run.plant}
     doc = {
         '/**/plant': {'ros__parameters': {
-            **common, **mode, 'substeps': sc.substeps, 'duration': sc.duration,
+            **common, **mode, 'substeps': sc.substeps, 'duration': sc.duration, 'clock_every': CLOCK_EVERY,
             'plant_config': sc.plant_config or '', 'plant': json.dumps(overrides),
             'watchdog_timeout': sc.watchdog_timeout,
             # who reads joint_state before the plant starts: controller and recorder; in real time
@@ -72,11 +78,12 @@ def node_parameters(sc: Scenario, run: RunSpec, run_dir: Path) -> dict[str, Any]
             **common, **mode, 'controller': sc.controller, 'valve_limit': params.valve_limit,
             'stroke_limit': params.half_stroke}},
         '/**/setpoint': {'ros__parameters': {
-            **common, **mode, 'profile': json.dumps(dict(sc.setpoint)), 'duration': sc.duration,
-            'stroke_limit': params.half_stroke, 'start_on': 'now' if lock else 'joint_state'}},
+            **common, **mode, 'profile': json.dumps(dict(sc.setpoint)), 'duration': sc.duration, 'lead': LEAD,
+            'stroke_limit': params.half_stroke, 'start_on': 'now' if lock else 'joint_state',
+            'status_file': str(run_dir / 'setpoint_status.json')}},
         '/**/disturbance': {'ros__parameters': {
-            **common, **mode, 'profile': json.dumps(dict(sc.disturbance)), 'duration': sc.duration,
-            'start_on': 'now' if lock else 'joint_state'}},
+            **common, **mode, 'profile': json.dumps(dict(sc.disturbance)), 'duration': sc.duration, 'lead': LEAD,
+            'start_on': 'now' if lock else 'joint_state', 'status_file': str(run_dir / 'disturbance_status.json')}},
         '/**/recorder': {'ros__parameters': {
             **common, 'output': str(run_dir / 'bag'), 'status_file': str(run_dir / 'recorder_status.json'),
             'topics': [f'{NAMESPACE}/{t}' for t in c.LOOP_TOPICS]
@@ -87,11 +94,14 @@ def node_parameters(sc: Scenario, run: RunSpec, run_dir: Path) -> dict[str, Any]
     return doc
 
 
-def expected_counts(sc: Scenario, plant_status: dict[str, Any]) -> dict[str, int]:
-    """Messages the recorder must hold before the nodes are stopped.
+def expected_counts(sc: Scenario, plant_status: dict[str, Any],
+                    signal_status: dict[str, dict[str, Any]] | None = None) -> dict[str, int] | None:
+    """Messages the recorder must hold before the nodes are stopped (``None``: not known yet).
 
-    Lockstep: the plant published states ``t_0 .. t_n`` (and ``/clock`` with each); the controller
-    answered each, the setpoint and disturbance nodes published ``t_0 .. t_n``: ``n + 1`` each.
+    Lockstep: the plant published states ``t_0 .. t_n`` (and ``/clock`` with every
+    :data:`CLOCK_EVERY`-th); the controller answered each; the setpoint and disturbance nodes
+    (held streams: a sample per change and per ``/clock`` tick) published what their status files
+    count once they have covered ``t_n``.
     Real time: the plant's own count of each of its topics, and at least one message from each of
     the others, which run free (a run whose bag lacks commands or setpoints is not a result).
     """
@@ -101,8 +111,12 @@ def expected_counts(sc: Scenario, plant_status: dict[str, Any]) -> dict[str, int
         out.update({f'{NAMESPACE}/{t}': 1 for t in (c.SETPOINT, c.LOAD_FORCE, c.VALVE_COMMAND)})
     if sc.mode == 'lockstep':
         n = plant_status['steps'] + 1        # states re-sent after a lost command come on top
-        out.update({f'{NAMESPACE}/{t}': n for t in (c.SETPOINT, c.LOAD_FORCE)})
-        out[c.CLOCK] = n
+        for node, topic in (('setpoint', c.SETPOINT), ('disturbance', c.LOAD_FORCE)):
+            st = (signal_status or {}).get(node, {})
+            if not st.get('finished'):
+                return None
+            out[f'{NAMESPACE}/{topic}'] = st['published']
+        out[c.CLOCK] = (n - 1) // CLOCK_EVERY + 1
         if not sc.relay:                     # through a lossy relay the command count varies
             out[f'{NAMESPACE}/valve_command'] = n
     return out
@@ -141,6 +155,10 @@ def stop_group(proc: subprocess.Popen, grace: float = 10.0, sig: int = signal.SI
     return proc.returncode
 
 
+def _signal_status(run_dir: Path) -> dict[str, dict[str, Any]]:
+    return {n: _read_json(run_dir / f'{n}_status.json') for n in ('setpoint', 'disturbance')}
+
+
 def _read_json(path: Path) -> dict[str, Any]:
     try:
         return json.loads(path.read_text())
@@ -154,7 +172,7 @@ def run_scenario_run(sc: Scenario, run: RunSpec, out: Path, timeout: float) -> d
     if (run_dir / 'bag').exists():
         shutil.rmtree(run_dir / 'bag')      # the bag of an earlier sil run into the same folder
     (run_dir / 'logs').mkdir(parents=True, exist_ok=True)
-    for f in ('plant_status.json', 'recorder_status.json'):
+    for f in ('plant_status.json', 'recorder_status.json', 'setpoint_status.json', 'disturbance_status.json'):
         (run_dir / f).unlink(missing_ok=True)
     params_file = run_dir / 'params.yaml'
     params_file.write_text(yaml.safe_dump(node_parameters(sc, run, run_dir), sort_keys=False))
@@ -174,14 +192,16 @@ def run_scenario_run(sc: Scenario, run: RunSpec, out: Path, timeout: float) -> d
             plant = _read_json(run_dir / 'plant_status.json')
             if plant.get('finished'):
                 rec = _read_json(run_dir / 'recorder_status.json').get('counts', {})
-                if all(rec.get(t, 0) >= n for t, n in expected_counts(sc, plant).items()):
+                want = expected_counts(sc, plant, _signal_status(run_dir))
+                if want is not None and all(rec.get(t, 0) >= n for t, n in want.items()):
                     break
             time.sleep(0.05)
         else:
             plant = _read_json(run_dir / 'plant_status.json')
             rec = _read_json(run_dir / 'recorder_status.json').get('counts', {})
-            short = {t: f'{rec.get(t, 0)}/{n}' for t, n in expected_counts(sc, plant).items()
-                     if rec.get(t, 0) < n} if plant.get('published') else 'no plant status'
+            want = expected_counts(sc, plant, _signal_status(run_dir)) if plant.get('published') else None
+            short = ({t: f'{rec.get(t, 0)}/{n}' for t, n in want.items() if rec.get(t, 0) < n} if want is not None
+                     else 'no plant status' if not plant.get('published') else 'setpoint/disturbance not finished')
             raise RuntimeError(f'run {run.name!r} did not finish within {timeout:g} s (plant finished: '
                                f'{bool(plant.get("finished"))}; recorded/expected short: {short}); '
                                f'see {run_dir / "logs"}')

@@ -70,6 +70,13 @@ def test_lockstep_samples_equal_the_offline_closed_loop(sil_run):
         t = sig.t[topic]
         first = np.concatenate([[True], np.diff(t) > 0])
         return (t if field == 't' else sig.values[topic][field])[first][:n]
+    def held(topic: str, field: str) -> np.ndarray:
+        """Setpoint and load force are held streams (a sample per change and per /clock tick):
+        the value of period k is the latest sample stamped <= t_k."""
+        t, v = sig.t[topic], sig.values[topic][field]
+        i = np.searchsorted(t, ref.t + 1e-9, side='right') - 1
+        assert (i >= 0).all(), topic
+        return v[i]
     pairs = {
         'time': (once('joint_state', 't'), ref.t),
         'measured position': (once('joint_state', 'position'), ref.measured),
@@ -77,8 +84,8 @@ def test_lockstep_samples_equal_the_offline_closed_loop(sil_run):
         'pressure a': (once('chamber_a/pressure', 'pressure'), ref.pressure_a),
         'pressure b': (once('chamber_b/pressure', 'pressure'), ref.pressure_b),
         'command': (once('valve_command', 'u'), ref.u),
-        'load force': (once('load_force', 'force'), ref.load_force),
-        'setpoint': (once('setpoint', 'position'), ref.setpoint),
+        'load force': (held('load_force', 'force'), ref.load_force),
+        'setpoint': (held('setpoint', 'position'), ref.setpoint),
     }
     for name, (ros, off) in pairs.items():
         scale = max(1.0, float(np.max(np.abs(off))))
@@ -101,11 +108,13 @@ def test_recorder_holds_every_published_message(sil_run):
     for topic in ('chamber_a/pressure', 'chamber_b/pressure'):
         assert counts[f'{NS}/{topic}'] == plant['published'][topic] == n + 1
     # the controller answers every state (n + 1, plus at most one repeat per re-sent state);
-    # setpoint and disturbance publish t_0 .. t_n
+    # setpoint and disturbance publish held streams: every sample they count, at most one per period
     assert n + 1 <= counts[f'{NS}/valve_command'] <= n + 1 + resent
-    for topic in ('setpoint', 'load_force'):
-        assert counts[f'{NS}/{topic}'] == n + 1, topic
-    assert counts['/clock'] == n + 1
+    for node, topic in (('setpoint', 'setpoint'), ('disturbance', 'load_force')):
+        published = json.loads((run / f'{node}_status.json').read_text())['published']
+        assert counts[f'{NS}/{topic}'] == published <= n + 1, topic
+    from pneuservo_ros.sil import CLOCK_EVERY
+    assert counts['/clock'] == n // CLOCK_EVERY + 1          # /clock every CLOCK_EVERY periods
     qos = [t['topic_metadata']['offered_qos_profiles'] for t in meta['topics_with_message_count']]
     assert all(q for q in qos)
     # an independent reader (mcap-ros2-support) sees the same messages and the stored schemas
@@ -347,7 +356,8 @@ def test_recorder_bag_bulk_decoding_equals_mcap_ros2_sample_by_sample(sil_run):
     topics = [f'{NS}/{t}' for t in ('joint_state', 'valve_command', 'load_force', 'chamber_a/pressure')]
     sig, stats = read_topics(bag, topics)
     assert stats == {'bulk': sum(bag.topics[t].count for t in topics), 'per_message': 0}
-    assert all(bag.topics[t].count >= 601 for t in topics)
+    assert all(bag.topics[t].count >= 601 for t in topics if 'load_force' not in t)
+    assert bag.topics[f'{NS}/load_force'].count >= 60              # a held stream: per change and /clock tick
     ref: dict[str, list] = {t: [] for t in topics}
     with open(bag.files[0], 'rb') as fh:
         for _, channel, message, msg in make_reader(fh, decoder_factories=[DecoderFactory()]).iter_decoded_messages(
@@ -374,3 +384,24 @@ def test_sil_metrics_come_from_the_metrics_step(sil_run):
     assert (out / 'a' / 'report.md').read_text().startswith('# itest / a')
     assert {Path(p).name for p in doc['plots']} >= {'overview.png'}
     assert all((out / 'a' / 'plots' / Path(p).name).is_file() for p in doc['plots'])
+
+
+def test_sil_bag_holds_the_nodes_start_messages_on_rosout(sil_run):
+    """Nodes log through their logger, so the start lines reach /rosout and the recorder's bag."""
+    from rosbags.highlevel import AnyReader
+    _, out, proc = sil_run
+    assert proc.returncode == 0, proc.stderr
+    logs: dict[str, list[tuple[int, str]]] = {}
+    with AnyReader([out / 'a' / 'bag']) as reader:
+        conns = [c for c in reader.connections if c.topic == '/rosout']
+        assert conns and conns[0].msgtype == 'rcl_interfaces/msg/Log'
+        for conn, _, raw in reader.messages(connections=conns):
+            m = reader.deserialize(raw, conn.msgtype)
+            logs.setdefault(m.name, []).append((m.level, m.msg))
+    info = 20
+    expect = {'pneuservo.plant': 'lockstep at 1000 Hz in /pneuservo', 'pneuservo.controller': 'controller small',
+              'pneuservo.setpoint': 'setpoint profile', 'pneuservo.disturbance': 'load_force profile',
+              'pneuservo.recorder': 'recording'}
+    for name, text in expect.items():
+        assert any(level == info and text in msg for level, msg in logs.get(name, [])), (name, logs.get(name))
+    assert any('finished: 600 steps' in msg for _, msg in logs['pneuservo.plant'])
