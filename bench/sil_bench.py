@@ -1,10 +1,19 @@
-"""SIL speed, measured in one run (goals from the ROS issue; printed, never asserted).
+"""SIL speed, measured in one run (goals from the ROS issues; printed, never asserted).
 
-1. Lockstep steps/s with plant and controller as separate processes (installed executables, no
-   recorder/setpoint/disturbance), against a bare rclpy ping-pong between two processes with the
-   same QoS, message type and executor pattern. Goal: ratio >= 0.8, i.e. >= 5x real time at 1 kHz.
-2. Real-time mode at 1 kHz (plant + controller): p50/p99/max of the period error and the missed
-   ticks, from the plant's own measurement. Goal: p99 <= 100 us.
+Every timing comes with the count that proves the work happened (a benchmark of a loop that
+applied no command measured nothing):
+
+1. A bare rclpy ping-pong between two processes (same QoS, message type and executor pattern).
+2. Lockstep steps/s with plant and controller as separate processes (installed executables, no
+   recorder/setpoint/disturbance), and the ratio to the ping-pong; the plant's count of periods
+   stepped with their own command.
+3. The full recorded loop (``sil`` on the demo's light run: plant, controller, setpoint,
+   disturbance and recorder as processes): steps/s of the loop, and until the bag held every
+   message (sil waits for that, so nothing is lost). Goal: >= 2x real time.
+4. Real time at 1 kHz (plant, controller, a 100 Hz setpoint node): periods in which the plant
+   applied a new command (goal >= 99 %), period error p50/p99/max and missed deadlines (the
+   plant's measurement), and the controller's latency: callback entry to command published, and
+   the feedback's stamp to command published (the DDS transport included; goal p99 <= 200 us).
 
 Run through env.sh (``make bench``): every process gets ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
 and a domain id of its own.
@@ -41,24 +50,26 @@ def _stop(p: subprocess.Popen) -> None:
 def pingpong_role(role: str, n: int) -> None:
     """One side of the ping-pong (run as a child process)."""
     import rclpy
-    from pneuservo_ros.common import SIGNAL_QOS, input_qos, make_executor, run_node
+    from pneuservo_ros.common import make_executor, run_node
+    from pneuservo_ros.contract import input_qos, signal_qos
     feedback_qos = input_qos('lockstep', 1)         # what the controller subscribes with in lockstep
+    signal = signal_qos('lockstep')
     from rclpy.node import Node
     from sensor_msgs.msg import JointState
     if role == 'pong':               # like the controller: answer every state, until SIGINT
         def pong() -> Node:
             node = Node('pong')
-            pub = node.create_publisher(JointState, 'b', SIGNAL_QOS)
+            pub = node.create_publisher(JointState, 'b', signal)
             node.create_subscription(JointState, 'a', lambda m: pub.publish(
                 JointState(name=['valve'], effort=[1.0])), feedback_qos)
             return node
-        run_node(pong)
+        run_node(pong, args=[sys.argv[0]], name='pong')
         return
     rclpy.init()
     node = Node(role)
     ex = make_executor()
     ex.add_node(node)
-    pub = node.create_publisher(JointState, 'a', SIGNAL_QOS)
+    pub = node.create_publisher(JointState, 'a', signal)
     state = {'k': 0, 't0': 0.0}
 
     def on_reply(_: JointState) -> None:
@@ -91,47 +102,86 @@ def pingpong(domain: int) -> float:
     return json.loads(out.strip().splitlines()[-1])['round_trips_per_s']
 
 
-def loop(domain: int, mode: str, duration: float, tmp: Path) -> dict:
-    status = tmp / f'{mode}_{domain}_status.json'
+def loop(domain: int, mode: str, duration: float, tmp: Path) -> tuple[dict, dict]:
+    """Plant + controller (+ a 100 Hz setpoint node in real time); the plant's and the
+    controller's status documents."""
+    status, ctl_status = tmp / f'{mode}_{domain}_status.json', tmp / f'{mode}_{domain}_ctl.json'
     common = ['--ros-args', '-r', '__ns:=/pneuservo', '-p', f'mode:={mode}', '-p', 'rate:=1000.0',
               '-p', f'use_sim_time:={"true" if mode == "lockstep" else "false"}']
-    ctl = subprocess.Popen([_exe('controller'), *common, '-p', 'controller:=wide', '-p', 'setpoint_source:=hold'],
-                           env=_env(domain), start_new_session=True, stdout=subprocess.DEVNULL)
+    procs = []
+    src = 'hold' if mode == 'lockstep' else 'topic'
+    procs.append(subprocess.Popen([_exe('controller'), *common, '-p', 'controller:=small', '-p',
+                                   f'setpoint_source:={src}', '-p', f'status_file:={ctl_status}'],
+                                  env=_env(domain), start_new_session=True, stdout=subprocess.DEVNULL,
+                                      stderr=subprocess.DEVNULL))
+    if mode == 'realtime':
+        procs.append(subprocess.Popen([_exe('setpoint'), '--ros-args', '-r', '__ns:=/pneuservo', '-p', 'mode:=realtime',
+                                       '-p', 'rate:=100.0', '-p', 'start_on:=joint_state', '-p',
+                                       'profile:="{type: step, time: 0.5, value: 0.005}"'],
+                                      env=_env(domain), start_new_session=True, stdout=subprocess.DEVNULL,
+                                      stderr=subprocess.DEVNULL))
     plant = subprocess.Popen([_exe('plant'), *common, '-p', 'load_force_source:=none', '-p', f'duration:={duration}',
-                              '-p', f'status_file:={status}', '-p', 'watchdog_timeout:=1.0'],
-                             env=_env(domain), start_new_session=True, stdout=subprocess.DEVNULL)
+                              '-p', f'status_file:={status}', '-p', 'watchdog_timeout:=1.0', '-p', 'wait_for_loop:=true',
+                              '-p', f'min_subscribers:={2 if mode == "realtime" else 1}'],
+                             env=_env(domain), start_new_session=True, stdout=subprocess.DEVNULL,
+                                      stderr=subprocess.DEVNULL)
     try:
         deadline = time.monotonic() + 120 + 10 * duration
         while time.monotonic() < deadline:
+            time.sleep(0.5)                     # a light poll: the bench must not load the loop it times
             try:
                 doc = json.loads(status.read_text())
-                if doc.get('finished'):
-                    return doc
             except (OSError, ValueError):
-                pass
-            time.sleep(0.1)
-        raise RuntimeError(f'{mode} run did not finish')
+                continue
+            if doc.get('finished'):
+                break
+        else:
+            raise RuntimeError(f'{mode} run did not finish')
     finally:
         _stop(plant)
-        _stop(ctl)
+        for p in procs:
+            _stop(p)
+    return json.loads(status.read_text()), json.loads(ctl_status.read_text())
+
+
+def full_loop(domain: int, tmp: Path) -> dict:
+    """The demo's light run through sil (5 processes, recorded); sil's metrics document."""
+    env = _env(domain)
+    out = tmp / 'sil'
+    subprocess.run([_exe('sil'), '--scenario', str(ROOT / 'config' / 'scenarios' / 'demo.yaml'), '--out', str(out),
+                    '--run', 'light'], env=env, check=True, capture_output=True, timeout=600)
+    return json.loads((out / 'light' / 'metrics.json').read_text())
 
 
 def main() -> None:
     base = random.SystemRandom().randrange(120, 200)
     with tempfile.TemporaryDirectory() as tmp:
         rt_pp = pingpong(base)
-        lock = loop(base + 1, 'lockstep', 5.0, Path(tmp))
-        rt = loop(base + 2, 'realtime', 5.0, Path(tmp))
+        lock, _ = loop(base + 1, 'lockstep', 5.0, Path(tmp))
+        full = full_loop(base + 3, Path(tmp))
+        rt, rt_ctl = loop(base + 2, 'realtime', 5.0, Path(tmp))
     sps = lock['steps_per_s']
-    print(f'lockstep, plant + controller processes: {sps:7.0f} steps/s = {sps / 1000:4.2f}x real time at 1 kHz '
-          f'(goal >= 5x)')
-    print(f'bare rclpy ping-pong, same QoS/type/executor: {rt_pp:7.0f} round trips/s; ratio {sps / rt_pp:4.2f} '
-          f'(goal >= 0.8)')
-    for r in (rt,):
-        t = r['timing']
-        print(f'real time at 1 kHz, plant + controller, {r["steps"]} ticks: period error p50 {1e6 * t["period_error_p50_s"]:6.1f} us,'
-              f' p99 {1e6 * t["period_error_p99_s"]:6.1f} us (goal <= 100), max {1e6 * t["period_error_max_s"]:7.1f} us,'
-              f' missed ticks {r["counts"]["deadline_misses"]}')
+    print(f'bare rclpy ping-pong, same QoS/type/executor: {rt_pp:7.0f} round trips/s')
+    print(f'lockstep, plant + controller processes: {sps:7.0f} steps/s = {sps / 1000:4.2f}x real time at 1 kHz, '
+          f'{lock["counts"]["periods_with_command"]}/{lock["steps"]} periods stepped on their command; '
+          f'ratio to the ping-pong {sps / rt_pp:4.2f} (goal >= 0.8)')
+    n = full['steps_simulated']
+    counts = full['metrics']['counts']
+    print(f'full recorded loop (sil, 5 processes, demo light run): {n / full["loop_wall_s"]:7.0f} steps/s in the loop, '
+          f'{n / full["recorded_wall_s"]:7.0f} steps/s until the bag held every message '
+          f'({n / full["recorded_wall_s"] / 1000:4.2f}x real time, goal >= 2x); bag: {counts.get("joint_state")} states, '
+          f'{counts.get("valve_command")} commands for {n} steps; {full["wall_time_s"]:.1f} s with start-up and stop')
+    t, c = rt['timing'], rt['counts']
+    lat = rt_ctl['latency']
+    print(f'real time at 1 kHz, plant + controller + setpoint, {rt["steps"]} ticks: a new command applied in '
+          f'{100 * t["command_fraction"]:.1f} % of the periods from the first one (goal >= 99 %; '
+          f'{c["periods_with_command"]} periods, {c["commands_received"]} commands received)')
+    print(f'    period error p50 {1e6 * t["period_error_p50_s"]:6.1f} us, p99 {1e6 * t["period_error_p99_s"]:6.1f} us, '
+          f'max {1e6 * t["period_error_max_s"]:7.1f} us, missed deadlines {c["deadline_misses"]}')
+    print(f'    controller latency, callback entry -> command published: p50 {1e6 * lat["compute_latency_p50_s"]:5.0f} us, '
+          f'p99 {1e6 * lat["compute_latency_p99_s"]:5.0f} us; feedback stamp -> command published: p50 '
+          f'{1e6 * lat["feedback_latency_p50_s"]:5.0f} us, p99 {1e6 * lat["feedback_latency_p99_s"]:5.0f} us '
+          f'(goal p99 <= 200 us; {lat["compute_latency_n"]} commands)')
 
 
 if __name__ == '__main__':

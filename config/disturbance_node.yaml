@@ -8,3 +8,4 @@
     lead: 20
     duration: 0.0
     start_on: now
+    status_file: ""

@@ -6,6 +6,7 @@
     mode: realtime          # lockstep (plant owns /clock; set use_sim_time on every node) | realtime
     rate: 1000.0            # Hz
     clock_every: 1          # lockstep: /clock every N periods (stamps stay exact)
+    spin_margin: 0.0003     # s; realtime: busy-waited before each deadline
     substeps: 10            # RK4 sub-steps per period
     duration: 0.0           # s of simulated time, then stop stepping (0: run until stopped)
     plant_config: ""        # empty: config/plant.yaml of the install

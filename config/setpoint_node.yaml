@@ -8,3 +8,4 @@
     duration: 0.0           # s; 0: no end
     stroke_limit: 0.025     # m; profiles reaching beyond are refused
     start_on: now           # realtime: t = 0 at start-up (now) or at the first joint_state
+    status_file: ""         # JSON status (samples published) written here when set

@@ -9,6 +9,7 @@ leaves a file that MCAP readers read up to its last complete chunk (``ros2 bag r
 """
 from __future__ import annotations
 
+import struct
 import time
 from pathlib import Path
 from typing import Any, Iterable, Mapping
@@ -21,6 +22,9 @@ __all__ = ['BagWriter', 'qos_from_rclpy', 'TYPESTORE', 'METADATA_VERSION']
 
 METADATA_VERSION = 9          # what rosbag2 in Jazzy writes
 TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
+# MCAP Message record header: opcode 0x05, record length, channel id, sequence, log and publish time
+_MESSAGE = struct.Struct('<BQHIQQ')
+_MESSAGE_BODY = _MESSAGE.size - 9
 
 
 def qos_from_rclpy(profile: Any) -> Qos:
@@ -75,7 +79,40 @@ class BagWriter:
         self.counts[topic] = 0
 
     def write(self, topic: str, log_time_ns: int, data: bytes) -> None:
-        self._writer.write(self._conns[topic], int(log_time_ns), data)
+        """Append one message (CDR bytes) with its log time.
+
+        The bytes go straight into the pending MCAP chunk as one packed Message record, with the
+        bookkeeping rosbags' ``Writer.write`` and ``McapWriter.write`` do (chunk index, time range,
+        per-connection counts), instead of through them: their per-message cost (eight small
+        writes, a list search over the connections with dataclass equality) was a third of the
+        recorder's CPU in the 1 kHz loop. The bytes written are the same (tested).
+        """
+        conn = self._conns[topic]
+        t = int(log_time_ns)
+        w = self._writer
+        st = w.storage
+        chunk = st.chunk
+        cid = conn.id
+        if t < st.message_start_time:
+            st.message_start_time = t
+        if t > st.message_end_time:
+            st.message_end_time = t
+        st.channel_stats[cid] += 1
+        if t < chunk.message_start_time:
+            chunk.message_start_time = t
+        if t > chunk.message_end_time:
+            chunk.message_end_time = t
+        bio = chunk.bio
+        chunk.msgs[cid].append((t, bio.tell()))
+        bio.write(_MESSAGE.pack(0x05, _MESSAGE_BODY + len(data), cid, 0, t, t))
+        bio.write(data)
+        if bio.tell() > 2**20:
+            st.close_chunk()
+        w.counts[cid] += 1
+        if t < w.min_timestamp:
+            w.min_timestamp = t
+        if t > w.max_timestamp:
+            w.max_timestamp = t
         self.counts[topic] += 1
         if time.monotonic() - self._last_flush > self.flush_interval:
             self.flush()

@@ -43,8 +43,11 @@ DIAGNOSTICS = '/diagnostics'
 ROSOUT = '/rosout'
 
 REALTIME_DEPTH = 100        # 0.1 s at 1 kHz
-LOCKSTEP_DEPTH = 1000       # 1 s of simulated time at 1 kHz
-RECORDER_DEPTH = 1000       # the recorder's reader queue
+LOCKSTEP_DEPTH = 5000       # 5 s of simulated time at 1 kHz
+# The recorder's reader queue. It does not change what a late joiner is sent (the writer's depth
+# and durability decide that) but how far the recorder may fall behind before its own queue drops
+# samples: with 1000 a demo run lost 621 of 8001 commands at 1.8k steps/s (sil timed out).
+RECORDER_DEPTH = 20000
 
 
 def _check(mode: str) -> None:

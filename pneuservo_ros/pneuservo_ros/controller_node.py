@@ -37,7 +37,7 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
 from . import contract as c
-from .common import Diagnostics, ParamSpec, declare_params, help_text, period_index, run_node, running
+from .common import Diagnostics, ParamSpec, declare_params, help_text, period_index, run_node, running, write_status
 from .pacing import WindowStats
 
 __all__ = ['ControllerNode', 'main', 'params']
@@ -56,6 +56,8 @@ def params() -> list[ParamSpec]:
         ParamSpec('stroke_limit', 0.025, 'setpoints beyond +/- this are clamped to it, m', 1e-4, 1.0),
         ParamSpec('feedback_timeout', 0.05, 'realtime: feedback older than this -> 0 V (valve neutral), s',
                   1e-3, 10.0),
+        ParamSpec('status_file', '', 'write a JSON status (counts, real-time latency) here when the node stops',
+                  read_only=True),
         ParamSpec('setpoint_source', 'topic', 'topic: setpoints from the setpoint topic (lockstep waits for '
                   'them); hold: hold the initial position', choices=('topic', 'hold'), read_only=True),
     ]
@@ -239,6 +241,10 @@ class ControllerNode(Node):
 
     def _diag_values(self) -> dict[str, object]:
         return {**self.counts, 'saturated': self.law.saturated, **self.latency()}
+
+    def destroy_node(self) -> None:
+        write_status(self.p['status_file'], {'counts': self.counts, 'latency': self.latency(), 'mode': self.mode})
+        super().destroy_node()
 
     def stop_summary(self) -> str:
         text = (f'{self.counts["commands"]} commands, {self.counts["setpoints_refused"]} setpoints refused, '

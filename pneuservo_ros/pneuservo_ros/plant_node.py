@@ -135,7 +135,7 @@ class PlantNode(Node):
         self.pacer = Pacer(self.dt, self.p['spin_margin']) if self.mode == 'realtime' else None
         self._cmd_new = False
         self._first_cmd_tick: int | None = None
-        self._wall_start = self._wall_run = 0.0
+        self._wall_start = self._wall_run = self._unix_start = 0.0
         self.watchdog_tripped = False
         self.diag.set(DiagnosticStatus.OK, f'{self.mode}: waiting to start')
         self.get_logger().info(
@@ -208,6 +208,7 @@ class PlantNode(Node):
         """Publish the initial state (and /clock) at t = 0."""
         self.started = True
         self._wall_start = time.monotonic()
+        self._unix_start = time.time()
         self._wait_since = self._last_cmd_wall = time.monotonic()   # the watchdog counts from the start
         self._publish(self.plant.state, 0 if self.mode == 'lockstep' else self.get_clock().now().nanoseconds)
         self.diag.set(DiagnosticStatus.OK, f'{self.mode}: running')
@@ -349,7 +350,8 @@ class PlantNode(Node):
         write_status(self.p['status_file'], {
             'finished': self.finished, 'steps': self.k, 'mode': self.mode, 'position_m': self.plant.state.position,
             'published': dict(self.published_topics), 'timing': self.timing(), 'counts': self.counts,
-            'run_wall_s': self._wall_run, 'steps_per_s': self.k / self._wall_run if self._wall_run else None})
+            'run_wall_s': self._wall_run, 'steps_per_s': self.k / self._wall_run if self._wall_run else None,
+            'start_time_unix': self._unix_start})
 
     def destroy_node(self) -> None:
         self.write_status()

@@ -194,6 +194,7 @@ def run_scenario_run(sc: Scenario, run: RunSpec, out: Path, timeout: float) -> d
                 rec = _read_json(run_dir / 'recorder_status.json').get('counts', {})
                 want = expected_counts(sc, plant, _signal_status(run_dir))
                 if want is not None and all(rec.get(t, 0) >= n for t, n in want.items()):
+                    recorded_after = time.time() - plant.get('start_time_unix', time.time())
                     break
             time.sleep(0.05)
         else:
@@ -223,6 +224,7 @@ def run_scenario_run(sc: Scenario, run: RunSpec, out: Path, timeout: float) -> d
     doc = {'scenario': sc.name, 'run': run.name, 'mode': sc.mode, 'controller': sc.controller,
            'load_mass_kg': params.load_mass, 'plant_overrides': {**sc.plant, **run.plant}, 'relay': dict(sc.relay),
            'steps_simulated': plant.get('steps'), 'wall_time_s': wall, 'plant_counts': plant.get('counts'),
+           'loop_wall_s': plant.get('run_wall_s'), 'recorded_wall_s': recorded_after,
            'timing': plant.get('timing'), 'bag': str(run_dir / 'bag'), 'report': analysed['report'],
            'plots': analysed['plots'], 'metrics': metrics}
     (run_dir / 'metrics.json').write_text(json.dumps(doc, indent=2))

@@ -46,10 +46,38 @@ def test_written_bag_reads_back_identically_with_both_readers(tmp_path):
 
 def test_unknown_types_and_existing_bags_are_refused_by_name(tmp_path):
     from pneuservo_ros.bagio import BagWriter
-    from rosbags.rosbag2 import WriterError
     w = BagWriter(tmp_path / 'b')
     with pytest.raises(KeyError, match='my_msgs/msg/Thing'):
         w.add_topic('/x', 'my_msgs/msg/Thing')
     w.close()
-    with pytest.raises(WriterError, match='exists'):
+    with pytest.raises(FileExistsError, match='exists already'):
         BagWriter(tmp_path / 'b')
+    with pytest.raises(OSError, match='nonexistent'):
+        BagWriter('/proc/nonexistent/bag')
+
+
+def test_fast_write_path_writes_the_same_bytes_as_rosbags(tmp_path):
+    """BagWriter.write packs the MCAP Message record itself; the file and metadata.yaml must equal
+    what rosbags' own Writer.write makes of the same messages (chunks, indexes, counts, times)."""
+    from pneuservo_ros.bagio import METADATA_VERSION, TYPESTORE, BagWriter
+    from rosbags.rosbag2 import StoragePlugin, Writer
+    msgs = [('/a', 1000 + 7 * k, _joint_state(k)) for k in range(3000)]
+    msgs += [('/b', 500 + 11 * k, _joint_state(k)[:40]) for k in range(2000)]      # other sizes, out of order
+    msgs.sort(key=lambda m: (m[1] % 977, m[0]))
+    fast = BagWriter(tmp_path / 'f' / 'bag', flush_interval=1e9)      # same names: the metadata holds them
+    ref = Writer(tmp_path / 'r' / 'bag', version=METADATA_VERSION, storage_plugin=StoragePlugin.MCAP)
+    ref.open()
+    conns = {}
+    for topic in ('/a', '/b'):
+        fast.add_topic(topic, 'sensor_msgs/msg/JointState')
+        conns[topic] = ref.add_connection(topic, 'sensor_msgs/msg/JointState', typestore=TYPESTORE,
+                                          offered_qos_profiles=[])
+    for topic, t, data in msgs:                     # 5000 messages of ~100 bytes: more than one chunk
+        fast.write(topic, t, data)
+        ref.write(conns[topic], t, data)
+    fast.close()
+    ref.close()
+    a, b = (tmp_path / 'f' / 'bag' / 'bag.mcap').read_bytes(), (tmp_path / 'r' / 'bag' / 'bag.mcap').read_bytes()
+    assert len(a) > 2**19 and a == b
+    assert (tmp_path / 'f' / 'bag' / 'metadata.yaml').read_text() == (tmp_path / 'r' / 'bag' / 'metadata.yaml').read_text()
+    assert fast.counts == {'/a': 3000, '/b': 2000}
