@@ -32,10 +32,17 @@ def generate_launch_description() -> LaunchDescription:
         return PathJoinSubstitution([config, f'{name}_node.yaml'])
 
     common = {'use_sim_time': lockstep, 'mode': mode, 'rate': rate}
+    # in real time the setpoint and disturbance nodes need not sample at the control rate (two more
+    # 1 kHz timers cost this loop's 2 cores their margin); in lockstep they follow the plant's periods
+    signal_rate = PythonExpression(["'", rate, "' if '", mode, "' == 'lockstep' else '",
+                                    LaunchConfiguration('signal_rate'), "'"])
+    signals = {**common, 'rate': signal_rate}
     arguments = [
         DeclareLaunchArgument('mode', default_value='realtime', choices=['lockstep', 'realtime'],
                               description='lockstep: the plant owns /clock; realtime: wall clock at rate'),
         DeclareLaunchArgument('rate', default_value='1000.0', description='control and step rate, Hz'),
+        DeclareLaunchArgument('signal_rate', default_value='100.0',
+                              description='real time: setpoint and load-force sample rate, Hz (lockstep: rate)'),
         DeclareLaunchArgument('controller', default_value='wide',
                               description='controller YAML: a name in config/controllers or a path'),
         DeclareLaunchArgument('namespace', default_value='pneuservo', description='namespace of the loop'),
@@ -58,12 +65,12 @@ def generate_launch_description() -> LaunchDescription:
              parameters=[node_file('controller'), {**common, 'controller': LaunchConfiguration('controller')}]),
         Node(package='pneuservo_ros', executable='setpoint', name='setpoint', namespace=namespace, output='screen',
              parameters=[node_file('setpoint'), {
-                 **common, 'start_on': start_on, 'duration': duration,
+                 **signals, 'start_on': start_on, 'duration': duration,
                  'profile': ParameterValue(LaunchConfiguration('setpoint_profile'), value_type=str)}]),
         Node(package='pneuservo_ros', executable='disturbance', name='disturbance', namespace=namespace,
              output='screen',
              parameters=[node_file('disturbance'), {
-                 **common, 'start_on': start_on, 'duration': duration,
+                 **signals, 'start_on': start_on, 'duration': duration,
                  'profile': ParameterValue(LaunchConfiguration('disturbance_profile'), value_type=str)}]),
         Node(package='pneuservo_ros', executable='recorder', name='recorder', namespace=namespace, output='screen',
              condition=IfCondition(LaunchConfiguration('record')),

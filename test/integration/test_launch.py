@@ -60,9 +60,14 @@ def _value(expr: ast.AST, args: dict[str, ast.Call], mode: str):
         arg = ast.literal_eval(inner.args[0])
         return ast.literal_eval(_kw(args[arg], 'default_value'))
     if name == 'PythonExpression':
-        parts = [mode if isinstance(p, ast.Name) else ast.literal_eval(p)
-                 for p in expr.args[0].elts]
-        return yaml.safe_load(str(eval(''.join(parts))))  # noqa: S307 (our own file's expression)
+        def text(e: ast.AST) -> str:                       # what the substitution renders to
+            if isinstance(e, ast.Constant):
+                return e.value
+            if isinstance(e, ast.Name):
+                return text(_locals[e.id])
+            arg = ast.literal_eval(e.args[0])                # a LaunchConfiguration
+            return mode if arg == 'mode' else ast.literal_eval(_kw(args[arg], 'default_value'))
+        return yaml.safe_load(str(eval(''.join(text(p) for p in expr.args[0].elts))))  # noqa: S307 (our file)
     raise AssertionError(f'unexpected parameter expression {ast.unparse(expr)}')
 
 
@@ -101,14 +106,13 @@ def test_every_node_parameter_exists_with_a_valid_value(parsed, mode):
         assert f"node_file('{exe}')" == ast.unparse(files)
         doc = yaml.safe_load((share / 'config' / f'{exe}_node.yaml').read_text())
         values = dict(doc[f'/**/{exe}']['ros__parameters'])
-        items = []
-        for k, v in zip(overrides.keys, overrides.values):
-            if k is None:                                   # **common
-                items += list(zip(_locals[v.id].keys, _locals[v.id].values))
-            else:
-                items.append((k, v))
-        for k, v in items:
-            name = ast.literal_eval(k)
+        def flat(d: ast.Dict) -> list:
+            out = []
+            for k, v in zip(d.keys, d.values):
+                out += flat(_locals[v.id]) if k is None else [(k, v)]    # **common, **signals
+            return out
+        items = dict((ast.literal_eval(k), v) for k, v in flat(overrides)).items()
+        for name, v in items:
             value = _value(v, args, mode)
             if name == 'use_sim_time':
                 assert value is (mode == 'lockstep')
@@ -119,3 +123,12 @@ def test_every_node_parameter_exists_with_a_valid_value(parsed, mode):
             assert specs[name].validate(value) is None, (exe, name, value)
         seen.add(exe)
     assert seen == {'plant', 'controller', 'setpoint', 'disturbance', 'recorder'}
+
+
+@pytest.mark.parametrize('mode, rate', [('realtime', 100.0), ('lockstep', 1000.0)])
+def test_signal_nodes_sample_at_signal_rate_in_real_time_and_at_the_plant_rate_in_lockstep(parsed, mode, rate):
+    tree, args, nodes = parsed
+    for n in ast.walk(tree):
+        if isinstance(n, ast.Assign) and len(n.targets) == 1 and isinstance(n.targets[0], ast.Name):
+            _locals[n.targets[0].id] = n.value
+    assert _value(_locals['signal_rate'], args, mode) == rate

@@ -81,6 +81,17 @@ def test_late_recorder_and_echo_see_live_data_only(spawn, probe, tmp_path):
     rec = spawn(exe('recorder'), '--ros-args', '-p', f'output:={bag}', '-p', f'status_file:={rec_status}',
                 '-p', f'topics:={json.dumps(topics)}')
     assert spin_until(ex, lambda: bool(late), 10.0)
+    # `ros2 param set /pneuservo/setpoint profile '"{...}"'`: ros2cli turns its value into a
+    # ParameterValue with rclpy's get_parameter_value; quoted, the profile is a string and accepted
+    from rcl_interfaces.msg import Parameter as ParamMsg
+    from rcl_interfaces.srv import SetParameters
+    from rclpy.parameter import get_parameter_value
+    quoted = get_parameter_value('"{type: sine, amplitude: 0.003, frequency: 1.0}"')
+    assert quoted.string_value == '{type: sine, amplitude: 0.003, frequency: 1.0}'
+    assert not isinstance(get_parameter_value('{type: sine}').string_value, str)   # why the quotes are needed
+    reply = call_service(node, ex, SetParameters, f'{NS}/setpoint/set_parameters',
+                         SetParameters.Request(parameters=[ParamMsg(name='profile', value=quoted)]))
+    assert reply.results[0].successful, reply.results[0].reason
     first = late[0].header.stamp.sec + 1e-9 * late[0].header.stamp.nanosec
     assert first >= t_start - 0.05, f'late subscriber got a sample {t_start - first:.3f} s old'
 
