@@ -36,7 +36,8 @@ def generate_launch_description() -> LaunchDescription:
     # 1 kHz timers cost this loop's 2 cores their margin); in lockstep they follow the plant's periods
     signal_rate = PythonExpression(["'", rate, "' if '", mode, "' == 'lockstep' else '",
                                     LaunchConfiguration('signal_rate'), "'"])
-    signals = {**common, 'rate': signal_rate}
+    clock_every = LaunchConfiguration('clock_every')
+    signals = {**common, 'rate': signal_rate, 'lead': PythonExpression(['2 * ', clock_every])}
     arguments = [
         DeclareLaunchArgument('mode', default_value='realtime', choices=['lockstep', 'realtime'],
                               description='lockstep: the plant owns /clock; realtime: wall clock at rate'),
@@ -53,12 +54,15 @@ def generate_launch_description() -> LaunchDescription:
         DeclareLaunchArgument('duration', default_value='0.0',
                               description='simulated seconds, then the plant stops stepping (0: no end)'),
         DeclareLaunchArgument('load_mass', default_value='0.0', description='load mass, kg (0: plant.yaml nominal)'),
+        DeclareLaunchArgument('clock_every', default_value='10',
+                              description='lockstep: /clock every this many periods (the signal nodes lead by twice that)'),
         DeclareLaunchArgument('record', default_value='false', description='also start the recorder'),
         DeclareLaunchArgument('bag', default_value='pneuservo_run', description='bag folder the recorder creates'),
     ]
     nodes = [
         Node(package='pneuservo_ros', executable='plant', name='plant', namespace=namespace, output='screen',
              parameters=[node_file('plant'), {**common, 'duration': duration, 'wait_for_loop': True,
+                                              'clock_every': clock_every,
                                               'load_mass': LaunchConfiguration('load_mass')}]),
         Node(package='pneuservo_ros', executable='controller', name='controller', namespace=namespace,
              output='screen',
