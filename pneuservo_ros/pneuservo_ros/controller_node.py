@@ -37,7 +37,8 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
 from . import contract as c
-from .common import Diagnostics, ParamSpec, declare_params, help_text, period_index, run_node, running, write_status
+from .common import (Diagnostics, ParamSpec, declare_params, help_text, period_index, run_node, running,
+                     set_fifo_priority, write_status)
 from .pacing import WindowStats
 
 __all__ = ['ControllerNode', 'main', 'params']
@@ -56,6 +57,9 @@ def params() -> list[ParamSpec]:
         ParamSpec('stroke_limit', 0.025, 'setpoints beyond +/- this are clamped to it, m', 1e-4, 1.0),
         ParamSpec('feedback_timeout', 0.05, 'realtime: feedback older than this -> 0 V (valve neutral), s',
                   1e-3, 10.0),
+        ParamSpec('rt_priority', 50, 'realtime: run the node under SCHED_FIFO at this priority (0: normal '
+                  'scheduling), like ros2_control\'s thread_priority; a WARN if not permitted', 0, 99,
+                  read_only=True),
         ParamSpec('status_file', '', 'write a JSON status (counts, real-time latency) here when the node stops',
                   read_only=True),
         ParamSpec('setpoint_source', 'topic', 'topic: setpoints from the setpoint topic (lockstep waits for '
@@ -263,6 +267,11 @@ def _loop(node: ControllerNode, executor: Executor) -> None:
     if node.mode == 'realtime':
         gc.freeze()
         gc.disable()
+        err = set_fifo_priority(node.p['rt_priority'])
+        if err:
+            node.get_logger().warning(f'{err}; running with normal scheduling')
+        elif node.p['rt_priority']:
+            node.get_logger().info(f'SCHED_FIFO priority {node.p["rt_priority"]}')
     while running(node):
         executor.spin_once(timeout_sec=0.1)
 

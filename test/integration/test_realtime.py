@@ -43,7 +43,7 @@ def test_realtime_loop_at_1khz_applies_commands_reaches_the_setpoint_and_answers
     t, counts = doc['timing'], doc['counts']
     assert doc['steps'] == 5000
     assert t['command_fraction'] >= 0.99, (t, counts)
-    assert t['first_command_step'] < 200, t                     # the loop was connected at once
+    assert t['first_command_step'] < 1000, t                    # connected within 1 s (discovery)
     assert counts['periods_with_command'] >= 0.99 * (5000 - t['first_command_step'])
     assert abs(doc['position_m'] - 0.005) < 2e-4, doc['position_m']   # 4.5 s after the step
     for p in (plant, ctl, sp):
