@@ -10,12 +10,6 @@
   controller, so the bag had no valve_command. Announcing 30 times 100 ms apart (3 s), then every
   second, closes that window.
 
-  Writers send a heartbeat every 0.1 s instead of every 3 s. A reliable reader that falls behind
-  (the recorder on this loaded 2-core machine) can have samples dropped by the transport; it asks
-  for them again only when the next heartbeat comes, and the writer can resend only what is still
-  in its history (lockstep: 1000 samples, 0.5 s at 2k steps/s). With 3 s heartbeats the recorder
-  lost 153 and 621 of 8001 valve commands in two demo runs; a 20000-sample history (10 s) had
-  masked this.
 -->
 <profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <participant profile_name="pneuservo_participant" is_default_profile="true">
@@ -31,9 +25,4 @@
       </builtin>
     </rtps>
   </participant>
-  <data_writer profile_name="pneuservo_writer" is_default_profile="true">
-    <times>
-      <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
-    </times>
-  </data_writer>
 </profiles>
