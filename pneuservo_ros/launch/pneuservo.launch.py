@@ -18,6 +18,23 @@ from launch_ros.actions import Node
 from launch_ros.parameter_descriptions import ParameterValue
 from launch_ros.substitutions import FindPackageShare
 
+MODES = ('lockstep', 'realtime')
+# (name, default, description) of every launch argument
+ARGUMENTS = (
+    ('mode', 'realtime', 'lockstep: the plant owns /clock; realtime: wall clock at rate'),
+    ('rate', '1000.0', 'control and step rate, Hz'),
+    ('signal_rate', '100.0', 'real time: setpoint and load-force sample rate, Hz (lockstep: rate)'),
+    ('controller', 'wide', 'controller YAML: a name in config/controllers or a path'),
+    ('namespace', 'pneuservo', 'namespace of the loop'),
+    ('setpoint_profile', '{type: steps, times: [1.0, 3.0], values: [0.01, -0.01]}', 'setpoint profile (YAML mapping, m)'),
+    ('disturbance_profile', '{type: constant, value: 0.0}', 'load-force profile (YAML mapping, N)'),
+    ('duration', '0.0', 'simulated seconds, then the plant stops stepping (0: no end)'),
+    ('load_mass', '0.0', 'load mass, kg (0: plant.yaml nominal)'),
+    ('clock_every', '10', 'lockstep: /clock every this many periods (the signal nodes lead by twice that)'),
+    ('record', 'false', 'also start the recorder'),
+    ('bag', 'pneuservo_run', 'bag folder the recorder creates'),
+)
+
 
 def generate_launch_description() -> LaunchDescription:
     mode = LaunchConfiguration('mode')
@@ -38,27 +55,9 @@ def generate_launch_description() -> LaunchDescription:
                                     LaunchConfiguration('signal_rate'), "'"])
     clock_every = LaunchConfiguration('clock_every')
     signals = {**common, 'rate': signal_rate, 'lead': PythonExpression(['2 * ', clock_every])}
-    arguments = [
-        DeclareLaunchArgument('mode', default_value='realtime', choices=['lockstep', 'realtime'],
-                              description='lockstep: the plant owns /clock; realtime: wall clock at rate'),
-        DeclareLaunchArgument('rate', default_value='1000.0', description='control and step rate, Hz'),
-        DeclareLaunchArgument('signal_rate', default_value='100.0',
-                              description='real time: setpoint and load-force sample rate, Hz (lockstep: rate)'),
-        DeclareLaunchArgument('controller', default_value='wide',
-                              description='controller YAML: a name in config/controllers or a path'),
-        DeclareLaunchArgument('namespace', default_value='pneuservo', description='namespace of the loop'),
-        DeclareLaunchArgument('setpoint_profile', default_value='{type: steps, times: [1.0, 3.0], values: [0.01, -0.01]}',
-                              description='setpoint profile (YAML mapping, m)'),
-        DeclareLaunchArgument('disturbance_profile', default_value='{type: constant, value: 0.0}',
-                              description='load-force profile (YAML mapping, N)'),
-        DeclareLaunchArgument('duration', default_value='0.0',
-                              description='simulated seconds, then the plant stops stepping (0: no end)'),
-        DeclareLaunchArgument('load_mass', default_value='0.0', description='load mass, kg (0: plant.yaml nominal)'),
-        DeclareLaunchArgument('clock_every', default_value='10',
-                              description='lockstep: /clock every this many periods (the signal nodes lead by twice that)'),
-        DeclareLaunchArgument('record', default_value='false', description='also start the recorder'),
-        DeclareLaunchArgument('bag', default_value='pneuservo_run', description='bag folder the recorder creates'),
-    ]
+    arguments = [DeclareLaunchArgument(name, default_value=default, description=text,
+                                       **({'choices': list(MODES)} if name == 'mode' else {}))
+                 for name, default, text in ARGUMENTS]
     nodes = [
         Node(package='pneuservo_ros', executable='plant', name='plant', namespace=namespace, output='screen',
              parameters=[node_file('plant'), {**common, 'duration': duration, 'wait_for_loop': True,

@@ -28,7 +28,9 @@ def _kw(call: ast.Call, name: str) -> ast.AST | None:
 def parsed():
     tree = ast.parse(LAUNCH.read_text())
     calls = [n for n in ast.walk(tree) if isinstance(n, ast.Call)]
-    args = {ast.literal_eval(c.args[0]): c for c in calls if _call_name(c) == 'DeclareLaunchArgument'}
+    table = next(n.value for n in tree.body if isinstance(n, ast.Assign) and ast.unparse(n.targets[0]) == 'ARGUMENTS')
+    args = {name: default for name, default, _ in ast.literal_eval(table)}       # name -> default
+    assert any(_call_name(c) == 'DeclareLaunchArgument' for c in calls)
     nodes = [c for c in calls if _call_name(c) == 'Node']
     return tree, args, nodes
 
@@ -40,7 +42,7 @@ def _specs(executable: str):
             'disturbance': lambda: signal_node.params('disturbance')}[executable]()
 
 
-def _value(expr: ast.AST, args: dict[str, ast.Call], mode: str):
+def _value(expr: ast.AST, args: dict[str, str], mode: str):
     """What launch_ros would hand the node for ``expr`` with every argument at its default and
     ``mode`` set: a LaunchConfiguration is its default, YAML-parsed unless wrapped in
     ParameterValue(..., value_type=str); a PythonExpression on the mode is evaluated."""
@@ -52,13 +54,11 @@ def _value(expr: ast.AST, args: dict[str, ast.Call], mode: str):
     if name == 'LaunchConfiguration':
         arg = ast.literal_eval(expr.args[0])
         assert arg in args, f'LaunchConfiguration({arg!r}) has no DeclareLaunchArgument'
-        default = mode if arg == 'mode' else ast.literal_eval(_kw(args[arg], 'default_value'))
-        return yaml.safe_load(default)
+        return yaml.safe_load(mode if arg == 'mode' else args[arg])
     if name == 'ParameterValue':
         inner = expr.args[0]
         assert ast.unparse(_kw(expr, 'value_type')) == 'str'
-        arg = ast.literal_eval(inner.args[0])
-        return ast.literal_eval(_kw(args[arg], 'default_value'))
+        return args[ast.literal_eval(inner.args[0])]
     if name == 'PythonExpression':
         def text(e: ast.AST) -> str:                       # what the substitution renders to
             if isinstance(e, ast.Constant):
@@ -66,7 +66,7 @@ def _value(expr: ast.AST, args: dict[str, ast.Call], mode: str):
             if isinstance(e, ast.Name):
                 return text(_locals[e.id])
             arg = ast.literal_eval(e.args[0])                # a LaunchConfiguration
-            return mode if arg == 'mode' else ast.literal_eval(_kw(args[arg], 'default_value'))
+            return mode if arg == 'mode' else args[arg]
         return yaml.safe_load(str(eval(''.join(text(p) for p in expr.args[0].elts))))  # noqa: S307 (our file)
     raise AssertionError(f'unexpected parameter expression {ast.unparse(expr)}')
 
@@ -81,7 +81,9 @@ def test_launch_file_is_installed_and_declares_the_scenario_arguments(parsed):
     assert installed.read_text() == LAUNCH.read_text()
     assert {'mode', 'rate', 'controller', 'namespace', 'setpoint_profile', 'disturbance_profile', 'duration',
             'record'} <= set(args)
-    assert ast.literal_eval(_kw(args['mode'], 'choices')) == ['lockstep', 'realtime']
+    modes = next(n.value for n in tree.body if isinstance(n, ast.Assign) and ast.unparse(n.targets[0]) == 'MODES')
+    from pneuservo_ros.contract import MODES
+    assert ast.literal_eval(modes) == MODES
     assert any(isinstance(n, ast.FunctionDef) and n.name == 'generate_launch_description' for n in tree.body)
     imports = {a.name for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) for a in n.names}
     assert {'Node', 'DeclareLaunchArgument', 'LaunchConfiguration'} <= imports
