@@ -102,11 +102,11 @@ def pingpong(domain: int) -> float:
     return json.loads(out.strip().splitlines()[-1])['round_trips_per_s']
 
 
-def loop(domain: int, mode: str, duration: float, tmp: Path) -> tuple[dict, dict]:
+def loop(domain: int, mode: str, duration: float, tmp: Path, rate: float = 1000.0) -> tuple[dict, dict]:
     """Plant + controller (+ a 100 Hz setpoint node in real time); the plant's and the
     controller's status documents."""
     status, ctl_status = tmp / f'{mode}_{domain}_status.json', tmp / f'{mode}_{domain}_ctl.json'
-    common = ['--ros-args', '-r', '__ns:=/pneuservo', '-p', f'mode:={mode}', '-p', 'rate:=1000.0',
+    common = ['--ros-args', '-r', '__ns:=/pneuservo', '-p', f'mode:={mode}', '-p', f'rate:={rate}',
               '-p', f'use_sim_time:={"true" if mode == "lockstep" else "false"}']
     procs = []
     src = 'hold' if mode == 'lockstep' else 'topic'
@@ -153,13 +153,13 @@ def full_loop(domain: int, tmp: Path) -> dict:
     return json.loads((out / 'light' / 'metrics.json').read_text())
 
 
-def main() -> None:
+def main(rt_rate: float = 1000.0) -> None:
     base = random.SystemRandom().randrange(120, 200)
     with tempfile.TemporaryDirectory() as tmp:
         rt_pp = pingpong(base)
         lock, _ = loop(base + 1, 'lockstep', 5.0, Path(tmp))
         full = full_loop(base + 3, Path(tmp))
-        rt, rt_ctl = loop(base + 2, 'realtime', 5.0, Path(tmp))
+        rt, rt_ctl = loop(base + 2, 'realtime', 5.0, Path(tmp), rt_rate)
     sps = lock['steps_per_s']
     print(f'bare rclpy ping-pong, same QoS/type/executor: {rt_pp:7.0f} round trips/s')
     print(f'lockstep, plant + controller processes: {sps:7.0f} steps/s = {sps / 1000:4.2f}x real time at 1 kHz, '
@@ -173,12 +173,12 @@ def main() -> None:
           f'{counts.get("valve_command")} commands for {n} steps; {full["wall_time_s"]:.1f} s with start-up and stop')
     t, c = rt['timing'], rt['counts']
     lat = rt_ctl['latency']
-    print(f'real time at 1 kHz, plant + controller + setpoint, {rt["steps"]} ticks: a new command applied in '
+    print(f'real time at {rt_rate:g} Hz, plant + controller + setpoint, {rt["steps"]} ticks: a new command applied in '
           f'{100 * t["command_fraction"]:.1f} % of the periods from the first one (goal >= 99 %; '
           f'{c["periods_with_command"]} periods, {c["commands_received"]} commands received)')
     print(f'    period error p50 {1e6 * t["period_error_p50_s"]:6.1f} us, p99 {1e6 * t["period_error_p99_s"]:6.1f} us, '
           f'max {1e6 * t["period_error_max_s"]:7.1f} us, missed deadlines {c["deadline_misses"]}')
-    print(f'    controller latency, callback entry -> command published: p50 {1e6 * lat["compute_latency_p50_s"]:5.0f} us, '
+    print(f'    controller latency at {rt_rate:g} Hz, callback entry -> command published: p50 {1e6 * lat["compute_latency_p50_s"]:5.0f} us, '
           f'p99 {1e6 * lat["compute_latency_p99_s"]:5.0f} us; feedback stamp -> command published: p50 '
           f'{1e6 * lat["feedback_latency_p50_s"]:5.0f} us, p99 {1e6 * lat["feedback_latency_p99_s"]:5.0f} us '
           f'(goal p99 <= 200 us; {lat["compute_latency_n"]} commands)')
@@ -188,4 +188,7 @@ if __name__ == '__main__':
     if len(sys.argv) == 3 and sys.argv[1] == '--role':
         pingpong_role(sys.argv[2], N_PINGS)
     else:
-        main()
+        import argparse
+        ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+        ap.add_argument('--realtime-rate', type=float, default=1000.0, help='rate of the real-time row, Hz')
+        main(ap.parse_args().realtime_rate)
