@@ -190,7 +190,8 @@ def _disturbance_events(t: np.ndarray, y: np.ndarray, r: np.ndarray, tf: np.ndar
     return events
 
 
-def command_link(t_cmd: np.ndarray, received: np.ndarray | None, period: float) -> dict[str, Any]:
+def command_link(t_cmd: np.ndarray, received: np.ndarray | None, period: float,
+                 window: tuple[float, float] | None = None) -> dict[str, Any]:
     r"""What the link between controller and plant did to the commands.
 
     With command stamps :math:`t_i` (sorted) at control period :math:`T`, the periods that had no
@@ -207,6 +208,12 @@ def command_link(t_cmd: np.ndarray, received: np.ndarray | None, period: float) 
         The recorder's receive times of the same messages, s (same order).
     period : float
         Control period T, s.
+    window : (float, float), optional
+        The plant's run, first and last state stamp: only commands stamped within
+        :math:`[t_{first} - T/2, t_{last} + T]` count. Before the first state and after the last one
+        the controller sends only its stale-feedback 0 V, every half ``feedback_timeout``, which
+        is not the link losing commands (counted as such, it made a loss-free 200 Hz run show
+        14 % of its periods without a command).
 
     Returns
     -------
@@ -215,7 +222,12 @@ def command_link(t_cmd: np.ndarray, received: np.ndarray | None, period: float) 
         ``command_missing_fraction``, ``command_gap_max_s``, and ``command_age_p50_s``,
         ``command_age_p99_s``, ``command_age_max_s`` (``None`` when not wall-clock stamps).
     """
-    t = np.unique(np.asarray(t_cmd, dtype=float))      # a command re-sent for the same state counts once
+    t_cmd = np.asarray(t_cmd, dtype=float)
+    if window is not None:
+        keep = (t_cmd >= window[0] - period / 2) & (t_cmd <= window[1] + period)
+        t_cmd = t_cmd[keep]
+        received = None if received is None or np.size(received) != keep.size else np.asarray(received)[keep]
+    t = np.unique(t_cmd)                               # a command re-sent for the same state counts once
     out: dict[str, Any] = {'commands': int(t.size), 'command_periods_expected': 0, 'command_periods_missing': 0,
                            'command_missing_fraction': None, 'command_gap_max_s': None,
                            'command_age_p50_s': None, 'command_age_p99_s': None, 'command_age_max_s': None}
@@ -273,7 +285,8 @@ def run_metrics(sig: RunSignals, valve_limit: float = 10.0, half_stroke: float =
     if 'valve_command' in sig.t:
         out.update(control_effort(sig.values['valve_command']['u'], valve_limit))
         period = float(np.median(np.diff(t)))                 # the plant's period: one state per period
-        out.update(command_link(sig.t['valve_command'], sig.received.get('valve_command'), period))
+        out.update(command_link(sig.t['valve_command'], sig.received.get('valve_command'), period,
+                                window=(float(t[0]), float(t[-1]))))
     pa = sig.values.get('chamber_a/pressure', {}).get('pressure')
     pb = sig.values.get('chamber_b/pressure', {}).get('pressure')
     if pa is not None and pb is not None:

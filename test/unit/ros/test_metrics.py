@@ -310,3 +310,17 @@ def test_empty_bags_and_a_wrong_serialisation_format_exit_2_with_the_reason(tmp_
         assert main([str(path)]) == 2
         err = capsys.readouterr().err
         assert words in err and 'Traceback' not in err, err
+
+
+def test_command_link_counts_only_the_plant_run_not_the_stale_keepalives_after_it():
+    """After the plant's last state the controller sends 0 V every half feedback_timeout; those
+    gaps are not lost commands (they made a loss-free 200 Hz run show 14 % missing)."""
+    from pneuservo_ros.bag_metrics import command_link
+    dt, n = 5e-3, 400
+    t_states = 1.8e9 + np.arange(n) * dt
+    t_cmd = np.concatenate([t_states + 3e-4, t_states[-1] + 0.025 * np.arange(1, 21)])
+    whole = command_link(t_cmd, None, dt)
+    run = command_link(t_cmd, t_cmd + 1e-3, dt, window=(float(t_states[0]), float(t_states[-1])))
+    assert whole['command_periods_missing'] == 20 * 4                    # the artefact, without a window
+    assert run['commands'] == n and run['command_periods_missing'] == 0 and run['command_periods_expected'] == n
+    assert run['command_age_p50_s'] == pytest.approx(1e-3, abs=1e-6)              # float64 at 1.8e9 s
