@@ -257,7 +257,7 @@ def files_campaign(tmp: Path) -> None:
              'plant overrides malformed': [_exe('plant'), '--ros-args', '-p', 'plant:="{load_mass: [1"'],
              'plant override out of range': [_exe('plant'), '--ros-args', '-p', 'plant:="{load_mass: -3.0}"']}
     for label, argv in cases.items():
-        ok, _ = _exit_and_message(argv, 'error')
+        ok, _ = _exit_and_message(argv, 'cannot start: parameter plant_config/plant')
         good += ok
     row('plant configuration missing/malformed/out of range (plant node)', len(cases),
         f'{good} stopped with exit code 2 and a message')
