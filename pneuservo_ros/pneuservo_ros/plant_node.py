@@ -92,7 +92,7 @@ class PlantNode(Node):
             overrides = dict(mapping_param(self.p['plant'], 'plant'))
             self._cfg = load_plant_config(self.p['plant_config'] or None, overrides)
             pp = self._params_with_mass(self.p['load_mass'])
-        except (ConfigError, ParameterError) as exc:
+        except (ConfigError, ParameterError, ValueError) as exc:   # mapping_param raises ValueError
             raise ValueError(f'parameter plant_config/plant: {exc}') from None
         self.mode = self.p['mode']
         self.dt = 1.0 / self.p['rate']

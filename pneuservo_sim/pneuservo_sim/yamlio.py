@@ -30,7 +30,8 @@ def parse_yaml(text: str, source: str = '<string>') -> Any:
     try:
         return yaml.load(text, Loader=_Loader)
     except yaml.YAMLError as exc:
-        raise ConfigError(f'{source}: not valid YAML: {exc}') from None
+        detail = ' '.join(str(exc).split())         # PyYAML's message spans lines; errors are one line
+        raise ConfigError(f'{source}: not valid YAML: {detail}') from None
 
 
 def load_yaml(path: str | Path) -> Any:

@@ -18,6 +18,7 @@ BAD = [
     ('plant', 'substeps', '0', 'range', ['substeps', '0', '[1, 1000]']),
     ('plant', 'plant_config', '/nonexistent/plant.yaml', 'file', ['plant_config', '/nonexistent/plant.yaml']),
     ('plant', 'plant', '"{supply_pressure: -6e5}"', 'value', ['plant', 'supply_pressure', '-600000']),
+    ('plant', 'plant', '"{load_mass: [1"', 'value', ['plant', 'not valid YAML', 'line 1']),
     ('controller', 'rate', 'abc', 'type', ['rate', "'abc'", 'double']),
     ('controller', 'feedback_timeout', '.nan', 'nan', ['feedback_timeout', 'nan']),
     ('controller', 'valve_limit', '1000.0', 'range', ['valve_limit', '1000.0', '[0.01, 100]']),
@@ -74,6 +75,7 @@ def test_every_bad_start_up_value_exits_2_with_one_line_and_no_traceback(domain_
         assert 'Traceback' not in text, (name, param, value, text)
         assert r.returncode == 2, (name, param, value, r.returncode, text)
         assert len(errors) == 1, (name, param, text)
+        assert [ln for ln in text.splitlines() if ln.strip()] == errors, (name, param, text)    # one line
         for w in words:
             assert w in errors[0], (name, param, w, errors[0])
     print('\n'.join(table))
