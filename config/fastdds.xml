@@ -9,7 +9,6 @@
   Measured before this file: in 3 of 28 real-time SIL runs of 2 s the recorder never discovered the
   controller, so the bag had no valve_command. Announcing 30 times 100 ms apart (3 s), then every
   second, closes that window.
-
 -->
 <profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <participant profile_name="pneuservo_participant" is_default_profile="true">

@@ -113,6 +113,12 @@ def help_text(executable: str, summary: str, specs: list[ParamSpec]) -> str:
     return '\n'.join(lines)
 
 
+def _coerced(spec: ParamSpec, p: Parameter) -> Parameter:
+    """``p`` with its value coerced to ``spec``'s type (an integer for a double becomes the double)."""
+    value = spec.coerce(p.value)
+    return p if value is p.value else Parameter(p.name, Parameter.Type.DOUBLE, value)
+
+
 def _coerce_overrides(node: Node, specs: list[ParamSpec]) -> None:
     """Validate the start-up values (``-p``, ``--params-file``) before rclpy sees them.
 
@@ -132,9 +138,7 @@ def _coerce_overrides(node: Node, specs: list[ParamSpec]) -> None:
         err = s.validate(ov.value)
         if err:
             raise StartupError(f'parameter {err}')
-        value = s.coerce(ov.value)
-        if value is not ov.value:
-            overrides[s.name] = Parameter(s.name, Parameter.Type.DOUBLE, value)
+        overrides[s.name] = _coerced(s, ov)
 
 
 def declare_params(node: Node, specs: list[ParamSpec],
@@ -165,13 +169,7 @@ def declare_params(node: Node, specs: list[ParamSpec],
         values[s.name] = s.coerce(v)
 
     def _pre(params: list[Parameter]) -> list[Parameter]:
-        out = []
-        for p in params:
-            spec = by_name.get(p.name)
-            if spec is not None and p.type_ == Parameter.Type.INTEGER and isinstance(spec.default, float):
-                p = Parameter(p.name, Parameter.Type.DOUBLE, float(p.value))
-            out.append(p)
-        return out
+        return [_coerced(by_name[p.name], p) if p.name in by_name else p for p in params]
 
     def _refuse(reason: str) -> SetParametersResult:
         node.get_logger().warning(f'refused parameter update: {reason}')
@@ -388,8 +386,9 @@ def set_fifo_priority(priority: int) -> str | None:
     not, or ``None``. Needs CAP_SYS_NICE or an rtprio limit (``/etc/security/limits.conf``).
 
     A thread that sleeps between callbacks is then woken ahead of every normal process, so a
-    feedback sample is answered at once even on a loaded machine (measured at 1 kHz: 99.2-99.6 %
-    of the periods with a command instead of 98.9-99.2 %). Not for a thread that busy-waits: the
+    feedback sample is answered at once even on a loaded machine (measured at 1 kHz, back to back
+    with one plant loop: 99.2-99.6 % of the periods with a command instead of 98.9-99.2 %; see the
+    README). Not for a thread that busy-waits: the
     kernel's RT throttling then stalls it (tried for the plant: 50 ms stalls).
     """
     import os

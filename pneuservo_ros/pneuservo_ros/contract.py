@@ -9,11 +9,12 @@ QoS fits the mode:
 * **lockstep**: *reliable, transient local, depth* :data:`LOCKSTEP_DEPTH`. Transient local
   covers the start-up race: the setpoint and disturbance nodes publish ``lead`` samples ahead of
   ``/clock`` as soon as the plant's first tick arrives, and the controller's or the recorder's
-  reader may match their writers a moment later. The depth is what that race needs (``lead``
-  plus ``/clock`` decimation, at most a few hundred samples) with room for a recorder that lags
-  by up to 1 s of simulated time at 1 kHz. A late joiner replays at most that much, never tens
-  of thousands. ``sil`` checks that the bag holds every published message, so a loss would
-  fail the run instead of passing unseen.
+  reader may match their writers a moment later. That race needs ``lead`` plus the ``/clock``
+  interval, a few dozen samples. The depth also bounds how far a reader may lag, because a
+  reliable writer can only resend what is still in its history: at 1000 the lagging recorder
+  lost commands in 3 of 9 demo runs, at 5000 in none of 20. A late joiner replays at most 5 s of
+  simulated time at 1 kHz, never tens of thousands of samples. ``sil`` checks that the bag holds
+  every published message, so a loss fails the run instead of passing unseen.
 * ``/clock`` (lockstep only): like a lockstep signal. The nodes' own clocks (rclpy's
   TimeSource) subscribe volatile and best effort, so they only see new ticks.
 
@@ -45,8 +46,8 @@ ROSOUT = '/rosout'
 REALTIME_DEPTH = 100        # 0.1 s at 1 kHz
 LOCKSTEP_DEPTH = 5000       # 5 s of simulated time at 1 kHz
 # The recorder's reader queue. It does not change what a late joiner is sent (the writer's depth
-# and durability decide that) but how far the recorder may fall behind before its own queue drops
-# samples: with 1000 a demo run lost 621 of 8001 commands at 1.8k steps/s (sil timed out).
+# and durability decide that), only how far the recorder's own executor may fall behind its
+# reader before that queue drops samples.
 RECORDER_DEPTH = 20000
 
 

@@ -187,10 +187,9 @@ class ControllerNode(Node):
             self._check_rate()
         self._y_stamp_ns = stamp_ns
         u = self.law.step(self._setpoint, self._y)
-        now = self.get_clock().now()
-        self._publish(u, now.to_msg())
+        self._publish(u, self.get_clock().now().to_msg())
         self.compute_latency.add(time.perf_counter() - t_in)
-        self.feedback_latency.add((now.nanoseconds - stamp_ns) * 1e-9)
+        self.feedback_latency.add((time.time_ns() - stamp_ns) * 1e-9)   # the plant stamps with system time
 
     def _check_rate(self) -> None:
         n = self.feedback_interval.count

@@ -130,7 +130,7 @@ class PlantNode(Node):
         self._wait_since = time.monotonic()
         self.counts = {'commands_received': 0, 'commands_refused': 0, 'commands_stale': 0,
                        'periods_with_command': 0, 'lockstep_waits_reported': 0, 'states_resent': 0,
-                       'watchdog_trips': 0, 'deadline_misses': 0}
+                       'watchdog_trips': 0}
         self.published_topics = {t: 0 for t in TOPICS}
         self.pacer = Pacer(self.dt, self.p['spin_margin']) if self.mode == 'realtime' else None
         self._cmd_new = False
@@ -308,7 +308,7 @@ class PlantNode(Node):
         self.diag.publish(stamp=stamp, fill=self._diag_values)
 
     def _diag_values(self) -> dict[str, object]:
-        return {**self.counts, 'step': self.k, 'time_s': f'{self.k * self.dt:.6f}',
+        return {**self.all_counts(), 'step': self.k, 'time_s': f'{self.k * self.dt:.6f}',
                 'load_mass_kg': self.plant.params.load_mass, **self.timing()}
 
     def timing(self) -> dict[str, float]:
@@ -316,7 +316,6 @@ class PlantNode(Node):
         and count of all; bounded memory whatever the run length."""
         if self.pacer is None:
             return {}
-        self.counts['deadline_misses'] = self.pacer.missed
         out: dict[str, float] = dict(self.pacer.errors.summary('period_error'))
         if self._first_cmd_tick is not None:
             # periods that applied a new command, from the first command on (before it, the
@@ -326,8 +325,11 @@ class PlantNode(Node):
             out['command_fraction'] = self.counts['periods_with_command'] / periods if periods > 0 else 1.0
         return out
 
+    def all_counts(self) -> dict[str, int]:
+        """The counters, with the missed deadlines from the pacer (real time)."""
+        return {**self.counts, 'deadline_misses': self.pacer.missed if self.pacer is not None else 0}
+
     def stop_summary(self) -> str:
-        t = self.timing()
         t = self.timing()
         text = (f'{self.k} steps ({self.k * self.dt:.3f} s simulated), {self.counts["periods_with_command"]} periods '
                 f'with a new command' + (f' ({100 * t["command_fraction"]:.1f} % from the first one)'
@@ -335,7 +337,7 @@ class PlantNode(Node):
                 + f', {self.counts["watchdog_trips"]} watchdog trips')
         if 'period_error_p99_s' in t:
             text += (f', period error p99 {1e6 * t["period_error_p99_s"]:.1f} us, '
-                     f'{self.counts["deadline_misses"]} deadlines missed')
+                     f'{self.all_counts()["deadline_misses"]} deadlines missed')
         return text
 
     def _finish(self) -> None:
@@ -349,7 +351,7 @@ class PlantNode(Node):
     def write_status(self) -> None:
         write_status(self.p['status_file'], {
             'finished': self.finished, 'steps': self.k, 'mode': self.mode, 'position_m': self.plant.state.position,
-            'published': dict(self.published_topics), 'timing': self.timing(), 'counts': self.counts,
+            'published': dict(self.published_topics), 'timing': self.timing(), 'counts': self.all_counts(),
             'run_wall_s': self._wall_run, 'steps_per_s': self.k / self._wall_run if self._wall_run else None,
             'start_time_unix': self._unix_start})
 

@@ -57,7 +57,7 @@ class PlayerNode(Node):
         self.pubs: dict[int, object] = {}
         self.counts: dict[str, int] = {}
         for conn in self.reader.connections:
-            if (wanted and conn.topic not in wanted) or conn.topic == '/clock' and self.p['clock']:
+            if (wanted and conn.topic not in wanted) or conn.topic == c.CLOCK and self.p['clock']:
                 continue
             try:
                 cls = message_class(conn.msgtype)

@@ -143,8 +143,11 @@ class SignalNode(Node):
         return None
 
     def stop_summary(self) -> str:
-        self._status()
         return f'{self.published} samples published'
+
+    def destroy_node(self) -> None:
+        self._status()
+        super().destroy_node()
 
     # -- publishing ---------------------------------------------------------------------------
     def _on_clock(self, msg: Clock) -> None:
