@@ -32,6 +32,9 @@ cases:
     # extra constraints of the PSO cost and the prefilter fit, worst case over the grid: Table 3's
     # rows to beat, with a small margin (overshoot '-' in Table 3 read as 0 %)
     constraints: {gm_db: 6.4, pm_deg: 53.5, rise_time_s: 0.285, settling_time_s: 0.52, overshoot_pct: 0.0}
+    # load rejection (beyond the paper): after a 100 N load step, back within 0.2 mm of the setpoint
+    # within Table 3's settling time, and no steady-state error
+    load: {force_n: 100.0, band_m: 2.0e-4, recovery_s: 0.533}
   wide:
     horizon: 6.0
     bounds:
@@ -47,6 +50,7 @@ cases:
     search: {beta: [0.5, 100.0], a: [1.0e-3, 0.5], wc: [0.5, 30.0], zeta1: [0.2, 10.0],
              zeta2: [0.2, 40.0], wbc: [1.0, 100.0], Mu: [1.0, 60.0]}
     constraints: {gm_db: 9.5, pm_deg: 56.0, rise_time_s: 1.0, settling_time_s: 1.27, overshoot_pct: 2.9}
+    load: {force_n: 100.0, band_m: 2.0e-4, recovery_s: 1.3}
 
 pso:
   method: constricted        # constricted (Clerc-Kennedy, default) | paper (eqs 34-35)

@@ -19,14 +19,14 @@ parameters:
   # the chamber law as polytropic with exponent n; n = 1.4 here so that the nonlinear model
   # linearises exactly to eq 13 as printed. Set 1.0 for the isothermal model.
   polytropic_exponent: 1.4
+  # Table 1 as printed. Where the table leaves a cell blank (no P_i minimum, no K maximum) the range
+  # ends at the value it does print: the paper's own controllers reproduce Table 3 on this reading
+  # (pneuservo-design verify-paper), and widening it is a named alternative below, never the default.
   volume_mid: {nominal: 2.5e-4, min: 1.5e-4, max: 4.0e-4}      # V_o, m^3 (includes dead volume)
-  # P_i: Table 1 gives nominal 3 bar and max 4 bar, no minimum. CHOSEN: min 2 bar, symmetric
-  # about the nominal (eq 10 assumes P_i ~ P_s/2, so P_i much below 2 bar leaves no valve authority).
-  chamber_pressure: {nominal: 3.0e5, min: 2.0e5, max: 4.0e5}   # P_i, Pa absolute
+  chamber_pressure: {nominal: 3.0e5, min: 3.0e5, max: 4.0e5}   # P_i, Pa absolute (printed: 3, 4 bar)
   load_mass: {nominal: 1.0, min: 0.1, max: 100.0}               # M, kg (Table 1 "wide" range)
   viscous_friction: {nominal: 60.0, min: 50.0, max: 80.0}       # f, N.s/m
-  # K: Table 1 gives min 3.2e-3 and nominal 3.4e-3, no maximum. CHOSEN: max 3.6e-3, symmetric.
-  valve_gain: {nominal: 3.4e-3, min: 3.2e-3, max: 3.6e-3}       # K = K_V*P_s/2, kg/(s.V)
+  valve_gain: {nominal: 3.4e-3, min: 3.2e-3, max: 3.4e-3}       # K = K_V*P_s/2, kg/(s.V) (printed: 3.2, 3.4)
   # Eq 10 assumes chamber pressure ~ P_s/2 at the operating point: P_s = 2*P_i = 6 bar absolute.
   supply_pressure: 6.0e5        # P_s, Pa absolute
   atmospheric_pressure: 1.01325e5   # Pa absolute (exhaust)
@@ -50,8 +50,19 @@ parameters:
   sensor_quantisation: 0.0      # V per count; 0 = none
   sensor_seed: 0
 
-# Uncertainty sets: Table 1 corners (all uncertain parameters except load mass, at min and max)
-# times log-spaced load masses between the set's bounds, endpoints and nominal (1 kg) included.
+# Parameter sets: named readings of Table 1's ranges. `printed` is the ranges above (only the values
+# the table prints) and the default; `extended` closes the blank cells symmetrically about the nominal
+# (P_i down to 2 bar, K up to 3.6e-3: a 2.25x loop-gain spread, on which the paper's own small
+# controller keeps a gain margin of only 0.36 dB). Select one here or with --set on any command.
+parameter_set: printed
+parameter_sets:
+  extended:
+    chamber_pressure: {min: 2.0e5}
+    valve_gain: {max: 3.6e-3}
+
+# Uncertainty sets per case: the full factorial of each uncertain parameter's min / nominal / max
+# (printed set: V_o {1.5, 2.5, 4}e-4, P_i {3, 4} bar, f {50, 60, 80}, K {3.2, 3.4}e-3 = 36 plants)
+# times n_masses log-spaced load masses between the case's bounds, the ends and 1 kg included.
 uncertainty_sets:
-  small: {load_mass: [0.1, 5.0], n_masses: 5}
-  wide: {load_mass: [0.1, 100.0], n_masses: 7}
+  small: {load_mass: [0.1, 5.0], n_masses: 8}
+  wide: {load_mass: [0.1, 100.0], n_masses: 10}

@@ -1,14 +1,20 @@
 """``pneuservo-design``: verify the paper, synthesise controllers, write reports.
 
-``pneuservo-design verify-paper [--json OUT]``
-``pneuservo-design synthesize --case small|wide [--seed N] [--out FILE] [--json OUT] [--iterations N] [--refine] ...``
-``pneuservo-design report --controller FILE --out DIR``
+``pneuservo-design verify-paper [--set NAME] [--samples N] [--json OUT]``
+``pneuservo-design verify --controller FILE [--set NAME] [--samples N] [--nonlinear] [--json OUT]``
+``pneuservo-design table [--samples N] [--no-nonlinear]``  (the README's tables, markdown)
+``pneuservo-design synthesize --case small|wide [--set NAME] [--seed N] [--out FILE] [--json OUT] [--refine] ...``
+``pneuservo-design report --controller FILE --out DIR [--set NAME]``
+
+``--set`` names a parameter set of plant.yaml (``printed``, the default, or ``extended``);
+``--samples`` is the size of the seeded random sample verified besides the grid.
 
 Exit codes: 0 success, 2 bad input (config, controller file, arguments), 3 synthesis failed.
 """
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import math
 import sys
@@ -17,12 +23,16 @@ from typing import Any, Sequence
 
 import control
 
+from pneuservo_sim.errors import ConfigError, ParameterError
+from pneuservo_sim.params import load_plant_config
+
 from .controller_io import load_controller
 from .design_config import DesignCase, load_design_config
 from .errors import ControllerConfigError, DesignConfigError, FitError, SynthesisError
 from .pipeline import (beats_table3, controller_document, design_case, keeps_everything, refined_candidates,
                        tradeoff, write_controller)
 from .qft import bound_dc_report
+from .qualify import DEFAULT_SAMPLES, Qualification, qualify
 from .verify import verify
 from .weights import printed_wm_check
 
@@ -32,31 +42,6 @@ __all__ = ['main', 'ROWS', 'compare_rows']
 ROWS = (('rise_time_s', 'Rise time 0-90 % (s)', 'min'), ('settling_time_s', 'Settling time 2 % (s)', 'min'),
         ('overshoot_pct', 'Overshoot (%)', 'min'), ('gm_db', 'GM (dB)', 'max'), ('pm_deg', 'PM (deg)', 'max'),
         ('order', 'Controller order', 'min'))
-
-_WHY = {
-    'rise_time_s': 'Table 3 gives one value per case (evidently the nominal plant); the grid adds a 2.25x spread '
-                   'of the loop gain RTK/(A P_i) (P_i 2-4 bar, K 3.2-3.6e-3)',
-    'settling_time_s': 'lightly damped members of the grid ring or creep outside the 2 % band longer',
-    'overshoot_pct': 'high-gain members of the grid overshoot where the nominal hardly does',
-    'gm_db': 'Table 3 is nominal; the worst member has its lightly damped resonance nearer the crossover',
-    'pm_deg': 'Table 3 is nominal; higher-gain members cross over later, with more phase lag',
-    'order': 'the same controller on every plant',
-}
-
-
-def _worst_plant(ctx: DesignCase, per: dict[str, Any], key: str) -> str:
-    import numpy as np
-    vals = np.asarray(per.get(key, []), float)[1:]
-    if key == 'order' or vals.size == 0:
-        return ''
-    if key in ('gm_db', 'pm_deg'):
-        i = int(np.nanargmin(vals))
-    else:
-        i = int(np.argmax(np.where(np.isnan(vals), np.inf, vals)))
-    p = ctx.plants.params[i + 1]
-    return (f'; worst plant: M {p.load_mass:.3g} kg, P_i {p.chamber_pressure / 1e5:.3g} bar, '
-            f'V_o {p.volume_mid * 1e4:.3g}e-4 m^3, f {p.viscous_friction:.3g} N.s/m, K {p.valve_gain * 1e3:.3g}e-3')
-
 
 def compare_rows(table3: dict[str, float], result: dict[str, Any]) -> list[dict[str, Any]]:
     """Row-by-row Table 3 vs computed nominal and worst case; ``beats`` judges the worst case."""
@@ -117,47 +102,109 @@ def _finite(o: Any) -> Any:
     return o
 
 
+def _with_set(design: Any, name: str | None) -> Any:
+    return design if name is None else dataclasses.replace(design, parameter_set=name)
+
+
+def _set_names(args: argparse.Namespace) -> list[str]:
+    """The sets a command reports: ``--set``, else every set plant.yaml defines (default first)."""
+    if args.set:
+        return [args.set]
+    cfg = load_plant_config()
+    return [cfg.parameter_set] + sorted(n for n in cfg.parameter_sets if n != cfg.parameter_set)
+
+
+def _row_value(key: str, v: Any) -> str:
+    if key == 'load_peak_m' or key == 'load_steady_error_m':
+        return '-' if v is None else (f'{1e3 * v:.3f}' if math.isfinite(v) else _fmt(v))
+    return _fmt(v)
+
+
+def print_qualification(q: Qualification, table3: dict[str, float], title: str) -> None:
+    """The verification of one controller as text: Table 3's rows, bounds, robust stability, load."""
+    g, smp = q.grid, q.sample
+    print(f'\n== {title}: {q.case} case, parameter set {q.parameter_set!r}: grid of {g["plants"]} plants'
+          + (f' + random sample of {smp["plants"]} (seed {q.seed})' if smp else ''))
+    head = ['row', 'Table 3', 'nominal', 'worst: grid'] + (['worst: sample'] if smp else []) + ['beats/meets']
+    rows = [head]
+    for key, label, _ in ROWS:
+        rows.append([label, _fmt(table3.get(key)), _fmt(g['nominal'].get(key)), _fmt(g['worst'].get(key))]
+                    + ([_fmt(smp['worst'].get(key))] if smp else []) + [_fmt(q.beats.get(key))])
+    print(_table(rows))
+    for name, v in (('grid', g), ('sample', smp)):
+        if v is None:
+            continue
+        b, rs = v['bounds'], v['robust_stability']
+        print(f'{name:6s}: bounds frequency {"met" if b["freq_ok"] else "NOT met"} ({b["freq_worst_db"]:+.3f} dB, '
+              f'{b["freq_failing_plants"]} plants outside), time {"met" if b["time_ok"] else "NOT met"} '
+              f'({100 * b["time_worst"]:+.2f} % of the step, {b["time_failing_plants"]} plants outside); '
+              f'W_m bounds the plants: {_fmt(rs["wm_bounds_plants"])} (margin {rs["wm_margin_here"]:+.3g}), '
+              f'||W_m T0|| = {rs["wm_t_inf"]:.3f}: robust stability {"certified" if rs["certified"] else "NOT certified"}')
+    ls = g['load_step']
+    w = q.worst
+    print(f'load step {ls["force_n"]:g} N: peak {1e3 * w["load_peak_m"]:.3f} mm, back within {1e3 * ls["band_m"]:g} mm '
+          f'after {_fmt(w["load_recovery_s"])} s (goal {ls["recovery_goal_s"]:g} s), steady-state error '
+          f'{w["load_steady_error_m"]:.2g} m: {"met" if q.load_ok else "NOT met"}')
+    for model, r in q.nonlinear.items():
+        nw = r.worst
+        lin = {k: w.get(k) for k in nw}
+        print(f'nonlinear, {model} valve, {len(r.params)} plants (box corners + worst linear plants):')
+        tt = [['row', 'linear worst', 'nonlinear worst', 'differ by']]
+        for key in nw:
+            a_, b_ = lin.get(key), nw[key]
+            diff = '-'
+            if isinstance(a_, float) and math.isfinite(a_) and math.isfinite(b_) and abs(a_) > 1e-12:
+                diff = f'{100 * (b_ - a_) / abs(a_):+.0f} %'
+            tt.append([key, _row_value(key, a_), _row_value(key, b_), diff])
+        print(_table(tt))
+
+
 def cmd_verify_paper(args: argparse.Namespace) -> int:
-    design = load_design_config(args.design)
+    base = load_design_config(args.design)
     out: dict[str, Any] = {}
-    for case in ('small', 'wide'):
-        ctx = DesignCase(design, design.case(case))
-        spec = load_controller(f'paper_{case}')
-        v = verify(ctx, control.tf(spec.K.num, spec.K.den), control.tf(spec.F.num, spec.F.den))
-        rows = compare_rows(dict(ctx.case.table3), v)
-        wm = printed_wm_check(case)
-        out[case] = {**_summary_json(v), 'rows': rows, 'bound_dc_gains': bound_dc_report(ctx.case.bounds_raw),
-                     'printed_wm': {k: wm[k] for k in ('eq', 'poles', 'zeros', 'stable', 'minimum_phase')}}
-        print(f'\n== {case} load range ({v["plants"]} plants of the grid + nominal), controller {spec.path}')
-        table = [['row', 'Table 3', 'nominal', 'worst case', 'worst beats/meets Table 3', 'why they differ']]
-        for r in rows:
-            table.append([r['label'], _fmt(r['paper']), _fmt(r['nominal']), _fmt(r['worst']), _fmt(r['beats']),
-                          _WHY[r['row']] + _worst_plant(ctx, v['per_plant'], r['row'])])
-        print(_table(table))
-        b = v['bounds']
-        print(f'tracking bounds, frequency domain: {"met" if b["freq_ok"] else "NOT met"} '
-              f'(worst {b["freq_worst_db"]:+.2f} dB at {b["freq_worst_at_rad_s"]:.3g} rad/s, '
-              f'{b["freq_failing_plants"]} plants outside)')
-        print(f'tracking bounds, time domain:      {"met" if b["time_ok"] else "NOT met"} '
-              f'(worst {100 * b["time_worst"]:+.1f} % of the step at t = {b["time_worst_at_s"]:.3f} s, '
-              f'{b["time_failing_plants"]} plants outside)')
-        q = v['qft_constraint']
-        print(f'QFT constraint (31), {q["form"]} form: {"holds" if q["ok"] else "violated"} (worst {q["worst"]:+.3g})')
-        rs = v['robust_stability']
-        print(f'robust stability ||W_m T||_inf = {rs["wm_t_inf"]:.3g} with the fitted W_m (certificate '
-              f'{rs["wm"]["certificate"]:.3g} >= 0): {"certified" if rs["certified"] else "NOT certified"}')
-        print(f'printed W_m (eq {wm["eq"]}): stable {_fmt(wm["stable"])}, minimum phase {_fmt(wm["minimum_phase"])}; '
-              'not used (see uncertainty_weight.py)')
-        dcs = out[case]['bound_dc_gains']
-        print('bound DC gains (used / as printed): ' + ', '.join(
-            f'{k} (eq {d["eq"]}) {d["used"]:.4f} / {d["printed"]:.4f}' for k, d in dcs.items()))
+    for set_name in _set_names(args):
+        design = _with_set(base, set_name)
+        out[set_name] = {}
+        for case in ('small', 'wide'):
+            spec = load_controller(f'paper_{case}')
+            q = qualify(design, spec, samples=args.samples, seed=args.sample_seed)
+            ctx = DesignCase(design, design.case(case))
+            print_qualification(q, dict(ctx.case.table3), f'paper controller {spec.path}')
+            wm = printed_wm_check(case)
+            out[set_name][case] = {**_summary_json(q.grid), **q.summary(), 'rows': compare_rows(dict(ctx.case.table3), q.grid),
+                                   'bound_dc_gains': bound_dc_report(ctx.case.bounds_raw),
+                                   'printed_wm': {k: wm[k] for k in ('eq', 'poles', 'zeros', 'stable', 'minimum_phase')}}
+    print('\nprinted W_m (eqs 20-21): right-half-plane poles and zeros, not used (see uncertainty_weight.py); '
+          'bound DC gains (used / as printed): ' + ', '.join(
+              f'{k} (eq {d["eq"]}) {d["used"]:.4f} / {d["printed"]:.4f}'
+              for case in ('small', 'wide') for k, d in bound_dc_report(base.case(case).bounds_raw).items()))
     if args.json:
         _dump(args.json, out)
     return 0
 
 
+def cmd_verify(args: argparse.Namespace) -> int:
+    design = _with_set(load_design_config(args.design), args.set)
+    out: dict[str, Any] = {}
+    for name in args.controller:
+        spec = load_controller(name)
+        q = qualify(design, spec, samples=args.samples, seed=args.sample_seed, nonlinear=args.nonlinear)
+        print_qualification(q, dict(design.case(spec.case).table3), f'controller {spec.path}')
+        out[spec.name] = q.summary()
+    if args.json:
+        _dump(args.json, out)
+    return 0
+
+
+def cmd_table(args: argparse.Namespace) -> int:
+    from .tables import readme_tables
+    print(readme_tables(load_design_config(args.design), samples=args.samples, seed=args.sample_seed,
+                        nonlinear=not args.no_nonlinear))
+    return 0
+
+
 def cmd_synthesize(args: argparse.Namespace) -> int:
-    design = load_design_config(args.design)
+    design = _with_set(load_design_config(args.design), args.set)
     ctx_case = design.case(args.case)
     res = design_case(design, args.case, seed=args.seed, swarm=args.swarm, iterations=args.iterations,
                       method=args.method, workers=args.workers, progress=not args.no_progress)
@@ -206,7 +253,7 @@ def cmd_synthesize(args: argparse.Namespace) -> int:
 def cmd_report(args: argparse.Namespace) -> int:
     from .report import write_report
     spec = load_controller(args.controller)
-    design = load_design_config(args.design)
+    design = _with_set(load_design_config(args.design), args.set)
     path = write_report(spec, design, Path(args.out))
     print(f'report written: {path}')
     return 0
@@ -216,10 +263,23 @@ def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog='pneuservo-design', description=__doc__.split('\n')[0])
     p.add_argument('--design', default=None, help='design settings (default config/design.yaml)')
     sub = p.add_subparsers(dest='cmd', required=True)
-    v = sub.add_parser('verify-paper', help="verify the paper's controllers (eqs 36-39) on the whole grid")
+    v = sub.add_parser('verify-paper', help="verify the paper's controllers (eqs 36-39) on every parameter set")
+    _add_set(v, 'the parameter set (default: every set of plant.yaml)')
+    _add_samples(v)
     v.add_argument('--json', help='write the results as JSON here')
+    q = sub.add_parser('verify', help='verify controller files on the grid, a random sample and the nonlinear plant')
+    q.add_argument('--controller', required=True, action='append', help='a path or a name in config/controllers '
+                   '(repeat for more)')
+    _add_set(q)
+    _add_samples(q)
+    q.add_argument('--nonlinear', action='store_true', help='also run the nonlinear plant with both valve models')
+    q.add_argument('--json', help='write the results as JSON here')
+    t = sub.add_parser('table', help="print the README's verification tables (markdown)")
+    _add_samples(t)
+    t.add_argument('--no-nonlinear', action='store_true', help='leave out the nonlinear confirmation')
     s = sub.add_parser('synthesize', help='PSO-tuned H-infinity/QFT design of one case')
     s.add_argument('--case', required=True, choices=('small', 'wide'))
+    _add_set(s)
     s.add_argument('--seed', type=int, default=None)
     s.add_argument('--out', help='controller YAML (default config/controllers/<case>.yaml)')
     s.add_argument('--json', help='write the verification JSON here')
@@ -235,19 +295,35 @@ def build_parser() -> argparse.ArgumentParser:
     r = sub.add_parser('report', help='plots and a markdown report for a controller file')
     r.add_argument('--controller', required=True)
     r.add_argument('--out', required=True)
+    _add_set(r)
     return p
+
+
+def _add_set(p: argparse.ArgumentParser, help: str = "the parameter set of plant.yaml (default: the file's "
+             "parameter_set, 'printed')") -> None:
+    p.add_argument('--set', default=None, metavar='NAME', help=help)
+
+
+def _add_samples(p: argparse.ArgumentParser) -> None:
+    p.add_argument('--samples', type=int, default=DEFAULT_SAMPLES,
+                   help=f'random plants verified besides the grid (default {DEFAULT_SAMPLES})')
+    p.add_argument('--sample-seed', type=int, default=0, help='seed of the random sample (default 0)')
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
-    for name in ('iterations', 'swarm', 'workers'):
+    for name in ('iterations', 'swarm', 'workers', 'samples'):
         val = getattr(args, name, None)
         if val is not None and val < 1:
             print(f'pneuservo-design: error: --{name} {val}: expected an integer >= 1', file=sys.stderr)
             return 2
+    commands = {'verify-paper': cmd_verify_paper, 'verify': cmd_verify, 'table': cmd_table,
+                'synthesize': cmd_synthesize, 'report': cmd_report}
     try:
-        return {'verify-paper': cmd_verify_paper, 'synthesize': cmd_synthesize, 'report': cmd_report}[args.cmd](args)
-    except (DesignConfigError, ControllerConfigError) as exc:
+        if getattr(args, 'set', None) is not None:
+            load_plant_config().with_set(args.set)
+        return commands[args.cmd](args)
+    except (DesignConfigError, ControllerConfigError, ParameterError, ConfigError) as exc:
         print(f'pneuservo-design: error: {exc}', file=sys.stderr)
         return 2
     except (SynthesisError, FitError) as exc:

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import math
 import os
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
 from typing import Any, Mapping
@@ -21,7 +21,7 @@ from .qft import TrackingBounds
 from .uncertainty_weight import UncertaintyWeight, fit_uncertainty_weight, multiplicative_envelope
 from .weights import WEIGHT_NAMES, WeightParams
 
-__all__ = ['DesignConfig', 'CaseConfig', 'DesignCase', 'load_design_config', 'parse_design_config',
+__all__ = ['DesignConfig', 'CaseConfig', 'DesignCase', 'LoadStep', 'load_design_config', 'parse_design_config',
            'default_design_path']
 
 
@@ -53,7 +53,26 @@ def _int(d: Mapping[str, Any], key: str, where: str, lo: int, hi: int) -> int:
 
 
 _CONSTRAINTS = {'gm_db': 60.0, 'pm_deg': 90.0, 'rise_time_s': 100.0, 'settling_time_s': 100.0,
-                'overshoot_pct': 100.0}
+                'overshoot_pct': 100.0, 'load_recovery_s': 600.0}
+
+
+@dataclass(frozen=True)
+class LoadStep:
+    """The load-rejection goal of a case: after a step of ``force_n`` N the position is back within
+    ``band_m`` of the setpoint after at most ``recovery_s``, and stays (no steady-state error)."""
+
+    force_n: float = 100.0
+    band_m: float = 2.0e-4
+    recovery_s: float = 1.0
+
+
+def _load(d: Any, where: str) -> LoadStep:
+    if d is None:
+        return LoadStep()
+    if not isinstance(d, Mapping) or set(d) - {'force_n', 'band_m', 'recovery_s'}:
+        raise DesignConfigError(f'{where}.load = {d!r}: expected {{force_n: N, band_m: m, recovery_s: s}}')
+    return LoadStep(_num(d, 'force_n', f'{where}.load', 0.0, 1e6), _num(d, 'band_m', f'{where}.load', 0.0, 1.0),
+                    _num(d, 'recovery_s', f'{where}.load', 0.0, 600.0))
 
 
 @dataclass(frozen=True)
@@ -72,6 +91,7 @@ class CaseConfig:
     tau_range: tuple[float, float]
     search: Mapping[str, tuple[float, float]]
     constraints: Mapping[str, float]
+    load: LoadStep = LoadStep()
 
 
 @dataclass(frozen=True)
@@ -89,6 +109,7 @@ class DesignConfig:
     cases: Mapping[str, CaseConfig]
     pso: Mapping[str, Any]
     source: str = '<memory>'
+    parameter_set: str | None = None     # plant.yaml's parameter set; None: the file's default
 
     def case(self, name: str) -> CaseConfig:
         if name not in self.cases:
@@ -99,7 +120,8 @@ class DesignConfig:
 def _case(name: str, d: Any, where: str) -> CaseConfig:
     if not isinstance(d, Mapping):
         raise DesignConfigError(f'{where}: expected a mapping, got {d!r}')
-    known = {'horizon', 'bounds', 'table2', 'table3', 'controller_order', 'prefilter', 'search', 'constraints'}
+    known = {'horizon', 'bounds', 'table2', 'table3', 'controller_order', 'prefilter', 'search', 'constraints',
+             'load'}
     unknown = sorted(set(d) - known)
     if unknown:
         raise DesignConfigError(f'{where}: unknown key(s) {unknown}; expected {sorted(known)}')
@@ -131,7 +153,7 @@ def _case(name: str, d: Any, where: str) -> CaseConfig:
         prefilter_zeros=_int(pre, 'zeros', f'{where}.prefilter', 0, 4),
         prefilter_poles=_int(pre, 'poles', f'{where}.prefilter', 1, 4),
         tau_range=(float(tr[0]), float(tr[1])), search=box,
-        constraints={k: float(v) for k, v in cons.items()})
+        constraints={k: float(v) for k, v in cons.items()}, load=_load(d.get('load'), where))
 
 
 def parse_design_config(doc: Any, source: str = '<memory>') -> DesignConfig:
@@ -177,7 +199,36 @@ class DesignCase:
 
     design: DesignConfig
     case: CaseConfig
-    plant_config: PlantConfig = field(default_factory=load_plant_config)
+    plant_config: PlantConfig | None = None    # default: plant.yaml with the design's parameter set
+
+    def __post_init__(self) -> None:
+        if self.plant_config is None:
+            self.plant_config = load_plant_config(parameter_set=self.design.parameter_set)
+        elif self.design.parameter_set is not None:
+            self.plant_config = self.plant_config.with_set(self.design.parameter_set)
+        force = self.case.load.force_n
+        hold = min(p.holding_force for p in (self.plant_config.nominal, *self.uncertainty.grid))
+        if not force < hold:
+            raise DesignConfigError(
+                f'{self.design.source}: cases.{self.case.name}.load.force_n = {force!r} N: expected a load the '
+                f'cylinder can hold, below A_P (P_s - P_atm) = {hold:.6g} N')
+
+    def on_sample(self, n: int, seed: int = 0) -> 'DesignCase':
+        """The same case on ``n`` plants drawn from the set's continuous box (seeded,
+        :meth:`pneuservo_sim.uncertainty.UncertaintySet.sample`) instead of the grid. W_m stays
+        the grid's, so its certificate on the sample says whether it also bounds these plants.
+
+        Raises
+        ------
+        pneuservo_sim.errors.ParameterError
+            If ``n`` is not an integer >= 1.
+        """
+        us = self.uncertainty
+        sample = UncertaintySet(us.name, us.nominal, tuple(us.sample(n, seed)), us.bounds, us.parameter_set)
+        other = DesignCase(self.design, self.case, self.plant_config)
+        other.__dict__['uncertainty'] = sample
+        other.__dict__['wm'] = self.wm
+        return other
 
     @cached_property
     def uncertainty(self) -> UncertaintySet:

@@ -25,7 +25,7 @@ import scipy.signal
 from .controller_io import ControllerSpec, TransferFunctionSpec
 from .errors import DiscretisationError
 
-__all__ = ['DiscreteSS', 'residualize_fast_poles', 'tustin', 'TwoDofLaw']
+__all__ = ['DiscreteSS', 'residualize_fast_poles', 'tustin', 'TwoDofLaw', 'BatchState']
 
 
 @dataclass(frozen=True)
@@ -204,3 +204,33 @@ class TwoDofLaw:
         self._xk = xk_next
         self.last_unsaturated = u_unsat
         return u
+
+    def batch(self, n: int) -> 'BatchState':
+        """State of ``n`` independent copies of this law, at rest (for :meth:`step_batch`)."""
+        return BatchState(np.zeros((n, self.f.order)), np.zeros((n, self.k.order)))
+
+    def step_batch(self, state: 'BatchState', setpoint: np.ndarray, position: np.ndarray) -> np.ndarray:
+        """:meth:`step` for ``n`` loops at once (one row of ``state`` each); same arithmetic and the
+        same anti-windup rule, so row ``i`` follows the scalar law fed with row ``i``'s signals."""
+        rv = self.sensor_gain * np.asarray(setpoint, float)
+        f, k = self.f, self.k
+        rf = state.xf @ f.c + f.d * rv
+        state.xf = state.xf @ f.a.T + rv[:, None] * f.b[None, :]
+        e = rf - self.sensor_gain * np.asarray(position, float)
+        ck_x = state.xk @ k.c
+        u_unsat = ck_x + k.d * e
+        xk_next = state.xk @ k.a.T + e[:, None] * k.b[None, :]
+        u = np.clip(u_unsat, -self.valve_limit, self.valve_limit)
+        if self.anti_windup == 'clamp':
+            hold = (u != u_unsat) & ((xk_next @ k.c - ck_x) * u_unsat > 0.0)
+            xk_next[hold] = state.xk[hold]
+        state.xk = xk_next
+        return u
+
+
+@dataclass
+class BatchState:
+    """States of many copies of one :class:`TwoDofLaw`: prefilter ``xf`` (N, n_F), K ``xk`` (N, n_K)."""
+
+    xf: np.ndarray
+    xk: np.ndarray

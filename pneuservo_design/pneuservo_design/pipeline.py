@@ -18,6 +18,7 @@ from .errors import DesignConfigError, SynthesisError
 from .pso import PsoResult, default_workers, pso_minimize
 from .freq import tf_response
 from .refine import GoalEvaluator, Goals, refine
+from .qualify import beats_rows as beats_table3
 from .qft import Prefilter, TrackingProblem, fit_prefilter, prefilter_tf, tracking_penalty
 from .synthesis import reduce_controller, synthesize
 from .timeresp import step_family
@@ -176,18 +177,6 @@ def finish_candidate(ctx: DesignCase, x: np.ndarray, dt: float | None = None
     return cand, pf, verify(ctx, cand.k, pf.tf, cand.weights)
 
 
-def beats_table3(table3: dict[str, float], worst: dict[str, float]) -> dict[str, bool]:
-    """Per Table 3 row: does the worst case meet or beat it (times/overshoot/order no higher, margins
-    no lower)? A time that is never reached (NaN) does not."""
-    out = {}
-    for key in ('rise_time_s', 'settling_time_s', 'overshoot_pct', 'gm_db', 'pm_deg', 'order'):
-        if key in table3 and key in worst:
-            w = worst[key]
-            ok = (w <= table3[key]) if key not in ('gm_db', 'pm_deg') else (w >= table3[key])
-            out[key] = bool(ok) if not (isinstance(w, float) and math.isnan(w)) else False
-    return out
-
-
 def tradeoff(design: DesignConfig, case: str, result: DesignResult, limit: int = 3) -> list[dict[str, Any]]:
     """Candidate designs that trade Table 3's rows against each other, each verified exactly.
 
@@ -270,7 +259,7 @@ def refined_candidates(design: DesignConfig, case: str, result: DesignResult, *,
     pf = result.prefilter
     taus = (*pf.tau_zeros, *pf.tau_poles)
     table3 = dict(ctx.case.table3)
-    targets = dict(ctx.case.constraints)
+    targets = {'load_recovery_s': ctx.case.load.recovery_s, **ctx.case.constraints}
     start_v, _ = GoalEvaluator(ctx, Goals(targets))(result.candidate.k, pf.tf)
     # a row that misses its target (Table 3 plus a margin) but beats Table 3 itself is kept at Table 3
     relaxed = {key: table3[key] for key in targets if key in table3 and start_v.get(key, -1.0) > 0}

@@ -31,10 +31,10 @@ from .errors import FitError
 from .freq import tf_response
 from .pso import pso_minimize
 from .qft import check_frequency_bounds, check_time_bounds, family_speed, prefilter_tf
-from .timeresp import step_family
+from .timeresp import load_step_family, step_family
 from .verify import frequency_checks
 
-__all__ = ['RootForm', 'Goals', 'GoalEvaluator', 'objective', 'RefineResult', 'refine']
+__all__ = ['RootForm', 'Goals', 'GoalEvaluator', 'objective', 'RefineResult', 'refine', 'load_recovery']
 
 HARD_WEIGHT = 100.0
 
@@ -46,12 +46,14 @@ class RootForm:
     :math:`H(s) = g\\,\\prod_i (s - z_i)/\\prod_j (s - p_j)`. Parameters: :math:`\\log|g|`; per real
     root :math:`\\log|r|` (its sign is kept); per complex pair :math:`\\log|r|` and
     :math:`\\operatorname{artanh}\\zeta` with :math:`\\zeta = -\\operatorname{Re} r/|r|` (the pair
-    may cross into the right half-plane, which the stability goals then judge).
+    may cross into the right half-plane, which the stability goals then judge). Poles at the
+    origin (integral action) are fixed: they carry no parameter, so tuning keeps them there.
     """
 
     gain_sign: float
     zero_signs: tuple[float, ...]    # per real zero: sign; complex pairs are marked with 0
     pole_signs: tuple[float, ...]
+    integrators: int = 0             # poles fixed at the origin (integral action), no parameter
 
     @staticmethod
     def _split(roots: np.ndarray) -> tuple[list[float], list[complex]]:
@@ -71,7 +73,11 @@ class RootForm:
         g = float(num[0] / den[0])
         x = [math.log(abs(g))]
         signs = []
-        for roots in (np.roots(num), np.roots(den)):
+        poles = np.roots(den)
+        scale = max(1.0, float(np.max(np.abs(poles)))) if poles.size else 1.0
+        at_origin = np.abs(poles) <= 1e-9 * scale
+        integrators = int(np.sum(at_origin))
+        for roots in (np.roots(num), poles[~at_origin]):
             real, pairs = cls._split(roots)
             s = []
             for r in real:
@@ -82,7 +88,7 @@ class RootForm:
                 zeta = float(np.clip(-p.real / abs(p), -0.999999, 0.999999))
                 x += [math.log(abs(p)), math.atanh(zeta)]
             signs.append(tuple(s))
-        return cls(1.0 if g > 0 else -1.0, signs[0], signs[1]), np.array(x)
+        return cls(1.0 if g > 0 else -1.0, signs[0], signs[1], integrators), np.array(x)
 
     def _poly(self, signs: tuple[float, ...], x: np.ndarray, k: int) -> tuple[np.ndarray, int]:
         p = np.array([1.0])
@@ -100,6 +106,8 @@ class RootForm:
         """The transfer function of parameter vector ``x``."""
         num, k = self._poly(self.zero_signs, x, 1)
         den, _ = self._poly(self.pole_signs, x, k)
+        if self.integrators:
+            den = np.concatenate([den, np.zeros(self.integrators)])
         return control.tf(self.gain_sign * math.exp(x[0]) * num, den)
 
 
@@ -144,11 +152,14 @@ class GoalEvaluator:
         ``freq_bounds`` (dB outside / 20), ``time_bounds`` (fraction of the step outside beyond the
         design's tolerance, x 10), ``rise_time_s``/``settling_time_s`` (relative excess over the
         target), ``overshoot_pct`` (excess in units of 10 % of the step), ``gm_db``/``pm_deg``
-        (relative shortfall). Steps are exact samples every ``dt``.
+        (relative shortfall), ``load_recovery_s`` (relative excess of the worst time back inside
+        the load band after the case's load step, :func:`load_recovery`; only when the targets
+        name it). Steps are exact samples every ``dt``.
         """
         ctx = self.ctx
         fc = frequency_checks(ctx, k)
-        unstable = float(np.sum(~fc.stable) + np.sum(np.real(control.poles(k)) >= 0))
+        kp = control.poles(k)
+        unstable = float(np.sum(~fc.stable) + np.sum((np.real(kp) >= 0) & (np.abs(kp) > 1e-9)))
         raw: dict[str, float] = {'unstable': unstable}
         v: dict[str, float] = {'unstable': unstable if unstable else -1.0}
         if unstable:
@@ -172,7 +183,26 @@ class GoalEvaluator:
         for key in ('gm_db', 'pm_deg'):
             if key in tg:
                 v[key] = (tg[key] - min(raw[key], 1e3)) / tg[key]
+        if 'load_recovery_s' in tg:
+            load = ctx.case.load
+            rec, peak = load_recovery(ctx, k, load.force_n, load.band_m, self.dt)
+            raw['load_recovery_s'], raw['load_peak_m'] = float(rec.max()), float(peak.max())
+            v['load_recovery_s'] = min(raw['load_recovery_s'], 100.0) / tg['load_recovery_s'] - 1.0
         return v, raw
+
+
+def load_recovery(ctx: DesignCase, k: control.TransferFunction, force: float, band: float, dt: float
+                  ) -> tuple[np.ndarray, np.ndarray]:
+    """Per plant (nominal first): time after a load step of ``force`` N until the position stays
+    within ``band`` m of the setpoint, and the peak deviation (m). Linear loops, exact samples over
+    the case's horizon; a loop still outside at the horizon, or with a non-zero final value,
+    gets ``inf``."""
+    t, y, final = load_step_family(ctx.plants, control.ss(k), force, ctx.case.horizon, dt)
+    out = np.abs(y) > band
+    last = np.where(out.any(axis=1), out.shape[1] - 1 - np.argmax(out[:, ::-1], axis=1), -1)
+    rec = np.where(last < 0, 0.0, t[np.minimum(last + 1, t.size - 1)])
+    bad = (last == t.size - 1) | ~(np.abs(np.nan_to_num(final, nan=np.inf)) <= 1e-9)
+    return np.where(bad, np.inf, rec), np.abs(y).max(axis=1)
 
 
 def objective(v: Mapping[str, float], hard: frozenset[str]) -> float:

@@ -11,7 +11,7 @@ import numpy as np
 from .controller_io import ControllerSpec
 from .design_config import DesignCase, DesignConfig
 from .freq import tf_response
-from .timeresp import step_family
+from .timeresp import load_step_family, step_family
 from .verify import verify
 from .weights import WeightParams, control_weight, performance_weight
 
@@ -29,7 +29,7 @@ def _db(x: np.ndarray) -> np.ndarray:
 
 
 def write_report(spec: ControllerSpec, design: DesignConfig, out: Path) -> Path:
-    """Write ``bode.png``, ``sensitivity.png``, ``weighted.png``, ``steps.png``, ``nichols.png`` and
+    """Write ``bode.png``, ``sensitivity.png``, ``weighted.png``, ``steps.png``, ``load.png``, ``nichols.png`` and
     ``report.md`` for ``spec`` on its case's grid into ``out``; returns the markdown path."""
     import matplotlib
     matplotlib.use('Agg')
@@ -95,6 +95,20 @@ def write_report(spec: ControllerSpec, design: DesignConfig, out: Path) -> Path:
     ax.grid(True, alpha=0.3)
     figs['steps'] = fig
 
+    load = case.case.load
+    tl, yl_, _ = load_step_family(case.plants, control.ss(k), load.force_n, case.case.horizon, design.dt)
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    ax.plot(tl, 1e3 * yl_[1:].T, color='0.6', lw=0.6)
+    ax.plot(tl, 1e3 * yl_[0], 'C0', label='nominal (grey: grid)')
+    for sign in (1, -1):
+        ax.axhline(sign * 1e3 * load.band_m, color='k', ls='--', lw=0.8)
+    ax.axvline(load.recovery_s, color='C3', ls=':', label=f'recovery goal {load.recovery_s:g} s')
+    ax.set(xlabel='time after the load step (s)', ylabel='position error (mm)',
+           title=f'{load.force_n:g} N load step over the set (band +/- {1e3 * load.band_m:g} mm)')
+    ax.legend()
+    ax.grid(True, alpha=0.3)
+    figs['load'] = fig
+
     fig, ax = plt.subplots(figsize=(7, 6))
     sel = (om > 0.1) & (om < 2e3)
     for i in range(len(case.plants)):
@@ -118,7 +132,8 @@ def write_report(spec: ControllerSpec, design: DesignConfig, out: Path) -> Path:
           '| quantity | Table 3 | nominal | worst case |', '|---|---|---|---|']
     t3 = case.case.table3
     for key in ('rise_time_s', 'rise_time_10_90_s', 'settling_time_s', 'overshoot_pct', 'gm_db', 'pm_deg',
-                'peak_s', 'peak_t', 'wm_t_inf', 'wp_s_inf', 'wu_ks_inf', 'order'):
+                'peak_s', 'peak_t', 'wm_t_inf', 'wp_s_inf', 'wu_ks_inf', 'load_peak_m', 'load_recovery_s',
+                'load_steady_error_m', 'order'):
         md.append(f'| {key} | {_cell(t3.get(key))} | {_cell(v["nominal"][key])} | {_cell(v["worst"][key])} |')
     b = v['bounds']
     md += ['', f'- tracking bounds, frequency domain: **{"met" if b["freq_ok"] else "not met"}** '
@@ -127,9 +142,14 @@ def write_report(spec: ControllerSpec, design: DesignConfig, out: Path) -> Path:
            f'(worst {100 * b["time_worst"]:+.2f} % of the step at {b["time_worst_at_s"]:.3f} s)',
            f'- robust stability: ||W_m T||_inf = {v["robust_stability"]["wm_t_inf"]:.3f} '
            f'({"certified" if v["robust_stability"]["certified"] else "not certified"})',
+           f'- load step {load.force_n:g} N: worst peak {1e3 * v["worst"]["load_peak_m"]:.3f} mm, back within '
+           f'{1e3 * load.band_m:g} mm after {v["worst"]["load_recovery_s"]:.3f} s (goal {load.recovery_s:g} s), '
+           f'steady-state error {v["worst"]["load_steady_error_m"]:.2g} m',
+           f'- parameter set: {case.plant_config.parameter_set}',
            f'- weights: {w.as_dict()}', '']
     for name, title in (('bode', 'Nominal L, S, T'), ('sensitivity', '|S| and 1/|W_p|'),
                         ('weighted', 'Weighted closed loop'), ('steps', 'Step family inside T_L/T_U'),
+                        ('load', 'Load step over the set'),
                         ('nichols', 'Nichols chart over the set')):
         md += [f'## {title}', '', f'![{title}]({name}.png)', '']
     path = out / 'report.md'

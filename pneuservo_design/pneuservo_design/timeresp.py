@@ -8,7 +8,7 @@ import scipy.signal
 
 from .freq import PlantSet
 
-__all__ = ['step_family', 'closed_loop_matrices', 'filter_family']
+__all__ = ['step_family', 'closed_loop_matrices', 'filter_family', 'load_closed_loop_matrices', 'load_step_family']
 
 
 def closed_loop_matrices(plants: PlantSet, k: control.StateSpace,
@@ -80,3 +80,67 @@ def filter_family(num: np.ndarray, den: np.ndarray, y: np.ndarray, dt: float) ->
     accurate for smooth inputs, used inside the prefilter fit; verification uses :func:`step_family`."""
     bz, az = scipy.signal.bilinear(num, den, fs=1.0 / dt)
     return scipy.signal.lfilter(bz, az, y, axis=-1)
+
+
+def load_closed_loop_matrices(plants: PlantSet, k: control.StateSpace) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    r"""Stacked ``(A, B, C)`` from a load force :math:`F_L` (N) to the piston position (m) with the
+    reference at rest, :math:`y = -G_d F_L/(1 + K K_P G_p)` for every plant.
+
+    Plant states :math:`[y, \dot y, z]` with :math:`z = \ddot y + F_L/M` (so that the force enters
+    without a derivative): :math:`\dot y = x_2`, :math:`\dot x_2 = z - F_L/M`,
+    :math:`\dot z = -a_0 x_2 - a_1 z + a_1 F_L/M + b_0 u`; then K's states, driven by
+    :math:`e = -K_P y`. Equivalent to :math:`M\ddot y + f\dot y + k_{air} y = A\Delta P - F_L`
+    with :math:`A\Delta P` driven by the valve (eq 13-14, G_d as derived in
+    :mod:`pneuservo_sim.linear`).
+    """
+    n = len(plants)
+    ak, bk, ck, dk = (np.asarray(m, dtype=float) for m in (k.A, k.B, k.C, k.D))
+    nk = ak.shape[0]
+    nx = 3 + nk
+    kp = plants.sensor_gain
+    inv_m = np.array([1.0 / p.load_mass for p in plants.params])
+    a = np.zeros((n, nx, nx))
+    a[:, 0, 1] = 1.0
+    a[:, 1, 2] = 1.0
+    a[:, 2, 1], a[:, 2, 2] = -plants.a0, -plants.a1
+    a[:, 2, 0] = -plants.b0 * dk[0, 0] * kp          # u = C_K x_K + D_K (-K_P y)
+    a[:, 2, 3:] = plants.b0[:, None] * ck[0][None, :]
+    a[:, 3:, 0] = -kp * bk[:, 0][None, :]
+    a[:, 3:, 3:] = ak
+    b = np.zeros((n, nx, 1))
+    b[:, 1, 0] = -inv_m
+    b[:, 2, 0] = plants.a1 * inv_m
+    c = np.zeros((n, 1, nx))
+    c[:, 0, 0] = 1.0
+    return a, b, c
+
+
+def load_step_family(plants: PlantSet, k: control.StateSpace, force: float, t_end: float,
+                     dt: float = 1e-3) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Position (m) after a load-force step of ``force`` N at t = 0, every plant, exact samples.
+
+    Returns ``(t, y, y_final)``: samples of shape ``(N, len(t))`` and the exact final value of
+    each loop, :math:`-C A^{-1} B F` (0 when the loop rejects a constant load; ``nan`` if a
+    loop has a pole at the origin).
+    """
+    a, b, c = load_closed_loop_matrices(plants, k)
+    n, nx, _ = a.shape
+    m = np.zeros((n, nx + 1, nx + 1))
+    m[:, :nx, :nx] = a * dt
+    m[:, :nx, nx:] = b * dt * force
+    e = scipy.linalg.expm(m)
+    ad, bd = e[:, :nx, :nx], e[:, :nx, nx]
+    steps = int(round(t_end / dt))
+    x = np.zeros((n, nx))
+    y = np.empty((n, steps + 1))
+    y[:, 0] = 0.0
+    for i in range(1, steps + 1):
+        x = np.einsum('nij,nj->ni', ad, x) + bd
+        y[:, i] = x[:, 0]
+    final = np.full(n, np.nan)
+    for i in range(n):
+        try:
+            final[i] = -force * float((c[i] @ np.linalg.solve(a[i], b[i]))[0, 0])
+        except np.linalg.LinAlgError:
+            pass
+    return np.arange(steps + 1) * dt, y, final

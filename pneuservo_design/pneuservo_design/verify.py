@@ -17,14 +17,15 @@ import numpy as np
 from .design_config import DesignCase
 from .freq import margins, tf_response
 from .metrics import step_metrics
+from .uncertainty_weight import multiplicative_envelope
 from .qft import check_frequency_bounds, check_time_bounds, qft_constraint
-from .timeresp import step_family
+from .timeresp import load_step_family, step_family
 from .weights import WeightParams, control_weight, performance_weight
 
 __all__ = ['FrequencyChecks', 'frequency_checks', 'verify', 'WORST_IS_MAX', 'WORST_IS_MIN']
 
 WORST_IS_MAX = ('rise_time_s', 'rise_time_10_90_s', 'settling_time_s', 'overshoot_pct', 'peak_s', 'peak_t',
-                'wm_t_inf', 'wp_s_inf', 'wu_ks_inf')
+                'wm_t_inf', 'wp_s_inf', 'wu_ks_inf', 'load_peak_m', 'load_recovery_s', 'load_steady_error_m')
 WORST_IS_MIN = ('gm_db', 'pm_deg')
 
 
@@ -73,9 +74,11 @@ def verify(case: DesignCase, k: control.TransferFunction, f: control.TransferFun
 
     Keys: ``nominal`` and ``worst`` (rise_time_s [0-90 %, the paper's], rise_time_10_90_s,
     settling_time_s [2 %], overshoot_pct [of F T], gm_db, pm_deg, peak_s, peak_t, wm_t_inf,
-    wp_s_inf, wu_ks_inf, order), ``plants`` (grid size), ``stable`` (all plants),
+    wp_s_inf, wu_ks_inf, load_peak_m, load_recovery_s, load_steady_error_m [after the case's load
+    step, linear, see :func:`pneuservo_design.timeresp.load_step_family`], order), ``plants`` (grid size), ``stable`` (all plants),
     ``robust_stability`` (:math:`\\|W_m T_0\\|_\\infty` on the grid, < 1 certifies robust stability
-    against the fitted multiplicative set), ``bounds`` (frequency and time checks with the worst
+    against the fitted multiplicative set when W_m also bounds these plants: ``wm_bounds_plants``,
+    ``wm_margin_here`` = :math:`\\min_\\omega(|W_m| - \\ell_m)` over this case's plants), ``bounds`` (frequency and time checks with the worst
     violation and where), ``qft_constraint`` and ``per_plant`` lists. ``weights`` (default Table 2 of
     the case) give W_p, W_u for the weighted norms.
     """
@@ -85,6 +88,7 @@ def verify(case: DesignCase, k: control.TransferFunction, f: control.TransferFun
     wp = np.abs(tf_response(performance_weight(w.beta, w.a, w.wc, w.zeta1, w.zeta2), om))
     wu = np.abs(tf_response(control_weight(w.wbc, w.Mu, case.design.epsilon), om))
     wm = np.abs(tf_response(case.wm.tf, om))
+    wm_margin = float(np.min(wm - multiplicative_envelope(case.plants, om)))
     fr = tf_response(f, om)
     ft = fc.t_resp * fr[None, :]
     fb = check_frequency_bounds(om, ft, case.case.bounds)
@@ -92,6 +96,12 @@ def verify(case: DesignCase, k: control.TransferFunction, f: control.TransferFun
     yl, yu = case.envelopes
     tb = check_time_bounds(t, y, yl, yu, case.design.time_tolerance)
     steps = [step_metrics(t, yi, 1.0, 0.0) for yi in y]
+    load = case.case.load
+    tl, yl_, final = load_step_family(case.plants, control.ss(k), load.force_n, case.case.horizon, case.design.dt)
+    outside = np.abs(yl_) > load.band_m
+    last = np.where(outside.any(axis=1), outside.shape[1] - 1 - np.argmax(outside[:, ::-1], axis=1), -1)
+    recovery = np.where(last < 0, 0.0, tl[np.minimum(last + 1, tl.size - 1)])
+    recovery = np.where(last == tl.size - 1, math.inf, recovery)
     per = {
         'stable': fc.stable.tolist(),
         'rise_time_s': [m.rise_time_s for m in steps],
@@ -104,6 +114,8 @@ def verify(case: DesignCase, k: control.TransferFunction, f: control.TransferFun
         'wp_s_inf': (wp[None, :] * np.abs(fc.s_resp)).max(axis=1).tolist(),
         'wu_ks_inf': (wu[None, :] * np.abs(fc.k_resp[None, :] * fc.s_resp)).max(axis=1).tolist(),
         'freq_violation_db': fb.violation.tolist(), 'time_violation': tb.violation.tolist(),
+        'load_peak_m': np.abs(yl_).max(axis=1).tolist(), 'load_recovery_s': recovery.tolist(),
+        'load_steady_error_m': np.abs(np.nan_to_num(final, nan=np.inf)).tolist(),
     }
     order = len(k.den[0][0]) - 1
     nominal = {key: float(per[key][0]) for key in WORST_IS_MAX + WORST_IS_MIN}
@@ -114,10 +126,14 @@ def verify(case: DesignCase, k: control.TransferFunction, f: control.TransferFun
     nominal['order'] = worst['order'] = order
     unstable = [i for i in range(1, len(case.plants)) if not fc.stable[i]]
     return {
-        'case': case.case.name, 'plants': len(case.plants) - 1, 'stable': bool(fc.stable.all()),
+        'case': case.case.name, 'parameter_set': case.plant_config.parameter_set,
+        'plants': len(case.plants) - 1, 'stable': bool(fc.stable.all()),
+        'load_step': {'force_n': load.force_n, 'band_m': load.band_m, 'recovery_goal_s': load.recovery_s},
         'unstable_plants': unstable,
         'nominal': nominal, 'worst': worst,
-        'robust_stability': {'wm_t_inf': nominal['wm_t_inf'], 'certified': bool(nominal['wm_t_inf'] < 1.0),
+        'robust_stability': {'wm_t_inf': nominal['wm_t_inf'],
+                             'certified': bool(nominal['wm_t_inf'] < 1.0 and wm_margin >= -1e-12),
+                             'wm_bounds_plants': bool(wm_margin >= -1e-12), 'wm_margin_here': wm_margin,
                              'wm': {'num': case.wm.num, 'den': case.wm.den, 'certificate': case.wm.certificate}},
         'bounds': {'freq_ok': fb.ok, 'time_ok': tb.ok, 'freq_worst_db': fb.worst, 'freq_worst_at_rad_s': fb.at,
                    'time_worst': tb.worst, 'time_worst_at_s': tb.at,

@@ -16,9 +16,12 @@ from .errors import ConfigError, ParameterError
 from .yamlio import load_yaml
 
 __all__ = ['PlantParams', 'ParamRange', 'UncertaintySpec', 'PlantConfig', 'load_plant_config',
-           'default_config_path', 'VALVE_MODELS']
+           'default_config_path', 'VALVE_MODELS', 'DEFAULT_PARAMETER_SET']
 
 VALVE_MODELS = ('linear', 'orifice')
+
+# The reading of Table 1 that reproduces the paper: only the values it prints (see plant.yaml).
+DEFAULT_PARAMETER_SET = 'printed'
 
 _UNCERTAIN = ('volume_mid', 'chamber_pressure', 'load_mass', 'viscous_friction', 'valve_gain')
 
@@ -134,6 +137,12 @@ class PlantParams:
         """Distance from mid-stroke to either end stop (m)."""
         return self.stroke / 2.0
 
+    @property
+    def holding_force(self) -> float:
+        """Largest load the cylinder can hold, :math:`A_P (P_s - P_{atm})` (N): one chamber at
+        supply, the other exhausted to atmosphere."""
+        return self.piston_area * (self.supply_pressure - self.atmospheric_pressure)
+
     def replace(self, **changes: Any) -> 'PlantParams':
         """Return a copy with ``changes`` applied (validated like the original).
 
@@ -164,12 +173,20 @@ class UncertaintySpec:
 
 @dataclass(frozen=True, slots=True)
 class PlantConfig:
-    """A loaded ``plant.yaml``: nominal parameters, ranges of the uncertain ones, named sets."""
+    """A loaded ``plant.yaml``: nominal parameters, ranges of the uncertain ones, named sets.
+
+    ``ranges`` are those of the selected parameter set ``parameter_set`` (a named reading of
+    Table 1, see ``parameter_sets:`` in plant.yaml); ``parameter_sets`` holds the ranges of every
+    named set, so :meth:`with_set` can switch without reloading. ``sets`` are the load-mass
+    ranges of the design cases (``small``, ``wide``).
+    """
 
     nominal: PlantParams
     ranges: Mapping[str, ParamRange]
     sets: Mapping[str, UncertaintySpec] = field(default_factory=dict)
     source: str = '<defaults>'
+    parameter_set: str = DEFAULT_PARAMETER_SET
+    parameter_sets: Mapping[str, Mapping[str, ParamRange]] = field(default_factory=dict)
 
     def uncertainty(self, name: str) -> UncertaintySpec:
         """Return the named set, or raise :class:`ParameterError` naming the known ones."""
@@ -177,6 +194,21 @@ class PlantConfig:
             return self.sets[name]
         except KeyError:
             raise ParameterError(f'uncertainty set {name!r} is not defined; known: {sorted(self.sets)}') from None
+
+    def with_set(self, name: str | None) -> 'PlantConfig':
+        """The same configuration with the ranges of parameter set ``name`` (``None``: unchanged).
+
+        Raises
+        ------
+        ParameterError
+            If ``name`` is not one of :attr:`parameter_sets`.
+        """
+        if name is None or name == self.parameter_set:
+            return self
+        if name not in self.parameter_sets:
+            raise ParameterError(f'parameter set {name!r} is not defined in {self.source}; '
+                                 f'expected one of {sorted(self.parameter_sets)}')
+        return dataclasses.replace(self, ranges=self.parameter_sets[name], parameter_set=name)
 
 
 def default_config_path() -> Path:
@@ -214,8 +246,47 @@ def _parse_range(key: str, spec: Mapping[str, Any]) -> ParamRange:
     return ParamRange(nom, lo, hi)
 
 
+def _parse_parameter_sets(doc: Mapping[str, Any], base: Mapping[str, ParamRange],
+                          nominal: PlantParams) -> dict[str, dict[str, ParamRange]]:
+    """``parameter_sets:``: each a mapping ``{parameter: {min, max}}`` over the base ranges."""
+    raw = doc.get('parameter_sets') or {}
+    if not isinstance(raw, Mapping):
+        raise ParameterError(f'parameter_sets: expected a mapping {{name: {{parameter: {{min, max}}}}}}, got {raw!r}')
+    out = {DEFAULT_PARAMETER_SET: dict(base)}
+    for name, spec in raw.items():
+        if not isinstance(name, str) or not name:
+            raise ParameterError(f'parameter_sets: a set name must be a non-empty string, got {name!r}')
+        spec = spec or {}
+        if not isinstance(spec, Mapping):
+            raise ParameterError(f'parameter_sets.{name}: expected {{parameter: {{min, max}}}}, got {spec!r}')
+        ranges = dict(base)
+        for key, r in spec.items():
+            where = f'parameter_sets.{name}.{key}'
+            if key not in _UNCERTAIN:
+                raise ParameterError(f'{where}: only {list(_UNCERTAIN)} have ranges')
+            if not isinstance(r, Mapping) or not r or set(r) - {'min', 'max'}:
+                raise ParameterError(f'{where}: expected {{min: value, max: value}} (either or both), got {r!r}')
+            nom = getattr(nominal, key)
+            lo = _number(f'{where}.min', r.get('min', base[key].min))
+            hi = _number(f'{where}.max', r.get('max', base[key].max))
+            if lo > hi:
+                raise ParameterError(f'{where}: min {lo!r} > max {hi!r}')
+            if not lo <= nom <= hi:
+                raise ParameterError(f'{where}: the nominal {nom!r} is outside [min, max] = [{lo!r}, {hi!r}]')
+            for label, v in (('min', lo), ('max', hi)):
+                try:
+                    _check_range(key, v)
+                    nominal.replace(**{key: v})
+                except ParameterError as exc:
+                    raise ParameterError(f'{where}.{label}: {exc}') from None
+            ranges[key] = ParamRange(nom, lo, hi)
+        out[name] = ranges
+    return out
+
+
 def load_plant_config(path: str | os.PathLike[str] | None = None,
-                      overrides: Mapping[str, Any] | None = None) -> PlantConfig:
+                      overrides: Mapping[str, Any] | None = None,
+                      parameter_set: str | None = None) -> PlantConfig:
     """Load and validate a plant configuration.
 
     Parameters
@@ -225,6 +296,10 @@ def load_plant_config(path: str | os.PathLike[str] | None = None,
         :func:`default_config_path`.
     overrides
         ``{name: value}`` replacing nominal values (and ``{nominal, min, max}`` replacing ranges).
+    parameter_set
+        Name of the parameter set whose ranges :attr:`PlantConfig.ranges` holds; default the
+        file's ``parameter_set:``, else :data:`DEFAULT_PARAMETER_SET` (the ranges of
+        ``parameters:`` as given).
 
     Returns
     -------
@@ -241,7 +316,7 @@ def load_plant_config(path: str | os.PathLike[str] | None = None,
     doc = load_yaml(p)
     if not isinstance(doc, dict) or not isinstance(doc.get('parameters'), dict):
         raise ConfigError(f'plant config {str(p)!r}: expected a mapping with a "parameters:" mapping')
-    unknown_top = sorted(set(doc) - {'parameters', 'uncertainty_sets'})
+    unknown_top = sorted(set(doc) - {'parameters', 'uncertainty_sets', 'parameter_set', 'parameter_sets'})
     if unknown_top:
         raise ConfigError(f'plant config {str(p)!r}: unknown top-level key(s) {unknown_top}')
     raw = dict(doc['parameters'])
@@ -278,4 +353,9 @@ def load_plant_config(path: str | os.PathLike[str] | None = None,
         if n < 2:
             raise ParameterError(f'uncertainty_sets.{name}.n_masses: {n!r} must be >= 2')
         sets[name] = UncertaintySpec(name, (lo, hi), int(n))
-    return PlantConfig(nominal, ranges, sets, str(p))
+    psets = _parse_parameter_sets(doc, ranges, nominal)
+    chosen = doc.get('parameter_set', DEFAULT_PARAMETER_SET) if parameter_set is None else parameter_set
+    base = PlantConfig(nominal, ranges, sets, str(p), DEFAULT_PARAMETER_SET, psets)
+    if not isinstance(chosen, str):
+        raise ParameterError(f'parameter_set: expected a set name, one of {sorted(psets)}; got {chosen!r}')
+    return base.with_set(chosen)

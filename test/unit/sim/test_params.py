@@ -24,7 +24,8 @@ def test_table1_in_si_units(plant_config):
     assert (r['volume_mid'].min, r['volume_mid'].max) == (1.5e-4, 4.0e-4)
     assert (r['load_mass'].min, r['load_mass'].max) == (0.1, 100.0)
     assert (r['viscous_friction'].min, r['viscous_friction'].max) == (50.0, 80.0)
-    assert r['chamber_pressure'].max == 4.0e5 and r['valve_gain'].min == 3.2e-3
+    assert (r['chamber_pressure'].min, r['chamber_pressure'].max) == (3.0e5, 4.0e5)   # as printed
+    assert (r['valve_gain'].min, r['valve_gain'].max) == (3.2e-3, 3.4e-3)
     assert plant_config.sets['small'].load_mass == (0.1, 5.0)
     assert plant_config.sets['wide'].load_mass == (0.1, 100.0)
 
@@ -54,6 +55,12 @@ def test_scientific_notation_without_sign_is_a_float(tmp_path):
     ('parameters:\n  chamber_pressure: 7.0e5\n', ['chamber_pressure', 'supply']),
     ('parameters:\n  polytropic_exponent: 2.0\n', ['polytropic_exponent', '2.0']),
     ('parameters: {}\nuncertainty_sets:\n  small: {load_mass: [5.0]}\n', ['small', 'load_mass']),
+    ('parameters:\n  valve_gain: {nominal: 3.4e-3, min: 3.2e-3}\nparameter_sets:\n  wide: {valve_gain: {min: 3.6e-3}}\n',
+     ['parameter_sets.wide.valve_gain', 'min 0.0036 > max 0.0034']),
+    ('parameters: {}\nparameter_sets:\n  x: {sensor_gain: {min: 1.0}}\n', ['parameter_sets.x.sensor_gain', 'ranges']),
+    ('parameters: {}\nparameter_sets:\n  x: {valve_gain: {lo: 1.0}}\n', ['parameter_sets.x.valve_gain', 'min']),
+    ('parameters: {}\nparameter_sets:\n  x: {valve_gain: {min: 1.0e-3, max: 2.0e-3}}\n', ['parameter_sets.x.valve_gain', 'nominal']),
+    ('parameters: {}\nparameter_set: wider\n', ['wider', 'printed']),
 ])
 def test_bad_values_name_key_value_and_expectation(tmp_path, body, words):
     with pytest.raises(ParameterError) as exc:

@@ -1,0 +1,139 @@
+"""The README's verification tables, produced by ``pneuservo-design table`` (never typed in).
+
+Worst case over the grid and the random sample together, the paper's controllers against the
+committed ones, on every parameter set of plant.yaml; then the committed controllers on the
+nonlinear plant with both valve models, next to their linear worst case.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Any
+
+from pneuservo_sim.params import load_plant_config
+
+from .controller_io import load_controller
+from .design_config import DesignConfig
+from .qualify import DEFAULT_SAMPLES, Qualification, qualify
+
+__all__ = ['readme_tables', 'CASES']
+
+CASES = ('small', 'wide')
+_ROWS = (('rise_time_s', 'rise time 0–90 % (s)', '{:.3f}'), ('settling_time_s', 'settling 2 % (s)', '{:.3f}'),
+         ('overshoot_pct', 'overshoot (%)', '{:.2f}'), ('gm_db', 'GM (dB)', '{:.2f}'), ('pm_deg', 'PM (deg)', '{:.1f}'),
+         ('order', 'order', '{:d}'))
+_LOAD = (('load_peak_m', 'load step: peak (mm)', 1e3, '{:.2f}'),
+         ('load_recovery_s', 'load step: back within 0.2 mm (s)', 1.0, '{:.3f}'),
+         ('load_steady_error_m', 'load step: steady-state error (mm)', 1e3, '{:.1g}'))
+
+
+def _num(fmt: str, v: Any) -> str:
+    if v is None:
+        return '–'
+    if isinstance(v, float) and math.isnan(v):
+        return 'never'
+    if isinstance(v, float) and math.isinf(v):
+        return '∞' if v > 0 else '−∞'
+    return fmt.format(int(v) if fmt == '{:d}' else v)
+
+
+def _mark(ok: bool | None) -> str:
+    return '' if ok is None else (' ✓' if ok else ' ✗')
+
+
+def _t3(key: str, table3: dict[str, float]) -> str:
+    v = table3.get(key)
+    if key == 'overshoot_pct' and v == 0.0:
+        return '– (≤ 0.1)'
+    fmt = dict((k, f) for k, _, f in _ROWS)[key]
+    return _num(fmt, v)
+
+
+def _checks(q: Qualification) -> dict[str, str]:
+    parts = [q.grid] + ([q.sample] if q.sample else [])
+    fb = max(p['bounds']['freq_worst_db'] for p in parts)
+    tb = max(p['bounds']['time_worst'] for p in parts)
+    freq = 'met' if fb <= 1e-9 else f'+{fb:.2f} dB'
+    time = 'met' if all(p['bounds']['time_ok'] for p in parts) else f'+{100 * tb:.2f} %'
+    rs = q.grid['robust_stability']
+    return {'bounds': f'{freq} / {time}' + _mark(q.bounds_ok),
+            'robust': f'{rs["wm_t_inf"]:.3f}' + _mark(q.robust)}
+
+
+def _set_table(quals: dict[tuple[str, str], Qualification], design: DesignConfig) -> list[str]:
+    head = ['row']
+    for case in CASES:
+        head += [f'{case}: Table 3', 'paper', '**ours**']
+    lines = ['| ' + ' | '.join(head) + ' |', '|' + '---|' * len(head)]
+    for key, label, fmt in _ROWS:
+        cells = [label]
+        for case in CASES:
+            t3 = dict(design.case(case).table3)
+            cells.append(_t3(key, t3))
+            for who in ('paper', 'ours'):
+                q = quals[(case, who)]
+                cells.append(_num(fmt, q.worst.get(key)) + _mark(q.beats.get(key)))
+        lines.append('| ' + ' | '.join(cells) + ' |')
+    for label, part in (('tracking bounds freq / time', 'bounds'), ('‖W_m T₀‖∞ (robust stability)', 'robust')):
+        cells = [label]
+        for case in CASES:
+            cells.append('')
+            cells += [_checks(quals[(case, who)])[part] for who in ('paper', 'ours')]
+        lines.append('| ' + ' | '.join(cells) + ' |')
+    for key, label, scale, fmt in _LOAD:
+        cells = [label]
+        for case in CASES:
+            goal = design.case(case).load
+            cells.append(f'≤ {goal.recovery_s:g}' if key == 'load_recovery_s' else ('0' if 'steady' in key else ''))
+            for who in ('paper', 'ours'):
+                q = quals[(case, who)]
+                v = q.worst[key]
+                ok = None
+                if key == 'load_recovery_s':
+                    ok = v <= goal.recovery_s
+                elif key == 'load_steady_error_m':
+                    ok = v <= 1e-9
+                cells.append(_num(fmt, v * scale if math.isfinite(v) else v) + _mark(ok))
+        lines.append('| ' + ' | '.join(cells) + ' |')
+    return lines
+
+
+def readme_tables(design: DesignConfig, *, samples: int = DEFAULT_SAMPLES, seed: int = 0,
+                  nonlinear: bool = True) -> str:
+    """Markdown: one table per parameter set (default first), then the nonlinear confirmation."""
+    cfg = load_plant_config()
+    sets = [cfg.parameter_set] + sorted(n for n in cfg.parameter_sets if n != cfg.parameter_set)
+    out = []
+    ours_default: dict[str, Qualification] = {}
+    for set_name in sets:
+        d = dataclasses.replace(design, parameter_set=set_name)
+        quals = {}
+        for case in CASES:
+            for who, name in (('paper', f'paper_{case}'), ('ours', case)):
+                quals[(case, who)] = qualify(d, load_controller(name), samples=samples, seed=seed,
+                                             nonlinear=nonlinear and who == 'ours' and set_name == sets[0])
+        n = {case: (quals[(case, 'ours')].grid['plants'], samples) for case in CASES}
+        out.append(f'Parameter set `{set_name}`{" (default)" if set_name == sets[0] else ""}: worst case over the '
+                   f'grid and {samples} random plants (seed {seed}); grid {n["small"][0]} (small) / {n["wide"][0]} '
+                   f'(wide) plants. ✓/✗: meets or beats Table 3 (and the goal).\n')
+        out += _set_table(quals, d)
+        out.append('')
+        if set_name == sets[0]:
+            ours_default = {case: quals[(case, 'ours')] for case in CASES}
+    if nonlinear:
+        out.append('Committed controllers on the nonlinear plant (10 mm step, then the 100 N load step), box '
+                   'corners plus the worst linear plants of each row, against their linear worst case:\n')
+        head = ['case', 'valve', 'plants', 'rise (s)', 'settling (s)', 'overshoot (%)', 'load peak (mm)',
+                'load back within 0.2 mm (s)', 'steady-state error (mm)']
+        out += ['| ' + ' | '.join(head) + ' |', '|' + '---|' * len(head)]
+        for case in CASES:
+            q = ours_default[case]
+            rows = [('linear model', len(q.grid['per_plant']['rise_time_s']) + q.samples - 1, q.worst)]
+            rows += [(f'nonlinear, {m}', len(r.params), r.worst) for m, r in q.nonlinear.items()]
+            for label, count, w in rows:
+                cells = [case, label, str(count), _num('{:.3f}', w['rise_time_s']), _num('{:.3f}', w['settling_time_s']),
+                         _num('{:.2f}', w['overshoot_pct']), _num('{:.2f}', 1e3 * w['load_peak_m']),
+                         _num('{:.3f}', w['load_recovery_s']), _num('{:.1g}', 1e3 * abs(w['load_steady_error_m']))]
+                out.append('| ' + ' | '.join(cells) + ' |')
+        out.append('')
+    return '\n'.join(out)

@@ -1,0 +1,65 @@
+"""Load-force rejection: the linear load-step family against python-control, the nonlinear plant
+with a constant load (valve saturated or not), and the batch law against the scalar one."""
+from __future__ import annotations
+
+import control
+import numpy as np
+import pytest
+from pneuservo_design.closed_loop import simulate
+from pneuservo_design.controller_io import load_controller
+from pneuservo_design.design_config import DesignCase, load_design_config
+from pneuservo_design.discrete import TwoDofLaw
+from pneuservo_design.freq import PlantSet
+from pneuservo_design.nonlinear import run_nonlinear
+from pneuservo_design.refine import load_recovery
+from pneuservo_design.timeresp import load_step_family
+from pneuservo_sim.linear import disturbance_tf, plant_tf
+from pneuservo_sim.profiles import Steps
+
+
+@pytest.mark.parametrize('mass', [0.1, 1.0, 100.0])
+def test_load_step_family_matches_the_feedback_interconnection(nominal, mass):
+    p = nominal.replace(load_mass=mass)
+    spec = load_controller('small')
+    k = control.tf(list(spec.K.num), list(spec.K.den))
+    t, y, final = load_step_family(PlantSet.from_params(p, []), control.ss(k), 100.0, 1.0, 1e-3)
+    # y = -G_d F / (1 + K K_P G_p)
+    cl = -disturbance_tf(p) / (1 + k * spec.sensor_gain * plant_tf(p))
+    _, ref = control.step_response(control.minreal(cl, verbose=False) * 100.0, t)
+    assert np.max(np.abs(y[0] - ref)) < 1e-3 * np.max(np.abs(ref))
+    assert abs(final[0]) < 1e-12          # the loop rejects a constant load
+    assert np.max(np.abs(y[0])) > 1e-4    # the step did something
+
+
+def test_recovery_time_is_the_last_exit_from_the_band():
+    d = load_design_config()
+    ctx = DesignCase(d, d.case('small'))
+    spec = load_controller('small')
+    k = control.tf(list(spec.K.num), list(spec.K.den))
+    rec, peak = load_recovery(ctx, k, 100.0, 2e-4, 1e-3)
+    t, y, _ = load_step_family(ctx.plants, control.ss(k), 100.0, ctx.case.horizon, 1e-3)
+    i = int(np.argmax(rec))
+    after = t >= rec[i]
+    assert np.all(np.abs(y[i, after]) <= 2e-4) and np.abs(y[i, t < rec[i]]).max() > 2e-4
+    assert peak[i] == pytest.approx(np.abs(y[i]).max())
+
+
+@pytest.mark.parametrize('name', ['small', 'wide'])
+def test_constant_load_leaves_no_steady_state_error_even_after_saturation(nominal, name):
+    spec = load_controller(name)
+    # a 20 mm step against a 300 N load with the valve limited to 1 V: the command saturates
+    law = TwoDofLaw(spec, 1000.0, valve_limit=1.0)
+    res = simulate(nominal, law, Steps((0.0,), (0.02,)), Steps((0.0,), (300.0,)), 12.0)
+    assert np.mean(np.abs(res.u) >= 1.0 - 1e-12) > 0.02          # it did saturate
+    tail = res.position[-1000:]
+    assert np.max(np.abs(tail - 0.02)) < 2e-5                    # and settles on the setpoint
+
+
+def test_batch_law_equals_the_scalar_law(nominal):
+    spec = load_controller('small')
+    plants = [nominal.replace(load_mass=m) for m in (0.1, 1.0, 5.0)]
+    batch = run_nonlinear(spec, plants, horizon=0.5, step_m=0.01, force_n=100.0)
+    for p, rec in zip(plants, batch.per_plant['load_peak_m']):
+        law = TwoDofLaw(spec, 1000.0, valve_limit=p.valve_limit)
+        res = simulate(p, law, Steps((0.0,), (0.01,)), Steps((0.5,), (100.0,)), 1.0)
+        assert rec == pytest.approx(np.abs(res.position[500:] - 0.01).max(), rel=1e-9, abs=1e-12)
