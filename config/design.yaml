@@ -25,7 +25,10 @@ cases:
     table2: {beta: 100.0, a: 2.8e-2, wc: 12.5, zeta1: 1.8, zeta2: 4.96, wbc: 50.0, Mu: 15.0}
     table3: {rise_time_s: 0.292, settling_time_s: 0.533, overshoot_pct: 0.0, gm_db: 6.35, pm_deg: 53.2, order: 3}
     controller_order: 3      # balanced reduction of K to this order (Table 3: 3)
-    prefilter: {zeros: 1, poles: 2, tau_range: [2.0e-3, 2.0]}   # F = (tz s + 1)/((t1 s + 1)(t2 s + 1)), s
+    # F = prod(tz_i s + 1)/prod(tp_j s + 1), s. Two zeros and three poles: besides the shaping pole,
+    # two slow pole-zero doublets that let the fastest plants creep into the band under T_U's dip to
+    # 0.998 while the slowest still rise in time (one zero and two poles, the paper's order, cannot)
+    prefilter: {zeros: 2, poles: 3, tau_range: [2.0e-3, 3.0]}
     # PSO search box (log-uniform) for the seven weight parameters
     search: {beta: [1.0, 300.0], a: [1.0e-3, 0.5], wc: [1.0, 60.0], zeta1: [0.2, 10.0],
              zeta2: [0.2, 30.0], wbc: [2.0, 300.0], Mu: [1.0, 60.0]}
@@ -63,6 +66,6 @@ pso:
   # recursion divergent, so velocities are clamped to vmax x (box width) and positions to the box.
   paper: {inertia: 2.0, c1: 2.0, c2: 2.0, swarm: 10, iterations: 100, vmax: 0.2}
   constricted: {chi: 0.7298, c1: 2.05, c2: 2.05}
-  # synthesize --refine: fixed-order refinement of the chosen design (pneuservo_design/refine.py), a PSO of
-  # swarm x iterations in a box of +/- window (log units) around it, then polish Nelder-Mead iterations
-  refine: {swarm: 12, iterations: 30, window: 0.7, polish: 400}
+  # synthesize --refine: three fixed-order refinements of the chosen design (pneuservo_design/refine.py), each a
+  # PSO of swarm x iterations in a box of +/- window (log units) around its start, then polish Nelder-Mead iterations
+  refine: {swarm: 16, iterations: 40, window: 0.7, polish: 800}

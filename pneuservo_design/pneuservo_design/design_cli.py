@@ -29,7 +29,7 @@ from pneuservo_sim.params import load_plant_config
 from .controller_io import load_controller
 from .design_config import DesignCase, load_design_config
 from .errors import ControllerConfigError, DesignConfigError, FitError, SynthesisError
-from .pipeline import (beats_table3, controller_document, design_case, keeps_everything, refined_candidates,
+from .pipeline import (beats_table3, controller_document, design_case, design_score, refined_candidates,
                        tradeoff, write_controller)
 from .qft import bound_dc_report
 from .qualify import DEFAULT_SAMPLES, Qualification, qualify
@@ -214,9 +214,11 @@ def cmd_synthesize(args: argparse.Namespace) -> int:
     if args.refine:
         refined = refined_candidates(design, args.case, res, workers=args.workers, progress=not args.no_progress)
         cands[1:1] = refined
-        chosen = {**cands[0], 'robust_stability': res.verification['robust_stability']}
-        if keeps_everything(chosen, refined[0]):
-            adopted = refined[0]
+        chosen = {**cands[0], 'robust_stability': res.verification['robust_stability'],
+                  'verification': res.verification}
+        best = max(refined, key=design_score)
+        if design_score(best) > design_score(chosen):
+            adopted = best
     doc = controller_document(res, plant_cfg.nominal.sensor_gain, adopted)
     if adopted is not None:
         cands[0]['label'] = 'H-infinity design (refined below)'
@@ -289,8 +291,9 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument('--workers', type=int, default=None, help='parallel processes (default: all cores)')
     s.add_argument('--tradeoff', type=int, default=3, help='extra candidate designs in the trade-off table')
     s.add_argument('--refine', action='store_true',
-                   help='add two fixed-order refinements to the trade-off and adopt the first if it keeps every row, '
-                        'bound and certificate the H-infinity design has (pso.refine settings)')
+                   help='add three fixed-order refinements to the trade-off and adopt the best (robust stability, '
+                        'then Table 3 rows met, then the load step, then the bounds: pipeline.design_score) if it '
+                        'ranks above the H-infinity design (pso.refine settings)')
     s.add_argument('--no-progress', action='store_true', help='no progress bar')
     r = sub.add_parser('report', help='plots and a markdown report for a controller file')
     r.add_argument('--controller', required=True)

@@ -7,7 +7,7 @@ import platform
 from dataclasses import dataclass
 from importlib import metadata
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any, Mapping, Sequence
 
 import control
 import numpy as np
@@ -26,7 +26,8 @@ from .verify import frequency_checks, verify
 from .weights import WEIGHT_NAMES, WeightParams
 
 __all__ = ['Candidate', 'evaluate_weights', 'candidate_cost', 'DesignResult', 'design_case', 'finish_candidate',
-           'tradeoff', 'refined_candidates', 'refine_settings', 'keeps_everything', 'REFINE_DEFAULTS', 'beats_table3',
+           'tradeoff', 'refined_candidates', 'refine_settings', 'REFINE_DEFAULTS', 'beats_table3',
+           'design_score', 'refine_targets',
            'controller_document', 'write_controller']
 
 PENALTY = 1e3
@@ -242,14 +243,43 @@ def refine_settings(pso: Mapping[str, Any]) -> dict[str, float]:
     return cfg
 
 
+def _refine_row(ctx: DesignCase, label: str, goals: Goals, k: control.TransferFunction, taus: Sequence[float],
+                cfg: Mapping[str, float], seed: int, weights: WeightParams, workers: int, progress: bool
+                ) -> dict[str, Any]:
+    r = refine(ctx, k, taus, goals, swarm=int(cfg['swarm']), iterations=int(cfg['iterations']),
+               window=float(cfg['window']), polish=int(cfg['polish']), seed=seed, workers=workers, progress=progress)
+    ver = verify(ctx, r.k, r.f, weights)
+    return {'label': label, 'worst': ver['worst'], 'beats': beats_table3(dict(ctx.case.table3), ver['worst']),
+            'bounds': ver['bounds'], 'weights': weights.as_dict(), 'K': _coeffs(r.k), 'F': _coeffs(r.f),
+            'hard_goals': sorted(goals.hard - goals.ignore), 'ignored_goals': sorted(goals.ignore),
+            'robust_stability': ver['robust_stability'], 'evaluations': r.evaluations, 'verification': ver,
+            '_k': r.k, '_taus': r.taus}
+
+
+BOUND_GOALS = frozenset({'freq_bounds', 'time_bounds'})
+
+
+LOAD_MARGIN = 0.95
+
+
+def refine_targets(ctx: DesignCase) -> dict[str, float]:
+    """The refinement's targets: the case's ``constraints`` (Table 3 with a margin) and the load
+    step's recovery time x :data:`LOAD_MARGIN` (the refinement samples every ``pso_dt``; measured
+    every ``dt`` an oscillating recovery can end up to a few % later)."""
+    return {'load_recovery_s': LOAD_MARGIN * ctx.case.load.recovery_s, **ctx.case.constraints}
+
+
 def refined_candidates(design: DesignConfig, case: str, result: DesignResult, *, workers: int | None = None,
                        progress: bool = False) -> list[dict[str, Any]]:
-    """Two fixed-order refinements (:func:`pneuservo_design.refine.refine`) of the chosen design.
+    """Three fixed-order refinements (:func:`pneuservo_design.refine.refine`) of the chosen design.
 
     * ``refined: keep what is met``: every goal the chosen design meets (robust stability, bounds,
-      Table 3 rows: at the case's ``constraints``, or at Table 3 itself where only that is met)
-      is hard, the others are improved;
-    * ``refined: Table 3 rows first``: only robust stability is hard, the bounds become soft.
+      Table 3 rows and the load step, at the case's targets :func:`refine_targets`) is hard, the
+      others are improved;
+    * ``refined: Table 3 rows first``: only robust stability is hard; the rows and the load step
+      are improved and the tracking bounds left out;
+    * ``refined: rows first, then the bounds``: from the previous one, everything it meets is hard
+      and the tracking bounds are improved.
 
     Settings: design.yaml's ``pso.refine`` (``swarm``, ``iterations``, ``window``, ``polish``),
     defaults :data:`REFINE_DEFAULTS`. Rows in the format of :func:`tradeoff`, verified exactly.
@@ -258,42 +288,40 @@ def refined_candidates(design: DesignConfig, case: str, result: DesignResult, *,
     ctx = DesignCase(design, design.case(case))
     pf = result.prefilter
     taus = (*pf.tau_zeros, *pf.tau_poles)
-    table3 = dict(ctx.case.table3)
-    targets = {'load_recovery_s': ctx.case.load.recovery_s, **ctx.case.constraints}
-    start_v, _ = GoalEvaluator(ctx, Goals(targets))(result.candidate.k, pf.tf)
-    # a row that misses its target (Table 3 plus a margin) but beats Table 3 itself is kept at Table 3
-    relaxed = {key: table3[key] for key in targets if key in table3 and start_v.get(key, -1.0) > 0}
-    if relaxed:
-        v_t3, _ = GoalEvaluator(ctx, Goals({**targets, **relaxed}))(result.candidate.k, pf.tf)
-        targets.update({key: val for key, val in relaxed.items() if v_t3[key] <= 0})
-    base = Goals(targets)
-    start_v, _ = GoalEvaluator(ctx, base)(result.candidate.k, pf.tf)
-    out = []
-    for label, goals in (('refined: keep what is met', base.keep_met(start_v)),
-                         ('refined: Table 3 rows first', Goals(base.targets, frozenset({'robust'})))):
-        r = refine(ctx, result.candidate.k, taus, goals, swarm=int(cfg['swarm']), iterations=int(cfg['iterations']),
-                   window=float(cfg['window']), polish=int(cfg['polish']), seed=result.seed,
-                   workers=default_workers() if workers is None else workers, progress=progress)
-        ver = verify(ctx, r.k, r.f, result.candidate.weights)
-        out.append({'label': label, 'worst': ver['worst'], 'beats': beats_table3(table3, ver['worst']),
-                    'bounds': ver['bounds'], 'weights': result.candidate.weights.as_dict(), 'K': _coeffs(r.k),
-                    'F': _coeffs(r.f), 'hard_goals': sorted(goals.hard), 'robust_stability': ver['robust_stability'],
-                    'evaluations': r.evaluations, 'verification': ver})
+    w = default_workers() if workers is None else workers
+    base = Goals(refine_targets(ctx))
+    k0, f0 = result.candidate.k, pf.tf
+    start_v, _ = GoalEvaluator(ctx, base)(k0, f0)
+    args = (cfg, result.seed, result.candidate.weights, w, progress)
+    out = [_refine_row(ctx, 'refined: keep what is met', base.keep_met(start_v), k0, taus, *args)]
+    first = _refine_row(ctx, 'refined: Table 3 rows first', Goals(base.targets, frozenset({'robust'}),
+                                                                  ignore=BOUND_GOALS), k0, taus, *args)
+    out.append(first)
+    v1, _ = GoalEvaluator(ctx, base)(first['_k'], prefilter_tf(first['_taus'][:ctx.case.prefilter_zeros],
+                                                               first['_taus'][ctx.case.prefilter_zeros:]))
+    then = Goals(base.targets, frozenset({'robust'})).keep_met(v1)
+    then = Goals(then.targets, then.hard - (BOUND_GOALS - {k for k in BOUND_GOALS if v1.get(k, 1.0) <= 0}))
+    out.append(_refine_row(ctx, 'refined: rows first, then the bounds', then, first['_k'], first['_taus'], *args))
+    for row in out:
+        row.pop('_k')
+        row.pop('_taus')
     return out
+
+
+def design_score(row: Mapping[str, Any]) -> tuple[int, int, int, int]:
+    """Rank of a trade-off row (higher is better): robust stability certified, then the number of
+    Table 3 rows met or beaten, then the load step recovered in time, then the bounds met (0-2)."""
+    ver = row.get('verification') or {}
+    worst = row['worst']
+    goal = (ver.get('load_step') or {}).get('recovery_goal_s', math.inf)
+    load_ok = int(worst.get('load_recovery_s', math.inf) <= goal and worst.get('load_steady_error_m', 1.0) <= 1e-9)
+    return (int(bool(row.get('robust_stability', {}).get('certified', False))), sum(bool(v) for v in row['beats'].values()),
+            load_ok, int(row['bounds']['freq_ok']) + int(row['bounds']['time_ok']))
 
 
 def _coeffs(tf: control.TransferFunction) -> dict[str, list[float]]:
     return {'num': [float(f'{c:.10g}') for c in np.real(tf.num[0][0])],
             'den': [float(f'{c:.10g}') for c in np.real(tf.den[0][0])]}
-
-
-def keeps_everything(chosen: Mapping[str, Any], other: Mapping[str, Any]) -> bool:
-    """Does trade-off row ``other`` keep every Table 3 row, bound and the robust-stability
-    certificate that row ``chosen`` has (``beats``, ``bounds``, ``robust_stability``)? Used to adopt
-    a refinement of the chosen design: its objective is never higher, this guards the rest."""
-    rows = all(other['beats'].get(k, False) for k, ok in chosen['beats'].items() if ok)
-    bounds = all(other['bounds'][k] for k in ('freq_ok', 'time_ok') if chosen['bounds'][k])
-    return rows and bounds and bool(other.get('robust_stability', {}).get('certified', False))
 
 
 def controller_document(result: DesignResult, sensor_gain: float,

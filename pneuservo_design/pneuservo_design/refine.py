@@ -124,10 +124,11 @@ class Goals:
     targets: Mapping[str, float]
     hard: frozenset[str] = frozenset({'robust', 'freq_bounds', 'time_bounds'})
     wm_margin: float = 0.02          # robust stability asks ||W_m T_0|| <= 1 - wm_margin
+    ignore: frozenset[str] = frozenset()   # goals left out of the objective (e.g. the bounds)
 
     def keep_met(self, violations: Mapping[str, float]) -> Goals:
-        met = {k for k, v in violations.items() if k != 'unstable' and v <= 0}
-        return Goals(self.targets, frozenset(self.hard | met | {'robust'}), self.wm_margin)
+        met = {k for k, v in violations.items() if k != 'unstable' and v <= 0 and k not in self.ignore}
+        return Goals(self.targets, frozenset(self.hard | met | {'robust'}), self.wm_margin, self.ignore)
 
 
 class GoalEvaluator:
@@ -205,12 +206,13 @@ def load_recovery(ctx: DesignCase, k: control.TransferFunction, force: float, ba
     return np.where(bad, np.inf, rec), np.abs(y).max(axis=1)
 
 
-def objective(v: Mapping[str, float], hard: frozenset[str]) -> float:
-    """:math:`J` of the module docstring from :meth:`GoalEvaluator.__call__`'s violations."""
+def objective(v: Mapping[str, float], hard: frozenset[str], ignore: frozenset[str] = frozenset()) -> float:
+    """:math:`J` of the module docstring from :meth:`GoalEvaluator.__call__`'s violations; goals
+    in ``ignore`` do not count."""
     if v['unstable'] > 0:
         return 1e3 + 100.0 * v['unstable']
-    hard = hard | {'robust'}
-    soft = [val for key, val in v.items() if key not in hard and key != 'unstable']
+    hard = (hard | {'robust'}) - ignore
+    soft = [val for key, val in v.items() if key not in hard and key not in ignore and key != 'unstable']
     return (max(soft, default=0.0) + HARD_WEIGHT * sum(max(v[k], 0.0) for k in hard if k in v)
             + 1e-2 * sum(max(val, 0.0) for val in soft))
 
@@ -248,7 +250,8 @@ class _Problem:
     def cost(self, x: np.ndarray) -> float:
         try:
             k, f, _ = self.unpack(x)
-            c = objective(self.evaluator(k, f)[0], self.evaluator.goals.hard)
+            goals = self.evaluator.goals
+            c = objective(self.evaluator(k, f)[0], goals.hard, goals.ignore)
         except (ValueError, ArithmeticError, np.linalg.LinAlgError):
             return 1e6
         return c if math.isfinite(c) else 1e6

@@ -206,7 +206,7 @@ def load_scenario(path: str | os.PathLike[str]) -> Scenario:
         relay=_relay(f'{p}: relay', doc.get('relay')))
     try:
         sp = sc.setpoint_profile()
-        sc.disturbance_profile()
+        dp = sc.disturbance_profile()
         sc.controller_spec()
     except ValueError as exc:
         raise ScenarioError(f'{p}: {exc}') from None
@@ -215,6 +215,11 @@ def load_scenario(path: str | os.PathLike[str]) -> Scenario:
         lo, hi = profile_range(sp, sc.duration, sc.dt)
         if lo < -half or hi > half:
             raise ScenarioError(f'{p}: setpoint spans [{lo:g}, {hi:g}] m, outside the stroke +/-{half:g} m')
+        hold = sc.plant_params(run).holding_force
+        flo, fhi = profile_range(dp, sc.duration, sc.dt)
+        if max(-flo, fhi) >= hold:
+            raise ScenarioError(f'{p}: disturbance spans [{flo:g}, {fhi:g}] N; the cylinder can hold at most '
+                                f'A_P (P_s - P_atm) = {hold:.6g} N (run {run.name!r})')
     return sc
 
 

@@ -8,7 +8,41 @@ import scipy.signal
 
 from .freq import PlantSet
 
-__all__ = ['step_family', 'closed_loop_matrices', 'filter_family', 'load_closed_loop_matrices', 'load_step_family']
+__all__ = ['step_family', 'closed_loop_matrices', 'filter_family', 'load_closed_loop_matrices', 'load_step_family', 'expm_batch']
+
+
+# Pade(13) coefficients and the norm bound theta_13 of Higham (2005), "The scaling and squaring
+# method for the matrix exponential revisited", SIAM J. Matrix Anal. Appl. 26(4), Table 2.1
+_B13 = (64764752532480000.0, 32382376266240000.0, 7771770303897600.0, 1187353796428800.0, 129060195264000.0,
+        10559470521600.0, 670442572800.0, 33522128640.0, 1323241920.0, 40840800.0, 960960.0, 16380.0, 182.0, 1.0)
+_THETA13 = 5.371920351148152
+
+
+def expm_batch(a: np.ndarray) -> np.ndarray:
+    r""":math:`e^{A_i}` of a stack of square matrices ``a`` (shape ``(N, n, n)``) at once.
+
+    Scaling and squaring with the [13/13] Pade approximant (Higham 2005): each matrix is scaled by
+    :math:`2^{-s_i}` so that :math:`\|A_i\|_1 2^{-s_i} \le \theta_{13}`, then squared back
+    :math:`s_i` times. The same algorithm as :func:`scipy.linalg.expm` at its highest degree, in
+    batched linear algebra instead of a Python loop over the stack.
+    """
+    a = np.asarray(a, dtype=float)
+    n = a.shape[-1]
+    norm = np.abs(a).sum(axis=-2).max(axis=-1)
+    s = np.maximum(0, np.ceil(np.log2(np.maximum(norm, 1e-300) / _THETA13))).astype(int)
+    x = a / (2.0 ** s)[:, None, None]
+    eye = np.broadcast_to(np.eye(n), x.shape)
+    x2 = x @ x
+    x4 = x2 @ x2
+    x6 = x4 @ x2
+    b = _B13
+    u = x @ (x6 @ (b[13] * x6 + b[11] * x4 + b[9] * x2) + b[7] * x6 + b[5] * x4 + b[3] * x2 + b[1] * eye)
+    v = x6 @ (b[12] * x6 + b[10] * x4 + b[8] * x2) + b[6] * x6 + b[4] * x4 + b[2] * x2 + b[0] * eye
+    r = np.linalg.solve(v - u, v + u)
+    for k in range(int(s.max(initial=0))):
+        sel = s > k
+        r[sel] = r[sel] @ r[sel]
+    return r
 
 
 def closed_loop_matrices(plants: PlantSet, k: control.StateSpace,
@@ -63,7 +97,7 @@ def step_family(plants: PlantSet, k: control.StateSpace, f: control.StateSpace |
     m = np.zeros((n, nx + 1, nx + 1))
     m[:, :nx, :nx] = a * dt
     m[:, :nx, nx:] = b * dt
-    e = scipy.linalg.expm(m)
+    e = expm_batch(m)
     ad, bd = e[:, :nx, :nx], e[:, :nx, nx]
     steps = int(round(t_end / dt))
     x = np.zeros((n, nx))
@@ -128,7 +162,7 @@ def load_step_family(plants: PlantSet, k: control.StateSpace, force: float, t_en
     m = np.zeros((n, nx + 1, nx + 1))
     m[:, :nx, :nx] = a * dt
     m[:, :nx, nx:] = b * dt * force
-    e = scipy.linalg.expm(m)
+    e = expm_batch(m)
     ad, bd = e[:, :nx, :nx], e[:, :nx, nx]
     steps = int(round(t_end / dt))
     x = np.zeros((n, nx))

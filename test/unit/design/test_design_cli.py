@@ -16,18 +16,34 @@ def _schema(doc: dict) -> None:
     assert isinstance(doc['bounds']['freq_ok'], bool) and isinstance(doc['bounds']['time_ok'], bool)
 
 
-def test_verify_paper_prints_table3_and_writes_the_schema(tmp_path, capsys):
+def test_verify_paper_reports_both_parameter_sets(tmp_path, capsys):
     out = tmp_path / 'v.json'
-    assert main(['verify-paper', '--json', str(out)]) == 0
+    assert main(['verify-paper', '--samples', '40', '--json', str(out)]) == 0
     text = capsys.readouterr().out
-    assert 'Table 3' in text and 'time domain:      NOT met' in text and 'why they differ' in text
+    assert 'Table 3' in text and "parameter set 'printed'" in text and "parameter set 'extended'" in text
+    assert 'random sample of 40' in text and 'load step 100 N' in text
     doc = json.loads(out.read_text())
-    for case, n in (('small', 96), ('wide', 112)):
-        _schema(doc[case])
-        assert doc[case]['plants'] == n
-        assert doc[case]['bounds']['time_ok'] is False
-        assert doc[case]['nominal']['order'] == {'small': 3, 'wide': 5}[case]
-    assert doc['wide']['bound_dc_gains']['T_L']['printed'] == pytest.approx(0.1, rel=1e-3)
+    sizes = {('printed', 'small'): 324, ('printed', 'wide'): 360, ('extended', 'small'): 729,
+             ('extended', 'wide'): 810}
+    for (set_name, case), n in sizes.items():
+        d = doc[set_name][case]
+        _schema(d)
+        assert d['plants'] == n and d['parameter_set'] == set_name and d['sample']['plants'] == 40
+        assert d['bounds']['time_ok'] is False
+        assert d['nominal']['order'] == {'small': 3, 'wide': 5}[case]
+    # the reading matters: the paper's small controller keeps a usable gain margin only on the printed set
+    assert doc['printed']['small']['worst']['gm_db'] > 5.0 > 1.0 > doc['extended']['small']['worst']['gm_db']
+    assert doc['printed']['wide']['bound_dc_gains']['T_L']['printed'] == pytest.approx(0.1, rel=1e-3)
+
+
+def test_verify_one_set_with_a_sample_of_the_given_size(tmp_path, capsys):
+    out = tmp_path / 'v.json'
+    assert main(['verify', '--controller', 'paper_small', '--set', 'extended', '--samples', '30',
+                 '--json', str(out)]) == 0
+    doc = json.loads(out.read_text())['paper_small']
+    assert doc['parameter_set'] == 'extended' and doc['sample']['plants'] == 30 and doc['grid']['plants'] == 729
+    assert set(doc['beats']) == {'rise_time_s', 'settling_time_s', 'overshoot_pct', 'gm_db', 'pm_deg', 'order'}
+    assert "parameter set 'extended'" in capsys.readouterr().out
 
 
 def test_reduced_synthesis_writes_a_loadable_controller(tmp_path, capsys):
@@ -50,12 +66,27 @@ def test_reduced_synthesis_writes_a_loadable_controller(tmp_path, capsys):
     assert load_controller(str(y2)).K == spec.K
 
 
+def _heavy_load_design(tmp_path) -> str:
+    from pneuservo_design.design_config import default_design_path
+    text = default_design_path().read_text().replace('load: {force_n: 100.0', 'load: {force_n: 3000.0', 1)
+    p = tmp_path / 'design.yaml'
+    p.write_text(text)
+    return str(p)
+
+
 @pytest.mark.parametrize('argv, code, word', [
     (['synthesize', '--case', 'small', '--iterations', '0'], 2, '--iterations'),
+    (['verify-paper', '--set', 'wider'], 2, "'wider'"),
+    (['verify', '--controller', 'small', '--set', 'wider'], 2, "'wider'"),
+    (['synthesize', '--case', 'small', '--set', 'wider'], 2, "'wider'"),
+    (['verify', '--controller', 'small', '--samples', '0'], 2, '--samples 0'),
+    (['verify-paper', '--samples', '-3'], 2, '--samples -3'),
+    (['--design', 'HEAVY', 'verify', '--controller', 'small'], 2, 'force_n = 3000.0'),
     (['--design', '/nonexistent/design.yaml', 'verify-paper'], 2, 'design.yaml'),
     (['report', '--controller', 'nope', '--out', 'x'], 2, 'nope'),
 ])
-def test_bad_input_exits_2_with_a_message(argv, code, word, capsys):
+def test_bad_input_exits_2_with_a_message(argv, code, word, capsys, tmp_path):
+    argv = [_heavy_load_design(tmp_path) if a == 'HEAVY' else a for a in argv]
     assert main(argv) == code
     assert word in capsys.readouterr().err
 
@@ -68,7 +99,7 @@ def test_unknown_case_is_an_argparse_error(capsys):
 
 def test_report_writes_plots_and_markdown(tmp_path):
     assert main(['report', '--controller', 'paper_small', '--out', str(tmp_path)]) == 0
-    for name in ('bode', 'sensitivity', 'weighted', 'steps', 'nichols'):
+    for name in ('bode', 'sensitivity', 'weighted', 'steps', 'load', 'nichols'):
         png = tmp_path / f'{name}.png'
         assert png.stat().st_size > 10_000 and png.read_bytes()[:4] == b'\x89PNG'
         assert f'({name}.png)' in (tmp_path / 'report.md').read_text()

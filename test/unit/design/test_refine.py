@@ -8,7 +8,7 @@ import pytest
 from pneuservo_design.controller_io import load_controller
 from pneuservo_design.design_config import DesignCase, load_design_config
 from pneuservo_design.errors import DesignConfigError, FitError
-from pneuservo_design.pipeline import keeps_everything, refine_settings
+from pneuservo_design.pipeline import design_score, refine_settings
 from pneuservo_design.refine import GoalEvaluator, Goals, RootForm, objective, refine
 from pneuservo_design.verify import verify
 
@@ -93,17 +93,20 @@ def test_refine_settings_name_the_bad_value(given, word):
     assert refine_settings({})['swarm'] >= 1
 
 
-def _row(beats: dict, freq: bool, time: bool, certified: bool = True) -> dict:
-    return {'beats': beats, 'bounds': {'freq_ok': freq, 'time_ok': time}, 'robust_stability': {'certified': certified}}
+def _row(beats: dict, freq: bool, time: bool, certified: bool = True, recovery: float = 0.4) -> dict:
+    return {'beats': beats, 'bounds': {'freq_ok': freq, 'time_ok': time}, 'robust_stability': {'certified': certified},
+            'worst': {'load_recovery_s': recovery, 'load_steady_error_m': 0.0},
+            'verification': {'load_step': {'recovery_goal_s': 0.533}}}
 
 
-def test_a_refinement_is_adopted_only_if_it_keeps_everything_the_design_had():
-    chosen = _row({'gm_db': True, 'pm_deg': True, 'rise_time_s': False}, True, False)
-    assert keeps_everything(chosen, _row({'gm_db': True, 'pm_deg': True, 'rise_time_s': True}, True, False))
-    assert keeps_everything(chosen, _row({'gm_db': True, 'pm_deg': True, 'rise_time_s': False}, True, True))
-    assert not keeps_everything(chosen, _row({'gm_db': True, 'pm_deg': False, 'rise_time_s': True}, True, True))
-    assert not keeps_everything(chosen, _row({'gm_db': True, 'pm_deg': True, 'rise_time_s': True}, False, True))
-    assert not keeps_everything(chosen, _row({'gm_db': True, 'pm_deg': True}, True, False, certified=False))
+def test_designs_rank_by_robustness_then_rows_then_load_then_bounds():
+    rows3 = {'gm_db': True, 'pm_deg': True, 'rise_time_s': True}
+    rows2 = {'gm_db': True, 'pm_deg': True, 'rise_time_s': False}
+    assert design_score(_row(rows3, False, False)) > design_score(_row(rows2, True, True))
+    assert design_score(_row(rows2, True, True)) > design_score(_row(rows3, True, True, certified=False))
+    assert design_score(_row(rows3, False, False)) > design_score(_row(rows3, True, True, recovery=0.6))
+    assert design_score(_row(rows3, True, False)) > design_score(_row(rows3, False, False))
+    assert design_score(_row(rows3, True, True)) == (1, 3, 1, 2)
 
 
 def test_synthesize_refine_adds_two_verified_refinements(tmp_path, capsys):
@@ -120,6 +123,7 @@ def test_synthesize_refine_adds_two_verified_refinements(tmp_path, capsys):
                  '--no-progress']) == 0
     text = capsys.readouterr().out
     assert 'refined: keep what is met' in text and 'refined: Table 3 rows first' in text
+    assert 'refined: rows first, then the bounds' in text
     spec = load_controller(str(out))
     rows = spec.extra['design']['tradeoff']
     labels = [r['label'] for r in rows]

@@ -37,6 +37,7 @@ def _write(tmp_path, **doc):
     ({'runs': [{'name': 'a'}, {'name': 'a'}]}, ['unique']),
     ({'runs': [{'name': 'x', 'plant': {'load_mass': -1.0}}]}, ['load_mass', '-1']),
     ({'runs': [{'name': 'bad name'}]}, ['bad name']),
+    ({'disturbance': {'type': 'step', 'time': 0.1, 'value': -3000.0}}, ['-3000', 'can hold at most', '2493.']),
 ])
 def test_bad_scenarios_name_the_problem(tmp_path, doc, words):
     with pytest.raises(ScenarioError) as exc:

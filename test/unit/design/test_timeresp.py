@@ -26,3 +26,32 @@ def test_tustin_filter_preserves_dc_and_tracks_a_smooth_signal():
     out = filter_family(np.array([1.0]), np.array([0.05, 1.0]), y[None, :], 1e-3)[0]
     ref = np.asarray(control.forced_response(control.tf([1.0], [0.05, 1.0]), t, y).outputs).ravel()
     assert out == pytest.approx(ref, abs=1e-5)
+
+
+@pytest.mark.parametrize('scale', [1e-3, 1.0, 40.0])
+def test_batched_expm_equals_scipy_matrix_by_matrix(scale):
+    import scipy.linalg
+    from pneuservo_design.timeresp import expm_batch
+    rng = np.random.default_rng(7)
+    a = rng.normal(size=(30, 9, 9)) * scale * rng.uniform(0.1, 1.0, size=(30, 1, 1))
+    a[15:] -= np.abs(a[15:]).sum(axis=2).max(axis=1)[:, None, None] * np.eye(9)   # stable (Gershgorin), as a loop
+    a[0] = 0.0                                                     # exp(0) = I
+    e = expm_batch(a)
+    for ai, ei in zip(a, e):
+        ref = scipy.linalg.expm(ai)
+        assert np.max(np.abs(ei - ref)) <= 1e-11 * max(1.0, np.max(np.abs(ref)))
+    assert np.allclose(e[0], np.eye(9), rtol=0, atol=1e-15)
+
+
+def test_batched_expm_on_the_closed_loops_of_a_case(plant_config):
+    import scipy.linalg
+    from pneuservo_design.timeresp import closed_loop_matrices, expm_batch
+    us = uncertainty_set(plant_config, 'wide')
+    spec = load_controller('paper_wide')
+    a, _, _ = closed_loop_matrices(PlantSet.from_params(us.nominal, us.grid),
+                                   control.ss(control.tf(spec.K.num, spec.K.den)),
+                                   control.ss(control.tf(spec.F.num, spec.F.den)))
+    for dt in (1e-3, 5e-3):
+        e = expm_batch(a * dt)
+        ref = np.stack([scipy.linalg.expm(m * dt) for m in a])
+        assert np.max(np.abs(e - ref)) <= 1e-10 * np.max(np.abs(ref))
