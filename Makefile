@@ -6,7 +6,7 @@ ENV := ./env.sh
 PKGS := pneuservo_sim pneuservo_design pneuservo_ros
 SRC := $(shell find $(PKGS) config -type f -not -path '*/__pycache__/*' 2>/dev/null)
 
-.PHONY: all demo test bench faults design frontier build clean
+.PHONY: all demo test bench faults design tables frontier build clean
 
 all: build
 
@@ -44,15 +44,22 @@ faults: build
 	$(ENV) python bench/faults.py
 
 # The full design run (a larger swarm than design.yaml's default, which `synthesize` and the bench
-# use): rewrites config/controllers/{small,wide}.yaml.
+# use, then the three refinements): rewrites config/controllers/{small,wide}.yaml, prints its time.
 DESIGN_PSO := --swarm 16 --iterations 80 --refine --no-progress
 design: build
 	mkdir -p out/design
-	$(ENV) pneuservo-design verify-paper --json out/design/verify_paper.json
-	$(ENV) pneuservo-design synthesize --case small $(DESIGN_PSO) --json out/design/small.json
-	$(ENV) pneuservo-design synthesize --case wide $(DESIGN_PSO) --json out/design/wide.json
-	$(ENV) pneuservo-design report --controller config/controllers/small.yaml --out out/design/report_small
-	$(ENV) pneuservo-design report --controller config/controllers/wide.yaml --out out/design/report_wide
+	@start=$$(date +%s); \
+	$(ENV) pneuservo-design verify-paper --json out/design/verify_paper.json && \
+	$(ENV) pneuservo-design synthesize --case small $(DESIGN_PSO) --json out/design/small.json && \
+	echo "make design: small case done after $$(( $$(date +%s) - start )) s" && \
+	$(ENV) pneuservo-design synthesize --case wide $(DESIGN_PSO) --json out/design/wide.json && \
+	$(ENV) pneuservo-design report --controller config/controllers/small.yaml --out out/design/report_small && \
+	$(ENV) pneuservo-design report --controller config/controllers/wide.yaml --out out/design/report_wide && \
+	echo "make design: done in $$(( $$(date +%s) - start )) s"
+
+# The README's verification tables (pneuservo-design table), written where the README quotes them.
+tables: build
+	$(ENV) pneuservo-design table
 
 # Which of issue 3's goal sets a global fixed-order search can meet together (10 + 17 min).
 frontier: build

@@ -1,6 +1,7 @@
-"""Design speed, measured in one run: one synthesis (Table 2 weights), and the full
-``synthesize --case wide`` pipeline (PSO with design.yaml's settings + prefilter + verification +
-trade-off table) serially and on all cores. Goal: full run <= 60 s on 2 cores.
+"""Design speed, measured in one run: one synthesis (Table 2 weights) per case, and the default
+``synthesize --case small|wide`` pipeline (PSO with design.yaml's settings + prefilter fit +
+verification + trade-off table) on all cores, then the wide case serially for the speed-up.
+Goal: <= 60 s per case on 2 cores. Every timing is printed with the evaluations it made.
 """
 from __future__ import annotations
 
@@ -11,11 +12,11 @@ from pneuservo_design.pipeline import design_case, evaluate_weights, tradeoff
 from pneuservo_design.pso import default_workers
 
 
-def _full(design, workers: int) -> tuple[float, float]:
+def _full(design, case: str, workers: int) -> tuple[float, float, int]:
     t0 = time.perf_counter()
-    res = design_case(design, 'wide', workers=workers)
-    tradeoff(design, 'wide', res)
-    return time.perf_counter() - t0, res.candidate.cost
+    res = design_case(design, case, workers=workers)
+    tradeoff(design, case, res)
+    return time.perf_counter() - t0, res.candidate.cost, res.pso.evaluations
 
 
 def main() -> None:
@@ -23,18 +24,24 @@ def main() -> None:
     for case in ('small', 'wide'):
         ctx = DesignCase(design, design.case(case))
         evaluate_weights(ctx, ctx.case.table2)               # warm caches (W_m fit, responses)
-        n = 30
+        n = 20
         t0 = time.perf_counter()
         for _ in range(n):
             evaluate_weights(ctx, ctx.case.table2)
         per = (time.perf_counter() - t0) / n
-        print(f'{case}: one synthesis + reduction + frequency checks: {1e3 * per:.1f} ms')
+        print(f'{case}: one synthesis + reduction + frequency checks over {len(ctx.plants)} plants: '
+              f'{1e3 * per:.1f} ms ({n} timed)')
     cores = default_workers()
-    ts, c1 = _full(design, 1)
-    tp, c2 = _full(design, cores)
+    results = {}
+    for case in ('small', 'wide'):
+        tp, cost, evals = _full(design, case, cores)
+        results[case] = (tp, cost)
+        print(f'synthesize --case {case}: {cores} workers {tp:.1f} s for {evals} syntheses '
+              f'(goal <= 60 s: {"met" if tp <= 60 else "NOT met"}); cost {cost:.4g}')
+    ts, c1, evals = _full(design, 'wide', 1)
+    tp, c2 = results['wide']
     same = 'same' if c1 == c2 else f'DIFFERENT ({c1} vs {c2})'
-    print(f'synthesize --case wide: serial {ts:.1f} s, {cores} workers {tp:.1f} s, speed-up {ts / tp:.2f}x '
-          f'(goal: <= 60 s on 2 cores: {"met" if tp <= 60 else "NOT met"}); cost {c2:.4g}, {same} result')
+    print(f'synthesize --case wide serial: {ts:.1f} s for {evals} syntheses, speed-up {ts / tp:.2f}x, {same} result')
 
 
 if __name__ == '__main__':

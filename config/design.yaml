@@ -49,7 +49,7 @@ cases:
     table2: {beta: 3.5725, a: 1.3e-2, wc: 4.94, zeta1: 1.38, zeta2: 16.1242, wbc: 10.01, Mu: 11.001}
     table3: {rise_time_s: 1.03, settling_time_s: 1.3, overshoot_pct: 3.0, gm_db: 9.4, pm_deg: 55.7, order: 5}
     controller_order: 5
-    prefilter: {zeros: 1, poles: 2, tau_range: [2.0e-3, 2.0]}   # F = (tz s + 1)/((t1 s + 1)(t2 s + 1)), s
+    prefilter: {zeros: 2, poles: 3, tau_range: [2.0e-3, 3.0]}   # as for small
     search: {beta: [0.5, 100.0], a: [1.0e-3, 0.5], wc: [0.5, 30.0], zeta1: [0.2, 10.0],
              zeta2: [0.2, 40.0], wbc: [1.0, 100.0], Mu: [1.0, 60.0]}
     constraints: {gm_db: 9.5, pm_deg: 56.0, rise_time_s: 1.0, settling_time_s: 1.27, overshoot_pct: 2.9}

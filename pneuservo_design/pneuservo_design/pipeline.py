@@ -257,6 +257,7 @@ def _refine_row(ctx: DesignCase, label: str, goals: Goals, k: control.TransferFu
 
 
 BOUND_GOALS = frozenset({'freq_bounds', 'time_bounds'})
+LOAD_GOALS = frozenset({'load_recovery_s'})
 
 
 LOAD_MARGIN = 0.95
@@ -276,10 +277,11 @@ def refined_candidates(design: DesignConfig, case: str, result: DesignResult, *,
     * ``refined: keep what is met``: every goal the chosen design meets (robust stability, bounds,
       Table 3 rows and the load step, at the case's targets :func:`refine_targets`) is hard, the
       others are improved;
-    * ``refined: Table 3 rows first``: only robust stability is hard; the rows and the load step
-      are improved and the tracking bounds left out;
-    * ``refined: rows first, then the bounds``: from the previous one, everything it meets is hard
-      and the tracking bounds are improved.
+    * ``refined: Table 3 rows first``: only robust stability is hard; the rows are improved, the
+      tracking bounds and the load step left out (where the load step is far from its goal its
+      relative violation would otherwise set the pace);
+    * ``refined: rows first, then the bounds and the load``: from the previous one, everything it meets is hard
+      and the tracking bounds and the load step are improved.
 
     Settings: design.yaml's ``pso.refine`` (``swarm``, ``iterations``, ``window``, ``polish``),
     defaults :data:`REFINE_DEFAULTS`. Rows in the format of :func:`tradeoff`, verified exactly.
@@ -295,28 +297,30 @@ def refined_candidates(design: DesignConfig, case: str, result: DesignResult, *,
     args = (cfg, result.seed, result.candidate.weights, w, progress)
     out = [_refine_row(ctx, 'refined: keep what is met', base.keep_met(start_v), k0, taus, *args)]
     first = _refine_row(ctx, 'refined: Table 3 rows first', Goals(base.targets, frozenset({'robust'}),
-                                                                  ignore=BOUND_GOALS), k0, taus, *args)
+                                                                  ignore=BOUND_GOALS | LOAD_GOALS), k0, taus, *args)
     out.append(first)
     v1, _ = GoalEvaluator(ctx, base)(first['_k'], prefilter_tf(first['_taus'][:ctx.case.prefilter_zeros],
                                                                first['_taus'][ctx.case.prefilter_zeros:]))
-    then = Goals(base.targets, frozenset({'robust'})).keep_met(v1)
-    then = Goals(then.targets, then.hard - (BOUND_GOALS - {k for k in BOUND_GOALS if v1.get(k, 1.0) <= 0}))
-    out.append(_refine_row(ctx, 'refined: rows first, then the bounds', then, first['_k'], first['_taus'], *args))
+    then = Goals(base.targets, frozenset({'robust'})).keep_met(v1)     # what it meets hard, the rest soft
+    out.append(_refine_row(ctx, 'refined: rows first, then the bounds and the load', then, first['_k'], first['_taus'], *args))
     for row in out:
         row.pop('_k')
         row.pop('_taus')
     return out
 
 
-def design_score(row: Mapping[str, Any]) -> tuple[int, int, int, int]:
+def design_score(row: Mapping[str, Any]) -> tuple[int, int, int, int, float]:
     """Rank of a trade-off row (higher is better): robust stability certified, then the number of
-    Table 3 rows met or beaten, then the load step recovered in time, then the bounds met (0-2)."""
+    Table 3 rows met or beaten, then the load step recovered in time, then the bounds met (0-2),
+    then how far outside them it is (dB outside / 20 + 10 x fraction of the step outside)."""
     ver = row.get('verification') or {}
     worst = row['worst']
     goal = (ver.get('load_step') or {}).get('recovery_goal_s', math.inf)
     load_ok = int(worst.get('load_recovery_s', math.inf) <= goal and worst.get('load_steady_error_m', 1.0) <= 1e-9)
+    b = row['bounds']
+    outside = max(b.get('freq_worst_db', 0.0), 0.0) / 20.0 + 10.0 * max(b.get('time_worst', 0.0), 0.0)
     return (int(bool(row.get('robust_stability', {}).get('certified', False))), sum(bool(v) for v in row['beats'].values()),
-            load_ok, int(row['bounds']['freq_ok']) + int(row['bounds']['time_ok']))
+            load_ok, int(b['freq_ok']) + int(b['time_ok']), -outside)
 
 
 def _coeffs(tf: control.TransferFunction) -> dict[str, list[float]]:

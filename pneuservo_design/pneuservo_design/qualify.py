@@ -100,7 +100,7 @@ class Qualification:
                                       'load_step')}
         out = {'case': self.case, 'parameter_set': self.parameter_set, 'samples': self.samples,
                'sample_seed': self.seed, 'worst': self.worst, 'beats': self.beats, 'bounds_ok': self.bounds_ok,
-               'robust_stability': self.robust, 'load_ok': self.load_ok, 'grid': part(self.grid),
+               'robust_stability_certified': self.robust, 'load_ok': self.load_ok, 'grid': part(self.grid),
                'sample': part(self.sample)}
         if self.nonlinear:
             out['nonlinear'] = {m: {'plants': len(r.params), 'worst': r.worst} for m, r in self.nonlinear.items()}

@@ -73,11 +73,8 @@ class RootForm:
         g = float(num[0] / den[0])
         x = [math.log(abs(g))]
         signs = []
-        poles = np.roots(den)
-        scale = max(1.0, float(np.max(np.abs(poles)))) if poles.size else 1.0
-        at_origin = np.abs(poles) <= 1e-9 * scale
-        integrators = int(np.sum(at_origin))
-        for roots in (np.roots(num), poles[~at_origin]):
+        integrators = len(den) - len(np.trim_zeros(den, 'b'))   # exact zeros at the end of den: s^n
+        for roots in (np.roots(num), np.roots(den[:len(den) - integrators])):
             real, pairs = cls._split(roots)
             s = []
             for r in real:

@@ -3,7 +3,6 @@ from __future__ import annotations
 
 import control
 import numpy as np
-import scipy.linalg
 import scipy.signal
 
 from .freq import PlantSet

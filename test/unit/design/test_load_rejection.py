@@ -47,10 +47,10 @@ def test_recovery_time_is_the_last_exit_from_the_band():
 @pytest.mark.parametrize('name', ['small', 'wide'])
 def test_constant_load_leaves_no_steady_state_error_even_after_saturation(nominal, name):
     spec = load_controller(name)
-    # a 20 mm step against a 300 N load with the valve limited to 1 V: the command saturates
-    law = TwoDofLaw(spec, 1000.0, valve_limit=1.0)
+    # a 20 mm step against a 300 N load with the valve limited to 0.1 V: the command saturates
+    law = TwoDofLaw(spec, 1000.0, valve_limit=0.1)
     res = simulate(nominal, law, Steps((0.0,), (0.02,)), Steps((0.0,), (300.0,)), 12.0)
-    assert np.mean(np.abs(res.u) >= 1.0 - 1e-12) > 0.02          # it did saturate
+    assert np.mean(np.abs(res.u) >= 0.1 - 1e-12) > 0.05          # it did saturate, for > 0.5 s
     tail = res.position[-1000:]
     assert np.max(np.abs(tail - 0.02)) < 2e-5                    # and settles on the setpoint
 

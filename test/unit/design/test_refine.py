@@ -19,7 +19,7 @@ def small():
     ctx = DesignCase(design, design.case('small'))
     spec = load_controller('small')
     k, f = control.tf(spec.K.num, spec.K.den), control.tf(spec.F.num, spec.F.den)
-    taus = [spec.F.num[0]] + sorted(float(-1 / r.real) for r in np.roots(spec.F.den))
+    taus = [float(-1 / r.real) for r in np.roots(spec.F.num)] + [float(-1 / r.real) for r in np.roots(spec.F.den)]
     return ctx, k, f, taus
 
 
@@ -80,7 +80,7 @@ def test_refinement_keeps_order_met_goals_and_never_gets_worse(small):
 
 def test_refinement_rejects_bad_prefilter_constants(small):
     ctx, k, _, _ = small
-    with pytest.raises(FitError, match=r'\[0.1, -0.2\].*3 positive'):
+    with pytest.raises(FitError, match=r'\[0.1, -0.2\].*5 positive'):
         refine(ctx, k, [0.1, -0.2], Goals({}), swarm=0, polish=0)
 
 
@@ -106,7 +106,10 @@ def test_designs_rank_by_robustness_then_rows_then_load_then_bounds():
     assert design_score(_row(rows2, True, True)) > design_score(_row(rows3, True, True, certified=False))
     assert design_score(_row(rows3, False, False)) > design_score(_row(rows3, True, True, recovery=0.6))
     assert design_score(_row(rows3, True, False)) > design_score(_row(rows3, False, False))
-    assert design_score(_row(rows3, True, True)) == (1, 3, 1, 2)
+    assert design_score(_row(rows3, True, True)) == (1, 3, 1, 2, -0.0)
+    near, far = _row(rows3, False, True), _row(rows3, False, True)
+    near['bounds']['freq_worst_db'], far['bounds']['freq_worst_db'] = 1.0, 5.0
+    assert design_score(near) > design_score(far)
 
 
 def test_synthesize_refine_adds_two_verified_refinements(tmp_path, capsys):
@@ -131,3 +134,15 @@ def test_synthesize_refine_adds_two_verified_refinements(tmp_path, capsys):
     hard = next(r['hard_goals'] for r in rows if r['label'].startswith('refined: keep'))
     assert 'robust' in hard
     assert spec.K.order <= 3
+
+
+def test_root_form_keeps_integrators_fixed_and_slow_poles_free():
+    # a far parasitic pole (7.7e8 rad/s) must not turn the slow pole at -0.21 into an integrator
+    den = np.polymul(np.polymul([1.0, 7.7e8], [1.0, 0.21]), [1.0, 15.6, 67.4])
+    form, x = RootForm.from_tf(control.tf([2.0, 1.0], den))
+    assert form.integrators == 0
+    np.testing.assert_allclose(np.real(form.tf(x).den[0][0]), den, rtol=1e-9)
+    form, x = RootForm.from_tf(control.tf([3.0, 1.0, 2.0], np.polymul([1.0, 40.0, 0.0], [1.0, 5.0])))
+    assert form.integrators == 1
+    back = form.tf(x + 0.1)                                         # moved: the integrator stays put
+    assert np.real(back.den[0][0])[-1] == 0.0 and abs(np.real(back.den[0][0])[-2]) > 0
