@@ -25,6 +25,7 @@ from pneuservo_sim.uncertainty import UncertaintySet
 from .controller_io import ControllerSpec
 from .discrete import TwoDofLaw
 from .metrics import step_metrics
+from .timeresp import recovery_times
 
 __all__ = ['NonlinearResult', 'run_nonlinear', 'box_corners', 'WORST_ROWS']
 
@@ -80,17 +81,16 @@ def run_nonlinear(spec: ControllerSpec, params: Sequence[PlantParams], *, horizo
         pos = plant.step(u, force_n if k >= n1 else 0.0, law.dt)[:, 0]
     t = np.arange(steps) * law.dt
     per: dict[str, list[float]] = {key: [] for key in WORST_ROWS}
-    tail = max(1, steps // 20)
     for row in y:
         m = step_metrics(t[:n1], row[:n1], target=step_m, initial=0.0)
         per['rise_time_s'].append(m.rise_time_s)
         per['settling_time_s'].append(m.settling_time_s)
         per['overshoot_pct'].append(m.overshoot_pct)
-        e = row[n1:] - step_m
-        out = np.flatnonzero(np.abs(e) > band_m)
-        per['load_peak_m'].append(float(np.abs(e).max()))
-        recovered = out.size == 0 or out[-1] < e.size - 1
-        per['load_recovery_s'].append(0.0 if out.size == 0 else (float((out[-1] + 1) / rate) if recovered
-                                                                   else math.inf))
-        per['load_steady_error_m'].append(float(np.mean(row[-tail:]) - step_m))
+    e = y[:, n1:] - step_m
+    steady = np.mean(e[:, -max(1, steps // 20):], axis=1)
+    # the final value of a run is not known exactly: the band check alone decides (final 0)
+    rec = recovery_times(t[n1:] - t[n1], e, np.zeros(len(plist)), band_m)
+    per['load_peak_m'] = np.abs(e).max(axis=1).tolist()
+    per['load_recovery_s'] = rec.tolist()
+    per['load_steady_error_m'] = steady.tolist()
     return NonlinearResult(tuple(plist), per, plist[0].valve_model)

@@ -7,7 +7,7 @@ import scipy.signal
 
 from .freq import PlantSet
 
-__all__ = ['step_family', 'closed_loop_matrices', 'filter_family', 'load_closed_loop_matrices', 'load_step_family', 'expm_batch']
+__all__ = ['step_family', 'closed_loop_matrices', 'filter_family', 'load_closed_loop_matrices', 'load_step_family', 'expm_batch', 'recovery_times']
 
 
 # Pade(13) coefficients and the norm bound theta_13 of Higham (2005), "The scaling and squaring
@@ -91,7 +91,12 @@ def step_family(plants: PlantSet, k: control.StateSpace, f: control.StateSpace |
     \\begin{bmatrix}A_d & B_d\\\\0 & I\\end{bmatrix}` the samples obey :math:`x_{k+1} = A_d x_k + B_d`
     exactly for a constant input. Returns ``(t, y)`` with ``y`` of shape ``(N, len(t))``.
     """
-    a, b, c = closed_loop_matrices(plants, k, f)
+    a, b, _ = closed_loop_matrices(plants, k, f)
+    return _zoh_steps(a, b, t_end, dt)
+
+
+def _zoh_steps(a: np.ndarray, b: np.ndarray, t_end: float, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """Exact samples of the first state of :math:`\\dot x = A_i x + B_i` from rest (a unit step)."""
     n, nx, _ = a.shape
     m = np.zeros((n, nx + 1, nx + 1))
     m[:, :nx, :nx] = a * dt
@@ -157,23 +162,22 @@ def load_step_family(plants: PlantSet, k: control.StateSpace, force: float, t_en
     loop has a pole at the origin).
     """
     a, b, c = load_closed_loop_matrices(plants, k)
-    n, nx, _ = a.shape
-    m = np.zeros((n, nx + 1, nx + 1))
-    m[:, :nx, :nx] = a * dt
-    m[:, :nx, nx:] = b * dt * force
-    e = expm_batch(m)
-    ad, bd = e[:, :nx, :nx], e[:, :nx, nx]
-    steps = int(round(t_end / dt))
-    x = np.zeros((n, nx))
-    y = np.empty((n, steps + 1))
-    y[:, 0] = 0.0
-    for i in range(1, steps + 1):
-        x = np.einsum('nij,nj->ni', ad, x) + bd
-        y[:, i] = x[:, 0]
+    n = a.shape[0]
+    t, y = _zoh_steps(a, b * force, t_end, dt)
     final = np.full(n, np.nan)
     for i in range(n):
         try:
             final[i] = -force * float((c[i] @ np.linalg.solve(a[i], b[i]))[0, 0])
         except np.linalg.LinAlgError:
             pass
-    return np.arange(steps + 1) * dt, y, final
+    return t, y, final
+
+
+def recovery_times(t: np.ndarray, y: np.ndarray, final: np.ndarray, band: float) -> np.ndarray:
+    """Per row of ``y``: the time from which ``|y|`` stays within ``band`` (0 if it never leaves
+    it); ``inf`` if it is still outside at the last sample or its exact ``final`` value is not 0."""
+    out = np.abs(y) > band
+    last = np.where(out.any(axis=1), out.shape[1] - 1 - np.argmax(out[:, ::-1], axis=1), -1)
+    rec = np.where(last < 0, 0.0, t[np.minimum(last + 1, t.size - 1)])
+    bad = (last == t.size - 1) | ~(np.abs(np.nan_to_num(final, nan=np.inf)) <= 1e-9)
+    return np.where(bad, np.inf, rec)

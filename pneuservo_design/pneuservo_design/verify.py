@@ -19,7 +19,7 @@ from .freq import margins, tf_response
 from .metrics import step_metrics
 from .uncertainty_weight import multiplicative_envelope
 from .qft import check_frequency_bounds, check_time_bounds, qft_constraint
-from .timeresp import load_step_family, step_family
+from .timeresp import load_step_family, recovery_times, step_family
 from .weights import WeightParams, control_weight, performance_weight
 
 __all__ = ['FrequencyChecks', 'frequency_checks', 'verify', 'WORST_IS_MAX', 'WORST_IS_MIN']
@@ -98,10 +98,7 @@ def verify(case: DesignCase, k: control.TransferFunction, f: control.TransferFun
     steps = [step_metrics(t, yi, 1.0, 0.0) for yi in y]
     load = case.case.load
     tl, yl_, final = load_step_family(case.plants, control.ss(k), load.force_n, case.case.horizon, case.design.dt)
-    outside = np.abs(yl_) > load.band_m
-    last = np.where(outside.any(axis=1), outside.shape[1] - 1 - np.argmax(outside[:, ::-1], axis=1), -1)
-    recovery = np.where(last < 0, 0.0, tl[np.minimum(last + 1, tl.size - 1)])
-    recovery = np.where(last == tl.size - 1, math.inf, recovery)
+    recovery = recovery_times(tl, yl_, final, load.band_m)
     per = {
         'stable': fc.stable.tolist(),
         'rise_time_s': [m.rise_time_s for m in steps],

@@ -255,6 +255,26 @@ def summary_table(docs: list[dict[str, Any]]) -> str:
     return '\n'.join(lines)
 
 
+def design_note(sc: Scenario) -> str:
+    """What the controller's own design verification says about the envelope and the load step
+    (its YAML's ``design.verification``), so that a step outside the envelope has its reason."""
+    ver = (sc.controller_spec().extra.get('design') or {}).get('verification')
+    if not isinstance(ver, dict) or 'bounds' not in ver:
+        return 'The controller file records no design verification.'
+    b, w = ver['bounds'], ver.get('worst', {})
+    time_ok = 'inside' if b.get('time_ok') else f'outside by up to {100 * b.get("time_worst", math.nan):.2f} % of the step'
+    text = (f'Design verification of this controller (linear, worst case over its grid): step responses {time_ok} '
+            f'the time-domain envelope; frequency-domain bounds {"met" if b.get("freq_ok") else "not met"}')
+    if 'load_recovery_s' in w:
+        try:
+            rec = float(w['load_recovery_s'])          # YAML holds a non-finite value as a string
+        except (TypeError, ValueError):
+            rec = math.nan
+        text += (f'; load step back within 0.2 mm after {rec:.2f} s at worst' if math.isfinite(rec)
+                 else '; load step not back within 0.2 mm within the design horizon for every plant')
+    return text + '. The steps above are the nonlinear plant at one load mass each, discretised at the scenario rate.'
+
+
 def _envelope_cell(env: dict[str, Any] | None) -> str:
     if env is None:
         return 'n/a'
@@ -275,7 +295,7 @@ def run_scenario(path: str, out: Path, run_name: str | None = None, timeout: flo
     table = summary_table(docs)
     report = [f'# {sc.name}: {sc.description or "SIL run"}', '',
               f'Controller `{sc.controller}`, {sc.mode}, {sc.rate:g} Hz, {sc.duration:g} s per run. '
-              'Metrics computed from the recorded bags.', '', table, '']
+              'Metrics computed from the recorded bags.', '', table, '', design_note(sc), '']
     for d in docs:
         report.append(f'- `{d["run"]}`: {d["steps_simulated"]} steps in {d["wall_time_s"]:.2f} s wall, bag `{d["bag"]}`, '
                       f'pressures {_f(d["metrics"].get("pressure_min_pa"), ".0f")}–'

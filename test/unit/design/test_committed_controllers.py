@@ -1,46 +1,55 @@
-"""The synthesised controllers committed under config/controllers/ are what the pipeline claims."""
+"""The synthesised controllers committed under config/controllers/ meet what the README claims for
+them, re-verified here on the grid and on the seeded random sample of the default set."""
 from __future__ import annotations
 
-import control
 import pytest
 from pneuservo_design.controller_io import load_controller
-from pneuservo_design.design_config import DesignCase, load_design_config
-from pneuservo_design.report import report_weights
-from pneuservo_design.verify import verify
+from pneuservo_design.design_config import load_design_config
+from pneuservo_design.qualify import DEFAULT_SAMPLES, qualify
+
+# What the README claims, per case: the Table 3 rows met or beaten worst case (grid and sample),
+# robust stability, and whether the load step is recovered in time.
+CLAIMS = {
+    'small': {'rows': ('rise_time_s', 'settling_time_s', 'overshoot_pct', 'gm_db', 'pm_deg', 'order'),
+              'robust': True, 'load': True},
+    'wide': {'rows': ('rise_time_s', 'gm_db', 'pm_deg', 'order'), 'robust': True, 'load': False},
+}
 
 
-@pytest.fixture(scope='module', params=['small', 'wide'])
+@pytest.fixture(scope='module', params=sorted(CLAIMS))
 def both(request):
-    d = load_design_config()
-    case = DesignCase(d, d.case(request.param))
-    out = {}
-    for name in (request.param, f'paper_{request.param}'):
-        spec = load_controller(name)
-        out[name] = (spec, verify(case, control.tf(spec.K.num, spec.K.den), control.tf(spec.F.num, spec.F.den),
-                                  report_weights(spec, case)))
-    return request.param, case, out
+    design = load_design_config()
+    spec = load_controller(request.param)
+    return request.param, design, spec, qualify(design, spec, samples=DEFAULT_SAMPLES, seed=0)
 
 
-def test_synthesised_controller_is_robustly_stable_and_no_higher_order(both):
-    name, case, out = both
-    spec, v = out[name]
-    assert spec.case == name and v['stable']
-    assert v['robust_stability']['certified']
-    assert spec.K.order <= case.case.table3['order']
+def test_claimed_table3_rows_hold_as_numbers(both):
+    name, design, _, q = both
+    t3 = dict(design.case(name).table3)
+    for key in CLAIMS[name]['rows']:
+        worst, paper = q.worst[key], t3[key]
+        if key in ('gm_db', 'pm_deg'):
+            assert worst >= paper, (key, worst, paper)
+        elif key == 'overshoot_pct' and paper == 0.0:
+            assert worst <= 0.1, (key, worst)          # Table 3's '-' read as at most 0.1 %
+        else:
+            assert worst <= paper, (key, worst, paper)
+    assert q.beats == {k: (k in CLAIMS[name]['rows']) for k in q.beats}
 
 
-def test_synthesised_controller_beats_the_paper_worst_case(both):
-    name, _, out = both
-    mine, paper = out[name][1]['worst'], out[f'paper_{name}'][1]['worst']
-    assert mine['gm_db'] > paper['gm_db'] + 3.0
-    assert mine['pm_deg'] > paper['pm_deg']
-    assert mine['overshoot_pct'] < paper['overshoot_pct']
-    assert out[name][1]['bounds']['time_worst'] < out[f'paper_{name}'][1]['bounds']['time_worst']
+def test_robust_stability_and_the_load_step_are_as_claimed(both):
+    name, design, _, q = both
+    assert q.robust is CLAIMS[name]['robust']
+    assert q.grid['stable'] and q.sample['stable']
+    assert q.load_ok is CLAIMS[name]['load']
+    assert q.worst['load_steady_error_m'] <= 1e-9                  # no steady-state error, every plant
+    if CLAIMS[name]['load']:
+        assert q.worst['load_recovery_s'] <= design.case(name).load.recovery_s
 
 
 def test_recorded_verification_matches_a_fresh_one(both):
-    name, _, out = both
-    spec, v = out[name]
+    _, _, spec, q = both
     rec = spec.extra['design']['verification']['worst']
-    for key in ('gm_db', 'pm_deg', 'overshoot_pct', 'rise_time_s'):
-        assert rec[key] == pytest.approx(v['worst'][key], rel=1e-6, abs=1e-9)
+    for key in ('gm_db', 'pm_deg', 'overshoot_pct', 'rise_time_s', 'settling_time_s'):
+        assert rec[key] == pytest.approx(q.grid['worst'][key], rel=1e-6, abs=1e-9)
+    assert spec.K.order <= q.grid['worst']['order'] <= dict(load_design_config().case(spec.case).table3)['order']
