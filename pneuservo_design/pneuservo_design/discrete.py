@@ -61,23 +61,33 @@ class DiscreteSS:
 def residualize_fast_poles(tf: TransferFunctionSpec, omega_max: float) -> TransferFunctionSpec:
     """Remove real poles with ``|p| > omega_max`` by residualisation, keeping the DC gain.
 
-    A pole is kept if removing it would make the transfer function improper.
+    Where removing a pole alone would make the transfer function improper, it goes together with
+    the fastest real zero beyond ``omega_max``: :math:`(1 - s/z)/(1 - s/p) \\to 1` (a biproper
+    H-infinity controller can carry such a far pair, e.g. -8e8 and +2e9 rad/s; Tustin would map
+    it to a pole at z = -0.99999995 and a zero next to it, an undamped Nyquist-rate mode). Without
+    such a zero the pole is kept.
     """
-    num = np.array(tf.num)
     poles = list(np.roots(tf.den)) if len(tf.den) > 1 else []
-    lead = tf.den[0]
+    zeros = list(np.roots(tf.num)) if len(tf.num) > 1 else []
+    num_lead, den_lead = tf.num[0], tf.den[0]
     changed = False
     for p in sorted(poles, key=lambda q: -abs(q)):
         if abs(p.imag) > 1e-9 * abs(p) or abs(p) <= omega_max or p.real >= 0:
             continue
-        if len(num) > len(poles):  # would become improper
-            continue
+        if len(zeros) > len(poles) - 1:   # alone it would leave an improper function
+            far = [z for z in zeros if abs(z.imag) <= 1e-9 * abs(z) and abs(z) > omega_max]
+            if not far:
+                continue
+            z = max(far, key=abs)
+            zeros.remove(z)
+            num_lead = num_lead * (-z.real)   # (s - z) = -z (1 - s/z): the (1 - s/z) factor is dropped
         poles.remove(p)
-        lead = lead * (-p.real)   # (s - p) = -p (1 - s/p): the (1 - s/p) factor is dropped
+        den_lead = den_lead * (-p.real)       # (s - p) = -p (1 - s/p): the (1 - s/p) factor is dropped
         changed = True
     if not changed:
         return tf
-    den = np.real(lead * np.poly(poles)) if poles else np.array([np.real(lead)])
+    num = np.real(num_lead * np.poly(zeros)) if zeros else np.array([np.real(num_lead)])
+    den = np.real(den_lead * np.poly(poles)) if poles else np.array([np.real(den_lead)])
     return TransferFunctionSpec(tuple(float(c) for c in num), tuple(float(c) for c in den))
 
 

@@ -197,3 +197,115 @@ def load_recovery(ctx: DesignCase, k: control.TransferFunction, force: float, ba
     gets ``inf``."""
     t, y, final = load_step_family(ctx.plants, control.ss(k), force, ctx.case.horizon, dt)
     return recovery_times(t, y, final, band), np.abs(y).max(axis=1)
+
+
+def objective(v: Mapping[str, float], hard: frozenset[str], ignore: frozenset[str] = frozenset()) -> float:
+    """:math:`J` of the module docstring from :meth:`GoalEvaluator.__call__`'s violations; goals
+    in ``ignore`` do not count."""
+    if v['unstable'] > 0:
+        return 1e3 + 100.0 * v['unstable']
+    hard = (hard | {'robust'}) - ignore
+    soft = [val for key, val in v.items() if key not in hard and key not in ignore and key != 'unstable']
+    return (max(soft, default=0.0) + HARD_WEIGHT * sum(max(v[k], 0.0) for k in hard if k in v)
+            + 1e-2 * sum(max(val, 0.0) for val in soft))
+
+
+@dataclass(frozen=True)
+class RefineResult:
+    """Refined K and F, their violations and raw figures (at the refinement's ``dt``), the costs."""
+
+    k: control.TransferFunction
+    f: control.TransferFunction
+    taus: tuple[float, ...]
+    violations: dict[str, float]
+    raw: dict[str, float]
+    cost: float
+    start_cost: float
+    evaluations: int
+
+
+class _Problem:
+    """Parameter vector <-> (K, F) around a start, and its cost; picklable for PSO workers."""
+
+    def __init__(self, ctx: DesignCase, k: control.TransferFunction, taus: np.ndarray, goals: Goals,
+                 dt: float | None) -> None:
+        self.nz = ctx.case.prefilter_zeros
+        self.form, xk = RootForm.from_tf(k)
+        self.nk = xk.size
+        self.x0 = np.concatenate([xk, np.log(taus)])
+        self.lo_t, self.hi_t = (math.log(v) for v in ctx.case.tau_range)
+        self.evaluator = GoalEvaluator(ctx, goals, dt)
+
+    def unpack(self, x: np.ndarray) -> tuple[control.TransferFunction, control.TransferFunction, np.ndarray]:
+        tt = np.exp(np.clip(x[self.nk:], self.lo_t, self.hi_t))
+        return self.form.tf(x[:self.nk]), prefilter_tf(tt[:self.nz], tt[self.nz:]), tt
+
+    def cost(self, x: np.ndarray) -> float:
+        try:
+            k, f, _ = self.unpack(x)
+            goals = self.evaluator.goals
+            c = objective(self.evaluator(k, f)[0], goals.hard, goals.ignore)
+        except (ValueError, ArithmeticError, np.linalg.LinAlgError):
+            return 1e6
+        return c if math.isfinite(c) else 1e6
+
+
+_WORKER: dict[str, _Problem] = {}
+
+
+def _init_worker(problem: _Problem) -> None:
+    _WORKER['p'] = problem
+
+
+def _swarm_cost(r: np.ndarray) -> float:
+    """PSO objective: ``r`` is exp(offset from the start) per parameter (the PSO searches in log)."""
+    p = _WORKER['p']
+    return p.cost(p.x0 + np.log(r))
+
+
+def refine(ctx: DesignCase, k: control.TransferFunction, taus: Sequence[float] | np.ndarray, goals: Goals, *,
+           swarm: int = 12, iterations: int = 20, window: float = 0.7, polish: int = 400, seed: int = 0,
+           workers: int = 1, dt: float | None = None, progress: bool = False) -> RefineResult:
+    """Minimise :math:`J` (module docstring) over K's roots and gain and F's time constants.
+
+    ``taus`` are the prefilter's time constants (zeros first). A seeded PSO
+    (:func:`pneuservo_design.pso.pso_minimize`, ``swarm`` x ``iterations``) searches a box of
+    +/- ``window`` around the start in the parameters of :class:`RootForm` (log-magnitudes,
+    artanh of dampings, log time constants), the start itself one of its particles; Nelder-Mead
+    (``polish`` iterations) then polishes the best point. The result is never worse than the start.
+
+    Raises
+    ------
+    FitError
+        If ``taus`` has the wrong length or sign, or the start gives no finite cost.
+    """
+    nz = ctx.case.prefilter_zeros
+    taus = np.asarray(taus, float)
+    if taus.size != nz + ctx.case.prefilter_poles or not np.all(taus > 0):
+        raise FitError(f'prefilter time constants {taus.tolist()}: expected {nz + ctx.case.prefilter_poles} '
+                       'positive values (zeros first)')
+    prob = _Problem(ctx, k, taus, goals, dt)
+    start = prob.cost(prob.x0)
+    if start >= 1e6:
+        raise FitError('refinement: the starting controller and prefilter give no finite cost')
+    best_x, best, evals = prob.x0, start, 1
+    if swarm and iterations:
+        dim = prob.x0.size
+        res = pso_minimize(_swarm_cost, [(math.exp(-window), math.exp(window))] * dim, seed=seed, swarm=swarm,
+                           iterations=iterations, workers=workers, initializer=_init_worker, initargs=(prob,),
+                           progress=progress, x0=[np.ones(dim)])
+        evals += res.evaluations
+        if res.cost < best:
+            best_x, best = prob.x0 + np.log(res.x), res.cost
+    if polish:
+        step = 0.05
+        simplex = np.vstack([best_x] + [best_x + step * np.eye(best_x.size)[i] for i in range(best_x.size)])
+        r = scipy.optimize.minimize(prob.cost, best_x, method='Nelder-Mead',
+                                    options={'initial_simplex': simplex, 'maxiter': polish,
+                                             'xatol': 1e-4, 'fatol': 1e-6})
+        evals += int(r.nfev)
+        if r.fun < best:
+            best_x, best = r.x, float(r.fun)
+    kk, ff, tt = prob.unpack(best_x)
+    v, raw = prob.evaluator(kk, ff)
+    return RefineResult(kk, ff, tuple(float(t) for t in tt), v, raw, best, start, evals)

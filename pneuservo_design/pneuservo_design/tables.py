@@ -121,10 +121,12 @@ def readme_tables(design: DesignConfig, *, samples: int = DEFAULT_SAMPLES, seed:
         if set_name == sets[0]:
             ours_default = {case: quals[(case, 'ours')] for case in CASES}
     if nonlinear:
-        out.append('Committed controllers on the nonlinear plant (10 mm step, then the 100 N load step), box '
-                   'corners plus the worst linear plants of each row, against their linear worst case:\n')
+        out.append('Committed controllers on the nonlinear plant (10 mm step, then the 100 N load step for the '
+                   "case's horizon, 3 s / 6 s), box corners plus the worst linear plants of each row, against their "
+                   'linear worst case (whose last column is the exact final value; the nonlinear one is the mean '
+                   'error over the last 5 % of the run):\n')
         head = ['case', 'valve', 'plants', 'rise (s)', 'settling (s)', 'overshoot (%)', 'load peak (mm)',
-                'load back within 0.2 mm (s)', 'steady-state error (mm)']
+                'load back within 0.2 mm (s)', 'error at the end (mm)']
         out += ['| ' + ' | '.join(head) + ' |', '|' + '---|' * len(head)]
         for case in CASES:
             q = ours_default[case]

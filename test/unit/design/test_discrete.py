@@ -114,3 +114,20 @@ def test_bumpless_reset_and_bad_arguments():
             TwoDofLaw(c, **kw)
     spec = ControllerSpec('small', c.K, c.F, 400.0)
     assert TwoDofLaw(spec).k.order == 5
+
+
+def test_a_far_pole_zero_pair_is_residualised_together():
+    # K with a far parasitic pair (pole -8e8, zero +2e9 rad/s) beyond the 1 kHz Nyquist frequency
+    slow_num, slow_den = np.array([0.5, 1.0]), np.array([1.0, 3.0])
+    num = np.polymul(slow_num, [1.0, -2.0e9])
+    den = np.polymul(slow_den, [1.0, 8.0e8])
+    tf = TransferFunctionSpec(tuple(num), tuple(den))
+    r = residualize_fast_poles(tf, np.pi / 1e-3)
+    assert r.order == 1 and len(r.num) == 2
+    assert r.dc_gain() == pytest.approx(tf.dc_gain(), rel=1e-9)
+    w = 50.0                                          # below Nyquist the response is unchanged
+    h = np.polyval(num, 1j * w) / np.polyval(den, 1j * w)
+    hr = np.polyval(r.num, 1j * w) / np.polyval(r.den, 1j * w)
+    assert abs(hr - h) < 1e-6 * abs(h)
+    d = tustin(tf, 1e-3)
+    assert d.order == 1 and np.all(np.abs(d.poles() + 1.0) > 0.1)   # no mode at z = -1
