@@ -1,18 +1,19 @@
-# The demo (make demo): wide-range synthesised controller, a sequence of setpoint steps, a
-# load-force pulse, and the load mass changed between runs. Lockstep, so it runs as fast as the
+# The demo (make demo): wide-range synthesised controller, a sequence of setpoint steps, then (with
+# the setpoint at rest, so that each step's envelope check sees the step alone) a load-force pulse,
+# and the load mass changed between runs. Lockstep, so it runs as fast as the
 # machine allows and its recorded samples equal `pneuservo-sim closed-loop --scenario` exactly.
 name: demo
-description: wide-range H-infinity/QFT controller, setpoint steps, load-force pulse, light and heavy load
+description: wide-range H-infinity/QFT controller, setpoint steps, then a load-force pulse, light and heavy load
 controller: wide
 mode: lockstep
 rate: 1000.0
-duration: 8.0
+duration: 15.0
 plant: {valve_model: linear}
 setpoint:
   type: steps
   times: [0.1, 2.6, 5.1]
   values: [0.010, -0.010, 0.0]
-disturbance: {type: pulse, start: 4.0, width: 0.5, amplitude: 100.0}
+disturbance: {type: pulse, start: 7.6, width: 3.0, amplitude: 100.0}
 watchdog_timeout: 0.5
 runs:
   - {name: light, plant: {load_mass: 1.0}}

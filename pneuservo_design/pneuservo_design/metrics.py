@@ -95,24 +95,32 @@ def step_metrics(t: np.ndarray, y: np.ndarray, target: float, initial: float | N
                        steady_state_error=float(target) - float(y[-1]), peak_time_s=float(tt[ipk]))
 
 
-def step_segments(t: np.ndarray, r: np.ndarray, y: np.ndarray, min_step: float = 1e-5) -> list[dict[str, float]]:
+def step_segments(t: np.ndarray, r: np.ndarray, y: np.ndarray, min_step: float = 1e-5,
+                  breaks: np.ndarray | None = None) -> list[dict[str, float]]:
     """Step metrics of every setpoint change in a run.
 
     The run is cut where ``|r[i] - r[i-1]| > min_step``; segment ``j`` runs from the sample before
-    change ``j`` (the response's initial value) to the sample before the next change, and its
-    target is the new setpoint. Each entry is :meth:`StepMetrics.as_dict` plus ``t_start_s``,
+    change ``j`` (the response's initial value) to the sample before the next change, or before
+    the first of ``breaks`` (times, e.g. load-force changes) after it, so that a step is judged on
+    its own response. Its target is the new setpoint. Each entry is :meth:`StepMetrics.as_dict`
+    plus ``t_start_s``, ``t_end_s`` (first sample after the segment, or the end of the run),
     ``from`` and ``to`` (setpoint before and after). Segments of fewer than 3 samples are skipped.
     """
     t, r, y = (np.asarray(a, dtype=float) for a in (t, r, y))
     _check(t, r, y)
     changes = np.flatnonzero(np.abs(np.diff(r)) > min_step) + 1
     ends = list(changes[1:]) + [t.size]
+    cuts = np.sort(np.asarray(breaks, dtype=float)) if breaks is not None else np.zeros(0)
     out = []
     for a, b in zip(changes, ends):
+        later = cuts[cuts > t[a] + 1e-12]
+        if later.size:
+            b = min(b, int(np.searchsorted(t, later[0] - 1e-12)))
         if b - a < 3:
             continue
         sm = step_metrics(t[a - 1:b], y[a - 1:b], target=float(r[a]), initial=float(y[a - 1])).as_dict()
-        sm.update({'t_start_s': float(t[a]), 'from': float(r[a - 1]), 'to': float(r[a])})
+        sm.update({'t_start_s': float(t[a]), 't_end_s': float(t[b]) if b < t.size else float(t[-1]),
+                   'from': float(r[a - 1]), 'to': float(r[a])})
         out.append(sm)
     return out
 

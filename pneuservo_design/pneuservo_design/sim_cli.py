@@ -14,6 +14,8 @@ import sys
 from pathlib import Path
 from typing import Any, Sequence
 
+import numpy as np
+
 from pneuservo_sim.params import load_plant_config
 from pneuservo_sim.profiles import Steps
 
@@ -58,7 +60,8 @@ def run_scenario_offline(scenario: str, run: str | None = None, csv_path: str | 
     if csv_path:
         res.write_csv(csv_path)
     params = sc.plant_params(spec)
-    metrics: dict[str, Any] = {'steps': step_segments(res.t, res.setpoint, res.measured)}
+    load_changes = res.t[np.flatnonzero(np.abs(np.diff(res.load_force)) > 1.0) + 1]
+    metrics: dict[str, Any] = {'steps': step_segments(res.t, res.setpoint, res.measured, breaks=load_changes)}
     metrics.update(tracking_errors(res.t, res.setpoint, res.measured))
     metrics.update(control_effort(res.u, params.valve_limit))
     return {'scenario': sc.name, 'run': spec.name, 'controller': sc.controller, 'load_mass_kg': params.load_mass,

@@ -273,11 +273,15 @@ def run_metrics(sig: RunSignals, valve_limit: float = 10.0, half_stroke: float =
     keep = np.concatenate([[True], np.diff(t) > 0])          # duplicates (e.g. a replayed tail)
     t, y = t[keep], y[keep]
     r = _hold(sig.t['setpoint'], sig.values['setpoint']['position'], t, float(y[0]))
-    steps = step_segments(t, r, y, min_step)
-    starts = [int(np.searchsorted(t, s['t_start_s'] - 1e-9)) for s in steps] + [t.size]
-    for j, s in enumerate(steps):
+    load_changes = None
+    if 'load_force' in sig.t:
+        f = sig.values['load_force']['force']
+        load_changes = sig.t['load_force'][np.flatnonzero(np.abs(np.diff(f)) > force_step) + 1]
+    steps = step_segments(t, r, y, min_step, breaks=load_changes)   # a load change ends a step's window
+    for s in steps:
         if envelope is not None:
-            s['envelope'] = _envelope_check(t, y, envelope, s, starts[j + 1])
+            end = t.size if s['t_end_s'] >= t[-1] else int(np.searchsorted(t, s['t_end_s'] - 1e-9))
+            s['envelope'] = _envelope_check(t, y, envelope, s, end)
     out: dict[str, Any] = {'samples': int(t.size), 't_start_s': float(t[0]), 'duration_s': float(t[-1] - t[0]),
                            'steps': [_finite_or_none(s) for s in steps], 'counts': sig.counts,
                            'missing_topics': sig.missing, 'notes': sig.notes, 'decoded': sig.decode}

@@ -245,7 +245,7 @@ def summary_table(docs: list[dict[str, Any]]) -> str:
             lines.append(f'| {d["run"]} | {d["load_mass_kg"]:g} | {i + 1} | {1e3 * s["from"]:.1f}→{1e3 * s["to"]:.1f} '
                          f'| {_f(s["rise_time_s"], ".3f")} | {_f(s["rise_time_10_90_s"], ".3f")} '
                          f'| {_f(s["settling_time_s"], ".3f")} | {_f(s["overshoot_pct"], ".2f")} '
-                         f'| {_f(1e3 * s["steady_state_error"], ".3f")} | {_envelope_cell(s.get("envelope"))} |')
+                         f'| {_f(1e3 * s["steady_state_error"], ".3f")} | {_envelope_cell(s.get("envelope"), i > 0)} |')
     dist = [(d, e) for d in docs for e in d['metrics']['disturbances']]
     if dist:
         lines += ['', '| run | load event N | peak deviation mm | recovery (2 % band) s |', '|---|---|---|---|']
@@ -275,12 +275,15 @@ def design_note(sc: Scenario) -> str:
     return text + '. The steps above are the nonlinear plant at one load mass each, discretised at the scenario rate.'
 
 
-def _envelope_cell(env: dict[str, Any] | None) -> str:
+def _envelope_cell(env: dict[str, Any] | None, after_a_step: bool = False) -> str:
     if env is None:
         return 'n/a'
     if env['inside']:
         return 'yes'
-    return f'no: {env["max_violation_pct"]:.1f} % of the step at +{env["max_violation_at_s"]:.2f} s'
+    text = f'no: {env["max_violation_pct"]:.1f} % of the step at +{env["max_violation_at_s"]:.2f} s'
+    if after_a_step and env.get('first_exit_s', 1.0) < 2e-3:
+        text += ' (outside from the start: the previous step had not settled)'
+    return text
 
 
 
