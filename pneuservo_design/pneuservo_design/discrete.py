@@ -25,7 +25,10 @@ import scipy.signal
 from .controller_io import ControllerSpec, TransferFunctionSpec
 from .errors import DiscretisationError
 
-__all__ = ['DiscreteSS', 'residualize_fast_poles', 'tustin', 'TwoDofLaw', 'BatchState']
+__all__ = ['DiscreteSS', 'residualize_fast_poles', 'tustin', 'TwoDofLaw', 'BatchState', 'AUTO_CLAMP_POLE']
+
+# anti_windup='auto' clamps K's state only with a pole this close to the origin (rad/s): integral action
+AUTO_CLAMP_POLE = 1e-2
 
 
 @dataclass(frozen=True)
@@ -152,11 +155,12 @@ class TwoDofLaw:
     anti_windup
         ``'clamp'``: while the output saturates, K's state is held whenever updating it would push
         the unsaturated output further out (conditional integration). ``'none'``: no protection.
-        ``'auto'`` (default): ``'clamp'`` if K has a pole with ``|p| <= 1 rad/s`` (integral-like
-        action, whose state can wind up far beyond what the error implies), else ``'none'``:
-        freezing the state of a lead/lag K without slow poles only delays it (measured: with
-        the paper's K_s and a 0.2 V valve limit, clamping turns a 20 mm step with no overshoot
-        into one that runs into the end stop).
+        ``'auto'`` (default): ``'clamp'`` if K has a pole with ``|p| <= AUTO_CLAMP_POLE`` rad/s
+        (integral action, whose state can wind up without bound), else ``'none'``. Freezing the
+        whole state of a K whose slowest pole is a bounded lag only delays it. Measured: with the
+        paper's K_s and a 0.2 V valve limit, clamping turns a 20 mm step with no overshoot into
+        one that runs into the end stop; the same with the committed small design (slow pole
+        -0.19 rad/s) against a 300 N load and a 0.1 V limit, which without the clamp settles.
     stiff_factor
         See :func:`tustin`.
     """
@@ -171,7 +175,7 @@ class TwoDofLaw:
         if anti_windup not in ('auto', 'clamp', 'none'):
             raise DiscretisationError(f"anti_windup: {anti_windup!r} is not one of ('auto', 'clamp', 'none')")
         if anti_windup == 'auto':
-            slow = any(abs(p) <= 1.0 for p in spec.K.poles())
+            slow = any(abs(p) <= AUTO_CLAMP_POLE for p in spec.K.poles())
             anti_windup = 'clamp' if slow else 'none'
         self.spec = spec
         self.rate = float(rate)

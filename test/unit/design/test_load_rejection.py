@@ -49,10 +49,12 @@ def test_constant_load_leaves_no_steady_state_error_even_after_saturation(nomina
     spec = load_controller(name)
     # a 20 mm step against a 300 N load with the valve limited to 0.1 V: the command saturates
     law = TwoDofLaw(spec, 1000.0, valve_limit=0.1)
-    res = simulate(nominal, law, Steps((0.0,), (0.02,)), Steps((0.0,), (300.0,)), 12.0)
-    assert np.mean(np.abs(res.u) >= 0.1 - 1e-12) > 0.05          # it did saturate, for > 0.5 s
-    tail = res.position[-1000:]
-    assert np.max(np.abs(tail - 0.02)) < 2e-5                    # and settles on the setpoint
+    res = simulate(nominal, law, Steps((0.0,), (0.02,)), Steps((0.0,), (300.0,)), 25.0)
+    assert np.mean(np.abs(res.u) >= 0.1 - 1e-12) > 0.03          # it did saturate, for > 0.75 s
+    err = np.abs(res.position - 0.02)
+    assert res.position.max() < 0.0249                            # never pinned at the end stop
+    assert err[-500:].max() < 2e-5                                # settles on the setpoint
+    assert err[-500:].max() < 0.5 * err[14500:15000].max()        # and is still converging (slow lag)
 
 
 def test_batch_law_equals_the_scalar_law(nominal):

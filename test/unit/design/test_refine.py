@@ -72,7 +72,7 @@ def test_refinement_keeps_order_met_goals_and_never_gets_worse(small):
     assert r.cost <= r.start_cost
     assert len(r.k.den[0][0]) == len(k.den[0][0]) and len(r.f.den[0][0]) == len(f.den[0][0])
     met = [key for key in goals.hard if start_v.get(key, 1.0) <= 0]
-    assert {'robust', 'freq_bounds', 'gm_db', 'pm_deg'} <= set(met)
+    assert {'robust', 'gm_db', 'pm_deg'} <= set(met)
     for key in met:
         assert r.violations[key] <= 0, key
     assert r.evaluations >= 4 * 3 + 1

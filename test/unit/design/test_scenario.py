@@ -71,7 +71,7 @@ def test_step_segments_cut_at_every_setpoint_change():
     assert seg[0]['settling_time_s'] == pytest.approx(0.1 * np.log(50), abs=2e-3)
     assert seg[0]['overshoot_pct'] == 0.0
     assert seg[0]['t_end_s'] == pytest.approx(2.0) and seg[1]['t_end_s'] == pytest.approx(t[-1])
-    # a load change ends a step's window: the second step is judged only until t = 2.4 s
-    cut = step_segments(t, r, y, breaks=np.array([0.2, 2.4]))
-    assert cut[0]['t_end_s'] == pytest.approx(2.0) and cut[1]['t_end_s'] == pytest.approx(2.4)
+    # a load change ends a step's window: the second step is judged only until t = 2.3 s
+    cut = step_segments(t, r, y, breaks=np.array([0.2, 2.3]))
+    assert cut[0]['t_end_s'] == pytest.approx(2.0) and cut[1]['t_end_s'] == pytest.approx(2.3)
     assert np.isnan(cut[1]['settling_time_s']) and not np.isnan(seg[1]['settling_time_s'])
