@@ -29,9 +29,9 @@ from .timeresp import recovery_times
 
 __all__ = ['NonlinearResult', 'run_nonlinear', 'box_corners', 'WORST_ROWS']
 
-# row -> True if larger is worse
-WORST_ROWS = {'rise_time_s': True, 'settling_time_s': True, 'overshoot_pct': True, 'load_peak_m': True,
-              'load_recovery_s': True, 'load_steady_error_m': True}
+# the figures of each run; for all of them larger (in magnitude) is worse
+WORST_ROWS = ('rise_time_s', 'settling_time_s', 'overshoot_pct', 'load_peak_m', 'load_recovery_s',
+              'load_steady_error_m')
 
 
 @dataclass(frozen=True)
@@ -49,10 +49,6 @@ class NonlinearResult:
             v = np.asarray(self.per_plant[key], float)
             out[key] = math.inf if np.isnan(v).any() else float(np.max(np.abs(v)))
         return out
-
-    def worst_plant(self, key: str) -> PlantParams:
-        v = np.abs(np.nan_to_num(np.asarray(self.per_plant[key], float), nan=np.inf))
-        return self.params[int(np.argmax(v))]
 
 
 def box_corners(us: UncertaintySet) -> list[PlantParams]:

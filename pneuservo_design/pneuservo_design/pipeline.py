@@ -17,7 +17,7 @@ from .design_config import DesignCase, DesignConfig
 from .errors import DesignConfigError, SynthesisError
 from .pso import PsoResult, default_workers, pso_minimize
 from .freq import tf_response
-from .refine import GoalEvaluator, Goals, refine
+from .refine import GoalEvaluator, Goals, RefineResult, refine
 from .qualify import beats_rows as beats_table3
 from .qft import Prefilter, TrackingProblem, fit_prefilter, prefilter_tf, tracking_penalty
 from .synthesis import reduce_controller, synthesize
@@ -245,15 +245,15 @@ def refine_settings(pso: Mapping[str, Any]) -> dict[str, float]:
 
 def _refine_row(ctx: DesignCase, label: str, goals: Goals, k: control.TransferFunction, taus: Sequence[float],
                 cfg: Mapping[str, float], seed: int, weights: WeightParams, workers: int, progress: bool
-                ) -> dict[str, Any]:
+                ) -> tuple[dict[str, Any], RefineResult]:
     r = refine(ctx, k, taus, goals, swarm=int(cfg['swarm']), iterations=int(cfg['iterations']),
                window=float(cfg['window']), polish=int(cfg['polish']), seed=seed, workers=workers, progress=progress)
     ver = verify(ctx, r.k, r.f, weights)
     return {'label': label, 'worst': ver['worst'], 'beats': beats_table3(dict(ctx.case.table3), ver['worst']),
             'bounds': ver['bounds'], 'weights': weights.as_dict(), 'K': _coeffs(r.k), 'F': _coeffs(r.f),
             'hard_goals': sorted(goals.hard - goals.ignore), 'ignored_goals': sorted(goals.ignore),
-            'robust_stability': ver['robust_stability'], 'evaluations': r.evaluations, 'verification': ver,
-            '_k': r.k, '_taus': r.taus}
+            'robust_stability': ver['robust_stability'], 'evaluations': r.evaluations,
+            'verification': ver}, r
 
 
 BOUND_GOALS = frozenset({'freq_bounds', 'time_bounds'})
@@ -295,18 +295,13 @@ def refined_candidates(design: DesignConfig, case: str, result: DesignResult, *,
     k0, f0 = result.candidate.k, pf.tf
     start_v, _ = GoalEvaluator(ctx, base)(k0, f0)
     args = (cfg, result.seed, result.candidate.weights, w, progress)
-    out = [_refine_row(ctx, 'refined: keep what is met', base.keep_met(start_v), k0, taus, *args)]
-    first = _refine_row(ctx, 'refined: Table 3 rows first', Goals(base.targets, frozenset({'robust'}),
-                                                                  ignore=BOUND_GOALS | LOAD_GOALS), k0, taus, *args)
-    out.append(first)
-    v1, _ = GoalEvaluator(ctx, base)(first['_k'], prefilter_tf(first['_taus'][:ctx.case.prefilter_zeros],
-                                                               first['_taus'][ctx.case.prefilter_zeros:]))
+    keep, _ = _refine_row(ctx, 'refined: keep what is met', base.keep_met(start_v), k0, taus, *args)
+    first, r1 = _refine_row(ctx, 'refined: Table 3 rows first', Goals(base.targets, frozenset({'robust'}),
+                                                                      ignore=BOUND_GOALS | LOAD_GOALS), k0, taus, *args)
+    v1, _ = GoalEvaluator(ctx, base)(r1.k, r1.f)
     then = Goals(base.targets, frozenset({'robust'})).keep_met(v1)     # what it meets hard, the rest soft
-    out.append(_refine_row(ctx, 'refined: rows first, then the bounds and the load', then, first['_k'], first['_taus'], *args))
-    for row in out:
-        row.pop('_k')
-        row.pop('_taus')
-    return out
+    last, _ = _refine_row(ctx, 'refined: rows first, then the bounds and the load', then, r1.k, r1.taus, *args)
+    return [keep, first, last]
 
 
 def design_score(row: Mapping[str, Any]) -> tuple[int, int, int, int, float]:

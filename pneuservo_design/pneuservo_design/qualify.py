@@ -20,27 +20,23 @@ from .design_config import DesignCase, DesignConfig
 from .nonlinear import NonlinearResult, box_corners, run_nonlinear
 from .verify import WORST_IS_MIN, verify
 
-__all__ = ['Qualification', 'qualify', 'beats_rows', 'TABLE3_KEYS', 'DEFAULT_SAMPLES', 'LOAD_KEYS',
-           'nonlinear_plants']
+__all__ = ['Qualification', 'qualify', 'beats_rows', 'TABLE3_KEYS', 'DEFAULT_SAMPLES', 'nonlinear_plants']
 
 TABLE3_KEYS = ('rise_time_s', 'settling_time_s', 'overshoot_pct', 'gm_db', 'pm_deg', 'order')
-LOAD_KEYS = ('load_peak_m', 'load_recovery_s', 'load_steady_error_m')
 DEFAULT_SAMPLES = 2000
 # Table 3's '-' (no overshoot) read as at most this much (%)
 OVERSHOOT_NONE_PCT = 0.1
 
 
 def _combined(a: dict[str, float], b: dict[str, float]) -> dict[str, float]:
+    """Worst case of two worst-case dicts (margins: the smaller; the rest: the larger, NaN wins)."""
     out = {}
-    for key in a:
+    for key, x in a.items():
+        y = b.get(key, x)
         if key in WORST_IS_MIN:
-            out[key] = min(a[key], b[key])
-        elif isinstance(a[key], (int, float)) and isinstance(b.get(key), (int, float)):
-            x, y = a[key], b[key]
-            out[key] = math.nan if (isinstance(x, float) and math.isnan(x)) or (isinstance(y, float) and math.isnan(y)) \
-                else max(x, y)
+            out[key] = min(x, y)
         else:
-            out[key] = a[key]
+            out[key] = math.nan if math.isnan(x) or math.isnan(y) else max(x, y)
     return out
 
 
