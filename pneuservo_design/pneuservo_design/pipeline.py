@@ -95,7 +95,7 @@ def evaluate_weights(case: DesignCase, weights: WeightParams, taus: np.ndarray |
         dt = case.design.pso_dt
         t, y = step_family(case.plants, control.ss(k), None, case.case.horizon, dt)
         problem = TrackingProblem(case.omega, fc.t_resp, t, y, case.case.bounds, case.design.time_tolerance)
-        score = problem.score(prefilter_tf(taus[:nz], taus[nz:]))
+        score = problem.score(taus[:nz], taus[nz:])
         pen += tracking_penalty(score, cons)
     return Candidate(weights, syn.gamma, syn.K, k, stable, float(fc.max_pole_real.max()), fc.qft_worst, gm, pm,
                      wm_t, syn.gamma + pen, tuple(float(v) for v in (taus if taus is not None else ())), score)

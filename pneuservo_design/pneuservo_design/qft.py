@@ -16,6 +16,7 @@ bound check apply where :math:`|T_L| \\ge` ``floor`` (default -20 dB).
 """
 from __future__ import annotations
 
+import copy
 import math
 from dataclasses import dataclass
 from typing import Any, Mapping, Sequence
@@ -23,14 +24,15 @@ from typing import Any, Mapping, Sequence
 import control
 import numpy as np
 import scipy.optimize
+import scipy.signal
 
 from .errors import DesignConfigError, FitError
 from .freq import tf_response
 from .metrics import step_metrics
-from .timeresp import filter_family
 
 __all__ = ['poly', 'TrackingBounds', 'bound_dc_report', 'qft_constraint', 'BoundCheck', 'check_frequency_bounds',
-           'check_time_bounds', 'Prefilter', 'prefilter_tf', 'family_speed', 'TrackingProblem', 'tracking_penalty',
+           'check_time_bounds', 'Prefilter', 'prefilter_tf', 'prefilter_response',
+           'prefilter_tustin', 'family_speed', 'TrackingProblem', 'tracking_penalty',
            'fit_prefilter']
 
 
@@ -184,25 +186,65 @@ def prefilter_tf(tau_zeros: np.ndarray, tau_poles: np.ndarray) -> control.Transf
     return control.tf(num, den)
 
 
-def family_speed(t: np.ndarray, y: np.ndarray, band: float = 0.02) -> tuple[float, float, float]:
-    """Worst (max over rows) 0-90 % rise time, 2 % settling time and overshoot (%) of unit steps,
-    on sample instants (no interpolation): the fast form used inside optimisation loops; reported
-    numbers come from :func:`pneuservo_design.metrics.step_metrics`."""
+def prefilter_response(tau_zeros: np.ndarray, tau_poles: np.ndarray, omega: np.ndarray) -> np.ndarray:
+    r""":math:`F(j\omega)` of :func:`prefilter_tf` straight from the time constants."""
+    jw = 1j * np.asarray(omega, dtype=float)
+    out = np.ones_like(jw)
+    for t in tau_zeros:
+        out = out * (1.0 + t * jw)
+    for t in tau_poles:
+        out = out / (1.0 + t * jw)
+    return out
+
+
+def prefilter_tustin(tau_zeros: np.ndarray, tau_poles: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    r"""Tustin equivalent ``(b, a)`` (descending powers of z) of :func:`prefilter_tf`.
+
+    With :math:`s = \frac{2}{T}\frac{z - 1}{z + 1}` each factor maps as
+    :math:`\tau s + 1 = \frac{(1 + 2\tau/T) z + (1 - 2\tau/T)}{z + 1}`, so
+    :math:`F(z) = (z + 1)^{n_p - n_z} \prod_j((1 + c_j) z + 1 - c_j) / \prod_k((1 + c_k) z + 1 - c_k)`
+    with :math:`c = 2\tau/T`: the same filter as ``scipy.signal.bilinear`` without its polynomial
+    algebra (the prefilter fit calls it thousands of times).
+    """
+    b, a = np.array([1.0]), np.array([1.0])
+    for t in tau_zeros:
+        c = 2.0 * t / dt
+        b = np.convolve(b, [1.0 + c, 1.0 - c])
+    for t in tau_poles:
+        c = 2.0 * t / dt
+        a = np.convolve(a, [1.0 + c, 1.0 - c])
+    for _ in range(len(tau_poles) - len(tau_zeros)):
+        b = np.convolve(b, [1.0, 1.0])
+    return b / a[0], a / a[0]
+
+
+def _speed_rows(t: np.ndarray, y: np.ndarray, band: float = 0.02) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Per row: 0-90 % rise time, 2 % settling time (inf when never reached) and overshoot (%)."""
     reached = y >= 0.9
-    tr = float(np.where(reached.any(axis=1), t[np.argmax(reached, axis=1)], np.inf).max())
+    tr = np.where(reached.any(axis=1), t[np.argmax(reached, axis=1)], np.inf)
     out = np.abs(y - 1.0) > band
     last = out.shape[1] - 1 - np.argmax(out[:, ::-1], axis=1)
     ts = np.where(out.any(axis=1), np.where(last < out.shape[1] - 1, t[np.minimum(last + 1, out.shape[1] - 1)], np.inf),
                   0.0)
-    return tr, float(ts.max()), float(100.0 * max(0.0, y.max() - 1.0))
+    return tr, ts, 100.0 * np.maximum(0.0, y.max(axis=1) - 1.0)
+
+
+def family_speed(t: np.ndarray, y: np.ndarray, band: float = 0.02) -> tuple[float, float, float]:
+    """Worst (max over rows) 0-90 % rise time, 2 % settling time and overshoot (%) of unit steps,
+    on sample instants (no interpolation): the fast form used inside optimisation loops; reported
+    numbers come from :func:`pneuservo_design.metrics.step_metrics`."""
+    tr, ts, os_ = _speed_rows(t, y, band)
+    return float(tr.max()), float(ts.max()), float(os_.max())
 
 
 class TrackingProblem:
     r"""Bounds and closed-loop data of one feedback design, to score prefilters quickly.
 
     ``t_resp`` is :math:`T_i(j\omega)`, ``y_t`` the unit-step responses of :math:`T_i` on ``t``
-    (uniform sampling). :meth:`score` applies a candidate F to both (frequency response product,
-    Tustin filter on the samples) and returns the violations and the worst speed figures.
+    (uniform sampling). :meth:`score` applies a candidate F, given by its time constants, to both
+    (frequency response product, Tustin filter on the samples) and returns the violations and the
+    worst speed figures; :meth:`rows` gives the same figures per plant and :meth:`subset` the
+    problem restricted to some plants (the active set of :func:`fit_prefilter`).
     """
 
     def __init__(self, omega: np.ndarray, t_resp: np.ndarray, t: np.ndarray, y_t: np.ndarray,
@@ -216,17 +258,43 @@ class TrackingProblem:
         self.t_mag = np.abs(t_resp)
         self.tmag_db = 20 * np.log10(self.t_mag)
 
-    def score(self, f: control.TransferFunction) -> tuple[float, float, float, float, float]:
+    def __len__(self) -> int:
+        return int(self.y_t.shape[0])
+
+    def subset(self, rows: Sequence[int]) -> TrackingProblem:
+        """The same problem on the plants ``rows`` only (shares the bound data)."""
+        sub = copy.copy(self)
+        idx = np.asarray(rows, dtype=int)
+        sub.y_t, sub.t_mag, sub.tmag_db = self.y_t[idx], self.t_mag[idx], self.tmag_db[idx]
+        return sub
+
+    def rows(self, tau_zeros: np.ndarray, tau_poles: np.ndarray) -> dict[str, np.ndarray]:
+        """Per-plant figures of F: ``freq_upper``/``freq_lower`` (dB outside), ``time`` (fraction of
+        the step outside beyond ``tol``), ``rise``, ``settling`` (s) and ``overshoot`` (%)."""
+        f_db = 20 * np.log10(np.abs(prefilter_response(tau_zeros, tau_poles, self.omega)))
+        m = self.tmag_db + f_db[None, :]
+        out = {'freq_upper': (m - self.up_db).max(axis=1),
+               'freq_lower': ((self.lo_db[self.band] - m[:, self.band]).max(axis=1) if self.band.any()
+                              else np.full(len(self), -np.inf))}
+        b, a = prefilter_tustin(tau_zeros, tau_poles, self.dt)
+        y = scipy.signal.lfilter(b, a, self.y_t, axis=-1)
+        out['time'] = np.maximum(y - self.yu, self.yl - y).max(axis=1) - self.tol
+        out['rise'], out['settling'], out['overshoot'] = _speed_rows(self.t, y)
+        return out
+
+    def score(self, tau_zeros: np.ndarray, tau_poles: np.ndarray) -> tuple[float, float, float, float, float]:
         """``(freq violation dB, time violation, worst rise, worst settling, worst overshoot %)``;
         violations <= 0 mean inside the bounds."""
-        f_db = 20 * np.log10(np.abs(tf_response(f, self.omega)))
-        m = self.tmag_db + f_db[None, :]
-        vf = float((m - self.up_db).max())
-        if self.band.any():
-            vf = max(vf, float((self.lo_db[self.band] - m[:, self.band]).max()))
-        y = filter_family(f.num[0][0], f.den[0][0], self.y_t, self.dt)
-        vt = float(np.maximum(y - self.yu, self.yl - y).max()) - self.tol
-        return (vf, vt, *family_speed(self.t, y))
+        r = self.rows(tau_zeros, tau_poles)
+        return (float(max(r['freq_upper'].max(), r['freq_lower'].max())), float(r['time'].max()),
+                float(r['rise'].max()), float(r['settling'].max()), float(r['overshoot'].max()))
+
+    def worst_rows(self, tau_zeros: np.ndarray, tau_poles: np.ndarray, k: int = 3) -> set[int]:
+        """The ``k`` worst plants of each figure of :meth:`rows`."""
+        out: set[int] = set()
+        for v in self.rows(tau_zeros, tau_poles).values():
+            out.update(int(i) for i in np.argsort(-v, kind='stable')[:k])
+        return out
 
 
 def tracking_penalty(score: tuple[float, float, float, float, float], targets: Mapping[str, float]) -> float:
@@ -242,6 +310,10 @@ def tracking_penalty(score: tuple[float, float, float, float, float], targets: M
     return pen
 
 
+ACTIVE_ROWS = 3          # worst plants per figure added to the active set of the prefilter fit
+ACTIVE_ROUNDS = 8        # at most this many active-set rounds
+
+
 def fit_prefilter(problem: TrackingProblem, bounds: TrackingBounds, zeros: int = 1, poles: int = 2,
                   tau_range: tuple[float, float] = (2e-3, 5.0), targets: Mapping[str, float] | None = None,
                   start: Sequence[float] | None = None) -> Prefilter:
@@ -250,8 +322,16 @@ def fit_prefilter(problem: TrackingProblem, bounds: TrackingBounds, zeros: int =
 
     Minimises :func:`tracking_penalty` plus the worst rise and settling times (in units of the
     targets) by Nelder-Mead over :math:`\log\tau`, from ``start`` (e.g. the PSO's prefilter) and a
-    few deterministic starts. The returned checks are recomputed on the final F; the time check
-    there uses the step samples of ``problem`` (the verification recomputes them exactly).
+    few deterministic starts.
+
+    Every figure is a maximum over the plants, and only a few plants attain it, so the search runs
+    on an active set: the :data:`ACTIVE_ROWS` worst plants of each figure at every start. After each
+    Nelder-Mead run the full objective is evaluated; if it exceeds the active set's (a plant outside
+    the set became worst), that plant's figures' worst rows join the set and the search resumes from
+    the point found. Since the full objective is :math:`\ge` the active set's everywhere and equal
+    at the end, the end point is a local minimum of the full objective as well.
+    The returned checks are recomputed on the final F over all plants; the time check there uses
+    the step samples of ``problem`` (the verification recomputes them exactly).
 
     Raises
     ------
@@ -263,30 +343,47 @@ def fit_prefilter(problem: TrackingProblem, bounds: TrackingBounds, zeros: int =
     tg = {'rise_time_s': 1.0, 'settling_time_s': 1.0, **(targets or {})}
     lb, ub = math.log(tau_range[0]), math.log(tau_range[1])
 
-    def unpack(x: np.ndarray) -> control.TransferFunction:
-        x = np.exp(np.clip(x, lb, ub))
-        return prefilter_tf(x[:zeros], x[zeros:])
+    def taus_of(x: np.ndarray) -> np.ndarray:
+        return np.exp(np.clip(x, lb, ub))
 
-    def objective(x: np.ndarray) -> float:
-        sc = problem.score(unpack(x))
-        speed = min(sc[2], 100.0) / tg['rise_time_s'] + min(sc[3], 100.0) / tg['settling_time_s']
-        return tracking_penalty(sc, tg) + speed
+    def objective_on(prob: TrackingProblem):  # noqa: ANN202 - a closure for scipy
+        def objective(x: np.ndarray) -> float:
+            tau = taus_of(x)
+            sc = prob.score(tau[:zeros], tau[zeros:])
+            speed = min(sc[2], 100.0) / tg['rise_time_s'] + min(sc[3], 100.0) / tg['settling_time_s']
+            return tracking_penalty(sc, tg) + speed
+        return objective
 
+    full = objective_on(problem)
     starts = [np.log(np.clip(start, *tau_range))] if start is not None else []
     for a in (0.03, 0.15):
         starts.append(np.log(np.clip([a] * zeros + [a * (1.5 + i) for i in range(poles)], *tau_range)))
-    best = None
+    active: set[int] = set()
     for x0 in starts:
-        r = scipy.optimize.minimize(objective, x0, method='Nelder-Mead',
-                                    options={'xatol': 1e-3, 'fatol': 1e-5, 'maxiter': 150 * (zeros + poles)})
-        if best is None or r.fun < best.fun:
-            best = r
-    if best is None or not math.isfinite(best.fun):
+        tau = taus_of(x0)
+        active |= problem.worst_rows(tau[:zeros], tau[zeros:], ACTIVE_ROWS)
+    opts = {'xatol': 1e-3, 'fatol': 1e-5, 'maxiter': 150 * (zeros + poles)}
+    best_x, best_full = None, math.inf
+    for x in starts:                       # each start to its own local minimum of the full objective
+        for _ in range(ACTIVE_ROUNDS):
+            r = scipy.optimize.minimize(objective_on(problem.subset(sorted(active))), x, method='Nelder-Mead',
+                                        options=opts)
+            x, f_full = r.x, full(r.x)
+            if f_full < best_full:
+                best_x, best_full = x, f_full
+            tau = taus_of(x)
+            new = problem.worst_rows(tau[:zeros], tau[zeros:], ACTIVE_ROWS) - active
+            if f_full <= r.fun + 1e-9 * (1.0 + abs(r.fun)) or not new:
+                break
+            active |= new
+    if best_x is None or not math.isfinite(best_full):
         raise FitError('prefilter fit: no start gave a finite objective')
-    taus = np.exp(np.clip(best.x, lb, ub))
-    tf = unpack(best.x)
-    fc = check_frequency_bounds(problem.omega, problem.t_mag * np.abs(tf_response(tf, problem.omega)), bounds)
-    y = filter_family(tf.num[0][0], tf.den[0][0], problem.y_t, problem.dt)
+    taus = taus_of(best_x)
+    tf = prefilter_tf(taus[:zeros], taus[zeros:])
+    fc = check_frequency_bounds(problem.omega, problem.t_mag * np.abs(prefilter_response(taus[:zeros], taus[zeros:],
+                                                                                        problem.omega)), bounds)
+    b, a = prefilter_tustin(taus[:zeros], taus[zeros:], problem.dt)
+    y = scipy.signal.lfilter(b, a, problem.y_t, axis=-1)
     tc = check_time_bounds(problem.t, y, problem.yl, problem.yu, problem.tol)
     ms = [step_metrics(problem.t, yi, 1.0, 0.0) for yi in y]
     return Prefilter(tf, tuple(float(v) for v in taus[:zeros]), tuple(float(v) for v in taus[zeros:]), fc, tc,

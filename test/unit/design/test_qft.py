@@ -74,3 +74,66 @@ def test_prefilter_fit_puts_a_family_inside_the_bounds(design):
     pf = fit_prefilter(TrackingProblem(w, tr, t, y, b, tol=1e-3), b, 1, 2)
     assert pf.time.ok and pf.freq.ok
     assert float(control.dcgain(pf.tf)) == pytest.approx(1.0)
+
+
+def test_tustin_and_frequency_response_of_the_time_constants_equal_the_transfer_function_forms():
+    import scipy.signal
+    from pneuservo_design.freq import tf_response
+    from pneuservo_design.qft import prefilter_response, prefilter_tf, prefilter_tustin
+    rng = np.random.default_rng(3)
+    for zeros, poles in ((0, 1), (1, 2), (2, 3), (3, 3)):
+        tz, tp = np.exp(rng.uniform(-6, 1, zeros)), np.exp(rng.uniform(-6, 1, poles))
+        f = prefilter_tf(tz, tp)
+        bz, az = scipy.signal.bilinear(f.num[0][0], f.den[0][0], fs=1e3)
+        b, a = prefilter_tustin(tz, tp, 1e-3)
+        assert np.allclose(b, bz / az[0], rtol=1e-10, atol=1e-14) and np.allclose(a, az / az[0], rtol=1e-10)
+        w = np.geomspace(1e-2, 1e4, 60)
+        assert np.allclose(prefilter_response(tz, tp, w), tf_response(f, w), rtol=1e-12)
+
+
+def _family(design, gains):
+    b = design.case('small').bounds
+    w = np.geomspace(0.05, 300, 200)
+    t = np.arange(0, 3, 5e-3)
+    fam = [control.tf([k * k], [1, 1.2 * k, k * k]) for k in gains]
+    tr = np.stack([np.asarray(f(1j * w)).ravel() for f in fam])
+    y = np.stack([np.asarray(control.step_response(f, t).outputs).ravel() for f in fam])
+    return b, TrackingProblem(w, tr, t, y, b, tol=1e-3)
+
+
+def test_scores_are_maxima_over_the_rows_and_the_worst_rows_hold_every_maximum(design):
+    _, prob = _family(design, np.geomspace(8.0, 60.0, 25))
+    tz, tp = np.array([0.05]), np.array([0.08, 0.01])
+    rows = prob.rows(tz, tp)
+    sc = prob.score(tz, tp)
+    assert sc[0] == max(rows['freq_upper'].max(), rows['freq_lower'].max())
+    assert sc[1:] == (rows['time'].max(), rows['rise'].max(), rows['settling'].max(), rows['overshoot'].max())
+    assert prob.subset(range(len(prob))).score(tz, tp) == sc
+    worst = prob.worst_rows(tz, tp, 2)
+    for v in rows.values():
+        assert int(np.argmax(v)) in worst
+    part = sorted(worst)
+    assert prob.subset(part).score(tz, tp) == sc          # the active set carries the full score
+
+
+def test_prefilter_fit_on_its_active_set_ends_at_a_local_minimum_of_the_full_objective(design):
+    # 40 plants, of which only a few are ever the worst: the fit searches on those, and the result
+    # must still be a local minimum over all 40 (no excluded plant got worse than the set says)
+    b, prob = _family(design, np.geomspace(6.0, 80.0, 40))
+    tg = {'rise_time_s': 1.0, 'settling_time_s': 1.0}
+    pf = fit_prefilter(prob, b, 1, 2, targets=tg)
+    from pneuservo_design.qft import tracking_penalty
+
+    def full(x):
+        tau = np.exp(x)
+        sc = prob.score(tau[:1], tau[1:])
+        return tracking_penalty(sc, tg) + min(sc[2], 100) + min(sc[3], 100)
+    x = np.log(np.array(pf.tau_zeros + pf.tau_poles))
+    f0 = full(x)
+    for i in range(3):
+        for d in (-0.02, 0.02):
+            xd = x.copy()
+            xd[i] += d
+            assert full(xd) >= f0 - 1e-3 * abs(f0)
+    sc = prob.score(np.array(pf.tau_zeros), np.array(pf.tau_poles))
+    assert pf.freq.worst == pytest.approx(sc[0], abs=1e-9)
