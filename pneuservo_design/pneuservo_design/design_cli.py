@@ -5,6 +5,7 @@
 ``pneuservo-design table [--samples N] [--no-nonlinear]``  (the README's tables, markdown)
 ``pneuservo-design synthesize --case small|wide [--set NAME] [--seed N] [--out FILE] [--json OUT] [--refine] ...``
 ``pneuservo-design report --controller FILE --out DIR [--set NAME]``
+``pneuservo-design limits [--set NAME] [--json OUT]``  (what robust stability leaves the load step)
 
 ``--set`` names a parameter set of plant.yaml (``printed``, the default, or ``extended``);
 ``--samples`` is the size of the seeded random sample verified besides the grid.
@@ -252,6 +253,40 @@ def cmd_synthesize(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_limits(args: argparse.Namespace) -> int:
+    from .limits import recovery_bound, recovery_bound_any_nominal
+    design = _with_set(load_design_config(args.design), args.set)
+    out: dict[str, Any] = {}
+    for case in ('small', 'wide'):
+        ctx = DesignCase(design, design.case(case))
+        load, plants = ctx.case.load, ctx.plants
+        b = recovery_bound(plants, load.force_n, load.band_m)
+        any_s, any_i = recovery_bound_any_nominal(plants, load.force_n, load.band_m)
+        mass = [p.load_mass for p in plants.params]
+        rows = [['M (kg)', 'resonance (rad/s)', 'natural decay (1/s)', 'max extra decay (1/s)', 'ringing (mm)',
+                 'recovery >= (s)']]
+        for m in sorted(set(mass)):
+            i = [j for j, mj in enumerate(mass) if mj == m]
+            extra = float(b.max_extra_rate[i].max())
+            rows.append([f'{m:.4g}', f'{b.resonance_rad_s[i].min():.1f}-{b.resonance_rad_s[i].max():.1f}',
+                         f'{b.natural_rate[i].min():.3g}', f'{extra:.3g}' if extra < 1e4 else 'no cap',
+                         f'{1e3 * b.amplitude_m[i].max():.2f}', f'{b.recovery_s[i].max():.3f}'])
+        ok = b.worst_s <= load.recovery_s
+        p0 = plants.params[any_i]
+        print(f'\n== {case} case, parameter set {ctx.uncertainty.parameter_set!r}: {load.force_n:g} N load step, '
+              f'band {1e3 * load.band_m:g} mm, goal {load.recovery_s:g} s; any controller with ||W_m T0|| <= 1 '
+              '(first-order estimate, pneuservo_design/limits.py)')
+        print(_table(rows))
+        print(f'worst: recovery >= {b.worst_s:.3f} s about the design nominal; >= {any_s:.3f} s with the best nominal of '
+              f'the grid (M {p0.load_mass:.4g} kg, V_o {p0.volume_mid:.3g} m^3, P_i {p0.chamber_pressure:.3g} Pa): '
+              f'the goal is {"within reach" if ok else "OUT OF REACH for any certified LTI controller"}')
+        out[case] = {'goal_s': load.recovery_s, 'worst_s': b.worst_s, 'best_nominal_worst_s': any_s,
+                     'reachable': bool(ok), 'per_plant_s': b.recovery_s.tolist()}
+    if args.json:
+        Path(args.json).write_text(json.dumps(out, indent=1))
+    return 0
+
+
 def cmd_report(args: argparse.Namespace) -> int:
     from .report import write_report
     spec = load_controller(args.controller)
@@ -299,6 +334,9 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument('--controller', required=True)
     r.add_argument('--out', required=True)
     _add_set(r)
+    lim = sub.add_parser('limits', help='the least load-step recovery time robust stability leaves any controller')
+    _add_set(lim)
+    lim.add_argument('--json', help='write the results as JSON here')
     return p
 
 
@@ -321,7 +359,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             print(f'pneuservo-design: error: --{name} {val}: expected an integer >= 1', file=sys.stderr)
             return 2
     commands = {'verify-paper': cmd_verify_paper, 'verify': cmd_verify, 'table': cmd_table,
-                'synthesize': cmd_synthesize, 'report': cmd_report}
+                'synthesize': cmd_synthesize, 'report': cmd_report,
+                'limits': cmd_limits}
     try:
         if getattr(args, 'set', None) is not None:
             load_plant_config().with_set(args.set)

@@ -84,11 +84,23 @@ def _heavy_load_design(tmp_path) -> str:
     (['--design', 'HEAVY', 'verify', '--controller', 'small'], 2, 'force_n = 3000.0'),
     (['--design', '/nonexistent/design.yaml', 'verify-paper'], 2, 'design.yaml'),
     (['report', '--controller', 'nope', '--out', 'x'], 2, 'nope'),
+    (['limits', '--set', 'wider'], 2, "'wider'"),
 ])
 def test_bad_input_exits_2_with_a_message(argv, code, word, capsys, tmp_path):
     argv = [_heavy_load_design(tmp_path) if a == 'HEAVY' else a for a in argv]
     assert main(argv) == code
     assert word in capsys.readouterr().err
+
+
+def test_limits_says_which_load_goal_is_out_of_reach(tmp_path, capsys):
+    out = tmp_path / 'l.json'
+    assert main(['limits', '--json', str(out)]) == 0
+    text = capsys.readouterr().out
+    assert text.count('within reach') == 1 and 'OUT OF REACH' in text and '100 N load step' in text
+    doc = json.loads(out.read_text())
+    assert doc['small']['reachable'] and not doc['wide']['reachable']
+    assert doc['wide']['best_nominal_worst_s'] > doc['wide']['goal_s'] == 1.3
+    assert len(doc['wide']['per_plant_s']) == 361
 
 
 def test_unknown_case_is_an_argparse_error(capsys):
