@@ -44,15 +44,18 @@ faults: build
 	$(ENV) python bench/faults.py
 
 # The full design run (a larger swarm than design.yaml's default, which `synthesize` and the bench
-# use, then the three refinements): rewrites config/controllers/{small,wide}.yaml, prints its time.
+# use, then the refinements, then `refine` once more from the written file): rewrites
+# config/controllers/{small,wide}.yaml, prints its time.
 DESIGN_PSO := --swarm 16 --iterations 80 --refine --no-progress
 design: build
 	mkdir -p out/design
 	@start=$$(date +%s); \
 	$(ENV) pneuservo-design verify-paper --json out/design/verify_paper.json && \
 	$(ENV) pneuservo-design synthesize --case small $(DESIGN_PSO) --json out/design/small.json && \
+	$(ENV) pneuservo-design refine --controller config/controllers/small.yaml --no-progress && \
 	echo "make design: small case done after $$(( $$(date +%s) - start )) s" && \
 	$(ENV) pneuservo-design synthesize --case wide $(DESIGN_PSO) --json out/design/wide.json && \
+	$(ENV) pneuservo-design refine --controller config/controllers/wide.yaml --no-progress && \
 	$(ENV) pneuservo-design report --controller config/controllers/small.yaml --out out/design/report_small && \
 	$(ENV) pneuservo-design report --controller config/controllers/wide.yaml --out out/design/report_wide && \
 	echo "make design: done in $$(( $$(date +%s) - start )) s"

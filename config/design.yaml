@@ -8,6 +8,10 @@ common:
   frequency: {min: 1.0e-2, max: 1.0e4, points: 500}   # plus every plant's resonance, see freq.design_grid
   qft_form: db               # eq 31 as a dB spread (db) or literally as printed (printed), see qft.py
   wm_order: 2                # order of the fitted multiplicative uncertainty weight W_m
+  # order of the W_m fitted to a refined K to certify it, where the refinement judged robust
+  # stability on the set's envelope (pipeline.refined_candidates; an order-2 fit certifies within
+  # ~11 % of the envelope figure, order 3 within ~2 %)
+  wm_certificate_order: 3
   dt: 1.0e-3                 # s, sampling of the step-response checks
   pso_dt: 5.0e-3             # s, coarser sampling of the step responses inside the PSO cost
   # allowed excursion outside the T_L/T_U step envelopes, fraction of the step: after its peak the

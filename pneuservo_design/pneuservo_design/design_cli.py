@@ -4,6 +4,7 @@
 ``pneuservo-design verify --controller FILE [--set NAME] [--samples N] [--nonlinear] [--json OUT]``
 ``pneuservo-design table [--samples N] [--no-nonlinear]``  (the README's tables, markdown)
 ``pneuservo-design synthesize --case small|wide [--set NAME] [--seed N] [--out FILE] [--json OUT] [--refine] ...``
+``pneuservo-design refine --controller FILE [--out FILE] [--seed N] [--set NAME]``  (once more)
 ``pneuservo-design report --controller FILE --out DIR [--set NAME]``
 ``pneuservo-design limits [--set NAME] [--json OUT]``  (what robust stability leaves the load step)
 
@@ -287,6 +288,28 @@ def cmd_limits(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_refine(args: argparse.Namespace) -> int:
+    from pneuservo_sim.yamlio import load_yaml
+    from .pipeline import refine_controller_file
+    design = _with_set(load_design_config(args.design), args.set)
+    spec = load_controller(args.controller)
+    doc = load_yaml(Path(spec.path))
+    new, row, adopted = refine_controller_file(design, spec, doc, seed=args.seed, workers=args.workers,
+                                               progress=not args.no_progress)
+    w, rs = row['worst'], row['robust_stability']
+    print(f'{spec.path}: {row["label"]}: rise {w["rise_time_s"]:.3f} s, settling {w["settling_time_s"]:.3f} s, '
+          f'overshoot {w["overshoot_pct"]:.2f} %, GM {w["gm_db"]:.2f} dB, PM {w["pm_deg"]:.1f} deg, '
+          f'{sum(bool(v) for v in row["beats"].values())}/{len(row["beats"])} rows; ||W_m T0|| = {rs["wm_t_inf"]:.3f} '
+          f'({"certified" if rs["certified"] else "NOT certified"})')
+    if not adopted:
+        print('kept the file as it is: the refined design does not rank above it (pipeline.design_score)')
+        return 0
+    out = args.out or spec.path
+    write_controller(out, new)
+    print(f'adopted, written {out}')
+    return 0
+
+
 def cmd_report(args: argparse.Namespace) -> int:
     from .report import write_report
     spec = load_controller(args.controller)
@@ -334,6 +357,14 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument('--controller', required=True)
     r.add_argument('--out', required=True)
     _add_set(r)
+    rf = sub.add_parser('refine', help='refine a controller file once more (rows first, certified by a W_m fitted '
+                        'to it) and keep the result if it ranks above the file')
+    rf.add_argument('--controller', required=True)
+    rf.add_argument('--out', help='where to write (default: the controller file itself)')
+    rf.add_argument('--seed', type=int, default=1, help='seed of the refinement (default 1)')
+    rf.add_argument('--workers', type=int, default=None, help='parallel processes (default: all cores)')
+    rf.add_argument('--no-progress', action='store_true', help='no progress bar')
+    _add_set(rf)
     lim = sub.add_parser('limits', help='the least load-step recovery time robust stability leaves any controller')
     _add_set(lim)
     lim.add_argument('--json', help='write the results as JSON here')
@@ -360,7 +391,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             return 2
     commands = {'verify-paper': cmd_verify_paper, 'verify': cmd_verify, 'table': cmd_table,
                 'synthesize': cmd_synthesize, 'report': cmd_report,
-                'limits': cmd_limits}
+                'limits': cmd_limits, 'refine': cmd_refine}
     try:
         if getattr(args, 'set', None) is not None:
             load_plant_config().with_set(args.set)

@@ -110,6 +110,7 @@ class DesignConfig:
     pso: Mapping[str, Any]
     source: str = '<memory>'
     parameter_set: str | None = None     # plant.yaml's parameter set; None: the file's default
+    certificate_order: int = 3           # order of a W_m fitted to a refined K to certify it
 
     def case(self, name: str) -> CaseConfig:
         if name not in self.cases:
@@ -180,7 +181,8 @@ def parse_design_config(doc: Any, source: str = '<memory>') -> DesignConfig:
         frequency=(fmin, fmax, _int(fr, 'points', f'{w}.frequency', 10, 100000)), qft_form=form,
         wm_order=_int(c, 'wm_order', w, 1, 8), dt=_num(c, 'dt', w, 0.0, 0.1),
         pso_dt=_num(c, 'pso_dt', w, 0.0, 0.1),
-        time_tolerance=_num(c, 'time_tolerance', w, 0.0, 1.0, lo_incl=True), cases=cases, pso=pso, source=source)
+        time_tolerance=_num(c, 'time_tolerance', w, 0.0, 1.0, lo_incl=True), cases=cases, pso=pso, source=source,
+        certificate_order=_int(c, 'wm_certificate_order', w, 1, 8) if 'wm_certificate_order' in c else 3)
 
 
 def load_design_config(path: str | os.PathLike[str] | None = None) -> DesignConfig:
@@ -228,6 +230,16 @@ class DesignCase:
         other = DesignCase(self.design, self.case, self.plant_config)
         other.__dict__['uncertainty'] = sample
         other.__dict__['wm'] = self.wm
+        return other
+
+    def with_weight(self, wm: UncertaintyWeight) -> 'DesignCase':
+        """The same case certified with another W_m (e.g. the one a controller file carries, or
+        :func:`pneuservo_design.uncertainty_weight.weight_for_controller`); plants and grids are shared."""
+        other = DesignCase(self.design, self.case, self.plant_config)
+        for key in ('uncertainty', 'plants', 'omega', 'plant_response'):
+            if key in self.__dict__:
+                other.__dict__[key] = self.__dict__[key]
+        other.__dict__['wm'] = wm
         return other
 
     @cached_property

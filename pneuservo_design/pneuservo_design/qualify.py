@@ -18,9 +18,10 @@ import numpy as np
 from .controller_io import ControllerSpec
 from .design_config import DesignCase, DesignConfig
 from .nonlinear import NonlinearResult, box_corners, run_nonlinear
+from .uncertainty_weight import multiplicative_envelope, weight_from_tf
 from .verify import WORST_IS_MIN, verify
 
-__all__ = ['Qualification', 'qualify', 'beats_rows', 'TABLE3_KEYS', 'DEFAULT_SAMPLES', 'nonlinear_plants']
+__all__ = ['Qualification', 'qualify', 'controller_case', 'beats_rows', 'TABLE3_KEYS', 'DEFAULT_SAMPLES', 'nonlinear_plants']
 
 TABLE3_KEYS = ('rise_time_s', 'settling_time_s', 'overshoot_pct', 'gm_db', 'pm_deg', 'order')
 DEFAULT_SAMPLES = 2000
@@ -123,12 +124,24 @@ def nonlinear_plants(ctx: DesignCase, per_plant: list[dict[str, Any]], plants: l
     return unique
 
 
+def controller_case(design: DesignConfig, spec: ControllerSpec) -> DesignCase:
+    """The design case of ``spec``, certified with the W_m the file carries (``design.wm``: a
+    controller ships with its robustness certificate) and otherwise with the case's fitted W_m.
+    Whether that W_m bounds this set is recomputed here, not taken from the file."""
+    ctx = DesignCase(design, design.case(spec.case))
+    wm = (spec.extra.get('design') or {}).get('wm') if isinstance(spec.extra.get('design'), dict) else None
+    if isinstance(wm, dict) and 'num' in wm and 'den' in wm:
+        tf = control.tf([float(v) for v in wm['num']], [float(v) for v in wm['den']])
+        ctx = ctx.with_weight(weight_from_tf(tf, ctx.omega, multiplicative_envelope(ctx.plants, ctx.omega)))
+    return ctx
+
+
 def qualify(design: DesignConfig, spec: ControllerSpec, *, samples: int = DEFAULT_SAMPLES, seed: int = 0,
             nonlinear: bool = False, valve_models: tuple[str, ...] = ('linear', 'orifice')) -> Qualification:
     """Verify ``spec`` on its case of ``design`` (whose ``parameter_set`` selects the ranges): on
     the grid, on ``samples`` random plants (0: none) and, with ``nonlinear``, on the nonlinear
     plant (:func:`nonlinear_plants`, each valve model of ``valve_models``)."""
-    ctx = DesignCase(design, design.case(spec.case))
+    ctx = controller_case(design, spec)
     k = control.tf(list(spec.K.num), list(spec.K.den))
     f = control.tf(list(spec.F.num), list(spec.F.den))
     grid = verify(ctx, k, f)

@@ -37,6 +37,10 @@ from .verify import frequency_checks
 __all__ = ['RootForm', 'Goals', 'GoalEvaluator', 'objective', 'RefineResult', 'refine', 'load_recovery']
 
 HARD_WEIGHT = 100.0
+# a rational W_m cannot follow the envelope exactly: goals judged on the envelope ask this much
+# more of it (measured on refined wide controllers: an order-3 W_m fitted to the K certifies within
+# 2 % of its envelope figure, an order-2 one within 4-11 %)
+ENVELOPE_SLACK = 1.05
 
 
 @dataclass(frozen=True)
@@ -122,10 +126,14 @@ class Goals:
     hard: frozenset[str] = frozenset({'robust', 'freq_bounds', 'time_bounds'})
     wm_margin: float = 0.02          # robust stability asks ||W_m T_0|| <= 1 - wm_margin
     ignore: frozenset[str] = frozenset()   # goals left out of the objective (e.g. the bounds)
+    # 'weight': robust stability judged with the case's W_m; 'envelope': with ENVELOPE_SLACK x the
+    # set's envelope itself (the least any W_m can be), to be certified afterwards by a W_m fitted
+    # to the result (pneuservo_design.uncertainty_weight.weight_for_controller)
+    certify: str = 'weight'
 
     def keep_met(self, violations: Mapping[str, float]) -> Goals:
         met = {k for k, v in violations.items() if k != 'unstable' and v <= 0 and k not in self.ignore}
-        return Goals(self.targets, frozenset(self.hard | met | {'robust'}), self.wm_margin, self.ignore)
+        return Goals(self.targets, frozenset(self.hard | met | {'robust'}), self.wm_margin, self.ignore, self.certify)
 
 
 class GoalEvaluator:
@@ -134,7 +142,12 @@ class GoalEvaluator:
     def __init__(self, ctx: DesignCase, goals: Goals, dt: float | None = None) -> None:
         self.ctx, self.goals = ctx, goals
         self.dt = dt or ctx.design.pso_dt
-        self.wm = np.abs(tf_response(ctx.wm.tf, ctx.omega))
+        if goals.certify == 'envelope':
+            self.wm = ENVELOPE_SLACK * ctx.wm.envelope
+        elif goals.certify == 'weight':
+            self.wm = np.abs(tf_response(ctx.wm.tf, ctx.omega))
+        else:
+            raise ValueError(f'Goals.certify = {goals.certify!r}: expected "weight" or "envelope"')
         n = int(round(ctx.case.horizon / self.dt))
         self.yl, self.yu = ctx.case.bounds.steps(np.arange(n + 1) * self.dt)
 

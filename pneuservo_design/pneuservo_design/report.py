@@ -10,6 +10,7 @@ import numpy as np
 
 from .controller_io import ControllerSpec
 from .design_config import DesignCase, DesignConfig
+from .qualify import controller_case
 from .freq import tf_response
 from .timeresp import load_step_family, step_family
 from .verify import verify
@@ -36,7 +37,7 @@ def write_report(spec: ControllerSpec, design: DesignConfig, out: Path) -> Path:
     import matplotlib.pyplot as plt
 
     out.mkdir(parents=True, exist_ok=True)
-    case = DesignCase(design, design.case(spec.case))
+    case = controller_case(design, spec)
     k = control.tf(spec.K.num, spec.K.den)
     f = control.tf(spec.F.num, spec.F.den)
     w = report_weights(spec, case)

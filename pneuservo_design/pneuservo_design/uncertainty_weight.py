@@ -17,7 +17,8 @@ import scipy.optimize
 from .errors import FitError
 from .freq import PlantSet, tf_response
 
-__all__ = ['multiplicative_envelope', 'UncertaintyWeight', 'fit_uncertainty_weight']
+__all__ = ['multiplicative_envelope', 'UncertaintyWeight', 'fit_uncertainty_weight', 'weight_for_controller',
+           'weight_from_tf']
 
 
 def multiplicative_envelope(plants: PlantSet, omega: np.ndarray) -> np.ndarray:
@@ -66,27 +67,8 @@ def _build(x: np.ndarray, order: int) -> tuple[np.ndarray, np.ndarray]:
     return num, den
 
 
-def fit_uncertainty_weight(omega: np.ndarray, envelope: np.ndarray, order: int = 4,
-                           margin: float = 1.02) -> UncertaintyWeight:
-    """Fit a stable, minimum-phase, biproper W_m of ``order`` with :math:`|W_m| \\ge \\ell_m` on the grid.
-
-    W_m is a product of second-order sections (and one first-order section for odd order), each with
-    positive natural frequencies and damping, hence stable and minimum phase by construction. The
-    log-magnitude misfit is minimised by least squares with under-bounding penalised 30x, then the gain
-    is raised until :math:`|W_m| \\ge` ``margin`` :math:`\\cdot\\ell_m` at every grid point, so the
-    certificate holds by construction and is recomputed from the final W_m.
-
-    Raises
-    ------
-    FitError
-        Non-positive ``order``, an envelope that is not finite and positive, or a fit whose
-        certificate is negative.
-    """
-    if order < 1:
-        raise FitError(f'W_m order {order!r}: expected an integer >= 1')
-    env = np.asarray(envelope, dtype=float)
-    if env.shape != np.shape(omega) or not np.all(np.isfinite(env)) or not np.all(env > 0):
-        raise FitError('envelope: expected finite positive values on the frequency grid')
+def _ls_fit(omega: np.ndarray, env: np.ndarray, order: int) -> np.ndarray:
+    """Parameters of :func:`_build` from the weighted least-squares log-magnitude fit."""
     lw, le = np.log(omega), np.log(env)
     s = 1j * np.asarray(omega)
 
@@ -113,7 +95,33 @@ def fit_uncertainty_weight(omega: np.ndarray, envelope: np.ndarray, order: int =
         sol = scipy.optimize.least_squares(resid, x0, bounds=(lb, ub), method='trf', max_nfev=2000)
         if best is None or sol.cost < best.cost:
             best = sol
-    num, den = _build(best.x, order)
+    return best.x
+
+
+def fit_uncertainty_weight(omega: np.ndarray, envelope: np.ndarray, order: int = 4,
+                           margin: float = 1.02) -> UncertaintyWeight:
+    """Fit a stable, minimum-phase, biproper W_m of ``order`` with :math:`|W_m| \\ge \\ell_m` on the grid.
+
+    W_m is a product of second-order sections (and one first-order section for odd order), each with
+    positive natural frequencies and damping, hence stable and minimum phase by construction. The
+    log-magnitude misfit is minimised by least squares with under-bounding penalised 30x, then the gain
+    is raised until :math:`|W_m| \\ge` ``margin`` :math:`\\cdot\\ell_m` at every grid point, so the
+    certificate holds by construction and is recomputed from the final W_m.
+
+    Raises
+    ------
+    FitError
+        Non-positive ``order``, an envelope that is not finite and positive, or a fit whose
+        certificate is negative.
+    """
+    if order < 1:
+        raise FitError(f'W_m order {order!r}: expected an integer >= 1')
+    env = np.asarray(envelope, dtype=float)
+    if env.shape != np.shape(omega) or not np.all(np.isfinite(env)) or not np.all(env > 0):
+        raise FitError('envelope: expected finite positive values on the frequency grid')
+    s = 1j * np.asarray(omega)
+    best_x = _ls_fit(omega, env, order)
+    num, den = _build(best_x, order)
     mag = np.abs(np.polyval(num, s) / np.polyval(den, s))
     num = num * margin * float(np.max(env / mag))
     w = control.tf(num, den)
@@ -122,3 +130,82 @@ def fit_uncertainty_weight(omega: np.ndarray, envelope: np.ndarray, order: int =
     if cert < 0:
         raise FitError(f'W_m fit does not bound the envelope: min(|W_m| - envelope) = {cert:.3g}')
     return UncertaintyWeight(w, np.asarray(omega), env, cert, float(np.min(mag / env)), order)
+
+
+def weight_from_tf(tf: control.TransferFunction, omega: np.ndarray, envelope: np.ndarray) -> UncertaintyWeight:
+    """A given W_m (e.g. the one a controller file carries) with its certificate on ``omega``;
+    the certificate is negative when it does not bound ``envelope``."""
+    mag = np.abs(tf_response(tf, omega))
+    env = np.asarray(envelope, dtype=float)
+    return UncertaintyWeight(tf, np.asarray(omega), env, float(np.min(mag - env)), float(np.min(mag / env)),
+                             int(len(tf.den[0][0]) - 1))
+
+
+CONTROLLER_WEIGHT_STARTS = 12     # seeded random starts of the controller-aware fit, besides the LS fit
+
+
+def weight_for_controller(omega: np.ndarray, envelope: np.ndarray, t0_mag: np.ndarray, order: int = 2,
+                          margin: float = 1.02, seed: int = 0) -> UncertaintyWeight:
+    """The W_m of ``order`` that certifies a given loop best: minimise :math:`\|W_m T_0\|_\infty`
+    over the weights that bound the set, :math:`|W_m| \ge` ``margin`` :math:`\cdot\ell_m` on ``omega``.
+
+    Robust stability needs *some* W_m that bounds the set with :math:`\|W_m T_0\|_\infty < 1`; the
+    least-squares fit of :func:`fit_uncertainty_weight` is one, chosen without looking at the loop.
+    Here the shape follows :math:`T_0` (``t0_mag`` = :math:`|T_0(j\omega)|`): low where the loop has
+    gain, high where it has rolled off, like the D-scales of a D-K iteration. Every candidate shape
+    is scaled to bound the envelope (so the result does by construction); Nelder-Mead on
+    :math:`\log\max_\omega |W_m||T_0|` from the least-squares fit and from
+    :data:`CONTROLLER_WEIGHT_STARTS` seeded random starts. Never worse than the least-squares fit.
+
+    Raises
+    ------
+    FitError
+        As :func:`fit_uncertainty_weight`.
+    """
+    base = fit_uncertainty_weight(omega, envelope, order, margin)
+    env = np.asarray(envelope, dtype=float)
+    t0 = np.asarray(t0_mag, dtype=float)
+    s = 1j * np.asarray(omega)
+
+    def scaled(x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+        num, den = _build(x, order)
+        with np.errstate(all='ignore'):
+            mag = np.abs(np.polyval(num, s) / np.polyval(den, s))
+        if not np.all(np.isfinite(mag)) or np.any(mag <= 0):
+            return None
+        g = margin * float(np.max(env / mag))
+        return num * g, den, mag * g
+
+    def cost(x: np.ndarray) -> float:
+        if np.any(np.abs(x) > 60):
+            return 1e9
+        r = scaled(x)
+        return 1e9 if r is None else float(np.log(np.max(r[2] * t0)))
+
+    rng = np.random.default_rng(seed)
+    starts = [_ls_fit(omega, env, order)]
+    lo, hi = float(np.log(np.min(omega))), float(np.log(np.max(omega)))
+    for _ in range(CONTROLLER_WEIGHT_STARTS):
+        x0 = [0.0]
+        for _j in range(order // 2):
+            wc = rng.uniform(lo, hi)
+            x0 += [wc, math.log(rng.uniform(0.1, 1.0)), wc + rng.uniform(0.0, 1.5), math.log(rng.uniform(0.05, 1.0))]
+        if order % 2:
+            wc = rng.uniform(lo, hi)
+            x0 += [wc, wc + rng.uniform(0.0, 2.0)]
+        starts.append(np.array(x0))
+    best_x, best = None, math.inf
+    for x0 in starts:
+        r = scipy.optimize.minimize(cost, x0, method='Nelder-Mead',
+                                    options={'maxiter': 3000 * order, 'xatol': 1e-5, 'fatol': 1e-7})
+        if r.fun < best:
+            best_x, best = r.x, float(r.fun)
+    base_cost = float(np.log(np.max(np.abs(tf_response(base.tf, omega)) * t0)))
+    if best_x is None or best >= base_cost:
+        return base
+    num, den, _ = scaled(best_x)
+    w = control.tf(num, den)
+    cert = weight_from_tf(w, omega, env)
+    if cert.certificate < 0:
+        raise FitError(f'controller-aware W_m fit does not bound the envelope: certificate {cert.certificate:.3g}')
+    return cert

@@ -12,7 +12,8 @@ from pneuservo_design.qualify import DEFAULT_SAMPLES, qualify
 CLAIMS = {
     'small': {'rows': ('rise_time_s', 'settling_time_s', 'overshoot_pct', 'gm_db', 'pm_deg', 'order'),
               'robust': True, 'load': True},
-    'wide': {'rows': ('rise_time_s', 'gm_db', 'pm_deg', 'order'), 'robust': True, 'load': False},
+    'wide': {'rows': ('rise_time_s', 'settling_time_s', 'overshoot_pct', 'gm_db', 'pm_deg', 'order'),
+             'robust': True, 'load': False},
 }
 
 
@@ -52,4 +53,8 @@ def test_recorded_verification_matches_a_fresh_one(both):
     rec = spec.extra['design']['verification']['worst']
     for key in ('gm_db', 'pm_deg', 'overshoot_pct', 'rise_time_s', 'settling_time_s'):
         assert rec[key] == pytest.approx(q.grid['worst'][key], rel=1e-6, abs=1e-9)
+    # the file's own W_m certifies it, recomputed here on the grid (W_m bounds it, ||W_m T0||)
+    rs = spec.extra['design']['verification']['robust_stability']
+    assert rs['wm_t_inf'] == pytest.approx(q.grid['robust_stability']['wm_t_inf'], rel=1e-9)
+    assert q.grid['robust_stability']['wm_bounds_plants'] and q.grid['robust_stability']['wm_margin_here'] >= 0
     assert spec.K.order <= q.grid['worst']['order'] <= dict(load_design_config().case(spec.case).table3)['order']

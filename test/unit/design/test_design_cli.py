@@ -115,3 +115,44 @@ def test_report_writes_plots_and_markdown(tmp_path):
         png = tmp_path / f'{name}.png'
         assert png.stat().st_size > 10_000 and png.read_bytes()[:4] == b'\x89PNG'
         assert f'({name}.png)' in (tmp_path / 'report.md').read_text()
+
+
+def _tiny_refine_design(tmp_path):
+    import yaml
+    from pneuservo_design.design_config import default_design_path
+    doc = yaml.safe_load(default_design_path().read_text())
+    doc['pso']['refine'] = {'swarm': 3, 'iterations': 1, 'window': 0.3, 'polish': 15}
+    p = tmp_path / 'design.yaml'
+    p.write_text(yaml.safe_dump(doc))
+    return str(p)
+
+
+def test_refine_improves_a_detuned_controller_file_and_keeps_a_better_one(tmp_path, capsys):
+    import yaml
+    from pneuservo_design.controller_io import find_config
+    from pneuservo_design.qualify import qualify
+    from pneuservo_design.design_config import load_design_config
+    dy = _tiny_refine_design(tmp_path)
+    doc = yaml.safe_load(find_config('controllers/small.yaml').read_text())
+    doc['K']['num'] = [0.8 * v for v in doc['K']['num']]          # detuned: slower than Table 3
+    src = tmp_path / 'detuned.yaml'
+    src.write_text(yaml.safe_dump(doc))
+    out = tmp_path / 'refined.yaml'
+    assert main(['--design', dy, 'refine', '--controller', str(src), '--out', str(out), '--workers', '1',
+                 '--no-progress']) == 0
+    text = capsys.readouterr().out
+    assert 'refined again: rows first' in text and ('adopted' in text) == out.exists()
+    if out.exists():
+        spec = load_controller(str(out))
+        assert spec.extra['design']['tradeoff'][-1]['label'].endswith('(chosen)')
+        q = qualify(load_design_config(dy), spec, samples=0)
+        assert q.robust is spec.extra['design']['verification']['robust_stability']['certified']
+    # the committed small design beats every row: a tiny refinement does not rank above it
+    assert main(['--design', dy, 'refine', '--controller', 'small', '--out', str(tmp_path / 'x.yaml'),
+                 '--workers', '1', '--no-progress']) == 0
+    assert 'kept the file as it is' in capsys.readouterr().out and not (tmp_path / 'x.yaml').exists()
+
+
+def test_refine_refuses_a_prefilter_of_another_form(capsys):
+    assert main(['refine', '--controller', 'paper_small', '--workers', '1', '--no-progress']) == 2
+    assert 'real zeros' in capsys.readouterr().err

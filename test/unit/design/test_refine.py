@@ -53,6 +53,21 @@ def test_goal_figures_equal_the_verification(small):
     assert (v['robust'] < 0) == (raw['wm_t_inf'] < 0.98)
 
 
+def test_robust_goal_on_the_envelope_is_the_least_any_weight_asks(small):
+    from pneuservo_design.refine import ENVELOPE_SLACK
+    from pneuservo_design.verify import frequency_checks
+    ctx, k, f, _ = small
+    tg = dict(ctx.case.constraints)
+    _, on_w = GoalEvaluator(ctx, Goals(tg))(k, f)
+    _, on_env = GoalEvaluator(ctx, Goals(tg, certify='envelope'))(k, f)
+    t0 = frequency_checks(ctx, k).t_mag[0]
+    assert on_env['wm_t_inf'] == pytest.approx(ENVELOPE_SLACK * float(np.max(ctx.wm.envelope * t0)), rel=1e-12)
+    assert on_env['wm_t_inf'] <= ENVELOPE_SLACK * on_w['wm_t_inf']          # every W_m bounds the envelope
+    assert Goals(tg, certify='envelope').keep_met({'robust': -1.0}).certify == 'envelope'
+    with pytest.raises(ValueError, match="certify = 'loose'"):
+        GoalEvaluator(ctx, Goals(tg, certify='loose'))
+
+
 def test_hard_goals_dominate_soft_ones():
     soft_bad = {'unstable': -1.0, 'robust': -0.1, 'rise_time_s': 0.5}
     hard_bad = {'unstable': -1.0, 'robust': 0.02, 'rise_time_s': -0.5}
@@ -112,7 +127,7 @@ def test_designs_rank_by_robustness_then_rows_then_load_then_bounds():
     assert design_score(near) > design_score(far)
 
 
-def test_synthesize_refine_adds_two_verified_refinements(tmp_path, capsys):
+def test_synthesize_refine_adds_the_verified_refinements(tmp_path, capsys):
     import yaml
     from pneuservo_design.design_cli import main
     from pneuservo_design.design_config import default_design_path
@@ -131,6 +146,9 @@ def test_synthesize_refine_adds_two_verified_refinements(tmp_path, capsys):
     rows = spec.extra['design']['tradeoff']
     labels = [r['label'] for r in rows]
     assert any(lab.startswith('refined: Table 3 rows first') for lab in labels)
+    first = next(r for r in rows if r['label'].startswith('refined: Table 3 rows first') and 'second' not in r['label'])
+    # the pass certified by its own W_m runs exactly when the first one still misses a row
+    assert any('certified by a W_m fitted to K' in lab for lab in labels) == (not all(first['beats'].values()))
     hard = next(r['hard_goals'] for r in rows if r['label'].startswith('refined: keep'))
     assert 'robust' in hard
     assert spec.K.order <= 3

@@ -47,3 +47,44 @@ def test_wm_fit_rejects_bad_input(small_set):
     bad[3] = np.nan
     with pytest.raises(FitError, match='envelope'):
         fit_uncertainty_weight(w, bad, 2)
+
+
+def test_a_weight_fitted_to_the_loop_bounds_the_set_and_certifies_it_no_worse_than_least_squares():
+    import control
+    from pneuservo_design.controller_io import load_controller
+    from pneuservo_design.design_config import DesignCase, load_design_config
+    from pneuservo_design.uncertainty_weight import weight_for_controller, weight_from_tf
+    from pneuservo_design.verify import frequency_checks
+    d = load_design_config()
+    ctx = DesignCase(d, d.case('wide'))
+    spec = load_controller('paper_wide')
+    t0 = frequency_checks(ctx, control.tf(spec.K.num, spec.K.den)).t_mag[0]
+    env = ctx.wm.envelope
+    ls = fit_uncertainty_weight(ctx.omega, env, 2)
+    fit = weight_for_controller(ctx.omega, env, t0, 2)
+    assert fit.certificate >= 0 and np.all(np.abs(tf_response(fit.tf, ctx.omega)) >= env)
+    assert np.all(np.real(control.poles(fit.tf)) < 0) and np.all(np.real(control.zeros(fit.tf)) < 0)
+    norm = lambda w: float(np.max(np.abs(tf_response(w.tf, ctx.omega)) * t0))      # noqa: E731
+    assert norm(fit) <= norm(ls)
+    assert norm(fit) >= float(np.max(env * t0))          # no W_m that bounds the set does better
+    # a weight below the envelope is reported as not bounding it
+    half = weight_from_tf(control.tf(list(0.5 * np.array(fit.num)), fit.den), ctx.omega, env)
+    assert half.certificate < 0 and half.ratio < 1
+
+
+def test_a_controller_file_is_certified_with_the_weight_it_carries(tmp_path):
+    import yaml
+    from pneuservo_design.controller_io import find_config, load_controller
+    from pneuservo_design.design_config import load_design_config
+    from pneuservo_design.qualify import controller_case
+    d = load_design_config()
+    doc = yaml.safe_load(find_config('controllers/wide.yaml').read_text())
+    spec = load_controller('wide')
+    stored = doc['design']['wm']
+    ctx = controller_case(d, spec)
+    np.testing.assert_allclose(ctx.wm.num, stored['num'], rtol=1e-12)
+    assert ctx.wm.certificate >= 0
+    doc['design']['wm']['num'] = [0.5 * v for v in stored['num']]
+    p = tmp_path / 'wide_half_wm.yaml'
+    p.write_text(yaml.safe_dump(doc))
+    assert controller_case(d, load_controller(str(p))).wm.certificate < 0
