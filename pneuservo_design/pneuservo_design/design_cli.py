@@ -389,6 +389,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         if val is not None and val < 1:
             print(f'pneuservo-design: error: --{name} {val}: expected an integer >= 1', file=sys.stderr)
             return 2
+    for name in ('seed', 'sample_seed'):
+        val = getattr(args, name, None)
+        if val is not None and val < 0:
+            flag = '--' + name.replace('_', '-')
+            print(f'pneuservo-design: error: {flag} {val}: expected an integer >= 0', file=sys.stderr)
+            return 2
     commands = {'verify-paper': cmd_verify_paper, 'verify': cmd_verify, 'table': cmd_table,
                 'synthesize': cmd_synthesize, 'report': cmd_report,
                 'limits': cmd_limits, 'refine': cmd_refine}

@@ -14,6 +14,7 @@ import control
 import numpy as np
 import yaml
 
+from .controller_io import ControllerSpec
 from .design_config import DesignCase, DesignConfig
 from .errors import ControllerConfigError, DesignConfigError, SynthesisError
 from .pso import PsoResult, default_workers, pso_minimize
@@ -29,7 +30,7 @@ from .weights import WEIGHT_NAMES, WeightParams
 
 __all__ = ['Candidate', 'evaluate_weights', 'candidate_cost', 'DesignResult', 'design_case', 'finish_candidate',
            'tradeoff', 'refined_candidates', 'refine_settings', 'REFINE_DEFAULTS', 'beats_table3',
-           'design_score', 'refine_targets',
+           'design_score', 'refine_targets', 'refine_controller_file',
            'controller_document', 'write_controller']
 
 PENALTY = 1e3
@@ -329,7 +330,7 @@ def refined_candidates(design: DesignConfig, case: str, result: DesignResult, *,
     return [*rows, last]
 
 
-def refine_controller_file(design: DesignConfig, spec: Any, doc: Mapping[str, Any], *, seed: int = 1,
+def refine_controller_file(design: DesignConfig, spec: ControllerSpec, doc: Mapping[str, Any], *, seed: int = 1,
                            workers: int | None = None, progress: bool = False
                            ) -> tuple[dict[str, Any], dict[str, Any], bool]:
     """Refine a controller file once more: the rows-first goals of :func:`refined_candidates`,

@@ -85,6 +85,9 @@ def _heavy_load_design(tmp_path) -> str:
     (['--design', '/nonexistent/design.yaml', 'verify-paper'], 2, 'design.yaml'),
     (['report', '--controller', 'nope', '--out', 'x'], 2, 'nope'),
     (['limits', '--set', 'wider'], 2, "'wider'"),
+    (['refine', '--controller', 'wide', '--seed', '-1'], 2, '--seed -1'),
+    (['verify-paper', '--sample-seed', '-2'], 2, '--sample-seed -2'),
+    (['refine', '--controller', 'nope'], 2, 'nope'),
 ])
 def test_bad_input_exits_2_with_a_message(argv, code, word, capsys, tmp_path):
     argv = [_heavy_load_design(tmp_path) if a == 'HEAVY' else a for a in argv]
