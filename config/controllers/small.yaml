@@ -1,5 +1,5 @@
 # Synthesised by pneuservo-design (H-infinity/QFT). Loop convention as in paper_small.yaml:
-# L = K_P K G_p, y/r = F T. Re-run: pneuservo-design synthesize --case small
+# L = K_P K G_p, y/r = F T. Re-run: make design (pneuservo-design synthesize --case small --refine ..., then pneuservo-design refine; the exact steps: source below)
 case: small
 sensor_gain: 400.0
 K:

@@ -464,7 +464,8 @@ def write_controller(path: str | Path, doc: dict[str, Any]) -> Path:
     p.parent.mkdir(parents=True, exist_ok=True)
     tmp = p.with_suffix(p.suffix + '.tmp')
     header = ('# Synthesised by pneuservo-design (H-infinity/QFT). Loop convention as in paper_small.yaml:\n'
-              '# L = K_P K G_p, y/r = F T. Re-run: pneuservo-design synthesize --case ' + doc['case'] + '\n')
+              '# L = K_P K G_p, y/r = F T. Re-run: make design (pneuservo-design synthesize --case ' + doc['case']
+              + ' --refine ..., then pneuservo-design refine; the exact steps: source below)\n')
     tmp.write_text(header + yaml.safe_dump(_plain(doc), sort_keys=False, default_flow_style=None, width=110))
     tmp.replace(p)
     return p
