@@ -52,6 +52,8 @@ def _int(d: Mapping[str, Any], key: str, where: str, lo: int, hi: int) -> int:
     return v
 
 
+DEFAULT_CERTIFICATE_ORDER = 3    # common.wm_certificate_order when design.yaml does not give it
+
 _CONSTRAINTS = {'gm_db': 60.0, 'pm_deg': 90.0, 'rise_time_s': 100.0, 'settling_time_s': 100.0,
                 'overshoot_pct': 100.0, 'load_recovery_s': 600.0}
 
@@ -110,7 +112,7 @@ class DesignConfig:
     pso: Mapping[str, Any]
     source: str = '<memory>'
     parameter_set: str | None = None     # plant.yaml's parameter set; None: the file's default
-    certificate_order: int = 3           # order of a W_m fitted to a refined K to certify it
+    certificate_order: int = DEFAULT_CERTIFICATE_ORDER   # order of a W_m fitted to a refined K to certify it
 
     def case(self, name: str) -> CaseConfig:
         if name not in self.cases:
@@ -182,7 +184,8 @@ def parse_design_config(doc: Any, source: str = '<memory>') -> DesignConfig:
         wm_order=_int(c, 'wm_order', w, 1, 8), dt=_num(c, 'dt', w, 0.0, 0.1),
         pso_dt=_num(c, 'pso_dt', w, 0.0, 0.1),
         time_tolerance=_num(c, 'time_tolerance', w, 0.0, 1.0, lo_incl=True), cases=cases, pso=pso, source=source,
-        certificate_order=_int(c, 'wm_certificate_order', w, 1, 8) if 'wm_certificate_order' in c else 3)
+        certificate_order=(_int(c, 'wm_certificate_order', w, 1, 8) if 'wm_certificate_order' in c
+                           else DEFAULT_CERTIFICATE_ORDER))
 
 
 def load_design_config(path: str | os.PathLike[str] | None = None) -> DesignConfig:

@@ -374,18 +374,14 @@ def refine_controller_file(design: DesignConfig, spec: ControllerSpec, doc: Mapp
     new = dict(doc)
     if adopted:
         v = row['verification']
-        lead = row['K']['den'][0]
-        new['K'] = {'num': [x / lead for x in row['K']['num']], 'den': [x / lead for x in row['K']['den']]}
+        new['K'] = _monic(row['K'])
         new['F'] = dict(row['F'])
         src = dict(doc.get('source') or {})
         new['source'] = {key: f'{src.get(key, "?")}; then {row["label"]} (pneuservo-design refine, seed {seed})'
                          for key in ('K', 'F')}
         d = dict(doc.get('design') or {})
-        d['wm'] = {'num': v['robust_stability']['wm']['num'], 'den': v['robust_stability']['wm']['den'],
-                   'certificate': v['robust_stability']['wm']['certificate']}
-        d['verification'] = {'nominal': v['nominal'], 'worst': v['worst'], 'bounds': v['bounds'],
-                             'robust_stability': {'wm_t_inf': v['robust_stability']['wm_t_inf'],
-                                                  'certified': v['robust_stability']['certified']}}
+        d['wm'] = _certificate_doc(v)
+        d['verification'] = _verification_doc(v)
         trade = [dict(t) for t in d.get('tradeoff') or []]
         for t in trade:
             t['label'] = str(t.get('label', '')).replace(' (chosen)', '')
@@ -424,9 +420,7 @@ def controller_document(result: DesignResult, sensor_gain: float,
     refined ones; weights, gamma and provenance stay those of the synthesis it started from.
     """
     c = result.candidate
-    k = _coeffs(c.k) if adopted is None else dict(adopted['K'])
-    lead = k['den'][0]
-    k = {'num': [v / lead for v in k['num']], 'den': [v / lead for v in k['den']]}
+    k = _monic(_coeffs(c.k) if adopted is None else adopted['K'])
     versions = {}
     for pkg in ('control', 'slycot', 'scipy', 'numpy'):
         try:
@@ -445,17 +439,32 @@ def controller_document(result: DesignResult, sensor_gain: float,
         'source': {'K': src_k, 'F': src_f},
         'design': {
             'weights': c.weights.as_dict(), 'gamma': c.gamma, 'cost': c.cost,
-            'wm': {'num': v['robust_stability']['wm']['num'], 'den': v['robust_stability']['wm']['den'],
-                   'certificate': v['robust_stability']['wm']['certificate']},
+            'wm': _certificate_doc(v),
             'provenance': {'seed': result.seed, 'pso_method': result.method, 'swarm': result.swarm,
                            'iterations': result.iterations, 'evaluations': result.pso.evaluations,
                            'date': datetime.date.today().isoformat(), 'python': platform.python_version(),
                            'packages': versions},
-            'verification': {'nominal': v['nominal'], 'worst': v['worst'], 'bounds': v['bounds'],
-                             'robust_stability': {'wm_t_inf': v['robust_stability']['wm_t_inf'],
-                                                  'certified': v['robust_stability']['certified']}},
+            'verification': _verification_doc(v),
         },
     }
+
+
+def _monic(k: Mapping[str, Sequence[float]]) -> dict[str, list[float]]:
+    lead = k['den'][0]
+    return {'num': [v / lead for v in k['num']], 'den': [v / lead for v in k['den']]}
+
+
+def _certificate_doc(v: Mapping[str, Any]) -> dict[str, Any]:
+    """The W_m a verification ``v`` certified with, as the controller file carries it."""
+    wm = v['robust_stability']['wm']
+    return {'num': wm['num'], 'den': wm['den'], 'certificate': wm['certificate']}
+
+
+def _verification_doc(v: Mapping[str, Any]) -> dict[str, Any]:
+    """The part of a verification ``v`` the controller file records."""
+    rs = v['robust_stability']
+    return {'nominal': v['nominal'], 'worst': v['worst'], 'bounds': v['bounds'],
+            'robust_stability': {'wm_t_inf': rs['wm_t_inf'], 'certified': rs['certified']}}
 
 
 def write_controller(path: str | Path, doc: dict[str, Any]) -> Path:

@@ -268,6 +268,11 @@ class TrackingProblem:
         sub.y_t, sub.t_mag, sub.tmag_db = self.y_t[idx], self.t_mag[idx], self.tmag_db[idx]
         return sub
 
+    def filtered(self, tau_zeros: np.ndarray, tau_poles: np.ndarray) -> np.ndarray:
+        """The plants' steps through F (Tustin on the samples), one row per plant."""
+        b, a = prefilter_tustin(tau_zeros, tau_poles, self.dt)
+        return scipy.signal.lfilter(b, a, self.y_t, axis=-1)
+
     def rows(self, tau_zeros: np.ndarray, tau_poles: np.ndarray) -> dict[str, np.ndarray]:
         """Per-plant figures of F: ``freq_upper``/``freq_lower`` (dB outside), ``time`` (fraction of
         the step outside beyond ``tol``), ``rise``, ``settling`` (s) and ``overshoot`` (%)."""
@@ -276,8 +281,7 @@ class TrackingProblem:
         out = {'freq_upper': (m - self.up_db).max(axis=1),
                'freq_lower': ((self.lo_db[self.band] - m[:, self.band]).max(axis=1) if self.band.any()
                               else np.full(len(self), -np.inf))}
-        b, a = prefilter_tustin(tau_zeros, tau_poles, self.dt)
-        y = scipy.signal.lfilter(b, a, self.y_t, axis=-1)
+        y = self.filtered(tau_zeros, tau_poles)
         out['time'] = np.maximum(y - self.yu, self.yl - y).max(axis=1) - self.tol
         out['rise'], out['settling'], out['overshoot'] = _speed_rows(self.t, y)
         return out
@@ -382,8 +386,7 @@ def fit_prefilter(problem: TrackingProblem, bounds: TrackingBounds, zeros: int =
     tf = prefilter_tf(taus[:zeros], taus[zeros:])
     fc = check_frequency_bounds(problem.omega, problem.t_mag * np.abs(prefilter_response(taus[:zeros], taus[zeros:],
                                                                                         problem.omega)), bounds)
-    b, a = prefilter_tustin(taus[:zeros], taus[zeros:], problem.dt)
-    y = scipy.signal.lfilter(b, a, problem.y_t, axis=-1)
+    y = problem.filtered(taus[:zeros], taus[zeros:])
     tc = check_time_bounds(problem.t, y, problem.yl, problem.yu, problem.tol)
     ms = [step_metrics(problem.t, yi, 1.0, 0.0) for yi in y]
     return Prefilter(tf, tuple(float(v) for v in taus[:zeros]), tuple(float(v) for v in taus[zeros:]), fc, tc,

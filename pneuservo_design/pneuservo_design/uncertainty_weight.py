@@ -67,6 +67,15 @@ def _build(x: np.ndarray, order: int) -> tuple[np.ndarray, np.ndarray]:
     return num, den
 
 
+def _checked(omega: np.ndarray, envelope: np.ndarray, order: int) -> np.ndarray:
+    if order < 1:
+        raise FitError(f'W_m order {order!r}: expected an integer >= 1')
+    env = np.asarray(envelope, dtype=float)
+    if env.shape != np.shape(omega) or not np.all(np.isfinite(env)) or not np.all(env > 0):
+        raise FitError('envelope: expected finite positive values on the frequency grid')
+    return env
+
+
 def _ls_fit(omega: np.ndarray, env: np.ndarray, order: int) -> np.ndarray:
     """Parameters of :func:`_build` from the weighted least-squares log-magnitude fit."""
     lw, le = np.log(omega), np.log(env)
@@ -114,11 +123,7 @@ def fit_uncertainty_weight(omega: np.ndarray, envelope: np.ndarray, order: int =
         Non-positive ``order``, an envelope that is not finite and positive, or a fit whose
         certificate is negative.
     """
-    if order < 1:
-        raise FitError(f'W_m order {order!r}: expected an integer >= 1')
-    env = np.asarray(envelope, dtype=float)
-    if env.shape != np.shape(omega) or not np.all(np.isfinite(env)) or not np.all(env > 0):
-        raise FitError('envelope: expected finite positive values on the frequency grid')
+    env = _checked(omega, envelope, order)
     s = 1j * np.asarray(omega)
     best_x = _ls_fit(omega, env, order)
     num, den = _build(best_x, order)
@@ -162,8 +167,7 @@ def weight_for_controller(omega: np.ndarray, envelope: np.ndarray, t0_mag: np.nd
     FitError
         As :func:`fit_uncertainty_weight`.
     """
-    base = fit_uncertainty_weight(omega, envelope, order, margin)
-    env = np.asarray(envelope, dtype=float)
+    env = _checked(omega, envelope, order)
     t0 = np.asarray(t0_mag, dtype=float)
     s = 1j * np.asarray(omega)
 
@@ -200,10 +204,7 @@ def weight_for_controller(omega: np.ndarray, envelope: np.ndarray, t0_mag: np.nd
                                     options={'maxiter': 3000 * order, 'xatol': 1e-5, 'fatol': 1e-7})
         if r.fun < best:
             best_x, best = r.x, float(r.fun)
-    base_cost = float(np.log(np.max(np.abs(tf_response(base.tf, omega)) * t0)))
-    if best_x is None or best >= base_cost:
-        return base
-    num, den, _ = scaled(best_x)
+    num, den, _ = scaled(best_x)      # the least-squares start is one of them: never worse than it
     w = control.tf(num, den)
     cert = weight_from_tf(w, omega, env)
     if cert.certificate < 0:
