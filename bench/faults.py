@@ -84,8 +84,8 @@ def _sil(doc: dict[str, Any], tmp: Path, name: str) -> tuple[subprocess.Complete
 # -- 1. loss and delay ----------------------------------------------------------------------------
 
 def loss_and_delay(tmp: Path) -> None:
-    from pneuservo_design.scenario import load_scenario, run_offline
-    from pneuservo_ros.bag_metrics import read_run
+    from pneuservo_sim.loop.scenario import load_scenario, run_offline
+    from pneuservo_sim.analysis.run_metrics import read_run
     base = {'controller': 'small', 'duration': 1.0, 'watchdog_timeout': 0.01,
             'setpoint': {'type': 'step', 'time': 0.1, 'value': 0.01}, 'runs': [{'name': 'a'}]}
     for drop in (0.1, 0.3):
@@ -323,7 +323,7 @@ def bags_campaign(tmp: Path) -> None:
     from rosbags.rosbag2 import StoragePlugin, Writer
     w = Writer(tmp / 'nomsgs', version=9, storage_plugin=StoragePlugin.MCAP)
     w.open()
-    from pneuservo_ros.bagio import TYPESTORE
+    from pneuservo_sim.analysis.writer import TYPESTORE
     w.add_connection(f'{NS}/joint_state', 'sensor_msgs/msg/JointState', typestore=TYPESTORE)
     w.close()
     cases['bag with the topics but no messages'] = tmp / 'nomsgs'
@@ -344,7 +344,7 @@ def bags_campaign(tmp: Path) -> None:
 # -- 6. recorder kills ----------------------------------------------------------------------------
 
 def recorder_kills(tmp: Path, kills: int = 20) -> None:
-    from pneuservo_ros.bagread import open_bag, read_topics
+    from pneuservo_sim.analysis.reader import open_bag, read_topics
     domain = _next_domain()
     plant = _spawn('plant', domain, 'mode:=realtime', 'rate:=500.0', 'watchdog_timeout:=50.0')
     rng = random.Random(3)

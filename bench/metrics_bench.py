@@ -2,7 +2,7 @@
 
 Writes a synthetic one-hour 1 kHz rosbag2/MCAP bag of the loop (joint_state, setpoint,
 valve_command, load_force: 4 x 3.6 M messages) with rosbags, then decodes it
-1. with pneuservo-metrics' bulk path (:func:`pneuservo_ros.bagread.read_topics`), whole bag;
+1. with pneuservo-metrics' bulk path (:func:`pneuservo_sim.analysis.reader.read_topics`), whole bag;
 2. with plain per-message rosbags deserialisation (``Reader.messages`` + ``deserialize_cdr``) on
    the first ``--sample`` messages (its rate does not depend on the bag's length).
 Goal: bulk >= 1 M msgs/s and >= 10x the per-message path.
@@ -23,7 +23,7 @@ NS = '/pneuservo'
 
 
 def _template(msgtype: str, **kw) -> bytes:
-    from pneuservo_ros.bagio import TYPESTORE
+    from pneuservo_sim.analysis.writer import TYPESTORE
     from rosbags.typesys.stores.ros2_jazzy import builtin_interfaces__msg__Time as T
     from rosbags.typesys.stores.ros2_jazzy import std_msgs__msg__Header as H
     msg = TYPESTORE.types[msgtype](header=H(stamp=T(sec=0, nanosec=0), frame_id=''), **kw)
@@ -41,8 +41,8 @@ def _payloads(template: bytes, field_offsets: dict[int, np.ndarray], t_ns: np.nd
 
 
 def write_bag(path: Path, minutes: float) -> int:
-    from pneuservo_ros.bagio import BagWriter
-    from pneuservo_ros.cdr import _joint_state, _Walker, _wrench_stamped
+    from pneuservo_sim.analysis.writer import BagWriter
+    from pneuservo_sim.analysis.cdr import _joint_state, _Walker, _wrench_stamped
     n = int(minutes * 60 * 1000)
     t_ns = np.arange(n, dtype=np.int64) * 1_000_000
     t = t_ns * 1e-9
@@ -96,14 +96,14 @@ def main() -> None:
         t0 = time.perf_counter()
         total = write_bag(path, args.minutes)
         print(f'wrote {total} messages ({args.minutes:g} min at 1 kHz, 4 topics) in {time.perf_counter() - t0:.1f} s')
-        from pneuservo_ros.bagread import open_bag, read_topics
+        from pneuservo_sim.analysis.reader import open_bag, read_topics
         t0 = time.perf_counter()
         bag = open_bag(path)
         sig, stats = read_topics(bag, [f'{NS}/{k}' for k in ('joint_state', 'setpoint', 'valve_command', 'load_force')])
         dt_bulk = time.perf_counter() - t0
         n_bulk = sum(v['log_time'].size for v in sig.values())
         assert n_bulk == total and stats['per_message'] == 0, stats
-        from pneuservo_ros.bagio import TYPESTORE
+        from pneuservo_sim.analysis.writer import TYPESTORE
         from rosbags.rosbag2 import Reader
         t0 = time.perf_counter()
         n = 0

@@ -50,10 +50,11 @@ def _stop(p: subprocess.Popen) -> None:
 def pingpong_role(role: str, n: int) -> None:
     """One side of the ping-pong (run as a child process)."""
     import rclpy
-    from pneuservo_ros.common import make_executor, run_node
-    from pneuservo_ros.contract import input_qos, signal_qos
-    feedback_qos = input_qos('lockstep', 1)         # what the controller subscribes with in lockstep
-    signal = signal_qos('lockstep')
+    from pneuservo_ros.messages import qos
+    from pneuservo_ros.runner import make_executor, run_node
+    from pneuservo_sim.loop.contract import input_qos, signal_qos
+    feedback_qos = qos(input_qos('lockstep', 1))    # what the controller subscribes with in lockstep
+    signal = qos(signal_qos('lockstep'))
     from rclpy.node import Node
     from sensor_msgs.msg import JointState
     if role == 'pong':               # like the controller: answer every state, until SIGINT

@@ -1,12 +1,14 @@
-# Parameters of the `controller` node (ros2 run pneuservo_ros controller --ros-args --params-file ...).
+# Parameters of the `controller` node, generated from pneuservo_ros/schema/controller.yaml by `make params`
+# (do not edit: edit the schema). `/**/controller` matches the node in any namespace:
+#   ros2 run pneuservo_ros controller --ros-args -r __ns:=/pneuservo --params-file config/controller_node.yaml
 /**/controller:
   ros__parameters:
-    controller: wide        # config/controllers/<name>.yaml, or a path to a pneuservo-design YAML
-    mode: realtime          # lockstep | realtime
-    rate: 1000.0            # Hz
-    valve_limit: 10.0       # V
-    stroke_limit: 0.025     # m; setpoints beyond are clamped (NaN/inf are refused)
-    feedback_timeout: 0.05  # s; older feedback -> 0 V (realtime)
-    rt_priority: 50         # realtime: SCHED_FIFO priority (0: normal scheduling)
-    status_file: ""         # JSON status (counts, real-time latency) written here at stop
-    setpoint_source: topic  # topic | hold (hold the initial position)
+    controller: "wide"        # a string, read-only: controller YAML: a path or a name in config/controllers
+    mode: "lockstep"          # one of lockstep, realtime, read-only: timing mode: lockstep or realtime
+    rate: 1000.0              # a double in [1, 10000], read-only: control rate, Hz (lockstep: must equal the plant rate)
+    valve_limit: 10.0         # a double in [0.01, 100], read-only: valve command saturation, V
+    setpoint_limit: 0.025     # a double in [0.0001, 1]: setpoints beyond +/- this are clamped to it, m
+    feedback_timeout: 0.05    # a double in [0.001, 10]: realtime: feedback older than this -> 0 V (valve neutral), s
+    rt_priority: 50           # an integer in [0, 99], read-only: realtime: run the node under SCHED_FIFO at this priority (0: normal scheduling), like ros2_control's thread_priority; a WARN if not permitted
+    status_file: ""           # a string, read-only: write a JSON status (counts, real-time latency) here when the node stops
+    setpoint_source: "topic"  # one of topic, hold, read-only: topic: setpoints from the setpoint topic (lockstep waits for them); hold: hold the initial position

@@ -1,21 +1,21 @@
-# Parameters of the `plant` node:
+# Parameters of the `plant` node, generated from pneuservo_ros/schema/plant.yaml by `make params`
+# (do not edit: edit the schema). `/**/plant` matches the node in any namespace:
 #   ros2 run pneuservo_ros plant --ros-args -r __ns:=/pneuservo --params-file config/plant_node.yaml
-# `/**/plant` matches the node in any namespace. Ranges are in the node's parameter descriptors.
 /**/plant:
   ros__parameters:
-    mode: realtime          # lockstep (plant owns /clock; set use_sim_time on every node) | realtime
-    rate: 1000.0            # Hz
-    clock_every: 1          # lockstep: /clock every N periods (stamps stay exact)
-    spin_margin: 0.0003     # s; realtime: busy-waited before each deadline
-    substeps: 10            # RK4 sub-steps per period
-    duration: 0.0           # s of simulated time, then stop stepping (0: run until stopped)
-    plant_config: ""        # empty: config/plant.yaml of the install
-    plant: ""               # YAML overrides, e.g. "{supply_pressure: 6.0e5, valve_model: orifice}"
-    load_mass: 0.0          # kg; 0 keeps the config's nominal mass; may change while running
-    initial_position: 0.0   # m from mid-stroke
-    watchdog_timeout: 0.1   # s without a command -> valve neutral (realtime) / error diagnostic (lockstep)
-    load_force_source: topic  # topic | none
-    min_subscribers: 1      # start once joint_state has this many subscribers (and valve_command a publisher)
-    wait_for_loop: false    # realtime: wait for that too (true) or start the clock at once (false)
-    joint_name: piston
-    status_file: ""         # JSON status (steps, counts) written here when set
+    mode: "lockstep"            # one of lockstep, realtime, read-only: timing mode: lockstep (plant owns /clock) or realtime (wall clock)
+    rate: 1000.0                # a double in [1, 10000], read-only: control/step rate, Hz
+    clock_every: 1              # an integer in [1, 1000], read-only: lockstep: publish /clock every this many periods (the stamps stay exact; like ros2 bag play --clock, nodes then see time in steps of this many periods)
+    spin_margin: 0.0003         # a double in [0, 0.01], read-only: realtime: the last this many seconds before each deadline are busy-waited instead of waiting in spin_once (which overshoots its timeout by ~0.1 ms)
+    substeps: 10                # an integer in [1, 1000], read-only: RK4 sub-steps per period
+    duration: 0.0               # a double in [0, 1e+06], read-only: stop stepping after this much simulated time, s (0: run until stopped)
+    plant_config: ""            # a string, read-only: plant YAML (empty: config/plant.yaml of the install)
+    plant: ""                   # a string, read-only: YAML mapping of plant parameter overrides, e.g. "{supply_pressure: 6e5}"
+    load_mass: 0.0              # a double in [0, 1000]: load mass, kg (0: the config/override value); may change while running
+    initial_position: 0.0       # a double in [-0.5, 0.5], read-only: piston position at start, m (0 = mid-stroke)
+    watchdog_timeout: 0.1       # a double in [0.001, 60]: realtime: no command for this long -> valve neutral; lockstep: waiting this long (wall) for a command -> error diagnostic, s
+    load_force_source: "topic"  # one of topic, none, read-only: topic: F_L from load_force (lockstep waits for it); none: F_L = 0
+    min_subscribers: 1          # an integer in [0, 100], read-only: start once joint_state has this many subscribers and valve_command a publisher (lockstep always; realtime with wait_for_loop)
+    wait_for_loop: false        # a bool, read-only: realtime: start the clock only once the loop is connected (min_subscribers, a valve_command publisher); false: at once, controller or not
+    joint_name: "piston"        # a string, read-only: JointState joint name
+    status_file: ""             # a string, read-only: write a JSON status (steps, messages published) here

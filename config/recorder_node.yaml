@@ -1,8 +1,10 @@
-# Parameters of the `recorder` node (a rosbag2 bag with MCAP storage).
+# Parameters of the `recorder` node, generated from pneuservo_ros/schema/recorder.yaml by `make params`
+# (do not edit: edit the schema). `/**/recorder` matches the node in any namespace:
+#   ros2 run pneuservo_ros recorder --ros-args -r __ns:=/pneuservo --params-file config/recorder_node.yaml
 /**/recorder:
   ros__parameters:
-    output: bags/pneuservo_run   # bag folder to create; must not exist
-    topics: [""]                 # [""] = every topic discovered; else fully qualified names
-    discovery_interval: 0.2      # s
-    flush_interval: 0.5          # s; bounds what a SIGKILL can lose
-    status_file: ""
+    output: ""               # a non-empty string, read-only: bag folder to create (must not exist)
+    topics: [""]             # a string array, read-only: topics to record (fully qualified); [""] = every topic discovered
+    discovery_interval: 0.2  # a double in [0.01, 10], read-only: seconds between topic discovery passes
+    flush_interval: 0.5      # a double in [0.01, 60], read-only: close and flush the MCAP chunk at least this often, s
+    status_file: ""          # a string, read-only: write per-topic message counts as JSON here

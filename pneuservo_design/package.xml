@@ -3,7 +3,7 @@
 <package format="3">
   <name>pneuservo_design</name>
   <version>0.1.0</version>
-  <description>Robust H-infinity/QFT two-degree-of-freedom position control for pneumatic servo actuators: weights, synthesis, prefilter, discretisation, step metrics, and the offline closed loop (pneuservo-sim). Pure Python: no rclpy.</description>
+  <description>Robust H-infinity/QFT two-degree-of-freedom position control for pneumatic servo actuators: weights, shifted H-infinity synthesis, PSO, prefilter and QFT bounds, verification against Table 3, controller files (pneuservo-design). Offline only: no node imports it. Pure Python: no rclpy.</description>
   <maintainer email="dev@pneuservo.invalid">pneuservo developers</maintainer>
   <license>Apache-2.0</license>
 

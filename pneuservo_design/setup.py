@@ -1,5 +1,3 @@
-from glob import glob
-
 from setuptools import find_packages, setup
 
 package_name = 'pneuservo_design'
@@ -11,9 +9,7 @@ setup(
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
-        ('share/' + package_name + '/config/controllers', glob('../config/controllers/*.yaml')),
         ('share/' + package_name + '/config', ['../config/design.yaml']),
-        ('share/' + package_name + '/config/scenarios', glob('../config/scenarios/*.yaml')),
     ],
     install_requires=['setuptools'],
     zip_safe=False,
@@ -25,7 +21,7 @@ setup(
         'console_scripts': [
             # The closed loop joins plant (pneuservo_sim) and control law (this package), so the
             # CLI that runs it is installed here: pneuservo_sim stays free of controller code.
-            'pneuservo-sim = pneuservo_design.sim_cli:main',
+            'pneuservo-sim = pneuservo_sim.loop.cli:main',
             'pneuservo-design = pneuservo_design.design_cli:main',
         ],
     },

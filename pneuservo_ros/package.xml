@@ -3,12 +3,12 @@
 <package format="3">
   <name>pneuservo_ros</name>
   <version>0.1.0</version>
-  <description>ROS 2 nodes that put the pneuservo plant and controller in the loop: plant simulator, controller, disturbance, setpoint, recorder, player.</description>
+  <description>ROS 2 nodes that put the pneuservo plant and controller in the loop: plant, controller, setpoint, disturbance, recorder, player, relay as thin adapters of the pneuservo_sim loop cores; the sil runner and pneuservo-metrics.</description>
   <maintainer email="dev@pneuservo.invalid">pneuservo developers</maintainer>
   <license>Apache-2.0</license>
 
   <exec_depend>pneuservo_sim</exec_depend>
-  <exec_depend>pneuservo_design</exec_depend>
+  <exec_depend>pneuservo_design</exec_depend>  <!-- pneuservo-metrics: the QFT envelope of a case; no node -->
   <exec_depend>rclpy</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>

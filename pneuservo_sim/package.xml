@@ -3,7 +3,7 @@
 <package format="3">
   <name>pneuservo_sim</name>
   <version>0.1.0</version>
-  <description>Nonlinear model of a double-acting pneumatic servo cylinder (chamber pressures, valve flow, load, friction, end stops), its linearisation and uncertainty sets. Pure Python: no rclpy.</description>
+  <description>The pneumatic servo loop without ROS: the double-acting cylinder (chamber pressures, valve flow, load, friction, end stops), its linearisation and uncertainty sets; the discrete 2-DOF law, controller files, scenarios, the lockstep cores of plant and controller and the offline closed loop (pneuservo-sim); bag reading and run metrics. Pure Python: no rclpy.</description>
   <maintainer email="dev@pneuservo.invalid">pneuservo developers</maintainer>
   <license>Apache-2.0</license>
 
@@ -11,7 +11,8 @@
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-numba</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
-  <!-- python-control and slycot have no rosdep keys; requirements.txt pins them -->
+  <exec_depend>ament_index_python</exec_depend>
+  <!-- python-control (the linearisation, loaded only when asked for), rosbags and mcap have no rosdep keys: pip, see requirements.txt -->
 
   <test_depend>python3-pytest</test_depend>
 

@@ -11,12 +11,20 @@ setup(
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
-        ('share/' + package_name + '/config', glob('../config/plant.yaml')),
+        ('share/' + package_name + '/config', ['../config/plant.yaml']),
+        ('share/' + package_name + '/config/controllers', glob('../config/controllers/*.yaml')),
+        ('share/' + package_name + '/config/scenarios', glob('../config/scenarios/*.yaml')),
     ],
     install_requires=['setuptools'],
     zip_safe=False,
     maintainer='pneuservo developers',
     maintainer_email='dev@pneuservo.invalid',
-    description='Nonlinear pneumatic servo cylinder model (pure Python).',
+    description='The pneumatic servo loop without ROS: cylinder model, discrete control law, loop cores, '
+                'offline closed loop, bag reading and run metrics (pure Python).',
     license='Apache-2.0',
+    entry_points={
+        'console_scripts': [
+            'pneuservo-sim = pneuservo_sim.loop.cli:main',
+        ],
+    },
 )

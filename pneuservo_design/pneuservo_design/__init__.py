@@ -1,24 +1,26 @@
-"""pneuservo_design: robust H-infinity/QFT 2-DOF position control of a pneumatic servo.
+"""pneuservo_design: robust H-infinity/QFT 2-DOF design of the pneumatic servo loop (offline).
 
-Pure Python (python-control, slycot, scipy); imports neither rclpy nor any ROS message.
+Weights (eqs 16-21), shifted H-infinity synthesis (15, 22), PSO (34-35) under the QFT constraint
+(31), prefilter and bounds (27-30), verification against Table 3, controller files. Pure Python
+(python-control, slycot, scipy); imports neither rclpy nor any ROS message. What runs in the loop
+(the discretised law, controller files, scenarios) is :mod:`pneuservo_sim.loop`, so a node never
+loads this package. Names are imported lazily (PEP 562).
 """
 from __future__ import annotations
 
-from .closed_loop import ClosedLoopResult, simulate, step_summary
-from .controller_io import ControllerSpec, TransferFunctionSpec, load_controller
-from .discrete import DiscreteSS, TwoDofLaw, residualize_fast_poles, tustin
-from .design_config import DesignCase, DesignConfig, load_design_config
-from .errors import (ControllerConfigError, DesignConfigError, DiscretisationError, FitError, MetricsError,
-                     SynthesisError)
-from .metrics import StepMetrics, control_effort, step_metrics, tracking_errors
-from .pipeline import design_case, evaluate_weights
-from .synthesis import synthesize
-from .verify import verify
-from .weights import WeightParams, control_weight, performance_weight
+import importlib
+from typing import Any
 
-__all__ = ['ClosedLoopResult', 'simulate', 'step_summary', 'ControllerSpec', 'TransferFunctionSpec',
-           'load_controller', 'DiscreteSS', 'TwoDofLaw', 'residualize_fast_poles', 'tustin',
-           'ControllerConfigError', 'DiscretisationError', 'MetricsError', 'StepMetrics', 'control_effort',
-           'step_metrics', 'tracking_errors', 'DesignCase', 'DesignConfig', 'load_design_config', 'DesignConfigError',
-           'FitError', 'SynthesisError', 'design_case', 'evaluate_weights', 'synthesize', 'verify', 'WeightParams',
-           'control_weight', 'performance_weight']
+_LAZY = {
+    'DesignCase': 'design_config', 'DesignConfig': 'design_config', 'load_design_config': 'design_config',
+    'DesignConfigError': 'errors', 'FitError': 'errors', 'SynthesisError': 'errors',
+    'design_case': 'pipeline', 'evaluate_weights': 'pipeline', 'synthesize': 'synthesis', 'verify': 'verify',
+    'WeightParams': 'weights', 'control_weight': 'weights', 'performance_weight': 'weights',
+}
+__all__ = sorted(_LAZY)
+
+
+def __getattr__(name: str) -> Any:
+    if name not in _LAZY:
+        raise AttributeError(f'module {__name__!r} has no attribute {name!r}')
+    return getattr(importlib.import_module(f'.{_LAZY[name]}', __name__), name)

@@ -28,9 +28,11 @@ import control
 from pneuservo_sim.errors import ConfigError, ParameterError
 from pneuservo_sim.params import load_plant_config
 
-from .controller_io import load_controller
+from pneuservo_sim.loop.controller_file import load_controller
 from .design_config import DesignCase, load_design_config
-from .errors import ControllerConfigError, DesignConfigError, FitError, SynthesisError
+from pneuservo_sim.loop.errors import ControllerConfigError
+
+from .errors import DesignConfigError, FitError, SynthesisError
 from .pipeline import (beats_table3, controller_document, design_case, design_score, refined_candidates,
                        tradeoff, write_controller)
 from .qft import bound_dc_report

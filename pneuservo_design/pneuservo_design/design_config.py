@@ -14,7 +14,7 @@ from pneuservo_sim.params import PlantConfig, load_plant_config
 from pneuservo_sim.uncertainty import UncertaintySet, uncertainty_set
 from pneuservo_sim.yamlio import load_yaml
 
-from .controller_io import find_config
+from pneuservo_sim.files import find_config
 from .errors import DesignConfigError
 from .freq import PlantSet, design_grid
 from .qft import TrackingBounds

@@ -1,20 +1,10 @@
 """Exceptions of :mod:`pneuservo_design`; each subclasses the builtin a caller would expect."""
 from __future__ import annotations
 
-__all__ = ['ControllerConfigError', 'DiscretisationError', 'MetricsError', 'DesignConfigError', 'SynthesisError',
-           'FitError', 'ScenarioError']
+__all__ = ['DesignConfigError', 'SynthesisError', 'FitError']
 
 
-class ControllerConfigError(ValueError):
-    """A controller YAML is missing, malformed, improper or unstable; the message says which key."""
 
-
-class DiscretisationError(ValueError):
-    """A transfer function cannot be discretised as asked (bad rate, prewarp above Nyquist, ...)."""
-
-
-class MetricsError(ValueError):
-    """Signals given to a metric are inconsistent (lengths, non-monotonic time, zero step)."""
 
 
 class DesignConfigError(ValueError):
@@ -38,6 +28,3 @@ class SynthesisError(ArithmeticError):
 class FitError(ArithmeticError):
     """A weight or prefilter fit could not meet its constraint (envelope bound, tracking bounds)."""
 
-
-class ScenarioError(ValueError):
-    """A scenario YAML is missing, malformed or asks for something out of range; names the key."""

@@ -3,8 +3,8 @@
 Each plant starts at rest at mid-stroke, the setpoint steps by ``step_m`` at t = 0; after
 ``horizon`` seconds a load force of ``force_n`` N steps on and stays for another ``horizon``.
 Plants are stepped together by :class:`pneuservo_sim.plant.BatchPlant` (the batch integrator)
-and the law by :meth:`pneuservo_design.discrete.TwoDofLaw.step_batch`, with the order of
-:mod:`pneuservo_design.closed_loop` (measure, command, advance). The position is read without
+and the law by :meth:`pneuservo_sim.loop.law.TwoDofLaw.step_batch`, with the order of
+:mod:`pneuservo_sim.loop.closed_loop` (measure, command, advance). The position is read without
 sensor noise. Figures are those of :func:`pneuservo_design.verify.verify`, in the same units:
 rise time 0-90 %, 2 % settling time, overshoot (% of the step), then the load's peak deviation
 (m), its recovery time (s after the load step until the position stays within ``band_m``) and
@@ -22,9 +22,9 @@ from pneuservo_sim.params import PlantParams
 from pneuservo_sim.plant import BatchPlant
 from pneuservo_sim.uncertainty import UncertaintySet
 
-from .controller_io import ControllerSpec
-from .discrete import TwoDofLaw
-from .metrics import step_metrics
+from pneuservo_sim.loop.controller_file import ControllerSpec
+from pneuservo_sim.loop.law import TwoDofLaw
+from pneuservo_sim.analysis.metrics import step_metrics
 from .timeresp import recovery_times
 
 __all__ = ['NonlinearResult', 'run_nonlinear', 'box_corners', 'WORST_ROWS']

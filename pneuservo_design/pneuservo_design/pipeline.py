@@ -14,9 +14,11 @@ import control
 import numpy as np
 import yaml
 
-from .controller_io import ControllerSpec
+from pneuservo_sim.loop.controller_file import ControllerSpec
 from .design_config import DesignCase, DesignConfig
-from .errors import ControllerConfigError, DesignConfigError, SynthesisError
+from pneuservo_sim.loop.errors import ControllerConfigError
+
+from .errors import DesignConfigError, SynthesisError
 from .pso import PsoResult, default_workers, pso_minimize
 from .freq import tf_response
 from .refine import GoalEvaluator, Goals, RefineResult, refine
@@ -212,7 +214,7 @@ def tradeoff(design: DesignConfig, case: str, result: DesignResult, limit: int =
     out = [{'label': label, 'worst': ver['worst'], 'beats': beats_table3(table3, ver['worst']), 'bounds': ver['bounds'],
             'weights': cand.weights.as_dict(), 'K': _coeffs(cand.k), 'F': _coeffs(pf.tf)}
            for label, x, ver, cand, pf in rows]
-    from .controller_io import load_controller
+    from pneuservo_sim.loop.controller_file import load_controller
     spec = load_controller(f'paper_{case}')
     pv = verify(ctx, control.tf(spec.K.num, spec.K.den), control.tf(spec.F.num, spec.F.den))
     out.append({'label': 'paper (eqs 36-39)', 'worst': pv['worst'], 'beats': beats_table3(table3, pv['worst']),
@@ -336,7 +338,7 @@ def refine_controller_file(design: DesignConfig, spec: ControllerSpec, doc: Mapp
     """Refine a controller file once more: the rows-first goals of :func:`refined_candidates`,
     robust stability judged on the envelope and certified by a W_m fitted to the result.
 
-    ``spec`` is the loaded file (:class:`pneuservo_design.controller_io.ControllerSpec`), ``doc``
+    ``spec`` is the loaded file (:class:`pneuservo_sim.loop.controller_file.ControllerSpec`), ``doc``
     its YAML content. Returns ``(new document, refined row, adopted)``: ``adopted`` when the
     refined design ranks above the file's (:func:`design_score`, both verified here); the new
     document is the old one with K, F, W_m, the verification and the source replaced and the row

@@ -28,7 +28,7 @@ import scipy.signal
 
 from .errors import DesignConfigError, FitError
 from .freq import tf_response
-from .metrics import step_metrics
+from pneuservo_sim.analysis.metrics import step_metrics
 
 __all__ = ['poly', 'TrackingBounds', 'bound_dc_report', 'qft_constraint', 'BoundCheck', 'check_frequency_bounds',
            'check_time_bounds', 'Prefilter', 'prefilter_tf', 'prefilter_response',
@@ -232,7 +232,7 @@ def _speed_rows(t: np.ndarray, y: np.ndarray, band: float = 0.02) -> tuple[np.nd
 def family_speed(t: np.ndarray, y: np.ndarray, band: float = 0.02) -> tuple[float, float, float]:
     """Worst (max over rows) 0-90 % rise time, 2 % settling time and overshoot (%) of unit steps,
     on sample instants (no interpolation): the fast form used inside optimisation loops; reported
-    numbers come from :func:`pneuservo_design.metrics.step_metrics`."""
+    numbers come from :func:`pneuservo_sim.analysis.metrics.step_metrics`."""
     tr, ts, os_ = _speed_rows(t, y, band)
     return float(tr.max()), float(ts.max()), float(os_.max())
 

@@ -15,7 +15,7 @@ from typing import Any
 import control
 import numpy as np
 
-from .controller_io import ControllerSpec
+from pneuservo_sim.loop.controller_file import ControllerSpec
 from .design_config import DesignCase, DesignConfig
 from .nonlinear import NonlinearResult, box_corners, run_nonlinear
 from .uncertainty_weight import multiplicative_envelope, weight_from_tf

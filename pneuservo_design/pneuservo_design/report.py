@@ -8,7 +8,7 @@ from typing import Any
 import control
 import numpy as np
 
-from .controller_io import ControllerSpec
+from pneuservo_sim.loop.controller_file import ControllerSpec
 from .design_config import DesignCase, DesignConfig
 from .qualify import controller_case
 from .freq import tf_response

@@ -2,7 +2,7 @@
 
 Everything is computed per plant (row 0 = nominal, rows 1.. = the grid) and summarised as the
 nominal value and the worst case over the grid. The step metrics are those of
-:mod:`pneuservo_design.metrics` (the one implementation); responses are exact samples of the
+:mod:`pneuservo_sim.analysis.metrics` (the one implementation); responses are exact samples of the
 linear closed loops (:func:`pneuservo_design.timeresp.step_family`).
 """
 from __future__ import annotations
@@ -16,7 +16,7 @@ import numpy as np
 
 from .design_config import DesignCase
 from .freq import margins, tf_response
-from .metrics import step_metrics
+from pneuservo_sim.analysis.metrics import step_metrics
 from .uncertainty_weight import multiplicative_envelope
 from .qft import check_frequency_bounds, check_time_bounds, qft_constraint
 from .timeresp import load_step_family, recovery_times, step_family

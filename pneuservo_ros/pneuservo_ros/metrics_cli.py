@@ -19,8 +19,8 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from .bag_metrics import Envelope, RunSignals, case_envelope, read_run, run_metrics
-from .bagread import BagError
+from pneuservo_sim.analysis.run_metrics import Envelope, RunSignals, case_envelope, read_run, run_metrics
+from pneuservo_sim.analysis.errors import BagError
 
 __all__ = ['main', 'analyse', 'write_plots', 'report_markdown']
 
@@ -33,7 +33,7 @@ def analyse(bag: str | Path, *, scenario: str | None = None, case: str | None = 
     envelope: Envelope | None = None
     controller = None
     if scenario:
-        from pneuservo_design.scenario import load_scenario
+        from pneuservo_sim.loop.scenario import load_scenario
         sc = load_scenario(scenario)
         spec = sc.controller_spec()
         params = sc.plant_params(sc.runs[0])

@@ -11,29 +11,17 @@ from __future__ import annotations
 import time
 
 from rclpy.executors import SingleThreadedExecutor
+from pneuservo_sim.loop import contract as c
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosbags.highlevel import AnyReader
 from rosgraph_msgs.msg import Clock
 
-from . import contract as c
-from .common import ParamSpec, declare_params, help_text, message_class, run_node, stamp_of, write_status
+from .messages import message_class, qos, stamp_of
+from .params import declare_params, help_text, load_schema
+from .runner import run_node, write_status
 
-__all__ = ['PlayerNode', 'main', 'params']
-
-
-def params() -> list[ParamSpec]:
-    """The player node's parameters."""
-    return [
-            ParamSpec('bag', '', 'bag folder (metadata.yaml + storage files) or a bare .mcap', read_only=True,
-                      check=lambda v: None if v else 'bag: a bag path is required'),
-            ParamSpec('rate', 1.0, 'replay speed factor (2 = twice as fast)', 0.001, 1000.0, read_only=True),
-            ParamSpec('topics', [''], 'topics to replay; [""] = all', read_only=True),
-            ParamSpec('clock', False, 'also publish /clock from the log times', read_only=True),
-            ParamSpec('start_delay', 0.5, 'wall seconds to wait for subscribers before the first message', 0.0,
-                      60.0, read_only=True),
-            ParamSpec('status_file', '', 'write the per-topic replay counts as JSON here', read_only=True),
-    ]
+__all__ = ['PlayerNode', 'main']
 
 
 class PlayerNode(Node):
@@ -41,7 +29,7 @@ class PlayerNode(Node):
 
     def __init__(self) -> None:
         super().__init__('player')
-        self.p = declare_params(self, params())
+        self.p = declare_params(self, load_schema('player'))
         from pathlib import Path
 
         from rosbags.highlevel import AnyReaderError
@@ -67,12 +55,12 @@ class PlayerNode(Node):
             offered = getattr(conn.ext, 'offered_qos_profiles', None) or []
             reliable = not offered or all(q.reliability.name == 'RELIABLE' for q in offered)
             latched = bool(offered) and all(q.durability.name == 'TRANSIENT_LOCAL' for q in offered)
-            qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE if reliable else
+            profile = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE if reliable else
                              ReliabilityPolicy.BEST_EFFORT,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
-            self.pubs[conn.id] = self.create_publisher(cls, conn.topic, qos)
+            self.pubs[conn.id] = self.create_publisher(cls, conn.topic, profile)
             self.counts.setdefault(conn.topic, 0)
-        self.clock_pub = self.create_publisher(Clock, c.CLOCK, c.clock_qos()) if self.p['clock'] else None
+        self.clock_pub = self.create_publisher(Clock, c.CLOCK, qos(c.clock_qos())) if self.p['clock'] else None
         self.get_logger().info(f'replaying {str(bag)!r}: {len(self.pubs)} topic(s) at {self.p["rate"]:g}x'
                                + (', with /clock' if self.p['clock'] else ''))
 
@@ -109,7 +97,7 @@ class PlayerNode(Node):
 
 def main(args: list[str] | None = None) -> int:
     return run_node(PlayerNode, args, lambda node, ex: node.play(ex), name='player',
-                    help=lambda: help_text('player', __doc__.splitlines()[0], params()))
+                    help=lambda: help_text('player', __doc__.splitlines()[0], load_schema('player')))
 
 
 if __name__ == '__main__':

@@ -11,29 +11,16 @@ bag cleanly; ``status_file`` gets the per-topic counts every flush.
 from __future__ import annotations
 
 from rclpy.clock import Clock, ClockType
+from pneuservo_sim.loop import contract as c
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-from . import contract as c
-from .bagio import BagWriter, qos_from_rclpy
-from .common import ParamSpec, declare_params, help_text, message_class, run_node, write_status
+from pneuservo_sim.analysis.writer import BagWriter, qos_from_rclpy
+from .messages import message_class
+from .params import declare_params, help_text, load_schema
+from .runner import run_node, write_status
 
-__all__ = ['RecorderNode', 'main', 'params']
-
-
-def params() -> list[ParamSpec]:
-    """The recorder node's parameters."""
-    return [
-            ParamSpec('output', '', 'bag folder to create (must not exist)', read_only=True,
-                      check=lambda v: None if v else 'output: a bag folder path is required'),
-            ParamSpec('topics', [''], 'topics to record (fully qualified); [""] = every topic discovered',
-                      read_only=True),
-            ParamSpec('discovery_interval', 0.2, 'seconds between topic discovery passes', 0.01, 10.0,
-                      read_only=True),
-            ParamSpec('flush_interval', 0.5, 'close and flush the MCAP chunk at least this often, s', 0.01, 60.0,
-                      read_only=True),
-            ParamSpec('status_file', '', 'write per-topic message counts as JSON here', read_only=True),
-    ]
+__all__ = ['RecorderNode', 'main']
 
 
 class RecorderNode(Node):
@@ -41,7 +28,7 @@ class RecorderNode(Node):
 
     def __init__(self) -> None:
         super().__init__('recorder')
-        self.p = declare_params(self, params())
+        self.p = declare_params(self, load_schema('recorder'))
         try:
             self.bag = BagWriter(self.p['output'], self.p['flush_interval'])
         except OSError as exc:
@@ -80,12 +67,12 @@ class RecorderNode(Node):
             offered = [i.qos_profile for i in infos]
             reliable = all(q.reliability == ReliabilityPolicy.RELIABLE for q in offered)
             latched = all(q.durability == DurabilityPolicy.TRANSIENT_LOCAL for q in offered)
-            qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=c.RECORDER_DEPTH,
+            profile = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=c.RECORDER_DEPTH,
                              reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
             self.bag.add_topic(topic, mtype, [qos_from_rclpy(q) for q in offered])
             self._subs[topic] = self.create_subscription(
-                message_class(mtype), topic, lambda data, t=topic: self._on_message(t, data), qos, raw=True)
+                message_class(mtype), topic, lambda data, t=topic: self._on_message(t, data), profile, raw=True)
             self.get_logger().info(f'recording {topic} ({mtype}, {"reliable" if reliable else "best effort"}, '
                                    f'{"transient local" if latched else "volatile"})')
 
@@ -113,7 +100,7 @@ class RecorderNode(Node):
 
 def main(args: list[str] | None = None) -> int:
     return run_node(RecorderNode, args, name='recorder',
-                    help=lambda: help_text('recorder', __doc__.splitlines()[0], params()))
+                    help=lambda: help_text('recorder', __doc__.splitlines()[0], load_schema('recorder')))
 
 
 if __name__ == '__main__':

@@ -14,25 +14,16 @@ from collections import deque
 
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticStatus
+from pneuservo_sim.loop import contract as c
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
-from . import contract as c
-from .common import Diagnostics, ParamSpec, declare_params, help_text, run_node
+from .diagnostics import Diagnostics
+from .messages import qos
+from .params import declare_params, help_text, load_schema
+from .runner import run_node
 
-__all__ = ['RelayNode', 'main', 'params']
-
-
-def params() -> list[ParamSpec]:
-    """The relay node's parameters."""
-    return [
-        ParamSpec('input', 'valve_command_raw', 'topic to read', read_only=True),
-        ParamSpec('output', 'valve_command', 'topic to write', read_only=True),
-        ParamSpec('drop_fraction', 0.0, 'probability of dropping each message', 0.0, 1.0),
-        ParamSpec('delay', 0, 'messages held back before forwarding (periods at the control rate)', 0, 10000),
-        ParamSpec('seed', 0, 'seed of the drop decisions', 0, 2**31 - 1, read_only=True),
-        ParamSpec('mode', 'lockstep', 'lockstep or realtime (QoS of the input)', choices=c.MODES, read_only=True),
-    ]
+__all__ = ['RelayNode', 'main']
 
 
 class RelayNode(Node):
@@ -40,11 +31,11 @@ class RelayNode(Node):
 
     def __init__(self) -> None:
         super().__init__('relay')
-        self.p = declare_params(self, params())
+        self.p = declare_params(self, load_schema('relay'))
         self._rng = np.random.default_rng(self.p['seed'])
         self._fifo: deque[JointState] = deque()
-        self._pub = self.create_publisher(JointState, self.p['output'], c.signal_qos(self.p['mode']))
-        self.create_subscription(JointState, self.p['input'], self._on_msg, c.input_qos(self.p['mode'], 1000))
+        self._pub = self.create_publisher(JointState, self.p['output'], qos(c.signal_qos(self.p['mode'])))
+        self.create_subscription(JointState, self.p['input'], self._on_msg, qos(c.input_qos(self.p['mode'], 1000)))
         self.diag = Diagnostics(self, 'relay')
         self.counts = {'forwarded': 0, 'dropped': 0}
         self.diag.set(DiagnosticStatus.OK, f'drop {self.p["drop_fraction"]:g}, delay {self.p["delay"]}')
@@ -63,7 +54,7 @@ class RelayNode(Node):
 
 
 def main(args: list[str] | None = None) -> int:
-    return run_node(RelayNode, args, name='relay', help=lambda: help_text('relay', __doc__.splitlines()[0], params()))
+    return run_node(RelayNode, args, name='relay', help=lambda: help_text('relay', __doc__.splitlines()[0], load_schema('relay')))
 
 
 if __name__ == '__main__':

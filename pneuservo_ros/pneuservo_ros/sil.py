@@ -27,14 +27,14 @@ from pathlib import Path
 from typing import Any, Sequence
 
 import yaml
-from pneuservo_design.scenario import RunSpec, Scenario, load_scenario
+from pneuservo_sim.loop import contract as c
+from pneuservo_sim.loop.scenario import RunSpec, Scenario, load_scenario
 
-from . import contract as c
 from .metrics_cli import analyse
 
 __all__ = ['main', 'run_scenario', 'executable', 'stop_group', 'child_env', 'NAMESPACE']
 
-NAMESPACE = '/pneuservo'
+NAMESPACE = c.NAMESPACE
 NODES = ('recorder', 'controller', 'setpoint', 'disturbance', 'plant')
 # Lockstep: /clock every CLOCK_EVERY periods (100 Hz at 1 kHz, like `ros2 bag play --clock 100`);
 # the messages keep their exact stamps. Every node with use_sim_time subscribes /clock, so at one
@@ -76,10 +76,10 @@ def node_parameters(sc: Scenario, run: RunSpec, run_dir: Path) -> dict[str, Any]
             'status_file': str(run_dir / 'plant_status.json')}},
         '/**/controller': {'ros__parameters': {
             **common, **mode, 'controller': sc.controller, 'valve_limit': params.valve_limit,
-            'stroke_limit': params.half_stroke}},
+            'setpoint_limit': params.half_stroke}},
         '/**/setpoint': {'ros__parameters': {
             **common, **mode, 'profile': json.dumps(dict(sc.setpoint)), 'duration': sc.duration, 'lead': LEAD,
-            'stroke_limit': params.half_stroke, 'start_on': 'now' if lock else 'joint_state',
+            'setpoint_limit': params.half_stroke, 'start_on': 'now' if lock else 'joint_state',
             'status_file': str(run_dir / 'setpoint_status.json')}},
         '/**/disturbance': {'ros__parameters': {
             **common, **mode, 'profile': json.dumps(dict(sc.disturbance)), 'duration': sc.duration, 'lead': LEAD,
@@ -87,7 +87,7 @@ def node_parameters(sc: Scenario, run: RunSpec, run_dir: Path) -> dict[str, Any]
         '/**/recorder': {'ros__parameters': {
             **common, 'output': str(run_dir / 'bag'), 'status_file': str(run_dir / 'recorder_status.json'),
             'topics': [f'{NAMESPACE}/{t}' for t in c.LOOP_TOPICS]
-            + [c.CLOCK, c.DIAGNOSTICS, c.ROSOUT, f'{NAMESPACE}/valve_command_raw']}},
+            + [c.CLOCK, c.DIAGNOSTICS, c.ROSOUT, f'{NAMESPACE}/{c.VALVE_COMMAND_RAW}']}},
     }
     if sc.relay:
         doc['/**/relay'] = {'ros__parameters': {**common, 'mode': sc.mode, **dict(sc.relay)}}
@@ -182,7 +182,7 @@ def run_scenario_run(sc: Scenario, run: RunSpec, out: Path, timeout: float) -> d
         for name in NODES[:1] + (('relay',) if sc.relay else ()) + NODES[1:]:
             argv = [str(executable(name)), '--ros-args', '-r', f'__ns:={NAMESPACE}', '--params-file', str(params_file)]
             if name == 'controller' and sc.relay:
-                argv += ['-r', 'valve_command:=valve_command_raw']      # through the lossy relay
+                argv += ['-r', f'{c.VALVE_COMMAND}:={c.VALVE_COMMAND_RAW}']      # through the lossy relay
             children[name] = Child(name, argv, run_dir / 'logs' / f'{name}.log')
         deadline = t0 + timeout
         while time.monotonic() < deadline:

@@ -1,17 +1,36 @@
-"""pneuservo_sim: nonlinear pneumatic servo cylinder, its linearisation and uncertainty sets.
+"""pneuservo_sim: the pneumatic servo loop without ROS and without synthesis.
 
-Pure Python (numpy, scipy, numba, python-control); imports neither rclpy nor any ROS message.
+Three zones, none of which imports rclpy:
+
+* this package's modules: the cylinder (eqs 1-11: :mod:`.model`, :mod:`.plant`), its parameters
+  (Table 1: :mod:`.params`), sensor, profiles and uncertainty sets; :mod:`.linear` (eqs 13-14)
+  is the one that needs python-control and is only loaded when asked for;
+* :mod:`.loop`: what runs in the loop (control law, controller files, scenarios, the lockstep
+  cores of plant and controller, real-time pacing, the offline closed loop) -- numpy and scipy;
+* :mod:`.analysis`: what reads a run afterwards (bag reader and writer, step/run/disturbance
+  metrics, the tracking-envelope check) -- numpy, rosbags and mcap.
+
+Names are imported lazily (PEP 562, as python-control does for its optional parts), so
+``import pneuservo_sim.plant`` loads neither python-control nor slycot.
 """
 from __future__ import annotations
 
-from .errors import ConfigError, ParameterError, SimulationError
-from .linear import LinearModel, disturbance_tf, eq13_coefficients, linearize, plant_tf
-from .params import ParamRange, PlantConfig, PlantParams, default_config_path, load_plant_config
-from .plant import BatchPlant, Plant, PlantState
-from .sensor import Potentiometer
-from .uncertainty import UncertaintySet, uncertainty_set
+import importlib
+from typing import Any
 
-__all__ = ['ConfigError', 'ParameterError', 'SimulationError', 'LinearModel', 'disturbance_tf',
-           'eq13_coefficients', 'linearize', 'plant_tf', 'ParamRange', 'PlantConfig', 'PlantParams',
-           'default_config_path', 'load_plant_config', 'BatchPlant', 'Plant', 'PlantState',
-           'Potentiometer', 'UncertaintySet', 'uncertainty_set']
+_LAZY = {
+    'ConfigError': 'errors', 'ParameterError': 'errors', 'SimulationError': 'errors',
+    'LinearModel': 'linear', 'disturbance_tf': 'linear', 'eq13_coefficients': 'linear', 'linearize': 'linear',
+    'plant_tf': 'linear',
+    'ParamRange': 'params', 'PlantConfig': 'params', 'PlantParams': 'params', 'default_config_path': 'params',
+    'load_plant_config': 'params',
+    'BatchPlant': 'plant', 'Plant': 'plant', 'PlantState': 'plant',
+    'Potentiometer': 'sensor', 'UncertaintySet': 'uncertainty', 'uncertainty_set': 'uncertainty',
+}
+__all__ = sorted(_LAZY)
+
+
+def __getattr__(name: str) -> Any:
+    if name not in _LAZY:
+        raise AttributeError(f'module {__name__!r} has no attribute {name!r}')
+    return getattr(importlib.import_module(f'.{_LAZY[name]}', __name__), name)

@@ -212,19 +212,16 @@ class PlantConfig:
 
 
 def default_config_path() -> Path:
-    """Locate ``plant.yaml``: ``$PNEUSERVO_PLANT_CONFIG``, the repo's ``config/``, or the install share."""
+    """Locate ``plant.yaml``: ``$PNEUSERVO_PLANT_CONFIG``, else :func:`pneuservo_sim.files.find_config`."""
     env = os.environ.get('PNEUSERVO_PLANT_CONFIG')
     if env:
         return Path(env)
-    root = os.environ.get('PNEUSERVO_ROOT')
-    candidates = [Path(root) / 'config' / 'plant.yaml'] if root else []
-    here = Path(__file__).resolve()
-    candidates += [p / 'config' / 'plant.yaml' for p in here.parents]
-    candidates += [p / 'share' / 'pneuservo_sim' / 'config' / 'plant.yaml' for p in here.parents]
-    for c in candidates:
-        if c.is_file():
-            return c
-    raise ConfigError('plant.yaml not found: set PNEUSERVO_PLANT_CONFIG or pass a path')
+    from .files import find_config
+    found = find_config('plant.yaml')
+    if found is None:
+        raise ConfigError('plant.yaml not found (no $PNEUSERVO_ROOT/config, no share/pneuservo_sim/config): set '
+                          'PNEUSERVO_PLANT_CONFIG or pass a path')
+    return found
 
 
 def _parse_range(key: str, spec: Mapping[str, Any]) -> ParamRange:

@@ -83,8 +83,8 @@ def test_controller_killed_watchdog_neutral_then_bumpless_restart(spawn, probe, 
     for p in (ctl2, sp, plant, rec):
         assert p.stop() == 0, p.output()
     # the bag holds it: the gap in the commands and the plant's ERROR diagnostic
-    from pneuservo_ros.bagio import TYPESTORE
-    from pneuservo_ros.bagread import open_bag, read_topics
+    from pneuservo_sim.analysis.writer import TYPESTORE
+    from pneuservo_sim.analysis.reader import open_bag, read_topics
     from rosbags.rosbag2 import Reader
     with Reader(tmp_path / 'bag') as reader:
         diag = [c for c in reader.connections if c.topic == '/diagnostics']
@@ -102,8 +102,8 @@ def test_controller_killed_watchdog_neutral_then_bumpless_restart(spawn, probe, 
 
 
 def test_lockstep_lost_commands_are_re_requested_never_skipped(tmp_path, domain_id):
-    from pneuservo_design.scenario import load_scenario, run_offline
-    from pneuservo_ros.bag_metrics import read_run
+    from pneuservo_sim.loop.scenario import load_scenario, run_offline
+    from pneuservo_sim.analysis.run_metrics import read_run
     sc = tmp_path / 'lossy.yaml'
     sc.write_text(yaml.safe_dump({
         'name': 'lossy', 'controller': 'small', 'mode': 'lockstep', 'duration': 0.3, 'watchdog_timeout': 0.01,
@@ -147,7 +147,7 @@ def test_real_time_loss_and_delay_keep_the_loop_running_and_show_in_the_metrics(
 
 
 def test_recorder_killed_at_random_moments_keeps_everything_flushed(spawn, probe, tmp_path):
-    from pneuservo_ros.bagread import open_bag, read_topics
+    from pneuservo_sim.analysis.reader import open_bag, read_topics
     node, ex = probe
     plant = spawn(exe('plant'), *ros_args('mode:=realtime', 'rate:=500.0', 'watchdog_timeout:=10.0'))
     rng = random.Random(11)

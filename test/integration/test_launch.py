@@ -82,7 +82,7 @@ def test_launch_file_is_installed_and_declares_the_scenario_arguments(parsed):
     assert {'mode', 'rate', 'controller', 'namespace', 'setpoint_profile', 'disturbance_profile', 'duration',
             'record'} <= set(args)
     modes = next(n.value for n in tree.body if isinstance(n, ast.Assign) and ast.unparse(n.targets[0]) == 'MODES')
-    from pneuservo_ros.contract import MODES
+    from pneuservo_sim.loop.contract import MODES
     assert ast.literal_eval(modes) == MODES
     assert any(isinstance(n, ast.FunctionDef) and n.name == 'generate_launch_description' for n in tree.body)
     imports = {a.name for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) for a in n.names}

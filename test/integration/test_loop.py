@@ -55,8 +55,8 @@ def test_sil_scenario_runs_and_writes_bag_metrics_report(sil_run):
 
 
 def test_lockstep_samples_equal_the_offline_closed_loop(sil_run):
-    from pneuservo_design.scenario import load_scenario, run_offline
-    from pneuservo_ros.bag_metrics import read_run
+    from pneuservo_sim.loop.scenario import load_scenario, run_offline
+    from pneuservo_sim.analysis.run_metrics import read_run
     sc_path, out, proc = sil_run
     assert proc.returncode == 0, proc.stderr
     sc = load_scenario(sc_path)
@@ -167,7 +167,7 @@ def _set(node, ex, target: str, name: str, value):
 
 
 @pytest.mark.parametrize('target, name, bad, good', [
-    ('controller', 'stroke_limit', [-1.0, math.nan, math.inf, 'wide', 5], 0.02),
+    ('controller', 'setpoint_limit', [-1.0, math.nan, math.inf, 'wide', 5], 0.02),
     ('controller', 'rate', [500.0], None),                                  # read-only
     ('plant', 'load_mass', [-1.0, 5000.0, math.nan, 'heavy'], 2.5),
     ('plant', 'watchdog_timeout', [0.0, math.inf], 0.2),
@@ -233,7 +233,7 @@ def test_plant_watchdog_puts_the_valve_to_neutral(spawn, probe):
 
 
 def test_player_replays_with_the_original_timing(spawn, probe, tmp_path):
-    from pneuservo_ros.bagio import TYPESTORE, BagWriter
+    from pneuservo_sim.analysis.writer import TYPESTORE, BagWriter
     from sensor_msgs.msg import JointState
     node, ex = probe
     bag = tmp_path / 'bag'
@@ -349,7 +349,7 @@ def test_realtime_plant_is_paced_by_the_wall_clock_and_reports_its_timing(spawn,
 def test_recorder_bag_bulk_decoding_equals_mcap_ros2_sample_by_sample(sil_run):
     from mcap_ros2.decoder import DecoderFactory
     from mcap.reader import make_reader
-    from pneuservo_ros.bagread import open_bag, read_topics
+    from pneuservo_sim.analysis.reader import open_bag, read_topics
     _, out, proc = sil_run
     assert proc.returncode == 0, proc.stderr
     bag = open_bag(out / 'a' / 'bag')

@@ -3,7 +3,7 @@ them, re-verified here on the grid and on the seeded random sample of the defaul
 from __future__ import annotations
 
 import pytest
-from pneuservo_design.controller_io import load_controller
+from pneuservo_sim.loop.controller_file import load_controller
 from pneuservo_design.design_config import load_design_config
 from pneuservo_design.qualify import DEFAULT_SAMPLES, qualify
 

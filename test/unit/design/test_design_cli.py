@@ -3,7 +3,7 @@ from __future__ import annotations
 import json
 
 import pytest
-from pneuservo_design.controller_io import load_controller
+from pneuservo_sim.loop.controller_file import load_controller
 from pneuservo_design.design_cli import main
 
 KEYS = {'rise_time_s', 'rise_time_10_90_s', 'settling_time_s', 'overshoot_pct', 'gm_db', 'pm_deg', 'order'}
@@ -132,7 +132,7 @@ def _tiny_refine_design(tmp_path):
 
 def test_refine_improves_a_detuned_controller_file_and_keeps_a_better_one(tmp_path, capsys):
     import yaml
-    from pneuservo_design.controller_io import find_config
+    from pneuservo_sim.files import find_config
     from pneuservo_design.qualify import qualify
     from pneuservo_design.design_config import load_design_config
     dy = _tiny_refine_design(tmp_path)

@@ -5,10 +5,10 @@ from __future__ import annotations
 import control
 import numpy as np
 import pytest
-from pneuservo_design.closed_loop import simulate
-from pneuservo_design.controller_io import load_controller
+from pneuservo_sim.loop.closed_loop import simulate
+from pneuservo_sim.loop.controller_file import load_controller
 from pneuservo_design.design_config import DesignCase, load_design_config
-from pneuservo_design.discrete import TwoDofLaw
+from pneuservo_sim.loop.law import TwoDofLaw
 from pneuservo_design.freq import PlantSet
 from pneuservo_design.nonlinear import run_nonlinear
 from pneuservo_design.refine import load_recovery

@@ -5,7 +5,7 @@ import math
 import control
 import numpy as np
 import pytest
-from pneuservo_design.controller_io import load_controller
+from pneuservo_sim.loop.controller_file import load_controller
 from pneuservo_design.design_config import DesignCase, load_design_config
 from pneuservo_design.errors import DesignConfigError, FitError
 from pneuservo_design.pipeline import design_score, refine_settings

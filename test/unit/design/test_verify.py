@@ -3,9 +3,9 @@ from __future__ import annotations
 import control
 import numpy as np
 import pytest
-from pneuservo_design.controller_io import load_controller
+from pneuservo_sim.loop.controller_file import load_controller
 from pneuservo_design.design_config import DesignCase, load_design_config
-from pneuservo_design.metrics import step_metrics
+from pneuservo_sim.analysis.metrics import step_metrics
 from pneuservo_design.verify import verify
 
 

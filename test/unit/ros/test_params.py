@@ -17,7 +17,7 @@ import pytest
     ('a', None, None, ('a', 'b'), 'c', ['not one of', 'a, b']),
 ])
 def test_paramspec_rejects_with_the_value_and_what_was_expected(default, lo, hi, choices, value, words):
-    from pneuservo_ros.common import ParamSpec
+    from pneuservo_ros.params import ParamSpec
     err = ParamSpec('p', default, 'd', lo, hi, choices).validate(value)
     assert err and err.startswith('p:')
     for w in words:
@@ -25,7 +25,7 @@ def test_paramspec_rejects_with_the_value_and_what_was_expected(default, lo, hi,
 
 
 def test_paramspec_accepts_valid_values_and_ints_for_floats():
-    from pneuservo_ros.common import ParamSpec
+    from pneuservo_ros.params import ParamSpec
     spec = ParamSpec('p', 1.0, 'd', 0.0, 2.0)
     assert spec.validate(2) is None
     assert spec.coerce(2) == 2.0 and type(spec.coerce(2)) is float
@@ -36,26 +36,49 @@ def test_paramspec_accepts_valid_values_and_ints_for_floats():
     assert d.read_only and d.floating_point_range[0].to_value == 2.0 and d.description == 'a rate'
 
 
-def test_every_config_node_file_matches_the_declared_parameters():
-    """config/<node>_node.yaml holds exactly the node's parameters, each valid."""
-    import yaml
-    from pneuservo_ros import controller_node, plant_node, player_node, recorder_node, signal_node
-    from ...conftest import ROOT
-    nodes = (('plant', plant_node.params()), ('controller', controller_node.params()),
-             ('setpoint', signal_node.params('setpoint')), ('disturbance', signal_node.params('disturbance')),
-             ('recorder', recorder_node.params()), ('player', player_node.params()))
-    for name, specs in nodes:
-        doc = yaml.safe_load((ROOT / 'config' / f'{name}_node.yaml').read_text())
-        params = doc[f'/**/{name}']['ros__parameters']
-        assert set(params) == {s.name for s in specs}, name
+def test_every_schema_loads_and_every_default_is_valid():
+    """The schemas are the one source: each parameter has a type its default has, a description,
+    and a default that passes its own validation (except a required value, which has none)."""
+    from pneuservo_ros.params import NODES, load_schema
+    for node in NODES:
+        specs = load_schema(node)
+        assert specs and len({s.name for s in specs}) == len(specs), node
         for s in specs:
-            assert s.validate(params[s.name]) is None, (name, s.name)
+            assert s.description, (node, s.name)
+            assert (s.validate(s.default) is None) != s.not_empty, (node, s.name)
+    setpoint = {s.name for s in load_schema('setpoint')}
+    assert setpoint - {s.name for s in load_schema('disturbance')} == {'setpoint_limit'}
+
+
+def test_schema_errors_name_the_parameter():
+    from pneuservo_ros.params import _spec, load_schema
+    with pytest.raises(ValueError, match='schema of plant: rate: default .* is not a integer'):
+        _spec('plant', 'rate', {'type': 'integer', 'default_value': 'x', 'description': 'd'})
+    with pytest.raises(ValueError, match="unknown validation \\['gt<>'\\]"):
+        _spec('plant', 'rate', {'type': 'double', 'default_value': 1.0, 'description': 'd', 'validation': {'gt<>': [0]}})
+    with pytest.raises(ValueError, match='node: expected one of plant'):
+        load_schema('planet')
+    with pytest.raises(ValueError, match='undeclared parameters of plant'):
+        load_schema('plant', {'no_such': lambda v: None})
+
+
+def test_config_node_files_and_readme_tables_are_generated_from_the_schemas():
+    """config/<node>_node.yaml and the README's parameter tables equal what `make params` writes,
+    and each node file holds exactly its node's parameters at their defaults."""
+    import yaml
+    from pneuservo_ros.param_files import expected_files
+    from pneuservo_ros.params import NODES, load_schema
+    from ...conftest import ROOT
+    for path, text in expected_files(ROOT).items():
+        assert path.read_text() == text, f'{path} differs from the schemas: run make params'
+    for node in NODES:
+        doc = yaml.safe_load((ROOT / 'config' / f'{node}_node.yaml').read_text())
+        assert doc[f'/**/{node}']['ros__parameters'] == {s.name: s.default for s in load_schema(node)}
 
 
 def test_help_lists_every_parameter_with_type_default_and_range():
-    from pneuservo_ros import plant_node
-    from pneuservo_ros.common import help_text
-    specs = plant_node.params()
+    from pneuservo_ros.params import help_text, load_schema
+    specs = load_schema('plant')
     text = help_text('plant', 'the plant', specs)
     assert text.startswith('usage: ros2 run pneuservo_ros plant')
     for s in specs:
@@ -67,7 +90,7 @@ def test_help_lists_every_parameter_with_type_default_and_range():
 
 def test_mapping_parameters_read_numbers_as_yaml_1_2():
     """-p 'plant:="{supply_pressure: 6e5}"': PyYAML's YAML 1.1 made 6e5 a string."""
-    from pneuservo_ros.common import mapping_param
+    from pneuservo_ros.params import mapping_param
     v = mapping_param('{supply_pressure: 6e5, x: 6.0e5, n: 3, s: abc}', 'plant')
     assert v == {'supply_pressure': 6e5, 'x': 6e5, 'n': 3, 's': 'abc'}
     assert isinstance(v['supply_pressure'], float)

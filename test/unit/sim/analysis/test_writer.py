@@ -7,7 +7,7 @@ import yaml
 
 
 def _joint_state(k: int):
-    from pneuservo_ros.bagio import TYPESTORE
+    from pneuservo_sim.analysis.writer import TYPESTORE
     from rosbags.typesys.stores.ros2_jazzy import builtin_interfaces__msg__Time as T
     from rosbags.typesys.stores.ros2_jazzy import std_msgs__msg__Header as H
     JS = TYPESTORE.types['sensor_msgs/msg/JointState']
@@ -18,10 +18,10 @@ def _joint_state(k: int):
 
 def test_written_bag_reads_back_identically_with_both_readers(tmp_path):
     from mcap_ros2.reader import read_ros2_messages
-    from pneuservo_ros.bag_metrics import read_run
-    from pneuservo_ros.bagio import BagWriter
+    from pneuservo_sim.analysis.run_metrics import read_run
+    from pneuservo_sim.analysis.writer import BagWriter
     from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
-    from pneuservo_ros.bagio import qos_from_rclpy
+    from pneuservo_sim.analysis.writer import qos_from_rclpy
     bag = tmp_path / 'bag'
     w = BagWriter(bag, flush_interval=0.0)                  # a chunk per write
     q = qos_from_rclpy(QoSProfile(depth=7, reliability=ReliabilityPolicy.RELIABLE,
@@ -45,7 +45,7 @@ def test_written_bag_reads_back_identically_with_both_readers(tmp_path):
 
 
 def test_unknown_types_and_existing_bags_are_refused_by_name(tmp_path):
-    from pneuservo_ros.bagio import BagWriter
+    from pneuservo_sim.analysis.writer import BagWriter
     w = BagWriter(tmp_path / 'b')
     with pytest.raises(KeyError, match='my_msgs/msg/Thing'):
         w.add_topic('/x', 'my_msgs/msg/Thing')
@@ -59,7 +59,7 @@ def test_unknown_types_and_existing_bags_are_refused_by_name(tmp_path):
 def test_fast_write_path_writes_the_same_bytes_as_rosbags(tmp_path):
     """BagWriter.write packs the MCAP Message record itself; the file and metadata.yaml must equal
     what rosbags' own Writer.write makes of the same messages (chunks, indexes, counts, times)."""
-    from pneuservo_ros.bagio import METADATA_VERSION, TYPESTORE, BagWriter
+    from pneuservo_sim.analysis.writer import METADATA_VERSION, TYPESTORE, BagWriter
     from rosbags.rosbag2 import StoragePlugin, Writer
     msgs = [('/a', 1000 + 7 * k, _joint_state(k)) for k in range(3000)]
     msgs += [('/b', 500 + 11 * k, _joint_state(k)[:40]) for k in range(2000)]      # other sizes, out of order

@@ -1,8 +1,8 @@
 from __future__ import annotations
 
 import pytest
-from pneuservo_design.controller_io import load_controller
-from pneuservo_design.errors import ControllerConfigError
+from pneuservo_sim.loop.controller_file import load_controller
+from pneuservo_sim.loop.errors import ControllerConfigError
 
 GOOD = """case: small
 sensor_gain: 400.0

@@ -14,7 +14,7 @@ class FakeClock:
 
 
 def test_window_stats_quantiles_are_exact_within_the_window_and_memory_is_bounded():
-    from pneuservo_ros.pacing import WindowStats
+    from pneuservo_sim.loop.pacing import WindowStats
     w = WindowStats(capacity=1000)
     rng = np.random.default_rng(1)
     x = rng.exponential(1e-5, 700)
@@ -34,7 +34,7 @@ def test_window_stats_quantiles_are_exact_within_the_window_and_memory_is_bounde
 
 
 def test_window_stats_empty_and_bad_capacity():
-    from pneuservo_ros.pacing import WindowStats
+    from pneuservo_sim.loop.pacing import WindowStats
     w = WindowStats(10)
     assert w.summary('e') == {} and all(np.isnan(q) for q in w.quantiles())
     with pytest.raises(ValueError, match='capacity'):
@@ -44,7 +44,7 @@ def test_window_stats_empty_and_bad_capacity():
 def test_pacer_spins_at_least_once_per_period_however_short():
     """At 2 kHz with a 0.3 ms margin the budget is gone after a 0.25 ms tick: the loop must still
     handle callbacks once per period (the old loop never did within a 1 ms period)."""
-    from pneuservo_ros.pacing import Pacer
+    from pneuservo_sim.loop.pacing import Pacer
     clock = FakeClock()
     p = Pacer(0.5e-3, 0.3e-3, clock=clock)
     assert p.margin == pytest.approx(0.2e-3)                 # capped at 0.4 T
@@ -68,7 +68,7 @@ def test_pacer_spins_at_least_once_per_period_however_short():
 
 
 def test_pacer_counts_late_ticks_and_missed_deadlines_on_the_grid():
-    from pneuservo_ros.pacing import Pacer
+    from pneuservo_sim.loop.pacing import Pacer
     clock = FakeClock()
     p = Pacer(1e-3, clock=clock)
     p.start()
@@ -86,7 +86,7 @@ def test_pacer_counts_late_ticks_and_missed_deadlines_on_the_grid():
 
 
 def test_pacer_waits_up_to_the_deadline_while_an_input_is_missing():
-    from pneuservo_ros.pacing import Pacer
+    from pneuservo_sim.loop.pacing import Pacer
     clock = FakeClock()
     p = Pacer(1e-3, 0.3e-3, clock=clock)
     p.start()

@@ -3,11 +3,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import yaml
-from pneuservo_design.errors import ScenarioError
-from pneuservo_design.metrics import step_segments
-from pneuservo_design.scenario import load_scenario, run_offline
+from pneuservo_sim.loop.errors import ScenarioError
+from pneuservo_sim.analysis.metrics import step_segments
+from pneuservo_sim.loop.scenario import load_scenario, run_offline
 
-from ...conftest import ROOT
+from ....conftest import ROOT
 
 
 @pytest.mark.parametrize('name', ['demo', 'paper_small', 'small', 'paper_wide', 'wide'])

@@ -17,12 +17,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import control
 import numpy as np
 import scipy.linalg
 import scipy.signal
 
-from .controller_io import ControllerSpec, TransferFunctionSpec
+from .controller_file import ControllerSpec, TransferFunctionSpec
 from .errors import DiscretisationError
 
 __all__ = ['DiscreteSS', 'residualize_fast_poles', 'tustin', 'TwoDofLaw', 'BatchState', 'AUTO_CLAMP_POLE']
@@ -124,8 +123,11 @@ def tustin(tf: TransferFunctionSpec, dt: float, *, prewarp: float | None = None,
         tf = residualize_fast_poles(tf, stiff_factor * nyquist)
     # Realise in continuous time (balanced), then map the matrices: better conditioned than
     # transforming polynomial coefficients, whose discrete poles crowd around z = 1.
-    ss = control.tf2ss(control.tf(list(tf.num), list(tf.den)))
-    a, b, c, d = (np.atleast_2d(np.asarray(m, dtype=float)) for m in (ss.A, ss.B, ss.C, ss.D))
+    if len(tf.den) == 1:                    # a static gain (scipy would realise it with a dummy state)
+        return DiscreteSS(np.zeros((0, 0)), np.zeros(0), np.zeros(0), float(tf.num[-1] / tf.den[0]), dt)
+    # (scipy's controller canonical form, balanced below: the discrete law equals the one python-
+    # control's realisation gives to 1e-9 for every committed controller, without loading it)
+    a, b, c, d = (np.atleast_2d(np.asarray(m, dtype=float)) for m in scipy.signal.tf2ss(list(tf.num), list(tf.den)))
     if a.size == 0:
         return DiscreteSS(np.zeros((0, 0)), np.zeros(0), np.zeros(0), float(d[0, 0]), dt)
     _, (scale, _perm) = scipy.linalg.matrix_balance(a, permute=False, separate=True)
@@ -189,12 +191,16 @@ class TwoDofLaw:
         self.last_unsaturated = 0.0
         self.reset()
 
-    def reset(self, setpoint: float = 0.0, position: float = 0.0) -> None:
-        """Bumpless (re)start: F at rest for ``setpoint`` (m), K at rest with zero error.
+    def reset(self, position: float = 0.0) -> None:
+        """Bumpless (re)start at the measured ``position`` (m): F at rest for ``position``, K at rest.
 
-        With ``setpoint == position`` the first output is 0 V and there is no jump.
+        The prefilter's output then starts at :math:`K_P y` and the error at zero, so K's first
+        output is 0 V (the valve-neutral output a stale-feedback stop gave) whatever the setpoint;
+        F then carries its output from the position to the setpoint along its own response
+        instead of K seeing the whole step at once. With a strictly proper F the first command is
+        exactly 0 V; a biproper F passes :math:`D_F D_K K_P (r - y)` at once.
         """
-        self._xf = self.f.steady_state(self.sensor_gain * setpoint)
+        self._xf = self.f.steady_state(self.sensor_gain * position)
         self._xk = np.zeros(self.k.order)
         self.saturated = False
         self.last_unsaturated = 0.0

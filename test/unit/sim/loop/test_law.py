@@ -3,10 +3,10 @@ from __future__ import annotations
 import control
 import numpy as np
 import pytest
-from pneuservo_design.closed_loop import simulate
-from pneuservo_design.controller_io import ControllerSpec, TransferFunctionSpec, load_controller
-from pneuservo_design.discrete import TwoDofLaw, residualize_fast_poles, tustin
-from pneuservo_design.errors import DiscretisationError
+from pneuservo_sim.loop.closed_loop import simulate
+from pneuservo_sim.loop.controller_file import ControllerSpec, TransferFunctionSpec, load_controller
+from pneuservo_sim.loop.law import TwoDofLaw, residualize_fast_poles, tustin
+from pneuservo_sim.loop.errors import DiscretisationError
 from pneuservo_sim.linear import plant_tf
 from pneuservo_sim.profiles import Steps
 
@@ -107,7 +107,7 @@ def test_saturation_and_anti_windup(nominal):
 def test_bumpless_reset_and_bad_arguments():
     c = load_controller('paper_wide')
     law = TwoDofLaw(c)
-    law.reset(0.01, 0.01)
+    law.reset(0.01)
     assert law.step(0.01, 0.01) == pytest.approx(0.0, abs=1e-12)
     for kw in ({'rate': 0.0}, {'rate': float('nan')}, {'valve_limit': -1.0}, {'anti_windup': 'magic'}):
         with pytest.raises(DiscretisationError):
@@ -131,3 +131,25 @@ def test_a_far_pole_zero_pair_is_residualised_together():
     assert abs(hr - h) < 1e-6 * abs(h)
     d = tustin(tf, 1e-3)
     assert d.order == 1 and np.all(np.abs(d.poles() + 1.0) > 0.1)   # no mode at z = -1
+
+
+@pytest.mark.parametrize('name', ['paper_small', 'paper_wide', 'small', 'wide'])
+def test_reset_at_a_position_away_from_the_setpoint_resumes_without_a_jump(name):
+    """Stale feedback ends with the valve at 0 V; the law reset at the measured position y goes on
+    from there: F starts at rest at y, so the first command is only the feedthrough
+    D_K D_F K_P (r - y) of F's response, not K's D_K K_P (r - y) of a whole step (the old reset
+    put F at rest at the setpoint and ignored y), and the next ones follow F's smooth response."""
+    spec = load_controller(name)
+    law = TwoDofLaw(spec, valve_limit=1e6)
+    y, r = -0.004, 0.006                              # 10 mm from the setpoint
+    law.reset(y)
+    u = [law.step(r, y) for _ in range(20)]
+    kp, dk, df = spec.sensor_gain, law.k.d, law.f.d
+    assert u[0] == pytest.approx(dk * df * kp * (r - y), rel=1e-9, abs=1e-15)
+    assert abs(df) < 0.9                              # Tustin of a strictly proper F: a partial feedthrough
+    old = TwoDofLaw(spec, valve_limit=1e6)            # F at rest at the setpoint: K sees the whole step
+    old.reset(r)
+    u_old = [old.step(r, y) for _ in range(20)]
+    assert u_old[0] == pytest.approx(dk * kp * (r - y), rel=1e-9, abs=1e-15)
+    assert np.max(np.abs(u)) <= np.max(np.abs(u_old)) + 1e-12
+    assert np.max(np.abs(np.diff([0.0, *u]))) < 0.2   # no step in the command: < 0.2 V per period

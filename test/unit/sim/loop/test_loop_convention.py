@@ -4,7 +4,7 @@ from __future__ import annotations
 import control
 import numpy as np
 import pytest
-from pneuservo_design.controller_io import load_controller
+from pneuservo_sim.loop.controller_file import load_controller
 from pneuservo_sim.linear import plant_tf
 
 

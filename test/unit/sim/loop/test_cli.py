@@ -3,7 +3,7 @@ from __future__ import annotations
 import json
 
 import pytest
-from pneuservo_design.sim_cli import main
+from pneuservo_sim.loop.cli import main
 
 
 def test_closed_loop_cli_writes_metrics(tmp_path, capsys):

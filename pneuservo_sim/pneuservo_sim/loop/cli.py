@@ -20,9 +20,9 @@ from pneuservo_sim.params import load_plant_config
 from pneuservo_sim.profiles import Steps
 
 from .closed_loop import simulate, step_summary
-from .controller_io import load_controller
-from .discrete import TwoDofLaw
-from .metrics import control_effort, step_segments, tracking_errors
+from .controller_file import load_controller
+from .law import TwoDofLaw
+from ..analysis.metrics import control_effort, step_segments, tracking_errors
 from .scenario import load_scenario, run_offline
 
 __all__ = ['main', 'run_closed_loop']

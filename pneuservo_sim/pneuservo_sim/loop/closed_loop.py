@@ -1,9 +1,13 @@
-"""The offline closed loop: nonlinear plant + potentiometer + discrete 2-DOF law, sample by sample.
+"""The offline closed loop: the plant and controller cores of the ROS nodes, driven in lockstep.
 
-Order inside period ``k`` (``t_k = k T``), the same order the ROS lockstep mode follows:
-measure ``y_k`` -> ``r_k = r(t_k)`` -> ``u_k = law.step(r_k, y_k)`` -> ``F_k = F_L(t_k)`` ->
-plant advances over ``[t_k, t_k + T)`` with ``u_k``, ``F_k`` held. Sample ``k`` records the
-values at ``t_k`` together with the command computed from them.
+:func:`simulate` runs :class:`~.plant_core.PlantCore` and :class:`~.controller_core.ControllerCore`
+period by period, handing each the messages the ROS lockstep loop would carry: period ``k``
+(:math:`t_k = k T`) starts with the state stamped :math:`t_k` (measured :math:`y_k`), the setpoint
+:math:`r_k = r(t_k)` goes to the controller, its command :math:`u_k` and the load force
+:math:`F_k = F_L(t_k)` go to the plant, which advances over :math:`[t_k, t_k + T)`. The ROS run
+is this loop with topics in between, so the two agree by construction; an integration test
+checks that they do. Sample ``k`` records the values at :math:`t_k` with the command computed
+from them.
 """
 from __future__ import annotations
 
@@ -14,13 +18,13 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from pneuservo_sim.params import PlantParams
-from pneuservo_sim.plant import Plant
-from pneuservo_sim.profiles import Profile
-from pneuservo_sim.sensor import Potentiometer
+from ..params import PlantParams
+from ..profiles import Profile
 
-from .discrete import TwoDofLaw
-from .metrics import control_effort, step_metrics, tracking_errors
+from .controller_core import ControllerCore
+from .law import TwoDofLaw
+from .plant_core import PlantCore, PlantSample
+from ..analysis.metrics import control_effort, step_metrics, tracking_errors
 
 __all__ = ['ClosedLoopResult', 'simulate', 'step_summary']
 
@@ -51,29 +55,32 @@ class ClosedLoopResult:
 
 
 def simulate(params: PlantParams, law: TwoDofLaw, setpoint: Profile, load_force: Profile,
-             duration: float, *, substeps: int = 10, initial_position: float = 0.0) -> ClosedLoopResult:
-    """Run the closed loop for ``duration`` seconds at the law's rate (see module notes)."""
+             duration: float, *, substeps: int = 10, initial_position: float = 0.0,
+             setpoint_limit: float | None = None) -> ClosedLoopResult:
+    """Run the closed loop for ``duration`` seconds at the law's rate (see module notes).
+
+    ``setpoint_limit``: the controller's clamp, m (default: the half stroke, what ``sil`` gives
+    the controller node).
+    """
     if not (duration > 0 and math.isfinite(duration)):
         raise ValueError(f'duration: expected a finite time > 0 s, got {duration!r}')
     dt = law.dt
     n = int(round(duration / dt))
-    plant = Plant(params, substeps=substeps, position=initial_position)
-    sensor = Potentiometer.from_params(params)
+    plant = PlantCore(params, mode='lockstep', rate=law.rate, substeps=substeps, initial_position=initial_position)
+    ctrl = ControllerCore(law, mode='lockstep', setpoint_limit=params.half_stroke if setpoint_limit is None
+                          else setpoint_limit)
     out = np.empty((n, len(COLUMNS)))
-    x = plant.state
-    ym = sensor.measure_position(x.position)
-    # bumpless start at the first *measured* position (all a controller can know; the ROS
-    # controller node does the same); r(0) may already step
-    law.reset(ym, ym)
+    s: PlantSample | None = plant.start(0)
     for k in range(n):
-        t = k * dt
-        if k:
-            ym = sensor.measure_position(x.position)
-        r = setpoint(t)
-        u = law.step(r, ym)
-        fl = load_force(t)
-        out[k] = (t, r, x.position, ym, x.velocity, x.pressure_a, x.pressure_b, u, fl)
-        x = plant.step(u, fl, dt)
+        if s is None:                    # the cores broke the protocol: a bug, not an input error
+            raise RuntimeError(f'lockstep: the plant did not advance at period {k}')
+        r = setpoint(k * dt)
+        fl = load_force(k * dt)
+        ctrl.setpoint(r, s.stamp_ns)
+        (cmd,) = ctrl.feedback(s.measured, s.stamp_ns)
+        out[k] = (k * dt, r, s.position, s.measured, s.velocity, s.pressure_a, s.pressure_b, cmd.u, fl)
+        plant.force(fl, s.stamp_ns)
+        s = plant.command(cmd.u, s.stamp_ns)
     return ClosedLoopResult(*(out[:, i].copy() for i in range(len(COLUMNS))))
 
 

@@ -12,7 +12,7 @@ from typing import Callable
 
 import numpy as np
 
-__all__ = ['WindowStats', 'Pacer', 'SPIN_MARGIN']
+__all__ = ['WindowStats', 'Pacer', 'SPIN_MARGIN', 'run_paced']
 
 SPIN_MARGIN = 3e-4   # s before a deadline after which no new wait for callbacks is started
 
@@ -156,3 +156,24 @@ class Pacer:
         self.next += (skipped + 1) * self.period
         self._spun = False
         return late
+
+
+def run_paced(pacer: Pacer, spin: Callable[[float], None], tick: Callable[[], None], running: Callable[[], bool],
+              waiting: Callable[[], bool] = lambda: False) -> None:
+    """The real-time loop: wait for callbacks (``spin(timeout)``) while the budget lasts, at least
+    once per period however short it is, busy-wait the margin, ``tick()`` at the deadline.
+
+    Until the period's input is in (``waiting()``), the wait for callbacks goes on to the deadline
+    itself: a late command is applied in its period at the cost of a tick up to ~0.1 ms late,
+    instead of one period late. ``pacer.start()`` must have been called.
+    """
+    while running():
+        budget = pacer.budget(waiting=waiting())
+        if budget > 0 or pacer.must_spin():
+            spin(max(budget, 0.0))
+            pacer.spun()
+            if budget > 0:
+                continue
+        pacer.wait()
+        pacer.tick()
+        tick()

@@ -17,7 +17,7 @@ more runs, each with its own plant overrides (for example a load-mass change bet
       - {name: heavy, plant: {load_mass: 50.0}}
     relay: {drop_fraction: 0.1, delay: 0, seed: 1}   # optional: a lossy link controller -> plant
 
-:func:`run_offline` runs one of them through :func:`pneuservo_design.closed_loop.simulate`; the
+:func:`run_offline` runs one of them through :func:`pneuservo_sim.loop.closed_loop.simulate`; the
 ``sil`` command of pneuservo_ros runs the same file over ROS topics.
 """
 from __future__ import annotations
@@ -34,8 +34,9 @@ from pneuservo_sim.profiles import Profile, profile_from_dict, profile_range
 from pneuservo_sim.yamlio import load_yaml
 
 from .closed_loop import ClosedLoopResult, simulate
-from .controller_io import ControllerSpec, controller_path, load_controller, named_config
-from .discrete import TwoDofLaw
+from ..files import named_config
+from .controller_file import ControllerSpec, controller_path, load_controller
+from .law import TwoDofLaw
 from .errors import ScenarioError
 
 __all__ = ['RunSpec', 'Scenario', 'load_scenario', 'scenario_path', 'run_offline', 'MODES']

@@ -8,7 +8,7 @@ for, fastest path first:
 
 1. MCAP with a summary: chunks are read and decompressed one by one; the message indexes give
    each message's offset, so a topic's payloads are gathered into an ``(n, L)`` array with numpy and
-   decoded by :func:`pneuservo_ros.cdr.decode_rows` (no Python object per message).
+   decoded by :func:`pneuservo_sim.analysis.cdr.decode_rows` (no Python object per message).
 2. Anything else rosbags reads (sqlite3, file-compressed, message-compressed): raw payloads from
    ``rosbags.rosbag2.Reader``, then the same bulk decoding.
 3. Messages whose layout varies, or types without a bulk decoder: rosbags' deserialiser, one
@@ -28,14 +28,12 @@ import numpy as np
 import yaml
 
 from .cdr import BULK_TYPES, decode_rows
+from .errors import BagError
 
 __all__ = ['TopicInfo', 'Bag', 'BagError', 'open_bag', 'read_topics']
 
 _MSG_HEADER = 1 + 8 + 2 + 4 + 8 + 8     # opcode, record length, channel, sequence, log and publish time
 
-
-class BagError(ValueError):
-    """A path that is not a bag, or a bag that cannot be read at all; the message says which."""
 
 
 @dataclass(frozen=True)
@@ -148,7 +146,7 @@ def open_bag(path: str | Path) -> Bag:
 
 def _per_message(msgtype: str, payloads: list[bytes]) -> dict[str, np.ndarray]:
     """rosbags' deserialiser, one message at a time: the same field names as the bulk decoder."""
-    from .bagio import TYPESTORE
+    from .writer import TYPESTORE
     rows: list[dict[str, float]] = []
     for raw in payloads:
         m = TYPESTORE.deserialize_cdr(raw, msgtype)

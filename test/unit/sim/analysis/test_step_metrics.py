@@ -4,8 +4,8 @@ import math
 
 import numpy as np
 import pytest
-from pneuservo_design.errors import MetricsError
-from pneuservo_design.metrics import control_effort, step_metrics, tracking_errors
+from pneuservo_sim.analysis.errors import MetricsError
+from pneuservo_sim.analysis.metrics import control_effort, step_metrics, tracking_errors
 
 
 def test_first_order_analytic():

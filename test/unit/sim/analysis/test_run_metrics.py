@@ -18,7 +18,7 @@ SHARED_BAGS = next((p for p in (_REPO.parent / 'shared' / 'data' / 'bags', Path(
 
 
 def _ser(msgtype: str, **kw) -> bytes:
-    from pneuservo_ros.bagio import TYPESTORE
+    from pneuservo_sim.analysis.writer import TYPESTORE
     return bytes(TYPESTORE.serialize_cdr(TYPESTORE.types[msgtype](**kw), msgtype))
 
 
@@ -44,7 +44,7 @@ def _force(t: float, f: float) -> bytes:
 def write_bag(path: Path, t: np.ndarray, y: np.ndarray, r: np.ndarray, f: np.ndarray | None = None,
               storage: str = 'mcap', compression: str = '') -> Path:
     """A bag of joint_state y(t), setpoint r(t) (and load_force f(t)) in one of rosbag2's storages."""
-    from pneuservo_ros.bagio import TYPESTORE
+    from pneuservo_sim.analysis.writer import TYPESTORE
     from rosbags.rosbag2 import StoragePlugin, Writer
     w = Writer(path, version=9, storage_plugin=StoragePlugin.MCAP if storage == 'mcap' else StoragePlugin.SQLITE3)
     if compression:
@@ -123,7 +123,7 @@ def test_load_event_peak_deviation_and_recovery(tmp_path):
 
 @pytest.mark.parametrize('t_base', [0.0, 1.8e9])     # simulated time (lockstep) / wall clock (real time)
 def test_command_link_counts_lost_periods_and_the_age_of_late_commands(tmp_path, t_base):
-    from pneuservo_ros.bagio import TYPESTORE
+    from pneuservo_sim.analysis.writer import TYPESTORE
     from pneuservo_ros.metrics_cli import analyse
     from rosbags.rosbag2 import Writer
     dt, n, age = 5e-3, 400, 0.025                       # 200 Hz, commands arrive 5 periods late
@@ -153,7 +153,7 @@ def test_command_link_counts_lost_periods_and_the_age_of_late_commands(tmp_path,
 
 
 def test_qft_envelope_check_inside_and_leaving(tmp_path):
-    from pneuservo_ros.bag_metrics import case_envelope
+    from pneuservo_sim.analysis.run_metrics import case_envelope
     from pneuservo_ros.metrics_cli import analyse
     env = case_envelope('small')
     t = np.arange(3000) * 1e-3
@@ -169,7 +169,7 @@ def test_qft_envelope_check_inside_and_leaving(tmp_path):
 
 
 def test_bulk_decoder_equals_rosbags_and_falls_back_on_other_layouts():
-    from pneuservo_ros.bagread import _decode, _per_message
+    from pneuservo_sim.analysis.reader import _decode, _per_message
     msgs = [_js(0.001 * k, 1e-4 * k, effort=-float(k)) for k in range(50)]
     stats = {'bulk': 0, 'per_message': 0}
     bulk = _decode('sensor_msgs/msg/JointState', msgs, stats)
@@ -191,7 +191,7 @@ def test_bulk_decoder_equals_rosbags_and_falls_back_on_other_layouts():
 @pytest.mark.parametrize('name', ['mcap_cdr_test_v7', 'db3_cdr_test_v7', 'mcap_wbag_split5_v4',
                                   'db3_zstd_message_split4_v4', 'bare_mcap/evo_nav2_turtlebot.mcap'])
 def test_real_rosbag2_bags_open_list_and_report_no_pneuservo_topics(name, capsys):
-    from pneuservo_ros.bagread import open_bag, read_topics
+    from pneuservo_sim.analysis.reader import open_bag, read_topics
     from pneuservo_ros.metrics_cli import main
     bag = open_bag(SHARED_BAGS / name)
     assert bag.topics and all(t.msgtype for t in bag.topics.values())
@@ -222,7 +222,7 @@ def test_metrics_cli_writes_json_report_and_plots(tmp_path):
 
 
 def test_truncated_mcap_still_gives_metrics_for_what_it_holds(tmp_path):
-    from pneuservo_ros.bagio import BagWriter
+    from pneuservo_sim.analysis.writer import BagWriter
     from pneuservo_ros.metrics_cli import analyse
     t, y, r = first_order(n=3000)
     w = BagWriter(tmp_path / 'full', flush_interval=0.0)
@@ -248,7 +248,8 @@ def test_truncated_mcap_still_gives_metrics_for_what_it_holds(tmp_path):
 
 
 def test_paths_that_are_not_bags_are_refused_by_name(tmp_path):
-    from pneuservo_ros.bagread import BagError, open_bag
+    from pneuservo_sim.analysis.errors import BagError
+    from pneuservo_sim.analysis.reader import open_bag
     (tmp_path / 'x.txt').write_text('hi')
     for p, word in ((tmp_path / 'x.txt', 'expected a rosbag2 folder'), (tmp_path, 'not a bag'),
                     (tmp_path / 'nope', 'no such file')):
@@ -264,7 +265,7 @@ def test_paths_that_are_not_bags_are_refused_by_name(tmp_path):
 
 def test_foreign_topics_are_skipped_with_a_note_never_parsed(tmp_path):
     """A service-event topic with .srv text as its schema, and a type nobody knows, next to ours."""
-    from pneuservo_ros.bagio import TYPESTORE
+    from pneuservo_sim.analysis.writer import TYPESTORE
     from pneuservo_ros.metrics_cli import analyse
     from rosbags.rosbag2 import StoragePlugin, Writer
     t, y, r = first_order(n=800)
@@ -301,7 +302,7 @@ def test_empty_bags_and_a_wrong_serialisation_format_exit_2_with_the_reason(tmp_
     meta.write_text(meta.read_text().replace('serialization_format: cdr', 'serialization_format: ros1'))
     (tmp_path / 'e').mkdir()
     (tmp_path / 'e' / 'x.mcap').write_bytes(b'')
-    from pneuservo_ros.bagio import BagWriter
+    from pneuservo_sim.analysis.writer import BagWriter
     w = BagWriter(tmp_path / 'nomsgs')
     w.add_topic(f'{NS}/joint_state', 'sensor_msgs/msg/JointState')
     w.close()
@@ -315,7 +316,7 @@ def test_empty_bags_and_a_wrong_serialisation_format_exit_2_with_the_reason(tmp_
 def test_command_link_counts_only_the_plant_run_not_the_stale_keepalives_after_it():
     """After the plant's last state the controller sends 0 V every half feedback_timeout; those
     gaps are not lost commands (they made a loss-free 200 Hz run show 14 % missing)."""
-    from pneuservo_ros.bag_metrics import command_link
+    from pneuservo_sim.analysis.run_metrics import command_link
     dt, n = 5e-3, 400
     t_states = 1.8e9 + np.arange(n) * dt
     t_cmd = np.concatenate([t_states + 3e-4, t_states[-1] + 0.025 * np.arange(1, 21)])

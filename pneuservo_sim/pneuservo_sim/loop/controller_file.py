@@ -8,12 +8,13 @@ from pathlib import Path
 from typing import Any, Mapping
 
 import numpy as np
-from pneuservo_sim.errors import ConfigError
-from pneuservo_sim.yamlio import load_yaml
+from ..errors import ConfigError
+from ..files import named_config
+from ..yamlio import load_yaml
 
 from .errors import ControllerConfigError
 
-__all__ = ['TransferFunctionSpec', 'ControllerSpec', 'load_controller', 'controller_path', 'find_config']
+__all__ = ['TransferFunctionSpec', 'ControllerSpec', 'load_controller', 'controller_path']
 
 CASES = ('small', 'wide')
 
@@ -85,28 +86,6 @@ class ControllerSpec:
     @property
     def name(self) -> str:
         return Path(self.path).stem
-
-
-def find_config(relative: str) -> Path | None:
-    """First existing ``config/<relative>``: under ``$PNEUSERVO_ROOT``, the repository above this
-    file, or the installed ``share/pneuservo_design/config``; ``None`` if there is none."""
-    root = os.environ.get('PNEUSERVO_ROOT')
-    here = Path(__file__).resolve()
-    candidates = ([Path(root) / 'config'] if root else []) + [q / 'config' for q in here.parents]
-    candidates += [q / 'share' / 'pneuservo_design' / 'config' for q in here.parents]
-    for c in candidates:
-        if (c / relative).is_file():
-            return c / relative
-    return None
-
-
-def named_config(name_or_path: str, folder: str) -> Path | None:
-    """A path (ends in .yaml/.yml or exists), else ``config/<folder>/<name>.yaml`` via
-    :func:`find_config`; ``None`` if neither."""
-    p = Path(name_or_path)
-    if p.suffix in ('.yaml', '.yml') or p.exists():
-        return p
-    return find_config(f'{folder}/{name_or_path}.yaml')
 
 
 def controller_path(name_or_path: str) -> Path:

@@ -2,7 +2,7 @@
 
 :func:`read_run` decodes the loop's topics (see :mod:`.bagread`) into arrays on their header
 stamps. :func:`run_metrics` then computes, with the one step-metric implementation of
-:mod:`pneuservo_design.metrics`:
+:mod:`pneuservo_sim.analysis.metrics`:
 
 * per setpoint step: rise time (0-90 % and 10-90 %), 2 % settling, overshoot, steady-state error
   and, given the design case, whether the response stays inside the QFT tracking envelope (the
@@ -24,10 +24,10 @@ from pathlib import Path
 from typing import Any, Callable, Mapping
 
 import numpy as np
-from pneuservo_design.errors import MetricsError
-from pneuservo_design.metrics import control_effort, step_segments, tracking_errors
+from .errors import MetricsError
+from .metrics import control_effort, step_segments, tracking_errors
 
-from .bagread import Bag, open_bag, read_topics
+from .reader import Bag, open_bag, read_topics
 
 __all__ = ['RunSignals', 'read_run', 'run_metrics', 'command_link', 'LOOP_TOPICS', 'REQUIRED', 'Envelope',
            'case_envelope']

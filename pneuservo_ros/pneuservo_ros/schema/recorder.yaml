@@ -1,0 +1,31 @@
+# Parameters of the recorder node (pneuservo_ros.recorder_node), in the form of generate_parameter_library: read at start-up by
+# pneuservo_ros.params; config/<node>_node.yaml and the README table are generated from it.
+recorder:
+  output:
+    type: string
+    default_value: ""
+    read_only: true
+    description: "bag folder to create (must not exist)"
+    validation: {not_empty<>: []}
+  topics:
+    type: string_array
+    default_value: [""]
+    read_only: true
+    description: "topics to record (fully qualified); [\"\"] = every topic discovered"
+  discovery_interval:
+    type: double
+    default_value: 0.2
+    read_only: true
+    description: "seconds between topic discovery passes"
+    validation: {bounds<>: [0.01, 10.0]}
+  flush_interval:
+    type: double
+    default_value: 0.5
+    read_only: true
+    description: "close and flush the MCAP chunk at least this often, s"
+    validation: {bounds<>: [0.01, 60.0]}
+  status_file:
+    type: string
+    default_value: ""
+    read_only: true
+    description: "write per-topic message counts as JSON here"

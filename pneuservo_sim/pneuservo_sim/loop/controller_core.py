@@ -1,0 +1,203 @@
+"""The controller's side of the loop protocol, without ROS: the setpoint guard, pairing each state
+with its setpoint, answers to re-sent states, stale feedback and the bumpless resets. The
+``controller`` node adapts it to topics; the offline closed loop drives it directly.
+
+Lockstep: every state stamped :math:`t_k` gets exactly one command stamped :math:`t_k`, computed
+from that state and the setpoint of period ``k`` (a held stream: :class:`~.lockstep.HeldStream`),
+as soon as both are known, in period order. A state sent again (its command was lost) gets the
+same command again; the law does not step twice.
+
+Real time: the law steps once per feedback sample, with the latest setpoint. Feedback older than
+``feedback_timeout`` (wall, injected clock) gives the safe output 0 V (valve neutral); when it
+comes back, and at the first feedback, the law is reset bumplessly at the measured position
+(:meth:`~.law.TwoDofLaw.reset`), so the command resumes from 0 V without a jump.
+
+Setpoints: NaN/inf is refused (the previous one holds), one beyond ``+/- setpoint_limit`` is clamped
+to it; both are counted and reported as events.
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+from typing import Callable
+
+from .law import TwoDofLaw
+from .lockstep import HeldStream, period_index
+from .pacing import WindowStats
+from .plant_core import OK, WARN
+
+__all__ = ['Command', 'ControllerCore']
+
+RATE_CHECK_SAMPLES = 200     # real time: feedback intervals between two checks of the rate
+
+
+@dataclass(frozen=True)
+class Command:
+    """A valve command (V); ``stamp_ns`` is the stamp of the state it answers (lockstep) or
+    ``None``: stamp it now (real time)."""
+
+    u: float
+    stamp_ns: int | None
+
+
+class ControllerCore:
+    """The discrete law behind the loop protocol (see module notes).
+
+    Parameters
+    ----------
+    law
+        The discrete 2-DOF law, at the loop's rate.
+    mode
+        ``'lockstep'`` or ``'realtime'``.
+    setpoint_limit
+        Setpoints beyond ``+/-`` this are clamped, m (may change at run time).
+    feedback_timeout
+        Real time: feedback older than this gives 0 V, s.
+    setpoints
+        Whether a setpoint stream drives the law (lockstep waits for it); else the law holds the
+        first measured position.
+    clock
+        Monotonic wall time in seconds (injected for tests).
+    """
+
+    def __init__(self, law: TwoDofLaw, *, mode: str = 'lockstep', setpoint_limit: float = 0.025,
+                 feedback_timeout: float = 0.05, setpoints: bool = True,
+                 clock: Callable[[], float] = time.monotonic) -> None:
+        if mode not in ('lockstep', 'realtime'):
+            raise ValueError(f"mode: expected 'lockstep' or 'realtime', got {mode!r}")
+        self.law = law
+        self.mode = mode
+        self.period_ns = int(round(1e9 / law.rate))
+        self.setpoint_limit = setpoint_limit
+        self.feedback_timeout = feedback_timeout
+        self.use_setpoints = setpoints
+        self.clock = clock
+        self.counts = {'commands': 0, 'commands_resent': 0, 'setpoints_refused': 0, 'setpoints_clamped': 0,
+                       'stale_feedback': 0}
+        self.status = (OK, f'{mode}: waiting for feedback')
+        self.events: list[tuple[str, str]] = []
+        self.feedback_interval = WindowStats(1000)
+        self._setpoints = HeldStream()
+        self._setpoint: float | None = None      # real time: the latest valid setpoint
+        self._pending: list[tuple[int, float, int]] = []   # lockstep: (period, y, stamp) waiting for a setpoint
+        self._y: float | None = None
+        self._y_wall = -math.inf
+        self._y_stamp_ns: int | None = None
+        self._last_k = -1
+        self._last_cmd: float | None = None
+        self._stale = False
+        self._rate_warned = False
+
+    # -- setpoints -------------------------------------------------------------------------------
+    def _guard(self, r: float) -> float | None:
+        if not math.isfinite(r):
+            self.counts['setpoints_refused'] += 1
+            keep = self._setpoints.current if self.mode == 'lockstep' else self._setpoint
+            self.events.append((WARN, f'refused setpoint {r!r}: expected a finite position (m); keeping {keep!r} '
+                                      f'({self.counts["setpoints_refused"]} refused)'))
+            return None
+        lim = self.setpoint_limit
+        if abs(r) > lim:
+            self.counts['setpoints_clamped'] += 1
+            self.events.append((WARN, f'clamped setpoint {r:g} m to {math.copysign(lim, r):g} m (stroke limit '
+                                      f'{lim:g} m; {self.counts["setpoints_clamped"]} clamped)'))
+            r = math.copysign(lim, r)
+        return r
+
+    def setpoint(self, r: float, stamp_ns: int) -> list[Command]:
+        """A setpoint (m) stamped ``stamp_ns``; lockstep: the commands it lets through."""
+        r_ok = self._guard(r)
+        if self.mode == 'realtime':
+            if r_ok is not None:
+                self._setpoint = r_ok
+            return []
+        self._setpoints.add(period_index(stamp_ns, self.period_ns), r_ok)
+        return self._drain()
+
+    # -- feedback --------------------------------------------------------------------------------
+    def feedback(self, y: float, stamp_ns: int) -> list[Command]:
+        """A measured position (m) stamped ``stamp_ns``: the commands to publish."""
+        if not math.isfinite(y):
+            return []
+        if self._y is None:
+            self.law.reset(y)                    # bumpless start at the current position
+            if self._setpoints.current is None:
+                self._setpoints.current = y      # hold the position until a setpoint says otherwise
+            if self._setpoint is None:
+                self._setpoint = y
+            self.status = (OK, f'{self.mode}: running')
+            self.events.append((OK, f'first feedback at {y:.6f} m: law reset there (bumpless start)'))
+        self._y = y
+        self._y_wall = self.clock()
+        if self.mode == 'realtime':
+            return self._realtime_step(y, stamp_ns)
+        k = period_index(stamp_ns, self.period_ns)
+        if k > self._last_k and (not self._pending or k > self._pending[-1][0]):
+            self._pending.append((k, y, stamp_ns))
+            return self._drain()
+        if k == self._last_k and self._last_cmd is not None:
+            # the plant sent this state again (our command was lost): the same command again
+            self.counts['commands_resent'] += 1
+            return self._out(Command(self._last_cmd, stamp_ns))
+        return []                                # older, or a re-sent state still waiting for its setpoint
+
+    def _drain(self) -> list[Command]:
+        """Lockstep: answer every pending state whose setpoint is known, in order."""
+        out: list[Command] = []
+        while self._pending:
+            k, y, stamp = self._pending[0]
+            if self.use_setpoints and not self._setpoints.known(k):
+                break                            # the setpoint of period k is not known yet
+            r = self._setpoints.value(k)
+            self._pending.pop(0)
+            self._last_k = k
+            self._last_cmd = self.law.step(r, y)
+            out.append(Command(self._last_cmd, stamp))
+        return self._out(*out)
+
+    def _realtime_step(self, y: float, stamp_ns: int) -> list[Command]:
+        if self._stale:
+            self._stale = False
+            self.law.reset(y)                    # resume from 0 V without a jump
+            self.status = (OK, 'realtime: feedback back')
+            self.events.append((OK, f'feedback back at {y:.6f} m: law reset there (bumpless)'))
+        if self._y_stamp_ns is not None and stamp_ns > self._y_stamp_ns:
+            self.feedback_interval.add((stamp_ns - self._y_stamp_ns) * 1e-9)
+            self._check_rate()
+        self._y_stamp_ns = stamp_ns
+        return self._out(Command(self.law.step(self._setpoint, y), None))
+
+    def _check_rate(self) -> None:
+        n = self.feedback_interval.count
+        if self._rate_warned or n < RATE_CHECK_SAMPLES or n % RATE_CHECK_SAMPLES:
+            return
+        (median,) = self.feedback_interval.quantiles((0.5,))
+        if abs(median * self.law.rate - 1.0) > 0.1:
+            self._rate_warned = True
+            self.events.append((WARN, f'feedback arrives every {1e3 * median:.3f} ms (median) but the law is '
+                                      f'discretised at {self.law.rate:g} Hz ({1e3 / self.law.rate:.3f} ms): set '
+                                      'the controller rate to the plant rate'))
+
+    def check_stale(self) -> Command | None:
+        """Real time: 0 V (valve neutral) while the feedback is older than ``feedback_timeout``."""
+        if self._y is None or self.clock() - self._y_wall <= self.feedback_timeout:
+            return None
+        if not self._stale:
+            self._stale = True
+            self.counts['stale_feedback'] += 1
+            self.status = (WARN, 'feedback stale: valve neutral (0 V)')
+            self.events.append((WARN, f'feedback older than {self.feedback_timeout:g} s: valve neutral (0 V) '
+                                      'until it comes back'))
+        return self._out(Command(0.0, None))[0]
+
+    def _out(self, *cmds: Command) -> list[Command]:
+        self.counts['commands'] += len(cmds)
+        return list(cmds)
+
+    def summary(self) -> str:
+        """One line for the log at stop."""
+        c = self.counts
+        return (f'{c["commands"]} commands, {c["setpoints_refused"]} setpoints refused, {c["setpoints_clamped"]} '
+                f'clamped, {c["stale_feedback"]} stale-feedback episodes')
+
