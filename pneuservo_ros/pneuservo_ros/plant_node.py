@@ -52,7 +52,7 @@ class PlantNode(Node):
                               n_steps=int(round(self.p['duration'] * rate)) if self.p['duration'] > 0 else -1,
                               spin_margin=self.p['spin_margin'])
         self._js = JointState(name=[self.p['joint_name']], position=[0.0], velocity=[0.0], effort=[0.0])
-        self._pa, self._pb, self._clock = FluidPressure(), FluidPressure(), Clock()
+        self._pa, self._pb, self._clock_msg = FluidPressure(), FluidPressure(), Clock()
         self._pa.header.frame_id, self._pb.header.frame_id = 'chamber_a', 'chamber_b'
         sq = qos(c.signal_qos(self.mode))
         self._pubs = [self.create_publisher(JointState, c.JOINT_STATE, sq),
@@ -109,8 +109,8 @@ class PlantNode(Node):
         js.position[0], js.velocity[0], js.effort[0] = s.measured, s.velocity, s.force
         self._pubs[0].publish(js)
         if self._pub_clock is not None and self.core.k % self.p['clock_every'] == 0:
-            self._clock.clock = stamp
-            self._pub_clock.publish(self._clock)
+            self._clock_msg.clock = stamp
+            self._pub_clock.publish(self._clock_msg)
         for pub, m, value in ((self._pubs[1], self._pa, s.pressure_a), (self._pubs[2], self._pb, s.pressure_b)):
             m.header.stamp = stamp
             m.fluid_pressure = value

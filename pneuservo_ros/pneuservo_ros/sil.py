@@ -186,9 +186,9 @@ def run_scenario_run(sc: Scenario, run: RunSpec, out: Path, timeout: float) -> d
             children[name] = Child(name, argv, run_dir / 'logs' / f'{name}.log')
         deadline = t0 + timeout
         while time.monotonic() < deadline:
-            for c in children.values():
-                if not c.alive():
-                    raise RuntimeError(f'{c.name} exited early with code {c.proc.returncode}; see {c.log}')
+            for child in children.values():
+                if not child.alive():
+                    raise RuntimeError(f'{child.name} exited early with code {child.proc.returncode}; see {child.log}')
             plant = _read_json(run_dir / 'plant_status.json')
             if plant.get('finished'):
                 rec = _read_json(run_dir / 'recorder_status.json').get('counts', {})
@@ -211,7 +211,7 @@ def run_scenario_run(sc: Scenario, run: RunSpec, out: Path, timeout: float) -> d
         for name in ('plant', 'controller', 'relay', 'setpoint', 'disturbance', 'recorder'):  # recorder last
             if name in children:
                 codes[name] = children[name].stop()
-    bad = {n: c for n, c in codes.items() if c != 0}
+    bad = {n: code for n, code in codes.items() if code != 0}
     if bad:
         raise RuntimeError(f'run {run.name!r}: nodes exited with {bad}; see {run_dir / "logs"}')
     wall = time.monotonic() - t0

@@ -16,8 +16,11 @@ def test_ament_index_resolves_the_packages():
         assert (prefix / 'share' / 'ament_index' / 'resource_index' / 'packages' / pkg).is_file()
     plant = Path(get_package_prefix('pneuservo_ros')) / 'lib' / 'pneuservo_ros' / 'plant'
     assert plant.is_file() and os.access(plant, os.X_OK)
-    share = Path(get_package_share_directory('pneuservo_design'))
+    share = Path(get_package_share_directory('pneuservo_sim'))
     assert (share / 'config' / 'controllers' / 'paper_small.yaml').is_file()
+    assert (Path(get_package_share_directory('pneuservo_design')) / 'config' / 'design.yaml').is_file()
+    for node in ('plant', 'controller', 'setpoint', 'disturbance', 'recorder', 'player', 'relay'):
+        assert (Path(get_package_share_directory('pneuservo_ros')) / 'config' / f'{node}_node.yaml').is_file()
 
 
 def test_plant_node_publishes_and_stops_on_sigint(ros_context, spawn):
@@ -27,7 +30,7 @@ def test_plant_node_publishes_and_stops_on_sigint(ros_context, spawn):
 
     exe = Path(get_package_prefix('pneuservo_ros')) / 'lib' / 'pneuservo_ros' / 'plant'
     params = ROOT / 'config' / 'plant_node.yaml'
-    proc = spawn(str(exe), '--ros-args', '--params-file', str(params), '-p', 'rate:=200.0')
+    proc = spawn(str(exe), '--ros-args', '--params-file', str(params), '-p', 'rate:=200.0', '-p', 'mode:=realtime')
     node = Node('probe', context=ros_context)
     got: dict[str, list] = {'js': [], 'pa': []}
     node.create_subscription(JointState, 'joint_state', got['js'].append, 10)

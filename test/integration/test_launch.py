@@ -36,10 +36,8 @@ def parsed():
 
 
 def _specs(executable: str):
-    from pneuservo_ros import controller_node, plant_node, player_node, recorder_node, signal_node
-    return {'plant': plant_node.params, 'controller': controller_node.params, 'recorder': recorder_node.params,
-            'player': player_node.params, 'setpoint': lambda: signal_node.params('setpoint'),
-            'disturbance': lambda: signal_node.params('disturbance')}[executable]()
+    from pneuservo_ros.params import load_schema
+    return load_schema(executable)
 
 
 def _value(expr: ast.AST, args: dict[str, str], mode: str):

@@ -85,11 +85,8 @@ def test_every_bad_start_up_value_exits_2_with_one_line_and_no_traceback(domain_
 
 @pytest.mark.parametrize('name', EXECUTABLES)
 def test_help_prints_every_parameter_and_exits_0(name, domain_id):
-    from pneuservo_ros import controller_node, plant_node, player_node, recorder_node, relay_node, signal_node
-    specs = {'plant': plant_node.params, 'controller': controller_node.params, 'recorder': recorder_node.params,
-             'player': player_node.params, 'relay': relay_node.params,
-             'setpoint': lambda: signal_node.params('setpoint'),
-             'disturbance': lambda: signal_node.params('disturbance')}[name]()
+    from pneuservo_ros.params import load_schema
+    specs = load_schema(name)
     r = _run([exe(name), '--help'], domain_id)
     assert r.returncode == 0 and 'Traceback' not in r.stderr, r.stderr
     assert r.stdout.startswith(f'usage: ros2 run pneuservo_ros {name}')
