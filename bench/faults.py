@@ -31,9 +31,10 @@ from typing import Any, Callable
 
 import numpy as np
 import yaml
+from pneuservo_sim.loop import contract as c
 
 ROOT = Path(__file__).resolve().parents[1]
-NS = '/pneuservo'
+NS = c.NAMESPACE
 ROWS: list[tuple[str, int, str]] = []
 _domain = random.SystemRandom().randrange(150, 200)
 REPEATS = 3                # real-time runs per loss/delay case
@@ -84,8 +85,8 @@ def _sil(doc: dict[str, Any], tmp: Path, name: str) -> tuple[subprocess.Complete
 # -- 1. loss and delay ----------------------------------------------------------------------------
 
 def loss_and_delay(tmp: Path) -> None:
+    from pneuservo_sim.analysis.signals import read_run
     from pneuservo_sim.loop.scenario import load_scenario, run_offline
-    from pneuservo_sim.analysis.run_metrics import read_run
     base = {'controller': 'small', 'duration': 1.0, 'watchdog_timeout': 0.01,
             'setpoint': {'type': 'step', 'time': 0.1, 'value': 0.01}, 'runs': [{'name': 'a'}]}
     for drop in (0.1, 0.3):
@@ -96,7 +97,7 @@ def loss_and_delay(tmp: Path) -> None:
         st = json.loads((out / 'a' / 'plant_status.json').read_text())
         ref = run_offline(load_scenario(tmp / f'lock{drop}.yaml'))
         sig = read_run(out / 'a' / 'bag')
-        t, y = sig.t['joint_state'], sig.values['joint_state']['position']
+        t, y = sig.t[c.JOINT_STATE], sig.values[c.JOINT_STATE]['position']
         keep = np.concatenate([[True], np.diff(t) > 0])
         dev = float(np.max(np.abs(y[keep][:ref.t.size] - ref.measured)))
         row(f'lockstep, {drop:.0%} of commands dropped', 1,
@@ -202,11 +203,11 @@ def _setpoint_campaign(node: Any, ex: Any, _: str) -> None:
     from sensor_msgs.msg import JointState
     diag: dict[str, str] = {}
     cmds: list[float] = []
-    node.create_subscription(DiagnosticArray, '/diagnostics', lambda m: [diag.update(
+    node.create_subscription(DiagnosticArray, c.DIAGNOSTICS, lambda m: [diag.update(
         {kv.key: kv.value for kv in s.values}) for s in m.status if s.name.endswith('/controller')], 10)
-    node.create_subscription(JointState, 'valve_command', lambda m: cmds.append(m.effort[0]), 100)
-    fb = node.create_publisher(JointState, 'joint_state', 10)
-    sp = node.create_publisher(JointState, 'setpoint', 10)
+    node.create_subscription(JointState, c.VALVE_COMMAND, lambda m: cmds.append(m.effort[0]), 100)
+    fb = node.create_publisher(JointState, c.JOINT_STATE, 10)
+    sp = node.create_publisher(JointState, c.SETPOINT, 10)
     bad = [math.nan, math.inf, -math.inf, 0.3, -1.0, 1e12]
     end = time.monotonic() + 1.0
     while time.monotonic() < end:
@@ -324,7 +325,7 @@ def bags_campaign(tmp: Path) -> None:
     w = Writer(tmp / 'nomsgs', version=9, storage_plugin=StoragePlugin.MCAP)
     w.open()
     from pneuservo_sim.analysis.writer import TYPESTORE
-    w.add_connection(f'{NS}/joint_state', 'sensor_msgs/msg/JointState', typestore=TYPESTORE)
+    w.add_connection(f'{NS}/{c.JOINT_STATE}', c.JOINT_STATE_TYPE, typestore=TYPESTORE)
     w.close()
     cases['bag with the topics but no messages'] = tmp / 'nomsgs'
     wrong = tmp / 'wrongfmt'

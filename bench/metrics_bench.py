@@ -18,8 +18,9 @@ import time
 from pathlib import Path
 
 import numpy as np
+from pneuservo_sim.loop import contract as c
 
-NS = '/pneuservo'
+NS = c.NAMESPACE
 
 
 def _template(msgtype: str, **kw) -> bytes:
@@ -41,33 +42,33 @@ def _payloads(template: bytes, field_offsets: dict[int, np.ndarray], t_ns: np.nd
 
 
 def write_bag(path: Path, minutes: float) -> int:
-    from pneuservo_sim.analysis.writer import BagWriter
     from pneuservo_sim.analysis.cdr import _joint_state, _Walker, _wrench_stamped
+    from pneuservo_sim.analysis.writer import BagWriter
     n = int(minutes * 60 * 1000)
     t_ns = np.arange(n, dtype=np.int64) * 1_000_000
     t = t_ns * 1e-9
     r = 0.01 * np.sign(np.sin(2 * np.pi * t / 4.0))
     y = r * (1 - np.exp(-(t % 2.0) / 0.1))
-    js = _template('sensor_msgs/msg/JointState', name=['piston'], position=np.zeros(1), velocity=np.zeros(1),
+    js = _template(c.JOINT_STATE_TYPE, name=[c.PISTON], position=np.zeros(1), velocity=np.zeros(1),
                    effort=np.zeros(1))
     w = _Walker(js)
     _joint_state(w)
     pos, vel, eff = (w.fields[k][0] for k in ('position0', 'velocity0', 'effort0'))
-    cmd = _template('sensor_msgs/msg/JointState', name=['valve'], position=np.zeros(0), velocity=np.zeros(0),
+    cmd = _template(c.JOINT_STATE_TYPE, name=[c.VALVE], position=np.zeros(0), velocity=np.zeros(0),
                     effort=np.zeros(1))
     wc = _Walker(cmd)
     _joint_state(wc)
     from rosbags.typesys.stores.ros2_jazzy import geometry_msgs__msg__Vector3 as V
     from rosbags.typesys.stores.ros2_jazzy import geometry_msgs__msg__Wrench as Wr
-    fo = _template('geometry_msgs/msg/WrenchStamped', wrench=Wr(force=V(x=0.0, y=0.0, z=0.0),
+    fo = _template(c.WRENCH_TYPE, wrench=Wr(force=V(x=0.0, y=0.0, z=0.0),
                                                                   torque=V(x=0.0, y=0.0, z=0.0)))
     wf = _Walker(fo)
     _wrench_stamped(wf)
     topics = {
-        'joint_state': ('sensor_msgs/msg/JointState', _payloads(js, {pos: y, vel: np.gradient(y, 1e-3), eff: 100 * y}, t_ns)),
-        'setpoint': ('sensor_msgs/msg/JointState', _payloads(js, {pos: r}, t_ns)),
-        'valve_command': ('sensor_msgs/msg/JointState', _payloads(cmd, {wc.fields['effort0'][0]: 50 * (r - y)}, t_ns)),
-        'load_force': ('geometry_msgs/msg/WrenchStamped',
+        c.JOINT_STATE: (c.JOINT_STATE_TYPE, _payloads(js, {pos: y, vel: np.gradient(y, 1e-3), eff: 100 * y}, t_ns)),
+        c.SETPOINT: (c.JOINT_STATE_TYPE, _payloads(js, {pos: r}, t_ns)),
+        c.VALVE_COMMAND: (c.JOINT_STATE_TYPE, _payloads(cmd, {wc.fields['effort0'][0]: 50 * (r - y)}, t_ns)),
+        c.LOAD_FORCE: (c.WRENCH_TYPE,
                        _payloads(fo, {wf.fields['force.x'][0]: np.where(t % 60 > 30, 50.0, 0.0)}, t_ns)),
     }
     bag = BagWriter(path, flush_interval=1e9)
@@ -99,7 +100,7 @@ def main() -> None:
         from pneuservo_sim.analysis.reader import open_bag, read_topics
         t0 = time.perf_counter()
         bag = open_bag(path)
-        sig, stats = read_topics(bag, [f'{NS}/{k}' for k in ('joint_state', 'setpoint', 'valve_command', 'load_force')])
+        sig, stats = read_topics(bag, [f'{NS}/{k}' for k in (c.JOINT_STATE, c.SETPOINT, c.VALVE_COMMAND, c.LOAD_FORCE)])
         dt_bulk = time.perf_counter() - t0
         n_bulk = sum(v['log_time'].size for v in sig.values())
         assert n_bulk == total and stats['per_message'] == 0, stats

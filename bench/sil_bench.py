@@ -29,6 +29,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from pneuservo_sim.loop.contract import NAMESPACE
+
 ROOT = Path(__file__).resolve().parents[1]
 N_PINGS = 5000
 
@@ -107,7 +109,7 @@ def loop(domain: int, mode: str, duration: float, tmp: Path, rate: float = 1000.
     """Plant + controller (+ a 100 Hz setpoint node in real time); the plant's and the
     controller's status documents."""
     status, ctl_status = tmp / f'{mode}_{domain}_status.json', tmp / f'{mode}_{domain}_ctl.json'
-    common = ['--ros-args', '-r', '__ns:=/pneuservo', '-p', f'mode:={mode}', '-p', f'rate:={rate}',
+    common = ['--ros-args', '-r', f'__ns:={NAMESPACE}', '-p', f'mode:={mode}', '-p', f'rate:={rate}',
               '-p', f'use_sim_time:={"true" if mode == "lockstep" else "false"}']
     procs = []
     src = 'hold' if mode == 'lockstep' else 'topic'
@@ -116,7 +118,7 @@ def loop(domain: int, mode: str, duration: float, tmp: Path, rate: float = 1000.
                                   env=_env(domain), start_new_session=True, stdout=subprocess.DEVNULL,
                                       stderr=subprocess.DEVNULL))
     if mode == 'realtime':
-        procs.append(subprocess.Popen([_exe('setpoint'), '--ros-args', '-r', '__ns:=/pneuservo', '-p', 'mode:=realtime',
+        procs.append(subprocess.Popen([_exe('setpoint'), '--ros-args', '-r', f'__ns:={NAMESPACE}', '-p', 'mode:=realtime',
                                        '-p', 'rate:=100.0', '-p', 'start_on:=joint_state', '-p',
                                        'profile:="{type: step, time: 0.5, value: 0.005}"'],
                                       env=_env(domain), start_new_session=True, stdout=subprocess.DEVNULL,

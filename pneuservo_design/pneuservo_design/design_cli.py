@@ -24,17 +24,15 @@ from pathlib import Path
 from typing import Any, Sequence
 
 import control
-
 from pneuservo_sim.errors import ConfigError, ParameterError
+from pneuservo_sim.loop.controller_file import load_controller
+from pneuservo_sim.loop.errors import ControllerConfigError
 from pneuservo_sim.params import load_plant_config
 
-from pneuservo_sim.loop.controller_file import load_controller
 from .design_config import DesignCase, load_design_config
-from pneuservo_sim.loop.errors import ControllerConfigError
-
 from .errors import DesignConfigError, FitError, SynthesisError
-from .pipeline import (beats_table3, controller_document, design_case, design_score, refined_candidates,
-                       tradeoff, write_controller)
+from .pipeline import (beats_table3, controller_document, design_case, design_score, refined_candidates, tradeoff,
+                       write_controller)
 from .qft import bound_dc_report
 from .qualify import DEFAULT_SAMPLES, Qualification, qualify
 from .verify import verify
@@ -292,6 +290,7 @@ def cmd_limits(args: argparse.Namespace) -> int:
 
 def cmd_refine(args: argparse.Namespace) -> int:
     from pneuservo_sim.yamlio import load_yaml
+
     from .pipeline import refine_controller_file
     design = _with_set(load_design_config(args.design), args.set)
     spec = load_controller(args.controller)

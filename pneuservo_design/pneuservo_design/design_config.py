@@ -10,11 +10,11 @@ from typing import Any, Mapping
 
 import numpy as np
 from pneuservo_sim.errors import ConfigError
+from pneuservo_sim.files import find_config
 from pneuservo_sim.params import PlantConfig, load_plant_config
 from pneuservo_sim.uncertainty import UncertaintySet, uncertainty_set
 from pneuservo_sim.yamlio import load_yaml
 
-from pneuservo_sim.files import find_config
 from .errors import DesignConfigError
 from .freq import PlantSet, design_grid
 from .qft import TrackingBounds

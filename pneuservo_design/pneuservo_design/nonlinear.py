@@ -18,13 +18,13 @@ from dataclasses import dataclass
 from typing import Sequence
 
 import numpy as np
+from pneuservo_sim.analysis.metrics import step_metrics
+from pneuservo_sim.loop.controller_file import ControllerSpec
+from pneuservo_sim.loop.law import TwoDofLaw
 from pneuservo_sim.params import PlantParams
 from pneuservo_sim.plant import BatchPlant
 from pneuservo_sim.uncertainty import UncertaintySet
 
-from pneuservo_sim.loop.controller_file import ControllerSpec
-from pneuservo_sim.loop.law import TwoDofLaw
-from pneuservo_sim.analysis.metrics import step_metrics
 from .timeresp import recovery_times
 
 __all__ = ['NonlinearResult', 'run_nonlinear', 'box_corners', 'WORST_ROWS']

@@ -13,17 +13,16 @@ from typing import Any, Mapping, Sequence
 import control
 import numpy as np
 import yaml
-
 from pneuservo_sim.loop.controller_file import ControllerSpec
-from .design_config import DesignCase, DesignConfig
 from pneuservo_sim.loop.errors import ControllerConfigError
 
+from .design_config import DesignCase, DesignConfig
 from .errors import DesignConfigError, SynthesisError
-from .pso import PsoResult, default_workers, pso_minimize
 from .freq import tf_response
-from .refine import GoalEvaluator, Goals, RefineResult, refine
-from .qualify import beats_rows as beats_table3
+from .pso import PsoResult, default_workers, pso_minimize
 from .qft import Prefilter, TrackingProblem, fit_prefilter, prefilter_tf, tracking_penalty
+from .qualify import beats_rows as beats_table3
+from .refine import GoalEvaluator, Goals, RefineResult, refine
 from .synthesis import reduce_controller, synthesize
 from .timeresp import step_family
 from .uncertainty_weight import weight_for_controller

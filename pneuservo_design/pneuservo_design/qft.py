@@ -25,10 +25,11 @@ import control
 import numpy as np
 import scipy.optimize
 import scipy.signal
+from pneuservo_sim.analysis.envelope import Envelope, violation
+from pneuservo_sim.analysis.metrics import step_metrics
 
 from .errors import DesignConfigError, FitError
 from .freq import tf_response
-from pneuservo_sim.analysis.metrics import step_metrics
 
 __all__ = ['poly', 'TrackingBounds', 'bound_dc_report', 'qft_constraint', 'BoundCheck', 'check_frequency_bounds',
            'check_time_bounds', 'Prefilter', 'prefilter_tf', 'prefilter_response',
@@ -95,6 +96,11 @@ class TrackingBounds:
         return (np.asarray(control.step_response(self.lower, t).outputs).reshape(-1),
                 np.asarray(control.step_response(self.upper, t).outputs).reshape(-1))
 
+    def envelope(self, case: str, horizon: float = 30.0, dt: float = 1e-3) -> Envelope:
+        """The tracking envelope the run metrics check recorded steps against."""
+        t = np.arange(0.0, horizon + dt, dt)
+        return Envelope(case, t, *self.steps(t))
+
 
 def bound_dc_report(d: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
     """DC gain of both bounds of a case's ``bounds`` mapping, as used and as printed in the paper."""
@@ -156,7 +162,7 @@ def check_frequency_bounds(omega: np.ndarray, ft: np.ndarray, bounds: TrackingBo
 def check_time_bounds(t: np.ndarray, y: np.ndarray, y_lower: np.ndarray, y_upper: np.ndarray,
                       tol: float = 0.0) -> BoundCheck:
     """:math:`y_L(t) - tol \\le y_i(t) \\le y_U(t) + tol` for unit steps (violation in fractions of the step)."""
-    v = np.maximum(y - y_upper[None, :], y_lower[None, :] - y) - tol
+    v = violation(y, y_lower[None, :], y_upper[None, :]) - tol
     per = v.max(axis=1)
     i, j = np.unravel_index(int(np.argmax(v)), v.shape)
     return BoundCheck(bool(per.max() <= 0), float(per.max()), per, float(t[j]))

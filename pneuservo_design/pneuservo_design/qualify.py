@@ -14,8 +14,8 @@ from typing import Any
 
 import control
 import numpy as np
-
 from pneuservo_sim.loop.controller_file import ControllerSpec
+
 from .design_config import DesignCase, DesignConfig
 from .nonlinear import NonlinearResult, box_corners, run_nonlinear
 from .uncertainty_weight import multiplicative_envelope, weight_from_tf

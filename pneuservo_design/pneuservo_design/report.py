@@ -7,11 +7,11 @@ from typing import Any
 
 import control
 import numpy as np
-
 from pneuservo_sim.loop.controller_file import ControllerSpec
+
 from .design_config import DesignCase, DesignConfig
-from .qualify import controller_case
 from .freq import tf_response
+from .qualify import controller_case
 from .timeresp import load_step_family, step_family
 from .verify import verify
 from .weights import WeightParams, control_weight, performance_weight

@@ -7,9 +7,8 @@ from typing import Any, Callable, Mapping
 
 from builtin_interfaces.msg import Time as TimeMsg
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from rclpy.node import Node
-
 from pneuservo_sim.loop import contract as c
+from rclpy.node import Node
 
 __all__ = ['Diagnostics', 'LEVELS']
 

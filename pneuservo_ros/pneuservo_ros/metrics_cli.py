@@ -18,17 +18,26 @@ from pathlib import Path
 from typing import Any, Sequence
 
 import numpy as np
-
-from pneuservo_sim.analysis.run_metrics import Envelope, RunSignals, case_envelope, read_run, run_metrics
+from pneuservo_sim.analysis.envelope import Envelope
 from pneuservo_sim.analysis.errors import BagError
+from pneuservo_sim.analysis.result import MetricsDocument, report_markdown
+from pneuservo_sim.analysis.run_metrics import run_metrics
+from pneuservo_sim.analysis.signals import RunSignals, read_run
+from pneuservo_sim.loop import contract as c
 
-__all__ = ['main', 'analyse', 'write_plots', 'report_markdown']
+__all__ = ['main', 'analyse', 'write_plots', 'case_envelope']
 
 
-def analyse(bag: str | Path, *, scenario: str | None = None, case: str | None = None, namespace: str = '/pneuservo',
+def case_envelope(case: str) -> Envelope:
+    """The tracking envelope of ``case`` (``small``/``wide``) from config/design.yaml's bounds."""
+    from pneuservo_design.design_config import load_design_config
+    return load_design_config().case(case).bounds.envelope(case)
+
+
+def analyse(bag: str | Path, *, scenario: str | None = None, case: str | None = None, namespace: str = c.NAMESPACE,
             topics: dict[str, str] | None = None, valve_limit: float | None = None,
             half_stroke: float | None = None, plots: str | Path | None = None,
-            report: str | Path | None = None, title: str = '') -> dict[str, Any]:
+            report: str | Path | None = None, title: str = '') -> MetricsDocument:
     """Read, measure, plot and report one bag; returns the metrics document (README schema)."""
     envelope: Envelope | None = None
     controller = None
@@ -46,7 +55,7 @@ def analyse(bag: str | Path, *, scenario: str | None = None, case: str | None = 
     sig = read_run(bag, namespace, topics)
     m = run_metrics(sig, valve_limit if valve_limit is not None else 10.0,
                     half_stroke if half_stroke is not None else 0.025, envelope)
-    doc = {'bag': str(bag), 'controller': controller, 'case': case, 'metrics': m, 'plots': [], 'report': None}
+    doc: MetricsDocument = {'bag': str(bag), 'controller': controller, 'case': case, 'metrics': m, 'plots': [], 'report': None}
     if plots:
         doc['plots'] = write_plots(sig, m, envelope, Path(plots), title)
     if report:
@@ -56,61 +65,6 @@ def analyse(bag: str | Path, *, scenario: str | None = None, case: str | None = 
     return doc
 
 
-def _fmt(v: Any, spec: str, scale: float = 1.0) -> str:
-    if v is None or (isinstance(v, float) and not math.isfinite(v)):
-        return 'n/a'
-    return format(scale * v, spec)
-
-
-def report_markdown(doc: dict[str, Any], title: str = '') -> str:
-    """The markdown report of one analysed bag."""
-    m = doc['metrics']
-    lines = [f'# {title or "Run"}: metrics from `{doc["bag"]}`', '']
-    if doc.get('controller'):
-        lines.append(f'Controller `{doc["controller"]}`, case `{doc["case"]}`.')
-    lines += [f'{m["samples"]} feedback samples over {m["duration_s"]:.3f} s. Decoded: {m["decoded"]}.', '',
-              '| step | at s | from→to mm | t_r0-90 s | t_r10-90 s | t_s2% s | OS % | e_ss mm | QFT envelope |',
-              '|---|---|---|---|---|---|---|---|---|']
-    for i, s in enumerate(m['steps']):
-        env = s.get('envelope')
-        if env is None:
-            e = 'not checked'
-        elif env['inside']:
-            e = 'inside'
-        else:
-            e = (f'leaves {env["first_exit_side"]} at +{env["first_exit_s"]:.3f} s; worst '
-                 f'{1e3 * env["max_violation_m"]:.3f} mm ({env["max_violation_pct"]:.1f} %) at +'
-                 f'{env["max_violation_at_s"]:.3f} s; {100 * env["fraction_outside"]:.1f} % of samples outside')
-        lines.append(f'| {i + 1} | {s["t_start_s"]:.3f} | {_fmt(s["from"], ".1f", 1e3)}→{_fmt(s["to"], ".1f", 1e3)} '
-                     f'| {_fmt(s["rise_time_s"], ".3f")} | {_fmt(s["rise_time_10_90_s"], ".3f")} '
-                     f'| {_fmt(s["settling_time_s"], ".3f")} | {_fmt(s["overshoot_pct"], ".2f")} '
-                     f'| {_fmt(s["steady_state_error"], ".3f", 1e3)} | {e} |')
-    if m['disturbances']:
-        lines += ['', '| load event | at s | F_L N | peak deviation mm | at +s | recovery (2 % band) s |',
-                  '|---|---|---|---|---|---|']
-        for i, d in enumerate(m['disturbances']):
-            lines.append(f'| {i + 1} | {d["t_s"]:.3f} | {d["from_n"]:.1f}→{d["to_n"]:.1f} '
-                         f'| {_fmt(d["peak_deviation_m"], ".3f", 1e3)} | {d["peak_at_s"]:.3f} '
-                         f'| {_fmt(d["recovery_time_s"], ".3f")} |')
-    lines += ['', f'Run: IAE {_fmt(m["iae"], ".4g", 1e3)} mm·s, ISE {_fmt(m["ise"], ".4g", 1e6)} mm²·s, '
-              f'ITAE {_fmt(m["itae"], ".4g", 1e3)} mm·s²; |u| peak {_fmt(m.get("u_peak"), ".3f")} V, RMS '
-              f'{_fmt(m.get("u_rms"), ".3f")} V, saturated {_fmt(m.get("saturated_fraction"), ".1f", 100)} %; '
-              f'pressures {_fmt(m.get("pressure_min_pa"), ".0f")}–{_fmt(m.get("pressure_max_pa"), ".0f")} Pa; '
-              f'position {_fmt(m["position_min_m"], ".2f", 1e3)}…{_fmt(m["position_max_m"], ".2f", 1e3)} mm.']
-    if m.get('command_periods_expected'):
-        lines += ['', f'Commands: {m["commands"]} for {m["command_periods_expected"]} periods, '
-                  f'{m["command_periods_missing"]} periods without one '
-                  f'({_fmt(m["command_missing_fraction"], ".1f", 100)} %), longest gap '
-                  f'{_fmt(m["command_gap_max_s"], ".1f", 1e3)} ms; age on arrival at the recorder p50 '
-                  f'{_fmt(m["command_age_p50_s"], ".1f", 1e3)} ms, p99 {_fmt(m["command_age_p99_s"], ".1f", 1e3)} ms, '
-                  f'max {_fmt(m["command_age_max_s"], ".1f", 1e3)} ms.']
-    if m['missing_topics'] or m['notes']:
-        lines += ['', '## Notes', ''] + [f'- missing: `{t}`' for t in m['missing_topics']] + [f'- {n}' for n in m['notes']]
-    if doc.get('plots'):
-        lines += ['', '## Plots', ''] + [f'![{Path(p).stem}]({Path(p).name})' for p in doc['plots']]
-    return '\n'.join(lines) + '\n'
-
-
 def write_plots(sig: RunSignals, m: dict[str, Any], envelope: Envelope | None, out: Path, title: str = '') -> list[str]:
     """``overview.png`` (position with setpoint and envelope, valve command, pressures, load force)
     and ``step_<i>.png`` for every step; returns the paths."""
@@ -118,12 +72,12 @@ def write_plots(sig: RunSignals, m: dict[str, Any], envelope: Envelope | None, o
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
     out.mkdir(parents=True, exist_ok=True)
-    t = sig.t['joint_state']
-    y = sig.values['joint_state']['position']
+    t = sig.t[c.JOINT_STATE]
+    y = sig.values[c.JOINT_STATE]['position']
     paths = []
     fig, ax = plt.subplots(4, 1, figsize=(10, 10), sharex=True)
     ax[0].plot(t, 1e3 * y, label='position (measured)')
-    ax[0].step(sig.t['setpoint'], 1e3 * sig.values['setpoint']['position'], where='post', label='setpoint')
+    ax[0].step(sig.t[c.SETPOINT], 1e3 * sig.values[c.SETPOINT]['position'], where='post', label='setpoint')
     if envelope is not None:
         ends = [s['t_start_s'] for s in m['steps'][1:]] + [float(t[-1]) + 1.0]
         for s, end in zip(m['steps'], ends):
@@ -132,17 +86,17 @@ def write_plots(sig: RunSignals, m: dict[str, Any], envelope: Envelope | None, o
             ax[0].fill_between(tt, 1e3 * lo, 1e3 * hi, color='tab:green', alpha=0.15, lw=0)
     ax[0].set_ylabel('mm')
     ax[0].legend(loc='upper right')
-    if 'valve_command' in sig.t:
-        ax[1].plot(sig.t['valve_command'], sig.values['valve_command']['u'])
+    if c.VALVE_COMMAND in sig.t:
+        ax[1].plot(sig.t[c.VALVE_COMMAND], sig.values[c.VALVE_COMMAND]['u'])
     ax[1].set_ylabel('valve command V')
-    for key, label in (('chamber_a/pressure', 'P_a'), ('chamber_b/pressure', 'P_b')):
+    for key, label in ((c.PRESSURE_A, 'P_a'), (c.PRESSURE_B, 'P_b')):
         if key in sig.t:
             ax[2].plot(sig.t[key], 1e-5 * sig.values[key]['pressure'], label=label)
     ax[2].set_ylabel('bar (abs)')
     if ax[2].get_legend_handles_labels()[0]:
         ax[2].legend(loc='upper right')
-    if 'load_force' in sig.t:
-        ax[3].step(sig.t['load_force'], sig.values['load_force']['force'], where='post')
+    if c.LOAD_FORCE in sig.t:
+        ax[3].step(sig.t[c.LOAD_FORCE], sig.values[c.LOAD_FORCE]['force'], where='post')
     ax[3].set_ylabel('load force N')
     ax[3].set_xlabel('time s')
     fig.suptitle(title or 'run overview')
@@ -185,10 +139,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument('bag', help='rosbag2 folder or .mcap file')
     ap.add_argument('--scenario', help='scenario YAML: controller, design case, plant limits')
     ap.add_argument('--case', choices=('small', 'wide'), help='design case for the QFT envelope check')
-    ap.add_argument('--namespace', default='/pneuservo', help='namespace of the loop topics (default /pneuservo)')
+    ap.add_argument('--namespace', default=c.NAMESPACE, help=f'namespace of the loop topics (default {c.NAMESPACE})')
     ap.add_argument('--topic', action='append', default=[], metavar='NAME=TOPIC',
-                    help='full topic name of one signal (joint_state, setpoint, valve_command, load_force, '
-                    'chamber_a/pressure, chamber_b/pressure)')
+                    help=f'full topic name of one signal ({", ".join(c.SIGNALS)})')
     ap.add_argument('--json', help='write the metrics JSON here')
     ap.add_argument('--plots', help='write PNG plots into this folder')
     ap.add_argument('--report', help='write a markdown report here')

@@ -123,6 +123,7 @@ def _spec(node: str, name: str, d: Mapping[str, Any]) -> ParamSpec:
 def load_schema(node: str, checks: Mapping[str, Callable[[Any], str | None]] | None = None) -> list[ParamSpec]:
     """The parameters of ``node`` (one of :data:`NODES`) from its schema, with ``checks`` attached."""
     from dataclasses import replace
+
     from pneuservo_sim.yamlio import parse_yaml
     if node not in NODES:
         raise ValueError(f'node: expected one of {", ".join(NODES)}, got {node!r}')

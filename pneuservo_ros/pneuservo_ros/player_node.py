@@ -10,8 +10,8 @@ from __future__ import annotations
 
 import time
 
-from rclpy.executors import SingleThreadedExecutor
 from pneuservo_sim.loop import contract as c
+from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosbags.highlevel import AnyReader

@@ -10,12 +10,12 @@ bag cleanly; ``status_file`` gets the per-topic counts every flush.
 """
 from __future__ import annotations
 
-from rclpy.clock import Clock, ClockType
+from pneuservo_sim.analysis.writer import BagWriter, qos_from_rclpy
 from pneuservo_sim.loop import contract as c
+from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-from pneuservo_sim.analysis.writer import BagWriter, qos_from_rclpy
 from .messages import message_class
 from .params import declare_params, help_text, load_schema
 from .runner import run_node, write_status

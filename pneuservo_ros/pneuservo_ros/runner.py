@@ -55,6 +55,7 @@ def running(node: Node) -> bool:
 def _user_args(args: list[str] | None) -> list[str]:
     """The command-line words that are not ROS arguments (``--ros-args ... [--]``)."""
     import sys
+
     from rclpy.utilities import remove_ros_args
     return remove_ros_args(list(sys.argv if args is None else args))[1:]
 
@@ -73,6 +74,7 @@ def run_node(factory: Callable[[], Node], args: list[str] | None = None,
     """
     import signal
     import sys
+
     from rclpy.signals import SignalHandlerOptions
     argv = list(sys.argv if args is None else args)
     if any(a in ('-h', '--help') for a in argv[1:]):

@@ -27,6 +27,7 @@ from pathlib import Path
 from typing import Any, Sequence
 
 import yaml
+from pneuservo_sim.analysis.result import disturbance_table, step_table
 from pneuservo_sim.loop import contract as c
 from pneuservo_sim.loop.scenario import RunSpec, Scenario, load_scenario
 
@@ -231,27 +232,13 @@ def run_scenario_run(sc: Scenario, run: RunSpec, out: Path, timeout: float) -> d
     return doc
 
 
-def _f(v: Any, spec: str) -> str:
-    return 'n/a' if v is None or (isinstance(v, float) and not math.isfinite(v)) else format(v, spec)
-
-
 def summary_table(docs: list[dict[str, Any]]) -> str:
-    """Markdown table: one line per step of every run."""
-    lines = ['| run | M kg | step | from→to mm | t_r0-90 s | t_r10-90 s | t_s2% s | OS % | e_ss mm | in QFT envelope |',
-             '|---|---|---|---|---|---|---|---|---|---|']
-    for d in docs:
-        m = d['metrics']
-        for i, s in enumerate(m['steps']):
-            lines.append(f'| {d["run"]} | {d["load_mass_kg"]:g} | {i + 1} | {1e3 * s["from"]:.1f}→{1e3 * s["to"]:.1f} '
-                         f'| {_f(s["rise_time_s"], ".3f")} | {_f(s["rise_time_10_90_s"], ".3f")} '
-                         f'| {_f(s["settling_time_s"], ".3f")} | {_f(s["overshoot_pct"], ".2f")} '
-                         f'| {_f(1e3 * s["steady_state_error"], ".3f")} | {_envelope_cell(s.get("envelope"), i > 0)} |')
-    dist = [(d, e) for d in docs for e in d['metrics']['disturbances']]
-    if dist:
-        lines += ['', '| run | load event N | peak deviation mm | recovery (2 % band) s |', '|---|---|---|---|']
-        for d, e in dist:
-            lines.append(f'| {d["run"]} | {e["from_n"]:g}→{e["to_n"]:g} at {e["t_s"]:.2f} s '
-                         f'| {_f(1e3 * e["peak_deviation_m"], ".3f")} | {_f(e["recovery_time_s"], ".3f")} |')
+    """Markdown: one line per step of every run, then one per load event."""
+    lead = [(d['run'], f'{d["load_mass_kg"]:g}') for d in docs]
+    lines = step_table([(cells, d['metrics']['steps']) for cells, d in zip(lead, docs)], ('run', 'M kg'))
+    if any(d['metrics']['disturbances'] for d in docs):
+        lines += [''] + disturbance_table([(cells, d['metrics']['disturbances']) for cells, d in zip(lead, docs)],
+                                          ('run', 'M kg'))
     return '\n'.join(lines)
 
 
@@ -273,18 +260,6 @@ def design_note(sc: Scenario) -> str:
         text += (f'; load step back within 0.2 mm after {rec:.2f} s at worst' if math.isfinite(rec)
                  else '; load step not back within 0.2 mm within the design horizon for every plant')
     return text + '. The steps above are the nonlinear plant at one load mass each, discretised at the scenario rate.'
-
-
-def _envelope_cell(env: dict[str, Any] | None, after_a_step: bool = False) -> str:
-    if env is None:
-        return 'n/a'
-    if env['inside']:
-        return 'yes'
-    text = f'no: {env["max_violation_pct"]:.1f} % of the step at +{env["max_violation_at_s"]:.2f} s'
-    if after_a_step and env.get('first_exit_s', 1.0) < 2e-3:
-        text += ' (outside from the start: the previous step had not settled)'
-    return text
-
 
 
 def run_scenario(path: str, out: Path, run_name: str | None = None, timeout: float | None = None) -> list[dict[str, Any]]:

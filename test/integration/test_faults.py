@@ -13,7 +13,9 @@ import numpy as np
 import pytest
 import yaml
 
-from .procs import NS, exe, ros_args, run_sil as _sil, spin_until
+from .procs import NS, exe, ros_args
+from .procs import run_sil as _sil
+from .procs import spin_until
 
 
 def test_controller_killed_watchdog_neutral_then_bumpless_restart(spawn, probe, tmp_path):
@@ -83,8 +85,8 @@ def test_controller_killed_watchdog_neutral_then_bumpless_restart(spawn, probe, 
     for p in (ctl2, sp, plant, rec):
         assert p.stop() == 0, p.output()
     # the bag holds it: the gap in the commands and the plant's ERROR diagnostic
-    from pneuservo_sim.analysis.writer import TYPESTORE
     from pneuservo_sim.analysis.reader import open_bag, read_topics
+    from pneuservo_sim.analysis.writer import TYPESTORE
     from rosbags.rosbag2 import Reader
     with Reader(tmp_path / 'bag') as reader:
         diag = [c for c in reader.connections if c.topic == '/diagnostics']
@@ -102,8 +104,8 @@ def test_controller_killed_watchdog_neutral_then_bumpless_restart(spawn, probe, 
 
 
 def test_lockstep_lost_commands_are_re_requested_never_skipped(tmp_path, domain_id):
+    from pneuservo_sim.analysis.signals import read_run
     from pneuservo_sim.loop.scenario import load_scenario, run_offline
-    from pneuservo_sim.analysis.run_metrics import read_run
     sc = tmp_path / 'lossy.yaml'
     sc.write_text(yaml.safe_dump({
         'name': 'lossy', 'controller': 'small', 'mode': 'lockstep', 'duration': 0.3, 'watchdog_timeout': 0.01,

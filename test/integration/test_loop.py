@@ -13,7 +13,10 @@ import numpy as np
 import pytest
 import yaml
 
-from .procs import NS, call_service, exe, ros_args, run_sil as _sil, spin_until
+from .procs import NS, call_service, exe, ros_args
+from .procs import run_sil as _sil
+from .procs import spin_until
+
 
 def _scenario(tmp_path: Path, **over) -> Path:
     doc = {
@@ -55,8 +58,8 @@ def test_sil_scenario_runs_and_writes_bag_metrics_report(sil_run):
 
 
 def test_lockstep_samples_equal_the_offline_closed_loop(sil_run):
+    from pneuservo_sim.analysis.signals import read_run
     from pneuservo_sim.loop.scenario import load_scenario, run_offline
-    from pneuservo_sim.analysis.run_metrics import read_run
     sc_path, out, proc = sil_run
     assert proc.returncode == 0, proc.stderr
     sc = load_scenario(sc_path)
@@ -240,7 +243,8 @@ def test_player_replays_with_the_original_timing(spawn, probe, tmp_path):
     w = BagWriter(bag)
     w.add_topic(f'{NS}/joint_state', 'sensor_msgs/msg/JointState')
     JS = TYPESTORE.types['sensor_msgs/msg/JointState']
-    from rosbags.typesys.stores.ros2_jazzy import builtin_interfaces__msg__Time as T, std_msgs__msg__Header as H
+    from rosbags.typesys.stores.ros2_jazzy import builtin_interfaces__msg__Time as T
+    from rosbags.typesys.stores.ros2_jazzy import std_msgs__msg__Header as H
     for k in range(40):                                  # 40 messages, 20 ms apart
         msg = JS(header=H(stamp=T(sec=0, nanosec=k * 20_000_000), frame_id=''), name=['piston'],
                  position=np.array([float(k)]), velocity=np.array([]), effort=np.array([]))
@@ -259,8 +263,8 @@ def test_player_replays_with_the_original_timing(spawn, probe, tmp_path):
 
 def test_recorder_killed_leaves_a_bag_readable_to_its_last_chunk(spawn, probe, tmp_path):
     from mcap.exceptions import McapError
-    from mcap.stream_reader import StreamReader
     from mcap.records import Message
+    from mcap.stream_reader import StreamReader
     node, ex = probe
     plant = spawn(exe('plant'), *ros_args('mode:=realtime', 'rate:=500.0'))
     rec = spawn(exe('recorder'), *ros_args(f'output:={tmp_path / "bag"}', 'flush_interval:=0.1',
@@ -347,8 +351,8 @@ def test_realtime_plant_is_paced_by_the_wall_clock_and_reports_its_timing(spawn,
 
 
 def test_recorder_bag_bulk_decoding_equals_mcap_ros2_sample_by_sample(sil_run):
-    from mcap_ros2.decoder import DecoderFactory
     from mcap.reader import make_reader
+    from mcap_ros2.decoder import DecoderFactory
     from pneuservo_sim.analysis.reader import open_bag, read_topics
     _, out, proc = sil_run
     assert proc.returncode == 0, proc.stderr

@@ -6,7 +6,7 @@ field at the same column in every row. :func:`decode_rows` walks the first paylo
 those columns, checks with a vectorised comparison that every row has the same structural bytes
 (string lengths and contents, sequence counts), and reads each field as one numpy view. When the
 layout differs (different lengths, a second joint, big-endian data) it returns ``None`` and the
-caller falls back to rosbags' per-message deserialiser.
+caller falls back to rosbags' per-message deserialiser (:func:`decode_payloads` does both).
 
 Supported: ``sensor_msgs/msg/JointState``, ``sensor_msgs/msg/FluidPressure``,
 ``geometry_msgs/msg/WrenchStamped``, ``std_msgs/msg/Float64``. CDR alignment is relative to the
@@ -14,11 +14,14 @@ byte after the 4-byte encapsulation header (little endian: ``00 01``).
 """
 from __future__ import annotations
 
+import math
 from typing import Callable
 
 import numpy as np
 
-__all__ = ['decode_rows', 'BULK_TYPES']
+from ..loop import contract as ct
+
+__all__ = ['decode_rows', 'decode_payloads', 'BULK_TYPES']
 
 
 class _Walker:
@@ -90,9 +93,9 @@ def _float64(w: _Walker) -> None:
 
 
 BULK_TYPES: dict[str, Callable[[_Walker], None]] = {
-    'sensor_msgs/msg/JointState': _joint_state,
-    'sensor_msgs/msg/FluidPressure': _fluid_pressure,
-    'geometry_msgs/msg/WrenchStamped': _wrench_stamped,
+    ct.JOINT_STATE_TYPE: _joint_state,
+    ct.PRESSURE_TYPE: _fluid_pressure,
+    ct.WRENCH_TYPE: _wrench_stamped,
     'std_msgs/msg/Float64': _float64,
 }
 
@@ -123,3 +126,44 @@ def decode_rows(msgtype: str, rows: np.ndarray) -> dict[str, np.ndarray] | None:
     if 'stamp_sec' in out:
         out['stamp'] = out.pop('stamp_sec').astype(np.float64) + 1e-9 * out.pop('stamp_nanosec')
     return out
+
+
+def _per_message(msgtype: str, payloads: list[bytes]) -> dict[str, np.ndarray]:
+    """rosbags' deserialiser, one message at a time: the same field names as the bulk decoder."""
+    from .writer import TYPESTORE
+    rows: list[dict[str, float]] = []
+    for raw in payloads:
+        m = TYPESTORE.deserialize_cdr(raw, msgtype)
+        d: dict[str, float] = {}
+        h = getattr(m, 'header', None)
+        if h is not None:
+            d['stamp'] = h.stamp.sec + 1e-9 * h.stamp.nanosec
+        if msgtype == ct.JOINT_STATE_TYPE:
+            for name in ('position', 'velocity', 'effort'):
+                seq = getattr(m, name)
+                d[f'{name}0'] = float(seq[0]) if len(seq) else math.nan
+        elif msgtype == ct.WRENCH_TYPE:
+            for part in ('force', 'torque'):
+                for axis in 'xyz':
+                    d[f'{part}.{axis}'] = getattr(getattr(m.wrench, part), axis)
+        elif msgtype == ct.PRESSURE_TYPE:
+            d['fluid_pressure'], d['variance'] = m.fluid_pressure, m.variance
+        elif msgtype == 'std_msgs/msg/Float64':
+            d['data'] = m.data
+        rows.append(d)
+    keys = rows[0].keys() if rows else ()
+    return {k: np.array([r.get(k, math.nan) for r in rows]) for k in keys}
+
+
+def decode_payloads(msgtype: str, payloads: list[bytes], stats: dict[str, int]) -> dict[str, np.ndarray]:
+    """Decode CDR ``payloads`` of ``msgtype``: in bulk if they share a layout, else one by one;
+    ``stats`` counts ``bulk`` and ``per_message``."""
+    lengths = {len(b) for b in payloads}
+    if len(lengths) == 1 and msgtype in BULK_TYPES:
+        rows = np.frombuffer(b''.join(payloads), np.uint8).reshape(len(payloads), -1)
+        out = decode_rows(msgtype, rows)
+        if out is not None:
+            stats['bulk'] += len(payloads)
+            return out
+    stats['per_message'] += len(payloads)
+    return _per_message(msgtype, payloads)

@@ -15,14 +15,13 @@ from pathlib import Path
 from typing import Any, Sequence
 
 import numpy as np
-
 from pneuservo_sim.params import load_plant_config
 from pneuservo_sim.profiles import Steps
 
+from ..analysis.metrics import control_effort, step_segments, tracking_errors
 from .closed_loop import simulate, step_summary
 from .controller_file import load_controller
 from .law import TwoDofLaw
-from ..analysis.metrics import control_effort, step_segments, tracking_errors
 from .scenario import load_scenario, run_offline
 
 __all__ = ['main', 'run_closed_loop']

@@ -18,13 +18,13 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+from ..analysis.metrics import control_effort, step_metrics, tracking_errors
 from ..params import PlantParams
 from ..profiles import Profile
-
 from .controller_core import ControllerCore
 from .law import TwoDofLaw
 from .plant_core import PlantCore, PlantSample
-from ..analysis.metrics import control_effort, step_metrics, tracking_errors
 
 __all__ = ['ClosedLoopResult', 'simulate', 'step_summary']
 

@@ -8,10 +8,10 @@ from pathlib import Path
 from typing import Any, Mapping
 
 import numpy as np
+
 from ..errors import ConfigError
 from ..files import named_config
 from ..yamlio import load_yaml
-
 from .errors import ControllerConfigError
 
 __all__ = ['TransferFunctionSpec', 'ControllerSpec', 'load_controller', 'controller_path']

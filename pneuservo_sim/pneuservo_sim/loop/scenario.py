@@ -33,11 +33,11 @@ from pneuservo_sim.params import PlantParams, load_plant_config
 from pneuservo_sim.profiles import Profile, profile_from_dict, profile_range
 from pneuservo_sim.yamlio import load_yaml
 
-from .closed_loop import ClosedLoopResult, simulate
 from ..files import named_config
+from .closed_loop import ClosedLoopResult, simulate
 from .controller_file import ControllerSpec, controller_path, load_controller
-from .law import TwoDofLaw
 from .errors import ScenarioError
+from .law import TwoDofLaw
 
 __all__ = ['RunSpec', 'Scenario', 'load_scenario', 'scenario_path', 'run_offline', 'MODES']
 

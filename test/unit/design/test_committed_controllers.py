@@ -3,9 +3,9 @@ them, re-verified here on the grid and on the seeded random sample of the defaul
 from __future__ import annotations
 
 import pytest
-from pneuservo_sim.loop.controller_file import load_controller
 from pneuservo_design.design_config import load_design_config
 from pneuservo_design.qualify import DEFAULT_SAMPLES, qualify
+from pneuservo_sim.loop.controller_file import load_controller
 
 # What the README claims, per case: the Table 3 rows met or beaten worst case (grid and sample),
 # robust stability, and whether the load step is recovered in time.

@@ -3,8 +3,8 @@ from __future__ import annotations
 import control
 import numpy as np
 import pytest
-from pneuservo_sim.loop.controller_file import load_controller
 from pneuservo_design.freq import PlantSet, design_grid, margins, tf_response
+from pneuservo_sim.loop.controller_file import load_controller
 from pneuservo_sim.uncertainty import uncertainty_set
 
 

@@ -5,15 +5,15 @@ from __future__ import annotations
 import control
 import numpy as np
 import pytest
-from pneuservo_sim.loop.closed_loop import simulate
-from pneuservo_sim.loop.controller_file import load_controller
 from pneuservo_design.design_config import DesignCase, load_design_config
-from pneuservo_sim.loop.law import TwoDofLaw
 from pneuservo_design.freq import PlantSet
 from pneuservo_design.nonlinear import run_nonlinear
 from pneuservo_design.refine import load_recovery
 from pneuservo_design.timeresp import load_step_family
 from pneuservo_sim.linear import disturbance_tf, plant_tf
+from pneuservo_sim.loop.closed_loop import simulate
+from pneuservo_sim.loop.controller_file import load_controller
+from pneuservo_sim.loop.law import TwoDofLaw
 from pneuservo_sim.profiles import Steps
 
 

@@ -3,9 +3,9 @@ from __future__ import annotations
 import control
 import numpy as np
 import pytest
-from pneuservo_sim.loop.controller_file import load_controller
 from pneuservo_design.freq import PlantSet
 from pneuservo_design.timeresp import filter_family, step_family
+from pneuservo_sim.loop.controller_file import load_controller
 from pneuservo_sim.uncertainty import uncertainty_set
 
 

@@ -3,10 +3,10 @@ from __future__ import annotations
 import control
 import numpy as np
 import pytest
-from pneuservo_sim.loop.controller_file import load_controller
 from pneuservo_design.design_config import DesignCase, load_design_config
-from pneuservo_sim.analysis.metrics import step_metrics
 from pneuservo_design.verify import verify
+from pneuservo_sim.analysis.metrics import step_metrics
+from pneuservo_sim.loop.controller_file import load_controller
 
 
 @pytest.fixture(scope='module', params=['small', 'wide'])

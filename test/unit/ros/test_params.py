@@ -68,6 +68,7 @@ def test_config_node_files_and_readme_tables_are_generated_from_the_schemas():
     import yaml
     from pneuservo_ros.param_files import expected_files
     from pneuservo_ros.params import NODES, load_schema
+
     from ...conftest import ROOT
     for path, text in expected_files(ROOT).items():
         assert path.read_text() == text, f'{path} differs from the schemas: run make params'

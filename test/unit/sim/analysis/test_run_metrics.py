@@ -123,8 +123,8 @@ def test_load_event_peak_deviation_and_recovery(tmp_path):
 
 @pytest.mark.parametrize('t_base', [0.0, 1.8e9])     # simulated time (lockstep) / wall clock (real time)
 def test_command_link_counts_lost_periods_and_the_age_of_late_commands(tmp_path, t_base):
-    from pneuservo_sim.analysis.writer import TYPESTORE
     from pneuservo_ros.metrics_cli import analyse
+    from pneuservo_sim.analysis.writer import TYPESTORE
     from rosbags.rosbag2 import Writer
     dt, n, age = 5e-3, 400, 0.025                       # 200 Hz, commands arrive 5 periods late
     t = t_base + np.arange(n) * dt
@@ -153,13 +153,13 @@ def test_command_link_counts_lost_periods_and_the_age_of_late_commands(tmp_path,
 
 
 def test_qft_envelope_check_inside_and_leaving(tmp_path):
-    from pneuservo_sim.analysis.run_metrics import case_envelope
-    from pneuservo_ros.metrics_cli import analyse
+    from pneuservo_ros.metrics_cli import analyse, case_envelope
     env = case_envelope('small')
     t = np.arange(3000) * 1e-3
     t0, amp = 0.1, 0.01
     r = np.where(t >= t0, amp, 0.0)
-    mid = amp * 0.5 * (env.lower(np.clip(t - t0, 0, None)) + env.upper(np.clip(t - t0, 0, None)))
+    tau = np.clip(t - t0, 0, None)
+    mid = amp * 0.5 * (np.interp(tau, env.t, env.lower) + np.interp(tau, env.t, env.upper))
     inside = analyse(write_bag(tmp_path / 'a', t, np.where(t >= t0, mid, 0.0), r), case='small')['metrics']
     assert inside['all_steps_inside_envelope'] and inside['steps'][0]['envelope']['inside']
     jump = analyse(write_bag(tmp_path / 'b', t, r.copy(), r), case='small')['metrics']   # instant jump: too fast
@@ -169,7 +169,8 @@ def test_qft_envelope_check_inside_and_leaving(tmp_path):
 
 
 def test_bulk_decoder_equals_rosbags_and_falls_back_on_other_layouts():
-    from pneuservo_sim.analysis.reader import _decode, _per_message
+    from pneuservo_sim.analysis.cdr import _per_message
+    from pneuservo_sim.analysis.cdr import decode_payloads as _decode
     msgs = [_js(0.001 * k, 1e-4 * k, effort=-float(k)) for k in range(50)]
     stats = {'bulk': 0, 'per_message': 0}
     bulk = _decode('sensor_msgs/msg/JointState', msgs, stats)
@@ -191,8 +192,8 @@ def test_bulk_decoder_equals_rosbags_and_falls_back_on_other_layouts():
 @pytest.mark.parametrize('name', ['mcap_cdr_test_v7', 'db3_cdr_test_v7', 'mcap_wbag_split5_v4',
                                   'db3_zstd_message_split4_v4', 'bare_mcap/evo_nav2_turtlebot.mcap'])
 def test_real_rosbag2_bags_open_list_and_report_no_pneuservo_topics(name, capsys):
-    from pneuservo_sim.analysis.reader import open_bag, read_topics
     from pneuservo_ros.metrics_cli import main
+    from pneuservo_sim.analysis.reader import open_bag, read_topics
     bag = open_bag(SHARED_BAGS / name)
     assert bag.topics and all(t.msgtype for t in bag.topics.values())
     if name == 'mcap_wbag_split5_v4':
@@ -222,8 +223,8 @@ def test_metrics_cli_writes_json_report_and_plots(tmp_path):
 
 
 def test_truncated_mcap_still_gives_metrics_for_what_it_holds(tmp_path):
-    from pneuservo_sim.analysis.writer import BagWriter
     from pneuservo_ros.metrics_cli import analyse
+    from pneuservo_sim.analysis.writer import BagWriter
     t, y, r = first_order(n=3000)
     w = BagWriter(tmp_path / 'full', flush_interval=0.0)
     w.add_topic(f'{NS}/joint_state', 'sensor_msgs/msg/JointState')
@@ -265,8 +266,8 @@ def test_paths_that_are_not_bags_are_refused_by_name(tmp_path):
 
 def test_foreign_topics_are_skipped_with_a_note_never_parsed(tmp_path):
     """A service-event topic with .srv text as its schema, and a type nobody knows, next to ours."""
-    from pneuservo_sim.analysis.writer import TYPESTORE
     from pneuservo_ros.metrics_cli import analyse
+    from pneuservo_sim.analysis.writer import TYPESTORE
     from rosbags.rosbag2 import StoragePlugin, Writer
     t, y, r = first_order(n=800)
     w = Writer(tmp_path / 'bag', version=9, storage_plugin=StoragePlugin.MCAP)

@@ -18,10 +18,9 @@ def _joint_state(k: int):
 
 def test_written_bag_reads_back_identically_with_both_readers(tmp_path):
     from mcap_ros2.reader import read_ros2_messages
-    from pneuservo_sim.analysis.run_metrics import read_run
-    from pneuservo_sim.analysis.writer import BagWriter
+    from pneuservo_sim.analysis.signals import read_run
+    from pneuservo_sim.analysis.writer import BagWriter, qos_from_rclpy
     from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
-    from pneuservo_sim.analysis.writer import qos_from_rclpy
     bag = tmp_path / 'bag'
     w = BagWriter(bag, flush_interval=0.0)                  # a chunk per write
     q = qos_from_rclpy(QoSProfile(depth=7, reliability=ReliabilityPolicy.RELIABLE,

@@ -3,11 +3,11 @@ from __future__ import annotations
 import control
 import numpy as np
 import pytest
+from pneuservo_sim.linear import plant_tf
 from pneuservo_sim.loop.closed_loop import simulate
 from pneuservo_sim.loop.controller_file import ControllerSpec, TransferFunctionSpec, load_controller
-from pneuservo_sim.loop.law import TwoDofLaw, residualize_fast_poles, tustin
 from pneuservo_sim.loop.errors import DiscretisationError
-from pneuservo_sim.linear import plant_tf
+from pneuservo_sim.loop.law import TwoDofLaw, residualize_fast_poles, tustin
 from pneuservo_sim.profiles import Steps
 
 

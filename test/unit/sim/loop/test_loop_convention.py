@@ -4,8 +4,8 @@ from __future__ import annotations
 import control
 import numpy as np
 import pytest
-from pneuservo_sim.loop.controller_file import load_controller
 from pneuservo_sim.linear import plant_tf
+from pneuservo_sim.loop.controller_file import load_controller
 
 
 def _margins(L, w):

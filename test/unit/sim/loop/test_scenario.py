@@ -3,8 +3,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import yaml
-from pneuservo_sim.loop.errors import ScenarioError
 from pneuservo_sim.analysis.metrics import step_segments
+from pneuservo_sim.loop.errors import ScenarioError
 from pneuservo_sim.loop.scenario import load_scenario, run_offline
 
 from ....conftest import ROOT
