@@ -23,7 +23,6 @@ import sys
 from pathlib import Path
 from typing import Any, Sequence
 
-import control
 from pneuservo_sim.errors import ConfigError, ParameterError
 from pneuservo_sim.loop.controller_file import load_controller
 from pneuservo_sim.loop.errors import ControllerConfigError
@@ -35,7 +34,6 @@ from .pipeline import (beats_table3, controller_document, design_case, design_sc
                        write_controller)
 from .qft import bound_dc_report
 from .qualify import DEFAULT_SAMPLES, Qualification, qualify
-from .verify import verify
 from .weights import printed_wm_check
 
 __all__ = ['main', 'ROWS', 'compare_rows']

@@ -9,11 +9,10 @@ from pathlib import Path
 from typing import Any, Mapping
 
 import numpy as np
-from pneuservo_sim.errors import ConfigError
+from pneuservo_sim.document import Document
 from pneuservo_sim.files import find_config
 from pneuservo_sim.params import PlantConfig, load_plant_config
 from pneuservo_sim.uncertainty import UncertaintySet, uncertainty_set
-from pneuservo_sim.yamlio import load_yaml
 
 from .errors import DesignConfigError
 from .freq import PlantSet, design_grid
@@ -35,21 +34,12 @@ def default_design_path() -> Path:
 
 def _num(d: Mapping[str, Any], key: str, where: str, lo: float = -math.inf, hi: float = math.inf,
          lo_incl: bool = False) -> float:
-    if key not in d:
-        raise DesignConfigError(f'{where}: missing key {key!r}')
-    v = d[key]
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-        raise DesignConfigError(f'{where}.{key} = {v!r}: expected a finite number')
-    if not ((v >= lo if lo_incl else v > lo) and v <= hi):
-        raise DesignConfigError(f'{where}.{key} = {v!r}: expected {"[" if lo_incl else "("}{lo}, {hi}]')
-    return float(v)
+    """``d[key]`` in ``(lo, hi]`` (``[lo, hi]`` with ``lo_incl``), checked by the one validator."""
+    return Document(d, where, DesignConfigError).number(key, lo, hi, lo_open=not lo_incl)
 
 
 def _int(d: Mapping[str, Any], key: str, where: str, lo: int, hi: int) -> int:
-    v = d.get(key)
-    if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
-        raise DesignConfigError(f'{where}.{key} = {v!r}: expected an integer in [{lo}, {hi}]')
-    return v
+    return Document(d, where, DesignConfigError).integer(key, lo, hi, None)
 
 
 DEFAULT_CERTIFICATE_ORDER = 3    # common.wm_certificate_order when design.yaml does not give it
@@ -191,11 +181,7 @@ def parse_design_config(doc: Any, source: str = '<memory>') -> DesignConfig:
 def load_design_config(path: str | os.PathLike[str] | None = None) -> DesignConfig:
     """Load ``path`` (default :func:`default_design_path`) and validate it."""
     p = Path(path) if path is not None else default_design_path()
-    try:
-        doc = load_yaml(p)
-    except ConfigError as exc:
-        raise DesignConfigError(str(exc)) from None
-    return parse_design_config(doc, str(p))
+    return parse_design_config(dict(Document.load(p, DesignConfigError).data), str(p))
 
 
 @dataclass

@@ -20,7 +20,7 @@ from .design_config import DesignCase, DesignConfig
 from .errors import DesignConfigError, SynthesisError
 from .freq import tf_response
 from .pso import PsoResult, default_workers, pso_minimize
-from .qft import Prefilter, TrackingProblem, fit_prefilter, prefilter_tf, tracking_penalty
+from .qft import Prefilter, TrackingProblem, fit_prefilter, tracking_penalty
 from .qualify import beats_rows as beats_table3
 from .refine import GoalEvaluator, Goals, RefineResult, refine
 from .synthesis import reduce_controller, synthesize

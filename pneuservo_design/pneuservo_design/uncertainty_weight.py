@@ -151,7 +151,7 @@ CONTROLLER_WEIGHT_STARTS = 12     # seeded random starts of the controller-aware
 
 def weight_for_controller(omega: np.ndarray, envelope: np.ndarray, t0_mag: np.ndarray, order: int = 2,
                           margin: float = 1.02, seed: int = 0) -> UncertaintyWeight:
-    """The W_m of ``order`` that certifies a given loop best: minimise :math:`\\|W_m T_0\\|_\\infty`
+    r"""The W_m of ``order`` that certifies a given loop best: minimise :math:`\|W_m T_0\|_\infty`
     over the weights that bound the set, :math:`|W_m| \ge` ``margin`` :math:`\cdot\ell_m` on ``omega``.
 
     Robust stability needs *some* W_m that bounds the set with :math:`\|W_m T_0\|_\infty < 1`; the

@@ -27,7 +27,7 @@ from pathlib import Path
 from typing import Any, Sequence
 
 import yaml
-from pneuservo_sim.analysis.result import disturbance_table, step_table
+from pneuservo_sim.analysis.result import disturbance_table, fmt, step_table
 from pneuservo_sim.loop import contract as c
 from pneuservo_sim.loop.scenario import RunSpec, Scenario, load_scenario
 
@@ -276,9 +276,9 @@ def run_scenario(path: str, out: Path, run_name: str | None = None, timeout: flo
               'Metrics computed from the recorded bags.', '', table, '', design_note(sc), '']
     for d in docs:
         report.append(f'- `{d["run"]}`: {d["steps_simulated"]} steps in {d["wall_time_s"]:.2f} s wall, bag `{d["bag"]}`, '
-                      f'pressures {_f(d["metrics"].get("pressure_min_pa"), ".0f")}–'
-                      f'{_f(d["metrics"].get("pressure_max_pa"), ".0f")} Pa, |u|max '
-                      f'{_f(d["metrics"].get("u_peak"), ".2f")} V')
+                      f'pressures {fmt(d["metrics"].get("pressure_min_pa"), ".0f")}–'
+                      f'{fmt(d["metrics"].get("pressure_max_pa"), ".0f")} Pa, |u|max '
+                      f'{fmt(d["metrics"].get("u_peak"), ".2f")} V')
     (out / 'report.md').write_text('\n'.join(report) + '\n')
     print(f'{sc.name}: {sc.mode}, controller {Path(sc.controller).stem}, {len(docs)} run(s)')
     print(table)

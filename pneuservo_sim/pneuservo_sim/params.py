@@ -12,8 +12,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Mapping
 
+from .document import Document, check_number
 from .errors import ConfigError, ParameterError
-from .yamlio import load_yaml
 
 __all__ = ['PlantParams', 'ParamRange', 'UncertaintySpec', 'PlantConfig', 'load_plant_config',
            'default_config_path', 'VALVE_MODELS', 'DEFAULT_PARAMETER_SET']
@@ -27,16 +27,8 @@ _UNCERTAIN = ('volume_mid', 'chamber_pressure', 'load_mass', 'viscous_friction',
 
 
 def _number(key: str, value: Any, *, integer: bool = False) -> float:
-    """Coerce a YAML scalar to float (or int), refusing strings, bools and non-finite values."""
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ParameterError(f'{key}: expected a number, got {value!r} ({type(value).__name__})')
-    if not math.isfinite(value):
-        raise ParameterError(f'{key}: expected a finite number, got {value!r}')
-    if integer:
-        if float(value) != int(value):
-            raise ParameterError(f'{key}: expected an integer, got {value!r}')
-        return int(value)
-    return float(value)
+    """A YAML scalar as float (or int), refusing strings, bools and non-finite values."""
+    return check_number(key, value, integer=integer, error=ParameterError)
 
 
 def _p(default: float, lo: float = 0.0, hi: float = math.inf, *, lo_incl: bool = False,
@@ -310,12 +302,11 @@ def load_plant_config(path: str | os.PathLike[str] | None = None,
         Unknown key, wrong type, out-of-range value, ``min > max``.
     """
     p = Path(path) if path is not None else default_config_path()
-    doc = load_yaml(p)
-    if not isinstance(doc, dict) or not isinstance(doc.get('parameters'), dict):
+    d = Document.load(p, ConfigError)
+    if not isinstance(d.data.get('parameters'), dict):
         raise ConfigError(f'plant config {str(p)!r}: expected a mapping with a "parameters:" mapping')
-    unknown_top = sorted(set(doc) - {'parameters', 'uncertainty_sets', 'parameter_set', 'parameter_sets'})
-    if unknown_top:
-        raise ConfigError(f'plant config {str(p)!r}: unknown top-level key(s) {unknown_top}')
+    d.check_keys(('parameters', 'uncertainty_sets', 'parameter_set', 'parameter_sets'))
+    doc = d.data
     raw = dict(doc['parameters'])
     raw.update(overrides or {})
     known = {f.name for f in dataclasses.fields(PlantParams)}

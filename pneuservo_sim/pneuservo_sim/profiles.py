@@ -12,6 +12,7 @@ from typing import Any, Callable, Mapping
 
 import numpy as np
 
+from .document import check_number
 from .errors import ParameterError
 
 __all__ = ['Profile', 'Steps', 'Pulse', 'Sine', 'Ramp', 'Chirp', 'RandomHold', 'Sequence',
@@ -22,9 +23,7 @@ _KINDS = ('constant', 'step', 'steps', 'pulse', 'sine', 'ramp', 'chirp', 'random
 
 
 def _num(where: str, v: Any) -> float:
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-        raise ParameterError(f'{where}: expected a finite number, got {v!r}')
-    return float(v)
+    return check_number(where, v, error=ParameterError)
 
 
 @dataclass(frozen=True)

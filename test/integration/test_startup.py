@@ -104,3 +104,13 @@ def test_integer_for_a_double_parameter_is_accepted(spawn):
     assert p.proc.poll() is None, p.output()
     assert 'watchdog 1 s' in p.output()
     assert p.stop() == 0 and 'Traceback' not in p.output()
+
+
+def test_the_plant_nodes_own_override_example_runs(spawn):
+    """`-p 'plant:="{supply_pressure: 6e5}"'`, the example of the plant node's own help, exited 2:
+    PyYAML's YAML 1.1 read 6e5 as a string. It now starts and runs with 6 bar supply."""
+    p = spawn(exe('plant'), '--ros-args', '-p', 'mode:=realtime', '-p', 'plant:="{supply_pressure: 6e5}"')
+    from .procs import wait_until
+    assert wait_until(lambda: 'realtime at 1000 Hz' in p.output() or p.proc.poll() is not None, 60.0), p.output()
+    assert p.proc.poll() is None, p.output()
+    assert p.stop() == 0 and 'Traceback' not in p.output() and 'cannot start' not in p.output()

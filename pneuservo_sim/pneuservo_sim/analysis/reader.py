@@ -19,10 +19,9 @@ it breaks off, with a note saying so.
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Iterable, Iterator
+from typing import Iterable
 
 import numpy as np
 

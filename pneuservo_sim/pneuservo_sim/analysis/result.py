@@ -12,7 +12,7 @@ import math
 from pathlib import Path
 from typing import Any, Sequence, TypedDict
 
-__all__ = ['EnvelopeCheck', 'Step', 'Disturbance', 'RunMetrics', 'MetricsDocument', 'step_table', 'disturbance_table',
+__all__ = ['EnvelopeCheck', 'Step', 'Disturbance', 'RunMetrics', 'MetricsDocument', 'fmt', 'step_table', 'disturbance_table',
            'envelope_cell', 'report_markdown']
 
 
@@ -93,7 +93,8 @@ class MetricsDocument(TypedDict):
     metrics: RunMetrics
 
 
-def _f(v: Any, spec: str, scale: float = 1.0) -> str:
+def fmt(v: Any, spec: str, scale: float = 1.0) -> str:
+    """``v`` formatted (times ``scale``), ``n/a`` for None and non-finite values."""
     if v is None or (isinstance(v, float) and not math.isfinite(v)):
         return 'n/a'
     return format(scale * v, spec)
@@ -121,9 +122,9 @@ def step_table(rows: Sequence[tuple[Sequence[str], Sequence[Step]]], lead: Seque
     for cells, steps in rows:
         for i, s in enumerate(steps):
             lines.append('| ' + ' | '.join([
-                *cells, str(i + 1), f'{s["t_start_s"]:.3f}', f'{_f(s["from"], ".1f", 1e3)}→{_f(s["to"], ".1f", 1e3)}',
-                _f(s['rise_time_s'], '.3f'), _f(s['rise_time_10_90_s'], '.3f'), _f(s['settling_time_s'], '.3f'),
-                _f(s['overshoot_pct'], '.2f'), _f(s['steady_state_error'], '.3f', 1e3),
+                *cells, str(i + 1), f'{s["t_start_s"]:.3f}', f'{fmt(s["from"], ".1f", 1e3)}→{fmt(s["to"], ".1f", 1e3)}',
+                fmt(s['rise_time_s'], '.3f'), fmt(s['rise_time_10_90_s'], '.3f'), fmt(s['settling_time_s'], '.3f'),
+                fmt(s['overshoot_pct'], '.2f'), fmt(s['steady_state_error'], '.3f', 1e3),
                 envelope_cell(s.get('envelope'), i > 0)]) + ' |')
     return lines
 
@@ -136,7 +137,7 @@ def disturbance_table(rows: Sequence[tuple[Sequence[str], Sequence[Disturbance]]
         for i, d in enumerate(events):
             lines.append('| ' + ' | '.join([
                 *cells, str(i + 1), f'{d["t_s"]:.3f}', f'{d["from_n"]:.1f}→{d["to_n"]:.1f}',
-                _f(d['peak_deviation_m'], '.3f', 1e3), f'{d["peak_at_s"]:.3f}', _f(d['recovery_time_s'], '.3f')]) + ' |')
+                fmt(d['peak_deviation_m'], '.3f', 1e3), f'{d["peak_at_s"]:.3f}', fmt(d['recovery_time_s'], '.3f')]) + ' |')
     return lines
 
 
@@ -150,18 +151,18 @@ def report_markdown(doc: MetricsDocument, title: str = '') -> str:
     lines += step_table([((), m['steps'])])
     if m['disturbances']:
         lines += [''] + disturbance_table([((), m['disturbances'])])
-    lines += ['', f'Run: IAE {_f(m["iae"], ".4g", 1e3)} mm·s, ISE {_f(m["ise"], ".4g", 1e6)} mm²·s, '
-              f'ITAE {_f(m["itae"], ".4g", 1e3)} mm·s²; |u| peak {_f(m.get("u_peak"), ".3f")} V, RMS '
-              f'{_f(m.get("u_rms"), ".3f")} V, saturated {_f(m.get("saturated_fraction"), ".1f", 100)} %; '
-              f'pressures {_f(m.get("pressure_min_pa"), ".0f")}–{_f(m.get("pressure_max_pa"), ".0f")} Pa; '
-              f'position {_f(m["position_min_m"], ".2f", 1e3)}…{_f(m["position_max_m"], ".2f", 1e3)} mm.']
+    lines += ['', f'Run: IAE {fmt(m["iae"], ".4g", 1e3)} mm·s, ISE {fmt(m["ise"], ".4g", 1e6)} mm²·s, '
+              f'ITAE {fmt(m["itae"], ".4g", 1e3)} mm·s²; |u| peak {fmt(m.get("u_peak"), ".3f")} V, RMS '
+              f'{fmt(m.get("u_rms"), ".3f")} V, saturated {fmt(m.get("saturated_fraction"), ".1f", 100)} %; '
+              f'pressures {fmt(m.get("pressure_min_pa"), ".0f")}–{fmt(m.get("pressure_max_pa"), ".0f")} Pa; '
+              f'position {fmt(m["position_min_m"], ".2f", 1e3)}…{fmt(m["position_max_m"], ".2f", 1e3)} mm.']
     if m.get('command_periods_expected'):
         lines += ['', f'Commands: {m["commands"]} for {m["command_periods_expected"]} periods, '
                   f'{m["command_periods_missing"]} periods without one '
-                  f'({_f(m["command_missing_fraction"], ".1f", 100)} %), longest gap '
-                  f'{_f(m["command_gap_max_s"], ".1f", 1e3)} ms; age on arrival at the recorder p50 '
-                  f'{_f(m["command_age_p50_s"], ".1f", 1e3)} ms, p99 {_f(m["command_age_p99_s"], ".1f", 1e3)} ms, '
-                  f'max {_f(m["command_age_max_s"], ".1f", 1e3)} ms.']
+                  f'({fmt(m["command_missing_fraction"], ".1f", 100)} %), longest gap '
+                  f'{fmt(m["command_gap_max_s"], ".1f", 1e3)} ms; age on arrival at the recorder p50 '
+                  f'{fmt(m["command_age_p50_s"], ".1f", 1e3)} ms, p99 {fmt(m["command_age_p99_s"], ".1f", 1e3)} ms, '
+                  f'max {fmt(m["command_age_max_s"], ".1f", 1e3)} ms.']
     if m['missing_topics'] or m['notes']:
         lines += ['', '## Notes', ''] + [f'- missing: `{t}`' for t in m['missing_topics']] + [f'- {n}' for n in m['notes']]
     if doc.get('plots'):

@@ -9,9 +9,8 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from ..errors import ConfigError
+from ..document import Document, check_number
 from ..files import named_config
-from ..yamlio import load_yaml
 from .errors import ControllerConfigError
 
 __all__ = ['TransferFunctionSpec', 'ControllerSpec', 'load_controller', 'controller_path']
@@ -45,9 +44,7 @@ def _poly(where: str, value: Any) -> tuple[float, ...]:
         raise ControllerConfigError(f'{where}: expected a non-empty list of numbers, got {value!r}')
     out = []
     for i, c in enumerate(value):
-        if isinstance(c, bool) or not isinstance(c, (int, float)) or not math.isfinite(c):
-            raise ControllerConfigError(f'{where}[{i}]: expected a finite number, got {c!r}')
-        out.append(float(c))
+        out.append(check_number(f'{where}[{i}]', c, error=ControllerConfigError))
     while len(out) > 1 and out[0] == 0.0:
         out.pop(0)
     return tuple(out)
@@ -107,21 +104,13 @@ def load_controller(path: str | os.PathLike[str]) -> ControllerSpec:
         or ``F``, poles in the open right half plane (``K``) or on/right of the jw axis (``F``).
     """
     p = controller_path(str(path))
-    try:
-        doc = load_yaml(p)
-    except ConfigError as exc:
-        raise ControllerConfigError(str(exc)) from None
-    if not isinstance(doc, dict):
-        raise ControllerConfigError(f'{p}: expected a mapping with case, sensor_gain, K, F; got {type(doc).__name__}')
-    missing = sorted({'case', 'sensor_gain', 'K', 'F'} - set(doc))
+    d = Document.load(p, ControllerConfigError)
+    missing = sorted({'case', 'sensor_gain', 'K', 'F'} - set(d.data))
     if missing:
         raise ControllerConfigError(f'{p}: missing key(s) {missing}')
-    case = doc['case']
-    if case not in CASES:
-        raise ControllerConfigError(f'{p}: case {case!r} is not one of {CASES}')
-    kp = doc['sensor_gain']
-    if isinstance(kp, bool) or not isinstance(kp, (int, float)) or not math.isfinite(kp) or kp <= 0:
-        raise ControllerConfigError(f'{p}: sensor_gain {kp!r} must be a finite number > 0 (V/m)')
+    doc = d.data
+    case = d.choice('case', CASES)
+    kp = d.number('sensor_gain', 0.0, math.inf, lo_open=True)     # V/m
     k = _tf(f'{p}: K', doc['K'], allow_marginal=True)
     f = _tf(f'{p}: F', doc['F'], allow_marginal=False)
     extra = {key: v for key, v in doc.items() if key not in ('case', 'sensor_gain', 'K', 'F', 'source')}

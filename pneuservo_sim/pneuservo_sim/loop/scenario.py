@@ -22,7 +22,6 @@ more runs, each with its own plant overrides (for example a load-mass change bet
 """
 from __future__ import annotations
 
-import math
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -31,17 +30,16 @@ from typing import Any, Mapping
 from pneuservo_sim.errors import ConfigError, ParameterError
 from pneuservo_sim.params import PlantParams, load_plant_config
 from pneuservo_sim.profiles import Profile, profile_from_dict, profile_range
-from pneuservo_sim.yamlio import load_yaml
 
+from ..document import Document
 from ..files import named_config
 from .closed_loop import ClosedLoopResult, simulate
+from .contract import MODES
 from .controller_file import ControllerSpec, controller_path, load_controller
 from .errors import ScenarioError
 from .law import TwoDofLaw
 
-__all__ = ['RunSpec', 'Scenario', 'load_scenario', 'scenario_path', 'run_offline', 'MODES']
-
-MODES = ('lockstep', 'realtime')
+__all__ = ['RunSpec', 'Scenario', 'load_scenario', 'scenario_path', 'run_offline']
 _KEYS = {'name', 'description', 'controller', 'mode', 'rate', 'duration', 'substeps', 'plant', 'plant_config',
          'setpoint', 'disturbance', 'runs', 'watchdog_timeout', 'relay'}
 
@@ -119,34 +117,13 @@ def scenario_path(name_or_path: str | os.PathLike[str]) -> Path:
     return found
 
 
-def _number(where: str, v: Any, lo: float, hi: float) -> float:
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or not lo <= v <= hi:
-        raise ScenarioError(f'{where}: expected a number in [{lo:g}, {hi:g}], got {v!r}')
-    return float(v)
-
-
-def _mapping(where: str, v: Any) -> dict[str, Any]:
-    if v is None:
-        return {}
-    if not isinstance(v, Mapping):
-        raise ScenarioError(f'{where}: expected a mapping, got {v!r}')
-    return dict(v)
-
-
-def _relay(where: str, v: Any) -> dict[str, Any]:
+def _relay(d: Document) -> dict[str, Any]:
     """``relay: {drop_fraction: 0..1, delay: periods, seed: int}`` (a lossy link controller -> plant)."""
-    d = _mapping(where, v)
-    unknown = sorted(set(d) - {'drop_fraction', 'delay', 'seed'})
-    if unknown:
-        raise ScenarioError(f'{where}: unknown key(s) {unknown}; allowed: drop_fraction, delay, seed')
-    if d:
-        d['drop_fraction'] = _number(f'{where}.drop_fraction', d.get('drop_fraction', 0.0), 0.0, 1.0)
-        for key in ('delay', 'seed'):
-            val = d.get(key, 0)
-            if isinstance(val, bool) or not isinstance(val, int) or val < 0:
-                raise ScenarioError(f'{where}.{key}: expected an integer >= 0, got {val!r}')
-            d[key] = val
-    return d
+    d.check_keys(('drop_fraction', 'delay', 'seed'))
+    if not d.data:
+        return {}
+    return {'drop_fraction': d.number('drop_fraction', 0.0, 1.0, 0.0), 'delay': d.integer('delay', 0, 1e9, 0),
+            'seed': d.integer('seed', 0, 2**31 - 1, 0)}
 
 
 def load_scenario(path: str | os.PathLike[str]) -> Scenario:
@@ -159,25 +136,9 @@ def load_scenario(path: str | os.PathLike[str]) -> Scenario:
         setpoint that leaves the stroke, a controller file that does not load, bad plant overrides.
     """
     p = scenario_path(path)
-    try:
-        doc = load_yaml(p)
-    except ConfigError as exc:
-        raise ScenarioError(str(exc)) from None
-    if not isinstance(doc, dict):
-        raise ScenarioError(f'{p}: expected a mapping, got {type(doc).__name__}')
-    unknown = sorted(set(doc) - _KEYS)
-    if unknown:
-        raise ScenarioError(f'{p}: unknown key(s) {unknown}; allowed: {sorted(_KEYS)}')
-    for key in ('controller', 'setpoint', 'duration'):
-        if key not in doc:
-            raise ScenarioError(f'{p}: missing key {key!r}')
-    mode = doc.get('mode', 'lockstep')
-    if mode not in MODES:
-        raise ScenarioError(f'{p}: mode {mode!r} is not one of {MODES}')
-    substeps = doc.get('substeps', 10)
-    if isinstance(substeps, bool) or not isinstance(substeps, int) or not 1 <= substeps <= 1000:
-        raise ScenarioError(f'{p}: substeps: expected an integer in [1, 1000], got {substeps!r}')
-    runs_doc = doc.get('runs') or [{'name': 'run'}]
+    d = Document.load(p, ScenarioError)
+    d.check_keys(_KEYS, required=('controller', 'setpoint', 'duration'))
+    runs_doc = d.get('runs', None) or [{'name': 'run'}]
     if not isinstance(runs_doc, list):
         raise ScenarioError(f'{p}: runs: expected a list of {{name, plant}}, got {runs_doc!r}')
     runs = []
@@ -187,24 +148,23 @@ def load_scenario(path: str | os.PathLike[str]) -> Scenario:
         name = str(r.get('name', f'run{i}'))
         if not name.replace('_', '').replace('-', '').isalnum():
             raise ScenarioError(f'{p}: runs[{i}].name {name!r}: use letters, digits, - and _ only')
-        runs.append(RunSpec(name, _mapping(f'{p}: runs[{i}].plant', r.get('plant'))))
+        runs.append(RunSpec(name, dict(Document(r.get('plant'), f'{p}: runs[{i}].plant', ScenarioError).data)))
     if len({r.name for r in runs}) != len(runs):
         raise ScenarioError(f'{p}: run names {[r.name for r in runs]} must be unique')
     try:
-        controller = str(controller_path(str(doc['controller'])))
+        controller = str(controller_path(str(d.get('controller'))))
     except ValueError as exc:
         raise ScenarioError(f'{p}: controller: {exc}') from None
     sc = Scenario(
-        name=str(doc.get('name', p.stem)), path=str(p), controller=controller, mode=mode,
-        rate=_number(f'{p}: rate', doc.get('rate', 1000.0), 1.0, 10000.0),
-        duration=_number(f'{p}: duration', doc['duration'], 1e-3, 3600.0), substeps=substeps,
-        plant_config=str(doc['plant_config']) if doc.get('plant_config') else None,
-        setpoint=_mapping(f'{p}: setpoint', doc['setpoint']),
-        disturbance=_mapping(f'{p}: disturbance', doc.get('disturbance')) or {'type': 'constant', 'value': 0.0},
-        runs=tuple(runs), watchdog_timeout=_number(f'{p}: watchdog_timeout', doc.get('watchdog_timeout', 0.1),
-                                                   1e-3, 60.0),
-        description=str(doc.get('description', '')), plant=_mapping(f'{p}: plant', doc.get('plant')),
-        relay=_relay(f'{p}: relay', doc.get('relay')))
+        name=str(d.get('name', p.stem)), path=str(p), controller=controller, mode=d.choice('mode', MODES, 'lockstep'),
+        rate=d.number('rate', 1.0, 10000.0, 1000.0), duration=d.number('duration', 1e-3, 3600.0),
+        substeps=d.integer('substeps', 1, 1000, 10),
+        plant_config=str(d.get('plant_config')) if d.get('plant_config', None) else None,
+        setpoint=dict(d.mapping('setpoint').data),
+        disturbance=dict(d.mapping('disturbance').data) or {'type': 'constant', 'value': 0.0},
+        runs=tuple(runs), watchdog_timeout=d.number('watchdog_timeout', 1e-3, 60.0, 0.1),
+        description=str(d.get('description', '')), plant=dict(d.mapping('plant').data),
+        relay=_relay(d.mapping('relay')))
     try:
         sp = sc.setpoint_profile()
         dp = sc.disturbance_profile()
