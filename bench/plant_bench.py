@@ -10,8 +10,8 @@ from __future__ import annotations
 import time
 
 import numpy as np
-from pneuservo_sim.params import load_plant_config
 from pneuservo_sim.plant import BatchPlant, Plant
+from pneuservo_sim.plant_config import load_plant_config
 from pneuservo_sim.uncertainty import uncertainty_set
 
 

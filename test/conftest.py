@@ -35,7 +35,7 @@ def domain_id() -> int:
 
 @pytest.fixture(scope='session')
 def plant_config():
-    from pneuservo_sim.params import load_plant_config
+    from pneuservo_sim.plant_config import load_plant_config
     return load_plant_config(ROOT / 'config' / 'plant.yaml')
 
 

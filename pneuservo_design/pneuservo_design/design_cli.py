@@ -18,7 +18,6 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
-import math
 import sys
 from pathlib import Path
 from typing import Any, Sequence
@@ -26,80 +25,19 @@ from typing import Any, Sequence
 from pneuservo_sim.errors import ConfigError, ParameterError
 from pneuservo_sim.loop.controller_file import load_controller
 from pneuservo_sim.loop.errors import ControllerConfigError
-from pneuservo_sim.params import load_plant_config
+from pneuservo_sim.plant_config import load_plant_config
 
+from .bounds import bound_dc_report
+from .cli_output import ROWS, compare_rows, dump_json, fmt, print_qualification, summary_json, text_table
+from .controller_doc import controller_document, design_score, write_controller
 from .design_config import DesignCase, load_design_config
 from .errors import DesignConfigError, FitError, SynthesisError
-from .pipeline import (beats_table3, controller_document, design_case, design_score, refined_candidates, tradeoff,
-                       write_controller)
-from .qft import bound_dc_report
-from .qualify import DEFAULT_SAMPLES, Qualification, qualify
+from .pipeline import design_case, tradeoff
+from .qualify import DEFAULT_SAMPLES, qualify
+from .refine_passes import refined_candidates
 from .weights import printed_wm_check
 
-__all__ = ['main', 'ROWS', 'compare_rows']
-
-# Table 3 rows: key, label, better-is ('min' = smaller is better)
-ROWS = (('rise_time_s', 'Rise time 0-90 % (s)', 'min'), ('settling_time_s', 'Settling time 2 % (s)', 'min'),
-        ('overshoot_pct', 'Overshoot (%)', 'min'), ('gm_db', 'GM (dB)', 'max'), ('pm_deg', 'PM (deg)', 'max'),
-        ('order', 'Controller order', 'min'))
-
-def compare_rows(table3: dict[str, float], result: dict[str, Any]) -> list[dict[str, Any]]:
-    """Row-by-row Table 3 vs computed nominal and worst case; ``beats`` judges the worst case."""
-    out = []
-    beats = beats_table3(table3, result['worst'])
-    for key, label, _ in ROWS:
-        out.append({'row': key, 'label': label, 'paper': table3.get(key), 'nominal': result['nominal'].get(key),
-                    'worst': result['worst'].get(key), 'beats': beats.get(key)})
-    return out
-
-
-def _fmt(v: Any) -> str:
-    if v is None:
-        return '-'
-    if isinstance(v, bool):
-        return 'yes' if v else 'no'
-    if isinstance(v, int):
-        return str(v)
-    if isinstance(v, float):
-        if math.isnan(v):
-            return 'not reached'
-        if math.isinf(v):
-            return 'inf' if v > 0 else '-inf'
-        return f'{v:.3f}' if abs(v) < 100 else f'{v:.1f}'
-    return str(v)
-
-
-def _table(rows: list[list[str]]) -> str:
-    widths = [max(len(r[i]) for r in rows) for i in range(len(rows[0]))]
-    lines = ['  '.join(c.ljust(w) for c, w in zip(r, widths)).rstrip() for r in rows]
-    lines.insert(1, '  '.join('-' * w for w in widths))
-    return '\n'.join(lines)
-
-
-def _summary_json(v: dict[str, Any]) -> dict[str, Any]:
-    return {k: v[k] for k in ('nominal', 'worst', 'plants', 'stable', 'unstable_plants', 'robust_stability', 'bounds',
-                              'qft_constraint')}
-
-
-def _json_default(o: Any) -> Any:
-    if hasattr(o, 'tolist'):                    # numpy scalars and arrays
-        return o.tolist()
-    raise TypeError(f'not JSON serialisable: {type(o).__name__}')
-
-
-def _dump(path: str, doc: Any) -> None:
-    Path(path).parent.mkdir(parents=True, exist_ok=True)
-    Path(path).write_text(json.dumps(_finite(doc), indent=2, default=_json_default) + '\n')
-
-
-def _finite(o: Any) -> Any:
-    if isinstance(o, dict):
-        return {k: _finite(v) for k, v in o.items()}
-    if isinstance(o, (list, tuple)):
-        return [_finite(v) for v in o]
-    if isinstance(o, float) and not math.isfinite(o):
-        return None if math.isnan(o) else (1e308 if o > 0 else -1e308)
-    return o
+__all__ = ['main']
 
 
 def _with_set(design: Any, name: str | None) -> Any:
@@ -114,51 +52,6 @@ def _set_names(args: argparse.Namespace) -> list[str]:
     return [cfg.parameter_set] + sorted(n for n in cfg.parameter_sets if n != cfg.parameter_set)
 
 
-def _row_value(key: str, v: Any) -> str:
-    if key == 'load_peak_m' or key == 'load_steady_error_m':
-        return '-' if v is None else (f'{1e3 * v:.3f}' if math.isfinite(v) else _fmt(v))
-    return _fmt(v)
-
-
-def print_qualification(q: Qualification, table3: dict[str, float], title: str) -> None:
-    """The verification of one controller as text: Table 3's rows, bounds, robust stability, load."""
-    g, smp = q.grid, q.sample
-    print(f'\n== {title}: {q.case} case, parameter set {q.parameter_set!r}: grid of {g["plants"]} plants'
-          + (f' + random sample of {smp["plants"]} (seed {q.seed})' if smp else ''))
-    head = ['row', 'Table 3', 'nominal', 'worst: grid'] + (['worst: sample'] if smp else []) + ['beats/meets']
-    rows = [head]
-    for key, label, _ in ROWS:
-        rows.append([label, _fmt(table3.get(key)), _fmt(g['nominal'].get(key)), _fmt(g['worst'].get(key))]
-                    + ([_fmt(smp['worst'].get(key))] if smp else []) + [_fmt(q.beats.get(key))])
-    print(_table(rows))
-    for name, v in (('grid', g), ('sample', smp)):
-        if v is None:
-            continue
-        b, rs = v['bounds'], v['robust_stability']
-        print(f'{name:6s}: bounds frequency {"met" if b["freq_ok"] else "NOT met"} ({b["freq_worst_db"]:+.3f} dB, '
-              f'{b["freq_failing_plants"]} plants outside), time {"met" if b["time_ok"] else "NOT met"} '
-              f'({100 * b["time_worst"]:+.2f} % of the step, {b["time_failing_plants"]} plants outside); '
-              f'W_m bounds the plants: {_fmt(rs["wm_bounds_plants"])} (margin {rs["wm_margin_here"]:+.3g}), '
-              f'||W_m T0|| = {rs["wm_t_inf"]:.3f}: robust stability {"certified" if rs["certified"] else "NOT certified"}')
-    ls = g['load_step']
-    w = q.worst
-    print(f'load step {ls["force_n"]:g} N: peak {1e3 * w["load_peak_m"]:.3f} mm, back within {1e3 * ls["band_m"]:g} mm '
-          f'after {_fmt(w["load_recovery_s"])} s (goal {ls["recovery_goal_s"]:g} s), steady-state error '
-          f'{w["load_steady_error_m"]:.2g} m: {"met" if q.load_ok else "NOT met"}')
-    for model, r in q.nonlinear.items():
-        nw = r.worst
-        lin = {k: w.get(k) for k in nw}
-        print(f'nonlinear, {model} valve, {len(r.params)} plants (box corners + worst linear plants):')
-        tt = [['row', 'linear worst', 'nonlinear worst', 'differ by']]
-        for key in nw:
-            a_, b_ = lin.get(key), nw[key]
-            diff = '-'
-            if isinstance(a_, float) and math.isfinite(a_) and math.isfinite(b_) and abs(a_) > 1e-12:
-                diff = f'{100 * (b_ - a_) / abs(a_):+.0f} %'
-            tt.append([key, _row_value(key, a_), _row_value(key, b_), diff])
-        print(_table(tt))
-
-
 def cmd_verify_paper(args: argparse.Namespace) -> int:
     base = load_design_config(args.design)
     out: dict[str, Any] = {}
@@ -171,7 +64,7 @@ def cmd_verify_paper(args: argparse.Namespace) -> int:
             ctx = DesignCase(design, design.case(case))
             print_qualification(q, dict(ctx.case.table3), f'paper controller {spec.path}')
             wm = printed_wm_check(case)
-            out[set_name][case] = {**_summary_json(q.grid), **q.summary(), 'rows': compare_rows(dict(ctx.case.table3), q.grid),
+            out[set_name][case] = {**summary_json(q.grid), **q.summary(), 'rows': compare_rows(dict(ctx.case.table3), q.grid),
                                    'bound_dc_gains': bound_dc_report(ctx.case.bounds_raw),
                                    'printed_wm': {k: wm[k] for k in ('eq', 'poles', 'zeros', 'stable', 'minimum_phase')}}
     print('\nprinted W_m (eqs 20-21): right-half-plane poles and zeros, not used (see uncertainty_weight.py); '
@@ -179,7 +72,7 @@ def cmd_verify_paper(args: argparse.Namespace) -> int:
               f'{k} (eq {d["eq"]}) {d["used"]:.4f} / {d["printed"]:.4f}'
               for case in ('small', 'wide') for k, d in bound_dc_report(base.case(case).bounds_raw).items()))
     if args.json:
-        _dump(args.json, out)
+        dump_json(args.json, out)
     return 0
 
 
@@ -192,7 +85,7 @@ def cmd_verify(args: argparse.Namespace) -> int:
         print_qualification(q, dict(design.case(spec.case).table3), f'controller {spec.path}')
         out[spec.name] = q.summary()
     if args.json:
-        _dump(args.json, out)
+        dump_json(args.json, out)
     return 0
 
 
@@ -234,8 +127,8 @@ def cmd_synthesize(args: argparse.Namespace) -> int:
     print(f'\n{args.case}: gamma = {res.candidate.gamma:.4f}, K order {res.candidate.k_full.nstates} -> '
           f'{v["nominal"]["order"]}, {res.pso.evaluations} evaluations; written {out}')
     table = [['row', 'Table 3', 'nominal', 'worst case', 'beats']]
-    table += [[r['label'], _fmt(r['paper']), _fmt(r['nominal']), _fmt(r['worst']), _fmt(r['beats'])] for r in rows]
-    print(_table(table))
+    table += [[r['label'], fmt(r['paper']), fmt(r['nominal']), fmt(r['worst']), fmt(r['beats'])] for r in rows]
+    print(text_table(table))
     b = v['bounds']
     print(f'bounds: frequency {"met" if b["freq_ok"] else "NOT met"} ({b["freq_worst_db"]:+.3f} dB), time '
           f'{"met" if b["time_ok"] else "NOT met"} ({100 * b["time_worst"]:+.2f} %); robust stability '
@@ -243,12 +136,12 @@ def cmd_synthesize(args: argparse.Namespace) -> int:
     print('\ntrade-off between candidate designs (worst case over the grid):')
     tt = [['candidate'] + [lab for _, lab, _ in ROWS] + ['bounds f/t', 'rows beaten']]
     for c in cands:
-        tt.append([c['label']] + [_fmt(c['worst'].get(k)) for k, _, _ in ROWS]
-                  + [f'{_fmt(c["bounds"]["freq_ok"])}/{_fmt(c["bounds"]["time_ok"])}',
+        tt.append([c['label']] + [fmt(c['worst'].get(k)) for k, _, _ in ROWS]
+                  + [f'{fmt(c["bounds"]["freq_ok"])}/{fmt(c["bounds"]["time_ok"])}',
                      f'{sum(1 for r in c["beats"].values() if r)}/{len(ROWS)}'])
-    print(_table(tt))
+    print(text_table(tt))
     if args.json:
-        _dump(args.json, {args.case: {**_summary_json(v), 'rows': rows, 'tradeoff': doc['design']['tradeoff']}})
+        dump_json(args.json, {args.case: {**summary_json(v), 'rows': rows, 'tradeoff': doc['design']['tradeoff']}})
     return 0
 
 
@@ -275,7 +168,7 @@ def cmd_limits(args: argparse.Namespace) -> int:
         print(f'\n== {case} case, parameter set {ctx.uncertainty.parameter_set!r}: {load.force_n:g} N load step, '
               f'band {1e3 * load.band_m:g} mm, goal {load.recovery_s:g} s; any controller with ||W_m T0|| <= 1 '
               '(first-order estimate, pneuservo_design/limits.py)')
-        print(_table(rows))
+        print(text_table(rows))
         print(f'worst: recovery >= {b.worst_s:.3f} s about the design nominal; >= {any_s:.3f} s with the best nominal of '
               f'the grid (M {p0.load_mass:.4g} kg, V_o {p0.volume_mid:.3g} m^3, P_i {p0.chamber_pressure:.3g} Pa): '
               f'the goal is {"within reach" if ok else "OUT OF REACH for any certified LTI controller"}')
@@ -289,7 +182,7 @@ def cmd_limits(args: argparse.Namespace) -> int:
 def cmd_refine(args: argparse.Namespace) -> int:
     from pneuservo_sim.yamlio import load_yaml
 
-    from .pipeline import refine_controller_file
+    from .refine_passes import refine_controller_file
     design = _with_set(load_design_config(args.design), args.set)
     spec = load_controller(args.controller)
     doc = load_yaml(Path(spec.path))
@@ -301,7 +194,7 @@ def cmd_refine(args: argparse.Namespace) -> int:
           f'{sum(bool(v) for v in row["beats"].values())}/{len(row["beats"])} rows; ||W_m T0|| = {rs["wm_t_inf"]:.3f} '
           f'({"certified" if rs["certified"] else "NOT certified"})')
     if not adopted:
-        print('kept the file as it is: the refined design does not rank above it (pipeline.design_score)')
+        print('kept the file as it is: the refined design does not rank above it (controller_doc.design_score)')
         return 0
     out = args.out or spec.path
     write_controller(out, new)
@@ -349,7 +242,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument('--tradeoff', type=int, default=3, help='extra candidate designs in the trade-off table')
     s.add_argument('--refine', action='store_true',
                    help='add three fixed-order refinements to the trade-off and adopt the best (robust stability, '
-                        'then Table 3 rows met, then the load step, then the bounds: pipeline.design_score) if it '
+                        'then Table 3 rows met, then the load step, then the bounds: controller_doc.design_score) if it '
                         'ranks above the H-infinity design (pso.refine settings)')
     s.add_argument('--no-progress', action='store_true', help='no progress bar')
     r = sub.add_parser('report', help='plots and a markdown report for a controller file')

@@ -11,12 +11,12 @@ from typing import Any, Mapping
 import numpy as np
 from pneuservo_sim.document import Document
 from pneuservo_sim.files import find_config
-from pneuservo_sim.params import PlantConfig, load_plant_config
+from pneuservo_sim.plant_config import PlantConfig, load_plant_config
 from pneuservo_sim.uncertainty import UncertaintySet, uncertainty_set
 
+from .bounds import TrackingBounds
 from .errors import DesignConfigError
 from .freq import PlantSet, design_grid
-from .qft import TrackingBounds
 from .uncertainty_weight import UncertaintyWeight, fit_uncertainty_weight, multiplicative_envelope
 from .weights import WEIGHT_NAMES, WeightParams
 

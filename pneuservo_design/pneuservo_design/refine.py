@@ -26,11 +26,12 @@ import control
 import numpy as np
 import scipy.optimize
 
+from .bounds import check_frequency_bounds, check_time_bounds
 from .design_config import DesignCase
 from .errors import FitError
 from .freq import tf_response
 from .pso import pso_minimize
-from .qft import check_frequency_bounds, check_time_bounds, family_speed, prefilter_tf
+from .qft import family_speed, prefilter_tf
 from .timeresp import load_step_family, recovery_times, step_family
 from .verify import frequency_checks
 

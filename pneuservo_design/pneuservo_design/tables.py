@@ -11,7 +11,7 @@ import math
 from typing import Any
 
 from pneuservo_sim.loop.controller_file import load_controller
-from pneuservo_sim.params import load_plant_config
+from pneuservo_sim.plant_config import load_plant_config
 
 from .design_config import DesignConfig
 from .qualify import DEFAULT_SAMPLES, Qualification, qualify

@@ -15,9 +15,9 @@ import control
 import numpy as np
 from pneuservo_sim.analysis.metrics import step_metrics
 
+from .bounds import check_frequency_bounds, check_time_bounds, qft_constraint
 from .design_config import DesignCase
 from .freq import margins, tf_response
-from .qft import check_frequency_bounds, check_time_bounds, qft_constraint
 from .timeresp import load_step_family, recovery_times, step_family
 from .uncertainty_weight import multiplicative_envelope
 from .weights import WeightParams, control_weight, performance_weight

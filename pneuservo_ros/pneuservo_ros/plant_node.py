@@ -19,7 +19,7 @@ from pneuservo_sim.errors import ConfigError, ParameterError
 from pneuservo_sim.loop import contract as c
 from pneuservo_sim.loop.pacing import run_paced
 from pneuservo_sim.loop.plant_core import PlantCore, PlantSample
-from pneuservo_sim.params import load_plant_config
+from pneuservo_sim.plant_config import load_plant_config
 from rclpy.executors import Executor
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock

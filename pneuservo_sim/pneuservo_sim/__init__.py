@@ -22,8 +22,8 @@ _LAZY = {
     'ConfigError': 'errors', 'ParameterError': 'errors', 'SimulationError': 'errors',
     'LinearModel': 'linear', 'disturbance_tf': 'linear', 'eq13_coefficients': 'linear', 'linearize': 'linear',
     'plant_tf': 'linear',
-    'ParamRange': 'params', 'PlantConfig': 'params', 'PlantParams': 'params', 'default_config_path': 'params',
-    'load_plant_config': 'params',
+    'ParamRange': 'params', 'PlantConfig': 'plant_config', 'PlantParams': 'params',
+    'default_config_path': 'plant_config', 'load_plant_config': 'plant_config',
     'BatchPlant': 'plant', 'Plant': 'plant', 'PlantState': 'plant',
     'Potentiometer': 'sensor', 'UncertaintySet': 'uncertainty', 'uncertainty_set': 'uncertainty',
 }

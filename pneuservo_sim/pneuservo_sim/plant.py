@@ -7,7 +7,7 @@ from typing import Sequence
 
 import numpy as np
 
-from . import model
+from . import model, model_lanes
 from .errors import SimulationError
 from .params import PlantParams
 
@@ -142,11 +142,11 @@ class BatchPlant:
         self.substeps = _check_substeps(substeps)
         self._p = np.ascontiguousarray(np.stack([model.pack_params(q) for q in self.params]))
         x = np.stack([equilibrium_state(q, position) for q in self.params])
-        self._lanes = model.lanes_supported(self._p)
+        self._lanes = model_lanes.lanes_supported(self._p)
         if self._lanes:
-            chunks = model.lane_chunks(len(x))
-            self._xl = model.to_lanes(x, chunks)
-            self._cl = model.lane_table(self._p, chunks)
+            chunks = model_lanes.lane_chunks(len(x))
+            self._xl = model_lanes.to_lanes(x, chunks)
+            self._cl = model_lanes.lane_table(self._p, chunks)
             self._orifice = bool(self._p[0, model.I_VALVE])
             self._ul = np.zeros(self._xl[:, 0].shape)   # command/load per lane (padding: 0)
             self._fl = np.zeros(self._xl[:, 0].shape)
@@ -160,7 +160,7 @@ class BatchPlant:
     @property
     def x(self) -> np.ndarray:
         """Copy of the states, shape (N, 5)."""
-        return model.from_lanes(self._xl, len(self.params)) if self._lanes else self._x.copy()
+        return model_lanes.from_lanes(self._xl, len(self.params)) if self._lanes else self._x.copy()
 
     @property
     def time(self) -> float:
@@ -184,11 +184,11 @@ class BatchPlant:
             before = self._xl.copy()
             self._ul.reshape(-1)[:n] = u_in        # broadcasts a scalar; padding lanes stay 0
             self._fl.reshape(-1)[:n] = f_in
-            model.advance_chunks(self._xl, self._ul, self._fl, dt, self.substeps, self._orifice, self._cl)
+            model_lanes.advance_chunks(self._xl, self._ul, self._fl, dt, self.substeps, self._orifice, self._cl)
             ok = np.isfinite(self._xl).all()
         else:
             before = self._x.copy()
-            model.advance_batch(self._x, np.broadcast_to(u_in, (n,)).copy(),
+            model_lanes.advance_batch(self._x, np.broadcast_to(u_in, (n,)).copy(),
                                 np.broadcast_to(f_in, (n,)).copy(), dt, self.substeps, self._p)
             ok = np.isfinite(self._x).all()
         if not ok:

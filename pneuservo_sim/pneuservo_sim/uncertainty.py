@@ -14,7 +14,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import ParameterError
-from .params import PlantConfig, PlantParams
+from .params import PlantParams
+from .plant_config import PlantConfig
 
 __all__ = ['UncertaintySet', 'uncertainty_set', 'CORNER_PARAMETERS', 'grid_values', 'load_masses']
 

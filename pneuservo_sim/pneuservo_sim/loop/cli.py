@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any, Sequence
 
 import numpy as np
-from pneuservo_sim.params import load_plant_config
+from pneuservo_sim.plant_config import load_plant_config
 from pneuservo_sim.profiles import Steps
 
 from ..analysis.metrics import control_effort, step_segments, tracking_errors

@@ -28,7 +28,8 @@ from pathlib import Path
 from typing import Any, Mapping
 
 from pneuservo_sim.errors import ConfigError, ParameterError
-from pneuservo_sim.params import PlantParams, load_plant_config
+from pneuservo_sim.params import PlantParams
+from pneuservo_sim.plant_config import load_plant_config
 from pneuservo_sim.profiles import Profile, profile_from_dict, profile_range
 
 from ..document import Document

@@ -3,10 +3,10 @@ from __future__ import annotations
 import control
 import numpy as np
 import pytest
+from pneuservo_design.bounds import TrackingBounds, bound_dc_report, check_time_bounds, qft_constraint
 from pneuservo_design.design_config import load_design_config
 from pneuservo_design.errors import DesignConfigError
-from pneuservo_design.qft import (TrackingBounds, TrackingProblem, bound_dc_report, check_time_bounds, fit_prefilter,
-                                  qft_constraint)
+from pneuservo_design.qft import TrackingProblem, fit_prefilter
 from pneuservo_sim.analysis.metrics import step_metrics
 
 

@@ -5,10 +5,11 @@ import math
 import control
 import numpy as np
 import pytest
+from pneuservo_design.controller_doc import design_score
 from pneuservo_design.design_config import DesignCase, load_design_config
 from pneuservo_design.errors import DesignConfigError, FitError
-from pneuservo_design.pipeline import design_score, refine_settings
 from pneuservo_design.refine import GoalEvaluator, Goals, RootForm, objective, refine
+from pneuservo_design.refine_passes import refine_settings
 from pneuservo_design.verify import verify
 from pneuservo_sim.loop.controller_file import load_controller
 

@@ -106,14 +106,14 @@ def test_batch_rows_equal_single_plants(plant_config, valve, extra):
 
 def test_advance_batch_equals_advance(plant_config):
     """The array-level entry point (used without a BatchPlant) gives the same rows as the scalar kernel."""
-    from pneuservo_sim import model
+    from pneuservo_sim import model, model_lanes
     from pneuservo_sim.uncertainty import uncertainty_set
     plants = list(uncertainty_set(plant_config, 'wide').sample(100, seed=2))
     ps = np.stack([model.pack_params(p) for p in plants])
     xs = np.stack([[0.0, 0.0, p.chamber_pressure, p.chamber_pressure, 0.0] for p in plants])
     ref = xs.copy()
     us, fls = np.linspace(-3, 3, 100), np.linspace(-100, 100, 100)
-    model.advance_batch(xs, us, fls, 1e-3, 10, ps)
+    model_lanes.advance_batch(xs, us, fls, 1e-3, 10, ps)
     for i in range(100):
         model.advance(ref[i], us[i], fls[i], 1e-3, 10, ps[i])
     assert np.array_equal(xs, ref)

@@ -5,7 +5,8 @@ from pathlib import Path
 
 import pytest
 from pneuservo_sim.errors import ConfigError, ParameterError
-from pneuservo_sim.params import PlantParams, load_plant_config
+from pneuservo_sim.params import PlantParams
+from pneuservo_sim.plant_config import load_plant_config
 
 
 def _write(tmp_path: Path, body: str) -> Path:
