@@ -6,7 +6,7 @@ ENV := ./env.sh
 PKGS := pneuservo_sim pneuservo_design pneuservo_ros
 SRC := $(shell find $(PKGS) config -type f -not -path '*/__pycache__/*' 2>/dev/null)
 
-.PHONY: all demo test bench faults design tables frontier build clean
+.PHONY: all demo test bench faults design tables params frontier build clean
 
 all: build
 
@@ -59,6 +59,10 @@ design: build
 	$(ENV) pneuservo-design report --controller config/controllers/small.yaml --out out/design/report_small && \
 	$(ENV) pneuservo-design report --controller config/controllers/wide.yaml --out out/design/report_wide && \
 	echo "make design: done in $$(( $$(date +%s) - start )) s"
+
+# config/<node>_node.yaml and the README's parameter tables, generated from pneuservo_ros/schema/*.yaml.
+params: build
+	$(ENV) python -m pneuservo_ros.param_files --write
 
 # The README's verification tables (pneuservo-design table), written where the README quotes them.
 tables: build
