@@ -145,12 +145,8 @@ class PlantNode(Node):
         self.write_status()
 
     def write_status(self) -> None:
-        k, run = self.core.k, self._wall_run
-        write_status(self.p['status_file'], {
-            'finished': self.core.finished, 'steps': k, 'mode': self.mode,
-            'position_m': self.core.plant.state.position, 'published': dict(self.published),
-            'timing': self.core.timing(), 'counts': self.core.all_counts(), 'run_wall_s': run,
-            'steps_per_s': k / run if run else None, 'start_time_unix': self._unix_start})
+        write_status(self.p['status_file'], {**self.core.status_doc(self._wall_run, self._unix_start),
+                                             'published': dict(self.published)})
 
     def destroy_node(self) -> None:
         self.write_status()

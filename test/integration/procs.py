@@ -8,11 +8,13 @@ import threading
 import time
 from pathlib import Path
 
+from pneuservo_sim.loop import contract as c
+
 ROOT = Path(__file__).resolve().parents[2]
 ENV_SH = ROOT / 'env.sh'
 
 
-NS = '/pneuservo'
+NS = c.NAMESPACE
 
 
 def exe(name: str) -> str:
@@ -114,9 +116,9 @@ def descendants(pid: int) -> list[int]:
         children.setdefault(int(parts[1]), []).append(int(st.parent.name))
     out, todo = [], [pid]
     while todo:
-        for c in children.get(todo.pop(), []):
-            out.append(c)
-            todo.append(c)
+        for child in children.get(todo.pop(), []):
+            out.append(child)
+            todo.append(child)
     return out
 
 

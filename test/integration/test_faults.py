@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from pneuservo_sim.loop import contract as c
 
 from .procs import NS, exe, ros_args
 from .procs import run_sil as _sil
@@ -26,10 +27,10 @@ def test_controller_killed_watchdog_neutral_then_bumpless_restart(spawn, probe, 
     cmds: list[tuple[float, float]] = []
     states: list[JointState] = []
     errors: list[tuple[float, str]] = []
-    node.create_subscription(JointState, 'valve_command', lambda m: cmds.append(
+    node.create_subscription(JointState, c.VALVE_COMMAND, lambda m: cmds.append(
         (m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec, m.effort[0])), 1000)
-    node.create_subscription(JointState, 'joint_state', states.append, 1000)
-    node.create_subscription(DiagnosticArray, '/diagnostics', lambda m: errors.extend(
+    node.create_subscription(JointState, c.JOINT_STATE, states.append, 1000)
+    node.create_subscription(DiagnosticArray, c.DIAGNOSTICS, lambda m: errors.extend(
         (m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec, s.message) for s in m.status
         if s.name.endswith('/plant') and s.level == DiagnosticStatus.ERROR), 100)
     rec_status = tmp_path / 'rec.json'
@@ -47,7 +48,7 @@ def test_controller_killed_watchdog_neutral_then_bumpless_restart(spawn, probe, 
     # kill once the loop has settled at the setpoint (the last 0.2 s within 0.5 mm), not while the
     # piston passes it: the plant holds the last command for the watchdog timeout
     settled = lambda: len(states) > 40 and all(abs(s.position[0] - 0.008) < 5e-4 for s in states[-40:])  # noqa: E731
-    assert spin_until(ex, lambda: len(cmds) > 200 and settled() and recorded('valve_command') > 100, 60.0), (
+    assert spin_until(ex, lambda: len(cmds) > 200 and settled() and recorded(c.VALVE_COMMAND) > 100, 60.0), (
         ctl.output(), plant.output(), rec.output())
     os.killpg(ctl.proc.pid, signal.SIGKILL)
     ctl.proc.wait(10)
@@ -89,13 +90,13 @@ def test_controller_killed_watchdog_neutral_then_bumpless_restart(spawn, probe, 
     from pneuservo_sim.analysis.writer import TYPESTORE
     from rosbags.rosbag2 import Reader
     with Reader(tmp_path / 'bag') as reader:
-        diag = [c for c in reader.connections if c.topic == '/diagnostics']
+        diag = [conn for conn in reader.connections if conn.topic == c.DIAGNOSTICS]
         texts = [s.message for _, _, raw in reader.messages(connections=diag)
                  for s in TYPESTORE.deserialize_cdr(raw, 'diagnostic_msgs/msg/DiagnosticArray').status]
     assert any('watchdog' in t and 'valve neutral' in t for t in texts)
     # header stamps (log times are when the recorder took them, late on a loaded machine)
-    sig, _ = read_topics(open_bag(tmp_path / 'bag'), [f'{NS}/valve_command'])
-    t_cmd = np.sort(sig[f'{NS}/valve_command']['stamp'])
+    sig, _ = read_topics(open_bag(tmp_path / 'bag'), [f'{NS}/{c.VALVE_COMMAND}'])
+    t_cmd = np.sort(sig[f'{NS}/{c.VALVE_COMMAND}']['stamp'])
     gap = np.diff(t_cmd)
     # the absence starts at the last command: the probe's last one, or one period or two later when
     # the killed writer's final samples reached the recorder but not the probe
@@ -120,7 +121,7 @@ def test_lockstep_lost_commands_are_re_requested_never_skipped(tmp_path, domain_
     # nothing skipped: the trajectory equals the loss-free offline loop
     ref = run_offline(load_scenario(sc))
     sig = read_run(tmp_path / 'o' / 'a' / 'bag')
-    t, y = sig.t['joint_state'], sig.values['joint_state']['position']
+    t, y = sig.t[c.JOINT_STATE], sig.values[c.JOINT_STATE]['position']
     keep = np.concatenate([[True], np.diff(t) > 0])            # re-sent states appear twice
     assert np.array_equal(y[keep][:ref.t.size], ref.measured)
 
@@ -138,7 +139,7 @@ def test_real_time_loss_and_delay_keep_the_loop_running_and_show_in_the_metrics(
     m = json.loads((tmp_path / 'o' / 'a' / 'metrics.json').read_text())['metrics']
     # the plant ran its whole 2 s on the commands that got through
     assert status['finished'] and status['steps'] == 400
-    assert m['counts']['joint_state'] == status['published']['joint_state']
+    assert m['counts'][c.JOINT_STATE] == status['published'][c.JOINT_STATE]
     # the loss shows: about 30 % of the periods without a command (seeded draws; a late answer
     # adds a little: 0.32-0.34 measured in 3 runs, 0.426 once in a full suite), and the delay: no
     # command arrives sooner than 5 periods after its stamp
@@ -156,11 +157,11 @@ def test_recorder_killed_at_random_moments_keeps_everything_flushed(spawn, probe
     for i in range(5):
         status = tmp_path / f'rec{i}.json'
         rec = spawn(exe('recorder'), *ros_args(f'output:={tmp_path / f"bag{i}"}', 'flush_interval:=0.2',
-                                               f'status_file:={status}', f'topics:=["{NS}/joint_state"]'))
+                                               f'status_file:={status}', f'topics:=["{NS}/{c.JOINT_STATE}"]'))
 
         def flushed() -> int:
             try:
-                return json.loads(status.read_text())['counts'].get(f'{NS}/joint_state', 0)
+                return json.loads(status.read_text())['counts'].get(f'{NS}/{c.JOINT_STATE}', 0)
             except (OSError, ValueError, KeyError):
                 return 0
         assert spin_until(ex, lambda: flushed() > 0, 60.0), rec.output()
@@ -170,9 +171,9 @@ def test_recorder_killed_at_random_moments_keeps_everything_flushed(spawn, probe
         at_last_flush = flushed()
         os.killpg(rec.proc.pid, signal.SIGKILL)
         rec.proc.wait(10)
-        sig, _ = read_topics(open_bag(tmp_path / f'bag{i}'), [f'{NS}/joint_state'])
-        n = sig[f'{NS}/joint_state']['log_time'].size
+        sig, _ = read_topics(open_bag(tmp_path / f'bag{i}'), [f'{NS}/{c.JOINT_STATE}'])
+        n = sig[f'{NS}/{c.JOINT_STATE}']['log_time'].size
         assert n >= at_last_flush, (i, n, at_last_flush)      # lost at most the unflushed tail
-        assert np.all(np.diff(sig[f'{NS}/joint_state']['stamp']) > 0)
+        assert np.all(np.diff(sig[f'{NS}/{c.JOINT_STATE}']['stamp']) > 0)
     assert plant.stop() == 0
     assert Path(tmp_path / 'bag0').is_dir()

@@ -5,6 +5,8 @@ import os
 import signal
 from pathlib import Path
 
+from pneuservo_sim.loop import contract as c
+
 from .procs import ROOT, call_service, spin_until
 
 
@@ -33,9 +35,9 @@ def test_plant_node_publishes_and_stops_on_sigint(ros_context, spawn):
     proc = spawn(str(exe), '--ros-args', '--params-file', str(params), '-p', 'rate:=200.0', '-p', 'mode:=realtime')
     node = Node('probe', context=ros_context)
     got: dict[str, list] = {'js': [], 'pa': []}
-    node.create_subscription(JointState, 'joint_state', got['js'].append, 10)
-    node.create_subscription(FluidPressure, 'chamber_a/pressure', got['pa'].append, 10)
-    cmd = node.create_publisher(JointState, 'valve_command', 10)
+    node.create_subscription(JointState, c.JOINT_STATE, got['js'].append, 10)
+    node.create_subscription(FluidPressure, c.PRESSURE_A, got['pa'].append, 10)
+    cmd = node.create_publisher(JointState, c.VALVE_COMMAND, 10)
     from rclpy.executors import SingleThreadedExecutor
     ex = SingleThreadedExecutor(context=ros_context)
     ex.add_node(node)

@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from pneuservo_sim.loop import contract as c
 
 from .procs import NS, call_service, exe, ros_args
 from .procs import run_sil as _sil
@@ -81,13 +82,13 @@ def test_lockstep_samples_equal_the_offline_closed_loop(sil_run):
         assert (i >= 0).all(), topic
         return v[i]
     pairs = {
-        'time': (once('joint_state', 't'), ref.t),
-        'measured position': (once('joint_state', 'position'), ref.measured),
-        'velocity': (once('joint_state', 'velocity'), ref.velocity),
-        'pressure a': (once('chamber_a/pressure', 'pressure'), ref.pressure_a),
-        'pressure b': (once('chamber_b/pressure', 'pressure'), ref.pressure_b),
-        'command': (once('valve_command', 'u'), ref.u),
-        'load force': (held('load_force', 'force'), ref.load_force),
+        'time': (once(c.JOINT_STATE, 't'), ref.t),
+        'measured position': (once(c.JOINT_STATE, 'position'), ref.measured),
+        'velocity': (once(c.JOINT_STATE, 'velocity'), ref.velocity),
+        'pressure a': (once(c.PRESSURE_A, 'pressure'), ref.pressure_a),
+        'pressure b': (once(c.PRESSURE_B, 'pressure'), ref.pressure_b),
+        'command': (once(c.VALVE_COMMAND, 'u'), ref.u),
+        'load force': (held(c.LOAD_FORCE, 'force'), ref.load_force),
         'setpoint': (held('setpoint', 'position'), ref.setpoint),
     }
     for name, (ros, off) in pairs.items():
@@ -107,17 +108,17 @@ def test_recorder_holds_every_published_message(sil_run):
     counts = {t['topic_metadata']['name']: t['message_count'] for t in meta['topics_with_message_count']}
     n = plant['steps']
     resent = plant['counts']['states_resent']      # states sent again while the plant waited
-    assert counts[f'{NS}/joint_state'] == plant['published']['joint_state'] == n + 1 + resent
-    for topic in ('chamber_a/pressure', 'chamber_b/pressure'):
+    assert counts[f'{NS}/{c.JOINT_STATE}'] == plant['published'][c.JOINT_STATE] == n + 1 + resent
+    for topic in (c.PRESSURE_A, c.PRESSURE_B):
         assert counts[f'{NS}/{topic}'] == plant['published'][topic] == n + 1
     # the controller answers every state (n + 1, plus at most one repeat per re-sent state);
     # setpoint and disturbance publish held streams: every sample they count, at most one per period
-    assert n + 1 <= counts[f'{NS}/valve_command'] <= n + 1 + resent
-    for node, topic in (('setpoint', 'setpoint'), ('disturbance', 'load_force')):
+    assert n + 1 <= counts[f'{NS}/{c.VALVE_COMMAND}'] <= n + 1 + resent
+    for node, topic in (('setpoint', 'setpoint'), ('disturbance', c.LOAD_FORCE)):
         published = json.loads((run / f'{node}_status.json').read_text())['published']
         assert counts[f'{NS}/{topic}'] == published <= n + 1, topic
     from pneuservo_ros.sil import CLOCK_EVERY
-    assert counts['/clock'] == n // CLOCK_EVERY + 1          # /clock every CLOCK_EVERY periods
+    assert counts[c.CLOCK] == n // CLOCK_EVERY + 1          # /clock every CLOCK_EVERY periods
     qos = [t['topic_metadata']['offered_qos_profiles'] for t in meta['topics_with_message_count']]
     assert all(q for q in qos)
     # an independent reader (mcap-ros2-support) sees the same messages and the stored schemas
@@ -137,7 +138,7 @@ def test_every_node_starts_and_stops_cleanly(spawn, probe, tmp_path):
     from diagnostic_msgs.msg import DiagnosticArray
     node, ex = probe
     seen: set[str] = set()
-    node.create_subscription(DiagnosticArray, '/diagnostics', lambda m: seen.update(s.name for s in m.status), 50)
+    node.create_subscription(DiagnosticArray, c.DIAGNOSTICS, lambda m: seen.update(s.name for s in m.status), 50)
     procs = {
         'plant': spawn(exe('plant'), *ros_args('mode:=realtime', 'rate:=200.0')),
         'controller': spawn(exe('controller'), *ros_args('mode:=realtime', 'rate:=200.0', 'controller:=paper_small')),
@@ -210,10 +211,10 @@ def test_plant_watchdog_puts_the_valve_to_neutral(spawn, probe):
     node, ex = probe
     diags: list[tuple[float, DiagnosticStatus]] = []
     states: list[JointState] = []
-    node.create_subscription(DiagnosticArray, '/diagnostics', lambda m: diags.extend(
+    node.create_subscription(DiagnosticArray, c.DIAGNOSTICS, lambda m: diags.extend(
         (time.monotonic(), s) for s in m.status if s.name.endswith('/plant')), 50)
-    node.create_subscription(JointState, 'joint_state', states.append, 100)
-    cmd = node.create_publisher(JointState, 'valve_command', 10)
+    node.create_subscription(JointState, c.JOINT_STATE, states.append, 100)
+    cmd = node.create_publisher(JointState, c.VALVE_COMMAND, 10)
     proc = spawn(exe('plant'), *ros_args('mode:=realtime', 'rate:=500.0', 'watchdog_timeout:=0.05'))
     assert spin_until(ex, lambda: len(states) > 10, 60.0), proc.output()
     # commands keep it running: the piston moves, no error
@@ -241,17 +242,17 @@ def test_player_replays_with_the_original_timing(spawn, probe, tmp_path):
     node, ex = probe
     bag = tmp_path / 'bag'
     w = BagWriter(bag)
-    w.add_topic(f'{NS}/joint_state', 'sensor_msgs/msg/JointState')
+    w.add_topic(f'{NS}/{c.JOINT_STATE}', 'sensor_msgs/msg/JointState')
     JS = TYPESTORE.types['sensor_msgs/msg/JointState']
     from rosbags.typesys.stores.ros2_jazzy import builtin_interfaces__msg__Time as T
     from rosbags.typesys.stores.ros2_jazzy import std_msgs__msg__Header as H
     for k in range(40):                                  # 40 messages, 20 ms apart
         msg = JS(header=H(stamp=T(sec=0, nanosec=k * 20_000_000), frame_id=''), name=['piston'],
                  position=np.array([float(k)]), velocity=np.array([]), effort=np.array([]))
-        w.write(f'{NS}/joint_state', k * 20_000_000, bytes(TYPESTORE.serialize_cdr(msg, JS.__msgtype__)))
+        w.write(f'{NS}/{c.JOINT_STATE}', k * 20_000_000, bytes(TYPESTORE.serialize_cdr(msg, JS.__msgtype__)))
     w.close()
     got: list[tuple[float, float]] = []
-    node.create_subscription(JointState, 'joint_state', lambda m: got.append((time.monotonic(), m.position[0])), 100)
+    node.create_subscription(JointState, c.JOINT_STATE, lambda m: got.append((time.monotonic(), m.position[0])), 100)
     proc = spawn(exe('player'), *ros_args(f'bag:={bag}', 'rate:=2.0', 'start_delay:=1.5'))
     assert spin_until(ex, lambda: len(got) == 40, 60.0), proc.output()
     assert [v for _, v in got] == [float(k) for k in range(40)]
@@ -272,7 +273,7 @@ def test_recorder_killed_leaves_a_bag_readable_to_its_last_chunk(spawn, probe, t
 
     def recorded() -> int:
         try:
-            return json.loads((tmp_path / 'rec.json').read_text())['counts'].get(f'{NS}/joint_state', 0)
+            return json.loads((tmp_path / 'rec.json').read_text())['counts'].get(f'{NS}/{c.JOINT_STATE}', 0)
         except (OSError, ValueError, KeyError):
             return 0
     assert spin_until(ex, lambda: recorded() > 300, 60.0), rec.output()
@@ -295,10 +296,10 @@ def test_controller_refuses_nan_clamps_over_stroke_and_goes_neutral_on_stale_fee
     node, ex = probe
     diags: list[DiagnosticStatus] = []
     cmds: list[float] = []
-    node.create_subscription(DiagnosticArray, '/diagnostics', lambda m: diags.extend(
+    node.create_subscription(DiagnosticArray, c.DIAGNOSTICS, lambda m: diags.extend(
         s for s in m.status if s.name.endswith('/controller')), 50)
-    node.create_subscription(JointState, 'valve_command', lambda m: cmds.append(m.effort[0]), 100)
-    fb = node.create_publisher(JointState, 'joint_state', 10)
+    node.create_subscription(JointState, c.VALVE_COMMAND, lambda m: cmds.append(m.effort[0]), 100)
+    fb = node.create_publisher(JointState, c.JOINT_STATE, 10)
     sp = node.create_publisher(JointState, 'setpoint', 10)
     proc = spawn(exe('controller'), *ros_args('mode:=realtime', 'rate:=200.0', 'controller:=paper_small',
                                               'feedback_timeout:=0.1'))
@@ -311,9 +312,9 @@ def test_controller_refuses_nan_clamps_over_stroke_and_goes_neutral_on_stale_fee
             fb.publish(JointState(name=['piston'], position=[0.0], velocity=[0.0], effort=[0.0]))
             ex.spin_once(timeout_sec=0.005)
 
-    assert spin_until(ex, lambda: node.count_subscribers('joint_state') >= 1, 30.0)
+    assert spin_until(ex, lambda: node.count_subscribers(c.JOINT_STATE) >= 1, 30.0)
     feed(1.0)
-    assert cmds and all(c == 0.0 for c in cmds[-20:])           # at rest at the setpoint
+    assert cmds and all(u == 0.0 for u in cmds[-20:])           # at rest at the setpoint
     feed(0.5, [math.nan, math.inf, 0.3])                       # refused, refused, clamped to 0.025
 
     def counted() -> bool:
@@ -323,7 +324,7 @@ def test_controller_refuses_nan_clamps_over_stroke_and_goes_neutral_on_stale_fee
     while not counted() and time.monotonic() < end:
         feed(0.1)
     assert counted(), [(kv.key, kv.value) for kv in diags[-1].values]
-    assert all(math.isfinite(c) for c in cmds) and cmds[-1] > 0.0    # drives towards +25 mm
+    assert all(math.isfinite(u) for u in cmds) and cmds[-1] > 0.0    # drives towards +25 mm
     assert spin_until(ex, lambda: any(s.level == DiagnosticStatus.WARN for s in diags), 5.0)  # feedback stopped
     n = len(cmds)
     assert spin_until(ex, lambda: len(cmds) > n + 10, 5.0)
@@ -338,9 +339,9 @@ def test_realtime_plant_is_paced_by_the_wall_clock_and_reports_its_timing(spawn,
     node, ex = probe
     stamps: list[float] = []
     diag: dict[str, str] = {}
-    node.create_subscription(JointState, 'joint_state', lambda m: stamps.append(
+    node.create_subscription(JointState, c.JOINT_STATE, lambda m: stamps.append(
         m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec), 500)
-    node.create_subscription(DiagnosticArray, '/diagnostics', lambda m: [diag.update(
+    node.create_subscription(DiagnosticArray, c.DIAGNOSTICS, lambda m: [diag.update(
         {kv.key: kv.value for kv in s.values}) for s in m.status if s.name.endswith('/plant')], 50)
     proc = spawn(exe('plant'), *ros_args('mode:=realtime', 'rate:=200.0', 'watchdog_timeout:=10.0'))
     assert spin_until(ex, lambda: len(stamps) > 300 and 'period_error_p99_s' in diag, 60.0), proc.output()
@@ -357,11 +358,11 @@ def test_recorder_bag_bulk_decoding_equals_mcap_ros2_sample_by_sample(sil_run):
     _, out, proc = sil_run
     assert proc.returncode == 0, proc.stderr
     bag = open_bag(out / 'a' / 'bag')
-    topics = [f'{NS}/{t}' for t in ('joint_state', 'valve_command', 'load_force', 'chamber_a/pressure')]
+    topics = [f'{NS}/{t}' for t in (c.JOINT_STATE, c.VALVE_COMMAND, c.LOAD_FORCE, c.PRESSURE_A)]
     sig, stats = read_topics(bag, topics)
     assert stats == {'bulk': sum(bag.topics[t].count for t in topics), 'per_message': 0}
-    assert all(bag.topics[t].count >= 601 for t in topics if 'load_force' not in t)
-    assert bag.topics[f'{NS}/load_force'].count >= 60              # a held stream: per change and /clock tick
+    assert all(bag.topics[t].count >= 601 for t in topics if c.LOAD_FORCE not in t)
+    assert bag.topics[f'{NS}/{c.LOAD_FORCE}'].count >= 60              # a held stream: per change and /clock tick
     ref: dict[str, list] = {t: [] for t in topics}
     with open(bag.files[0], 'rb') as fh:
         for _, channel, message, msg in make_reader(fh, decoder_factories=[DecoderFactory()]).iter_decoded_messages(
@@ -369,16 +370,16 @@ def test_recorder_bag_bulk_decoding_equals_mcap_ros2_sample_by_sample(sil_run):
             ref[channel.topic].append((message.log_time, msg))
     for t in topics:
         ref[t].sort(key=lambda x: x[0])
-    js = [m for _, m in ref[f'{NS}/joint_state']]
-    assert np.array_equal(sig[f'{NS}/joint_state']['position0'], [m.position[0] for m in js])
-    assert np.array_equal(sig[f'{NS}/joint_state']['effort0'], [m.effort[0] for m in js])
-    assert np.array_equal(sig[f'{NS}/joint_state']['stamp'], [m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec
+    js = [m for _, m in ref[f'{NS}/{c.JOINT_STATE}']]
+    assert np.array_equal(sig[f'{NS}/{c.JOINT_STATE}']['position0'], [m.position[0] for m in js])
+    assert np.array_equal(sig[f'{NS}/{c.JOINT_STATE}']['effort0'], [m.effort[0] for m in js])
+    assert np.array_equal(sig[f'{NS}/{c.JOINT_STATE}']['stamp'], [m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec
                                                              for m in js])
-    assert np.array_equal(sig[f'{NS}/valve_command']['effort0'], [m.effort[0] for _, m in ref[f'{NS}/valve_command']])
-    assert np.array_equal(sig[f'{NS}/load_force']['force.x'], [m.wrench.force.x for _, m in ref[f'{NS}/load_force']])
-    assert np.array_equal(sig[f'{NS}/chamber_a/pressure']['fluid_pressure'],
-                          [m.fluid_pressure for _, m in ref[f'{NS}/chamber_a/pressure']])
-    assert np.array_equal(sig[f'{NS}/joint_state']['log_time'], [t for t, _ in ref[f'{NS}/joint_state']])
+    assert np.array_equal(sig[f'{NS}/{c.VALVE_COMMAND}']['effort0'], [m.effort[0] for _, m in ref[f'{NS}/{c.VALVE_COMMAND}']])
+    assert np.array_equal(sig[f'{NS}/{c.LOAD_FORCE}']['force.x'], [m.wrench.force.x for _, m in ref[f'{NS}/{c.LOAD_FORCE}']])
+    assert np.array_equal(sig[f'{NS}/{c.PRESSURE_A}']['fluid_pressure'],
+                          [m.fluid_pressure for _, m in ref[f'{NS}/{c.PRESSURE_A}']])
+    assert np.array_equal(sig[f'{NS}/{c.JOINT_STATE}']['log_time'], [t for t, _ in ref[f'{NS}/{c.JOINT_STATE}']])
 
 
 def test_sil_metrics_come_from_the_metrics_step(sil_run):
@@ -397,7 +398,7 @@ def test_sil_bag_holds_the_nodes_start_messages_on_rosout(sil_run):
     assert proc.returncode == 0, proc.stderr
     logs: dict[str, list[tuple[int, str]]] = {}
     with AnyReader([out / 'a' / 'bag']) as reader:
-        conns = [c for c in reader.connections if c.topic == '/rosout']
+        conns = [conn for conn in reader.connections if conn.topic == c.ROSOUT]
         assert conns and conns[0].msgtype == 'rcl_interfaces/msg/Log'
         for conn, _, raw in reader.messages(connections=conns):
             m = reader.deserialize(raw, conn.msgtype)

@@ -6,6 +6,8 @@ import json
 import time
 from pathlib import Path
 
+from pneuservo_sim.loop import contract as c
+
 from .procs import NS, call_service, exe, ros_args, spin_until, wait_until
 
 
@@ -67,17 +69,17 @@ def test_late_recorder_and_echo_see_live_data_only(spawn, probe, tmp_path):
                                      'profile:="{type: sine, amplitude: 0.004, frequency: 1.0}"'))
     plant = spawn(exe('plant'), *ros_args(*rt, 'load_force_source:=none', 'wait_for_loop:=true'))
     got: list[JointState] = []
-    seen = node.create_subscription(JointState, 'joint_state', got.append, 10)
+    seen = node.create_subscription(JointState, c.JOINT_STATE, got.append, 10)
     assert spin_until(ex, lambda: len(got) > 50, 60.0), plant.output()    # the loop runs
     node.destroy_subscription(seen)
     spin_until(ex, lambda: False, 3.0)
     t_start = time.time()
     late: list[JointState] = []
-    node.create_subscription(JointState, 'joint_state', late.append, 10)   # like `ros2 topic echo --once`
+    node.create_subscription(JointState, c.JOINT_STATE, late.append, 10)   # like `ros2 topic echo --once`
     rec_status = tmp_path / 'rec.json'
     bag = tmp_path / 'bag'
-    topics = [f'{NS}/{t}' for t in ('joint_state', 'valve_command', 'setpoint', 'chamber_a/pressure',
-                                    'chamber_b/pressure')]
+    topics = [f'{NS}/{t}' for t in (c.JOINT_STATE, c.VALVE_COMMAND, 'setpoint', c.PRESSURE_A,
+                                    c.PRESSURE_B)]
     rec = spawn(exe('recorder'), '--ros-args', '-p', f'output:={bag}', '-p', f'status_file:={rec_status}',
                 '-p', f'topics:={json.dumps(topics)}')
     assert spin_until(ex, lambda: bool(late), 10.0)
@@ -89,7 +91,7 @@ def test_late_recorder_and_echo_see_live_data_only(spawn, probe, tmp_path):
     quoted = get_parameter_value('"{type: sine, amplitude: 0.003, frequency: 1.0}"')
     assert quoted.string_value == '{type: sine, amplitude: 0.003, frequency: 1.0}'
     assert not isinstance(get_parameter_value('{type: sine}').string_value, str)   # why the quotes are needed
-    reply = call_service(node, ex, SetParameters, f'{NS}/setpoint/set_parameters',
+    reply = call_service(node, ex, SetParameters, f'{NS}/{c.SETPOINT}/set_parameters',
                          SetParameters.Request(parameters=[ParamMsg(name='profile', value=quoted)]))
     assert reply.results[0].successful, reply.results[0].reason
     first = late[0].header.stamp.sec + 1e-9 * late[0].header.stamp.nanosec
@@ -110,7 +112,7 @@ def test_late_recorder_and_echo_see_live_data_only(spawn, probe, tmp_path):
     for topic, ts in stamps.items():
         assert ts, f'{topic}: nothing recorded'
         assert min(ts) >= t_start, f'{topic}: a sample stamped {t_start - min(ts):.3f} s before the recorder started'
-    js = sorted(stamps[f'{NS}/joint_state'])
+    js = sorted(stamps[f'{NS}/{c.JOINT_STATE}'])
     span = js[-1] - js[0]
     assert len(js) >= 0.97 * span * rate, (len(js), span)        # the full rate, nothing lost
     assert max(b - a for a, b in zip(js, js[1:])) < 20 / rate

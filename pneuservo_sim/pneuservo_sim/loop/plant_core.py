@@ -270,6 +270,13 @@ class PlantCore:
         return {**self.all_counts(), 'step': self.k, 'time_s': f'{self.k * self.dt:.6f}',
                 'load_mass_kg': self.plant.params.load_mass, **self.timing()}
 
+    def status_doc(self, run_wall_s: float, start_time_unix: float) -> dict[str, object]:
+        """The JSON status of a run (``sil`` waits on it): steps, timing, counts, speed."""
+        return {'finished': self.finished, 'steps': self.k, 'mode': self.mode,
+                'position_m': self.plant.state.position, 'timing': self.timing(), 'counts': self.all_counts(),
+                'run_wall_s': run_wall_s, 'steps_per_s': self.k / run_wall_s if run_wall_s else None,
+                'start_time_unix': start_time_unix}
+
     def summary(self) -> str:
         """One line for the log at stop."""
         t = self.timing()

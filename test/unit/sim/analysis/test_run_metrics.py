@@ -9,8 +9,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from pneuservo_sim.loop import contract as c
 
-NS = '/pneuservo'
+NS = c.NAMESPACE
 _REPO = Path(__file__).resolve().parents[3]
 # ../shared next to the checkout (the workspace layout), else the machine's /work/shared
 SHARED_BAGS = next((p for p in (_REPO.parent / 'shared' / 'data' / 'bags', Path('/work/shared/data/bags'))
@@ -51,9 +52,9 @@ def write_bag(path: Path, t: np.ndarray, y: np.ndarray, r: np.ndarray, f: np.nda
         from rosbags.rosbag2.enums import CompressionFormat, CompressionMode
         w.set_compression(CompressionMode[compression.upper()], CompressionFormat.ZSTD)
     w.open()
-    cj = w.add_connection(f'{NS}/joint_state', 'sensor_msgs/msg/JointState', typestore=TYPESTORE)
-    cs = w.add_connection(f'{NS}/setpoint', 'sensor_msgs/msg/JointState', typestore=TYPESTORE)
-    cf = w.add_connection(f'{NS}/load_force', 'geometry_msgs/msg/WrenchStamped', typestore=TYPESTORE) \
+    cj = w.add_connection(f'{NS}/{c.JOINT_STATE}', 'sensor_msgs/msg/JointState', typestore=TYPESTORE)
+    cs = w.add_connection(f'{NS}/{c.SETPOINT}', 'sensor_msgs/msg/JointState', typestore=TYPESTORE)
+    cf = w.add_connection(f'{NS}/{c.LOAD_FORCE}', 'geometry_msgs/msg/WrenchStamped', typestore=TYPESTORE) \
         if f is not None else None
     for k, tk in enumerate(t):
         ns = int(round(tk * 1e9))
@@ -87,7 +88,7 @@ def test_first_order_step_has_the_analytic_metrics(tmp_path, storage, compressio
     assert s['overshoot_pct'] == 0.0 and s['t_start_s'] == pytest.approx(0.5)
     # trapezoidal IAE: the analytic integral plus half a sample at the jump of e
     assert m['iae'] == pytest.approx(0.01 * tau * (1 - math.exp(-2.499 / tau)) + 0.5e-3 * 0.01, rel=1e-3)
-    assert m['counts'] == {'joint_state': 3000, 'setpoint': 3000}
+    assert m['counts'] == {c.JOINT_STATE: 3000, 'setpoint': 3000}
     bulk = m['decoded']['bulk']
     assert bulk == 6000 or (storage == 'mcap' and compression == 'file' and bulk + m['decoded']['per_message'] == 6000)
 
@@ -131,9 +132,9 @@ def test_command_link_counts_lost_periods_and_the_age_of_late_commands(tmp_path,
     lost = set(range(7, n, 10)) | {200, 201, 202, 203}  # every tenth, and a burst of four more
     w = Writer(tmp_path / 'bag', version=9)
     w.open()
-    cj = w.add_connection(f'{NS}/joint_state', 'sensor_msgs/msg/JointState', typestore=TYPESTORE)
-    cs = w.add_connection(f'{NS}/setpoint', 'sensor_msgs/msg/JointState', typestore=TYPESTORE)
-    cu = w.add_connection(f'{NS}/valve_command', 'sensor_msgs/msg/JointState', typestore=TYPESTORE)
+    cj = w.add_connection(f'{NS}/{c.JOINT_STATE}', 'sensor_msgs/msg/JointState', typestore=TYPESTORE)
+    cs = w.add_connection(f'{NS}/{c.SETPOINT}', 'sensor_msgs/msg/JointState', typestore=TYPESTORE)
+    cu = w.add_connection(f'{NS}/{c.VALVE_COMMAND}', 'sensor_msgs/msg/JointState', typestore=TYPESTORE)
     for k, tk in enumerate(t):
         ns = int(round(tk * 1e9))
         w.write(cj, ns, _js(tk, 0.0))
@@ -219,7 +220,7 @@ def test_metrics_cli_writes_json_report_and_plots(tmp_path):
     assert set(doc) >= {'bag', 'case', 'metrics', 'plots', 'report'}
     assert {Path(p).name for p in doc['plots']} == {'overview.png', 'step_1.png'}
     assert '| 1 | 0.500 |' in (out / 'report.md').read_text()
-    assert main([str(bag), '--topic', 'joint_state']) == 2            # malformed override
+    assert main([str(bag), '--topic', c.JOINT_STATE]) == 2            # malformed override
 
 
 def test_truncated_mcap_still_gives_metrics_for_what_it_holds(tmp_path):
@@ -227,11 +228,11 @@ def test_truncated_mcap_still_gives_metrics_for_what_it_holds(tmp_path):
     from pneuservo_sim.analysis.writer import BagWriter
     t, y, r = first_order(n=3000)
     w = BagWriter(tmp_path / 'full', flush_interval=0.0)
-    w.add_topic(f'{NS}/joint_state', 'sensor_msgs/msg/JointState')
-    w.add_topic(f'{NS}/setpoint', 'sensor_msgs/msg/JointState')
+    w.add_topic(f'{NS}/{c.JOINT_STATE}', 'sensor_msgs/msg/JointState')
+    w.add_topic(f'{NS}/{c.SETPOINT}', 'sensor_msgs/msg/JointState')
     for k, tk in enumerate(t):
-        w.write(f'{NS}/joint_state', int(tk * 1e9), _js(tk, y[k]))
-        w.write(f'{NS}/setpoint', int(tk * 1e9), _js(tk, r[k]))
+        w.write(f'{NS}/{c.JOINT_STATE}', int(tk * 1e9), _js(tk, y[k]))
+        w.write(f'{NS}/{c.SETPOINT}', int(tk * 1e9), _js(tk, r[k]))
         if k % 100 == 99:
             w.flush()
     w.close()
@@ -242,7 +243,7 @@ def test_truncated_mcap_still_gives_metrics_for_what_it_holds(tmp_path):
     (cut / src.name).write_bytes(data[:int(0.6 * len(data))])     # no summary, no footer, torn chunk
     doc = analyse(cut)
     m = doc['metrics']
-    assert 1000 < m['counts']['joint_state'] < 3000
+    assert 1000 < m['counts'][c.JOINT_STATE] < 3000
     assert any('no metadata.yaml' in n for n in m['notes'])
     assert any(n.startswith('WARNING') and 'footer' in n for n in m['notes'])
     assert m['steps'][0]['rise_time_s'] == pytest.approx(0.1 * math.log(10), abs=1.5e-3)
@@ -272,8 +273,8 @@ def test_foreign_topics_are_skipped_with_a_note_never_parsed(tmp_path):
     t, y, r = first_order(n=800)
     w = Writer(tmp_path / 'bag', version=9, storage_plugin=StoragePlugin.MCAP)
     w.open()
-    cj = w.add_connection(f'{NS}/joint_state', 'sensor_msgs/msg/JointState', typestore=TYPESTORE)
-    cs = w.add_connection(f'{NS}/setpoint', 'sensor_msgs/msg/JointState', typestore=TYPESTORE)
+    cj = w.add_connection(f'{NS}/{c.JOINT_STATE}', 'sensor_msgs/msg/JointState', typestore=TYPESTORE)
+    cs = w.add_connection(f'{NS}/{c.SETPOINT}', 'sensor_msgs/msg/JointState', typestore=TYPESTORE)
     srv = w.add_connection('/adder/_service_event', 'example_interfaces/srv/AddTwoInts_Event',
                            msgdef='int64 a\nint64 b\n---\nint64 sum\n', rihs01='RIHS01_' + '0' * 64)
     odd = w.add_connection('/odd', 'nobody_msgs/msg/Thing', msgdef='this is not a message definition {{',
@@ -288,7 +289,7 @@ def test_foreign_topics_are_skipped_with_a_note_never_parsed(tmp_path):
             w.write(odd, ns, b'\xff' * 7)
     w.close()
     m = analyse(tmp_path / 'bag')['metrics']
-    assert m['steps'] and m['counts']['joint_state'] == 800
+    assert m['steps'] and m['counts'][c.JOINT_STATE] == 800
     note = next(n for n in m['notes'] if n.startswith('not needed'))
     assert '/adder/_service_event' in note and '/odd' in note and '/empty' in note
 
@@ -305,7 +306,7 @@ def test_empty_bags_and_a_wrong_serialisation_format_exit_2_with_the_reason(tmp_
     (tmp_path / 'e' / 'x.mcap').write_bytes(b'')
     from pneuservo_sim.analysis.writer import BagWriter
     w = BagWriter(tmp_path / 'nomsgs')
-    w.add_topic(f'{NS}/joint_state', 'sensor_msgs/msg/JointState')
+    w.add_topic(f'{NS}/{c.JOINT_STATE}', 'sensor_msgs/msg/JointState')
     w.close()
     for path, words in ((wrong, "serialization format 'ros1'"), (tmp_path / 'e' / 'x.mcap', 'holds: nothing'),
                         (tmp_path / 'nomsgs', 'joint_state x0')):

@@ -4,6 +4,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import yaml
+from pneuservo_sim.loop import contract as c
 
 
 def _joint_state(k: int):
@@ -36,9 +37,9 @@ def test_written_bag_reads_back_identically_with_both_readers(tmp_path):
     assert topic['offered_qos_profiles'][0]['durability'] == 'transient_local'
     sig = read_run(bag)
     mc = [m.ros_msg for m in read_ros2_messages(str(next(bag.glob('*.mcap'))))]
-    assert len(mc) == 50 and sig.counts['joint_state'] == 50
-    assert np.array_equal(sig.values['joint_state']['position'], [m.position[0] for m in mc])
-    assert np.array_equal(sig.values['joint_state']['effort'], [m.effort[0] for m in mc])
+    assert len(mc) == 50 and sig.counts[c.JOINT_STATE] == 50
+    assert np.array_equal(sig.values[c.JOINT_STATE]['position'], [m.position[0] for m in mc])
+    assert np.array_equal(sig.values[c.JOINT_STATE]['effort'], [m.effort[0] for m in mc])
     assert sig.missing == ['/pneuservo/setpoint', '/pneuservo/valve_command', '/pneuservo/load_force',
                            '/pneuservo/chamber_a/pressure', '/pneuservo/chamber_b/pressure']
 
