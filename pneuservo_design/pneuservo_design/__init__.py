@@ -8,8 +8,7 @@ loads this package. Names are imported lazily (PEP 562).
 """
 from __future__ import annotations
 
-import importlib
-from typing import Any
+from pneuservo_sim.lazy import lazy_getattr
 
 _LAZY = {
     'DesignCase': 'design_config', 'DesignConfig': 'design_config', 'load_design_config': 'design_config',
@@ -18,9 +17,4 @@ _LAZY = {
     'WeightParams': 'weights', 'control_weight': 'weights', 'performance_weight': 'weights',
 }
 __all__ = sorted(_LAZY)
-
-
-def __getattr__(name: str) -> Any:
-    if name not in _LAZY:
-        raise AttributeError(f'module {__name__!r} has no attribute {name!r}')
-    return getattr(importlib.import_module(f'.{_LAZY[name]}', __name__), name)
+__getattr__ = lazy_getattr(__name__, _LAZY)

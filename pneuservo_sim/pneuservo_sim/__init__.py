@@ -15,8 +15,7 @@ Names are imported lazily (PEP 562, as python-control does for its optional part
 """
 from __future__ import annotations
 
-import importlib
-from typing import Any
+from .lazy import lazy_getattr
 
 _LAZY = {
     'ConfigError': 'errors', 'ParameterError': 'errors', 'SimulationError': 'errors',
@@ -28,9 +27,4 @@ _LAZY = {
     'Potentiometer': 'sensor', 'UncertaintySet': 'uncertainty', 'uncertainty_set': 'uncertainty',
 }
 __all__ = sorted(_LAZY)
-
-
-def __getattr__(name: str) -> Any:
-    if name not in _LAZY:
-        raise AttributeError(f'module {__name__!r} has no attribute {name!r}')
-    return getattr(importlib.import_module(f'.{_LAZY[name]}', __name__), name)
+__getattr__ = lazy_getattr(__name__, _LAZY)

@@ -86,15 +86,24 @@ def _parse_range(key: str, spec: Mapping[str, Any]) -> ParamRange:
     nom = _number(f'{key}.nominal', spec['nominal'])
     lo = _number(f'{key}.min', spec.get('min', nom))
     hi = _number(f'{key}.max', spec.get('max', nom))
+    return _range(key, key, nom, lo, hi)
+
+
+def _range(where: str, key: str, nom: float, lo: float, hi: float, nominal: PlantParams | None = None,
+           label: str = 'nominal') -> ParamRange:
+    """``[lo, hi]`` around ``nom`` for parameter ``key``, each end in the parameter's own range (and,
+    given ``nominal``, valid together with the other nominal values)."""
     if lo > hi:
-        raise ParameterError(f'{key}: min {lo!r} > max {hi!r}')
+        raise ParameterError(f'{where}: min {lo!r} > max {hi!r}')
     if not lo <= nom <= hi:
-        raise ParameterError(f'{key}: nominal {nom!r} is outside [min, max] = [{lo!r}, {hi!r}]')
-    for label, v in (('min', lo), ('max', hi)):
+        raise ParameterError(f'{where}: {label} {nom!r} is outside [min, max] = [{lo!r}, {hi!r}]')
+    for end, v in (('min', lo), ('max', hi)):
         try:
             _check_range(key, v)
+            if nominal is not None:
+                nominal.replace(**{key: v})
         except ParameterError as exc:
-            raise ParameterError(f'{key}.{label}: {exc}') from None
+            raise ParameterError(f'{where}.{end}: {exc}') from None
     return ParamRange(nom, lo, hi)
 
 
@@ -121,17 +130,7 @@ def _parse_parameter_sets(doc: Mapping[str, Any], base: Mapping[str, ParamRange]
             nom = getattr(nominal, key)
             lo = _number(f'{where}.min', r.get('min', base[key].min))
             hi = _number(f'{where}.max', r.get('max', base[key].max))
-            if lo > hi:
-                raise ParameterError(f'{where}: min {lo!r} > max {hi!r}')
-            if not lo <= nom <= hi:
-                raise ParameterError(f'{where}: the nominal {nom!r} is outside [min, max] = [{lo!r}, {hi!r}]')
-            for label, v in (('min', lo), ('max', hi)):
-                try:
-                    _check_range(key, v)
-                    nominal.replace(**{key: v})
-                except ParameterError as exc:
-                    raise ParameterError(f'{where}.{label}: {exc}') from None
-            ranges[key] = ParamRange(nom, lo, hi)
+            ranges[key] = _range(where, key, nom, lo, hi, nominal, 'the nominal')
         out[name] = ranges
     return out
 

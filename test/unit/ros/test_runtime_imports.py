@@ -41,3 +41,12 @@ def test_the_linearisation_still_loads_python_control_when_asked_for():
     import pneuservo_sim
     assert pneuservo_sim.plant_tf.__module__ == 'pneuservo_sim.linear'
     assert 'control' in _loaded('pneuservo_sim.linear')
+
+
+def test_package_names_load_only_their_own_module():
+    """``pneuservo_sim.Plant`` (PEP 562 lazy attribute) loads the plant, not the linearisation."""
+    code = ('import json, sys, pneuservo_sim, pneuservo_design; pneuservo_sim.Plant; pneuservo_sim.load_plant_config; '
+            'print(json.dumps(sorted({m.split(".")[0] for m in sys.modules})))')
+    out = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True, timeout=120, check=True)
+    loaded = set(json.loads(out.stdout.strip().splitlines()[-1]))
+    assert 'pneuservo_sim' in loaded and not loaded & {'control', 'slycot'}
