@@ -8,7 +8,7 @@ import typing
 import numpy as np
 
 from ....conftest import ROOT
-from .test_run_metrics import write_bag
+from .test_run_metrics import analyse, write_bag
 
 
 def _keys(td: type) -> set[str]:
@@ -21,15 +21,12 @@ def _document_keys() -> set[str]:
 
 
 def test_an_analysis_fills_only_declared_keys_and_every_run_key(tmp_path):
-    from pneuservo_ros.metrics_cli import analyse
     from pneuservo_sim.analysis import result as r
     t = np.arange(4000) * 1e-3
     r_ = np.where(t >= 0.5, 0.01, 0.0)
     y = np.where(t >= 0.5, 0.01 * (1 - np.exp(-(t - 0.5) / 0.1)), 0.0)
     f = np.where(t >= 2.0, 100.0, 0.0)
-    doc = analyse(write_bag(tmp_path / 'b', t, y, r_, f), case='small')
-    m = doc['metrics']
-    assert set(doc) == _keys(r.MetricsDocument)
+    m = analyse(write_bag(tmp_path / 'b', t, y, r_, f), case='small')['metrics']
     # every key but those of the topics this bag lacks (valve_command, the pressures)
     need_u = {'u_peak', 'u_rms', 'saturated_fraction', 'commands', 'command_periods_expected',
               'command_periods_missing', 'command_missing_fraction', 'command_gap_max_s', 'command_age_p50_s',

@@ -2,7 +2,6 @@
 ../shared/data/bags, and the bulk decoder against rosbags' deserialiser."""
 from __future__ import annotations
 
-import json
 import math
 import shutil
 from pathlib import Path
@@ -41,6 +40,18 @@ def _force(t: float, f: float) -> bytes:
     return _ser('geometry_msgs/msg/WrenchStamped', header=_header(t),
                 wrench=W(force=V(x=f, y=0.0, z=0.0), torque=V(x=0.0, y=0.0, z=0.0)))
 
+def _envelope(case: str):
+    from pneuservo_design.design_config import load_design_config
+    return load_design_config().case(case).bounds.envelope(case)
+
+
+def analyse(bag: Path, case: str | None = None) -> dict:
+    """What pneuservo-metrics computes, through the library alone: decode, then measure."""
+    from pneuservo_sim.analysis.run_metrics import run_metrics
+    from pneuservo_sim.analysis.signals import read_run
+    return {'metrics': run_metrics(read_run(bag), envelope=_envelope(case) if case else None)}
+
+
 
 def write_bag(path: Path, t: np.ndarray, y: np.ndarray, r: np.ndarray, f: np.ndarray | None = None,
               storage: str = 'mcap', compression: str = '') -> Path:
@@ -76,7 +87,6 @@ def first_order(t0=0.5, tau=0.1, amp=0.01, n=3000, dt=1e-3):
 @pytest.mark.parametrize('storage, compression', [('mcap', ''), ('sqlite3', ''), ('sqlite3', 'message'),
                                                   ('mcap', 'file')])
 def test_first_order_step_has_the_analytic_metrics(tmp_path, storage, compression):
-    from pneuservo_ros.metrics_cli import analyse
     t, y, r = first_order()
     bag = write_bag(tmp_path / 'bag', t, y, r, storage=storage, compression=compression)
     m = analyse(bag)['metrics']
@@ -94,7 +104,6 @@ def test_first_order_step_has_the_analytic_metrics(tmp_path, storage, compressio
 
 
 def test_second_order_step_overshoot_and_peak_time(tmp_path):
-    from pneuservo_ros.metrics_cli import analyse
     zeta, wn, t0, amp = 0.5, 20.0, 0.2, -0.008
     t = np.arange(2000) * 1e-3
     tau = np.clip(t - t0, 0, None)
@@ -108,7 +117,6 @@ def test_second_order_step_overshoot_and_peak_time(tmp_path):
 
 
 def test_load_event_peak_deviation_and_recovery(tmp_path):
-    from pneuservo_ros.metrics_cli import analyse
     t, y, r = first_order(t0=0.2, tau=0.05, amp=0.01, n=3000)
     te, d, tau_d = 1.5, 0.002, 0.1
     y = y - np.where(t >= te, d * np.exp(-(t - te) / tau_d), 0.0)
@@ -124,7 +132,6 @@ def test_load_event_peak_deviation_and_recovery(tmp_path):
 
 @pytest.mark.parametrize('t_base', [0.0, 1.8e9])     # simulated time (lockstep) / wall clock (real time)
 def test_command_link_counts_lost_periods_and_the_age_of_late_commands(tmp_path, t_base):
-    from pneuservo_ros.metrics_cli import analyse
     from pneuservo_sim.analysis.writer import TYPESTORE
     from rosbags.rosbag2 import Writer
     dt, n, age = 5e-3, 400, 0.025                       # 200 Hz, commands arrive 5 periods late
@@ -154,8 +161,7 @@ def test_command_link_counts_lost_periods_and_the_age_of_late_commands(tmp_path,
 
 
 def test_qft_envelope_check_inside_and_leaving(tmp_path):
-    from pneuservo_ros.metrics_cli import analyse, case_envelope
-    env = case_envelope('small')
+    env = _envelope('small')
     t = np.arange(3000) * 1e-3
     t0, amp = 0.1, 0.01
     r = np.where(t >= t0, amp, 0.0)
@@ -190,41 +196,7 @@ def test_bulk_decoder_equals_rosbags_and_falls_back_on_other_layouts():
     assert stats['bulk'] == 5
 
 
-@pytest.mark.parametrize('name', ['mcap_cdr_test_v7', 'db3_cdr_test_v7', 'mcap_wbag_split5_v4',
-                                  'db3_zstd_message_split4_v4', 'bare_mcap/evo_nav2_turtlebot.mcap'])
-def test_real_rosbag2_bags_open_list_and_report_no_pneuservo_topics(name, capsys):
-    from pneuservo_ros.metrics_cli import main
-    from pneuservo_sim.analysis.reader import open_bag, read_topics
-    bag = open_bag(SHARED_BAGS / name)
-    assert bag.topics and all(t.msgtype for t in bag.topics.values())
-    if name == 'mcap_wbag_split5_v4':
-        assert len(bag.files) == 5 and sum(t.count for t in bag.topics.values()) == 6074
-    assert main([str(SHARED_BAGS / name)]) == 2
-    err = capsys.readouterr().err
-    assert 'no pneuservo topics' in err and 'Traceback' not in err
-    # a foreign topic of a known type decodes through the per-message path
-    if name == 'db3_zstd_message_split4_v4':
-        sig, stats = read_topics(bag, ['/topic'])
-        assert stats['per_message'] == 369 and sig['/topic']['log_time'].size == 369
-
-
-def test_metrics_cli_writes_json_report_and_plots(tmp_path):
-    from pneuservo_ros.metrics_cli import main
-    t, y, r = first_order()
-    bag = write_bag(tmp_path / 'bag', t, y, r)
-    out = tmp_path / 'o'
-    out.mkdir()
-    assert main([str(bag), '--case', 'small', '--json', str(out / 'm.json'), '--plots', str(out / 'plots'),
-                 '--report', str(out / 'report.md')]) == 0
-    doc = json.loads((out / 'm.json').read_text())
-    assert set(doc) >= {'bag', 'case', 'metrics', 'plots', 'report'}
-    assert {Path(p).name for p in doc['plots']} == {'overview.png', 'step_1.png'}
-    assert '| 1 | 0.500 |' in (out / 'report.md').read_text()
-    assert main([str(bag), '--topic', c.JOINT_STATE]) == 2            # malformed override
-
-
 def test_truncated_mcap_still_gives_metrics_for_what_it_holds(tmp_path):
-    from pneuservo_ros.metrics_cli import analyse
     from pneuservo_sim.analysis.writer import BagWriter
     t, y, r = first_order(n=3000)
     w = BagWriter(tmp_path / 'full', flush_interval=0.0)
@@ -267,7 +239,6 @@ def test_paths_that_are_not_bags_are_refused_by_name(tmp_path):
 
 def test_foreign_topics_are_skipped_with_a_note_never_parsed(tmp_path):
     """A service-event topic with .srv text as its schema, and a type nobody knows, next to ours."""
-    from pneuservo_ros.metrics_cli import analyse
     from pneuservo_sim.analysis.writer import TYPESTORE
     from rosbags.rosbag2 import StoragePlugin, Writer
     t, y, r = first_order(n=800)
@@ -292,27 +263,6 @@ def test_foreign_topics_are_skipped_with_a_note_never_parsed(tmp_path):
     assert m['steps'] and m['counts'][c.JOINT_STATE] == 800
     note = next(n for n in m['notes'] if n.startswith('not needed'))
     assert '/adder/_service_event' in note and '/odd' in note and '/empty' in note
-
-
-def test_empty_bags_and_a_wrong_serialisation_format_exit_2_with_the_reason(tmp_path, capsys):
-    from pneuservo_ros.metrics_cli import main
-    t, y, r = first_order(n=300)
-    good = write_bag(tmp_path / 'good', t, y, r)
-    wrong = tmp_path / 'wrong'
-    shutil.copytree(good, wrong)
-    meta = wrong / 'metadata.yaml'
-    meta.write_text(meta.read_text().replace('serialization_format: cdr', 'serialization_format: ros1'))
-    (tmp_path / 'e').mkdir()
-    (tmp_path / 'e' / 'x.mcap').write_bytes(b'')
-    from pneuservo_sim.analysis.writer import BagWriter
-    w = BagWriter(tmp_path / 'nomsgs')
-    w.add_topic(f'{NS}/{c.JOINT_STATE}', 'sensor_msgs/msg/JointState')
-    w.close()
-    for path, words in ((wrong, "serialization format 'ros1'"), (tmp_path / 'e' / 'x.mcap', 'holds: nothing'),
-                        (tmp_path / 'nomsgs', 'joint_state x0')):
-        assert main([str(path)]) == 2
-        err = capsys.readouterr().err
-        assert words in err and 'Traceback' not in err, err
 
 
 def test_command_link_counts_only_the_plant_run_not_the_stale_keepalives_after_it():

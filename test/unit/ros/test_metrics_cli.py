@@ -1,0 +1,76 @@
+"""pneuservo-metrics, the command: real bags, JSON, report and plots, exit codes."""
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+import pytest
+from pneuservo_sim.loop import contract as c
+
+from ..sim.analysis.test_run_metrics import NS, SHARED_BAGS, first_order, write_bag
+
+
+
+@pytest.mark.parametrize('name', ['mcap_cdr_test_v7', 'db3_cdr_test_v7', 'mcap_wbag_split5_v4',
+                                  'db3_zstd_message_split4_v4', 'bare_mcap/evo_nav2_turtlebot.mcap'])
+def test_real_rosbag2_bags_open_list_and_report_no_pneuservo_topics(name, capsys):
+    from pneuservo_ros.metrics_cli import main
+    from pneuservo_sim.analysis.reader import open_bag, read_topics
+    bag = open_bag(SHARED_BAGS / name)
+    assert bag.topics and all(t.msgtype for t in bag.topics.values())
+    if name == 'mcap_wbag_split5_v4':
+        assert len(bag.files) == 5 and sum(t.count for t in bag.topics.values()) == 6074
+    assert main([str(SHARED_BAGS / name)]) == 2
+    err = capsys.readouterr().err
+    assert 'no pneuservo topics' in err and 'Traceback' not in err
+    # a foreign topic of a known type decodes through the per-message path
+    if name == 'db3_zstd_message_split4_v4':
+        sig, stats = read_topics(bag, ['/topic'])
+        assert stats['per_message'] == 369 and sig['/topic']['log_time'].size == 369
+
+
+def test_metrics_cli_writes_json_report_and_plots(tmp_path):
+    from pneuservo_ros.metrics_cli import main
+    t, y, r = first_order()
+    bag = write_bag(tmp_path / 'bag', t, y, r)
+    out = tmp_path / 'o'
+    out.mkdir()
+    assert main([str(bag), '--case', 'small', '--json', str(out / 'm.json'), '--plots', str(out / 'plots'),
+                 '--report', str(out / 'report.md')]) == 0
+    doc = json.loads((out / 'm.json').read_text())
+    assert set(doc) >= {'bag', 'case', 'metrics', 'plots', 'report'}
+    assert {Path(p).name for p in doc['plots']} == {'overview.png', 'step_1.png'}
+    assert '| 1 | 0.500 |' in (out / 'report.md').read_text()
+    assert main([str(bag), '--topic', c.JOINT_STATE]) == 2            # malformed override
+
+
+def test_empty_bags_and_a_wrong_serialisation_format_exit_2_with_the_reason(tmp_path, capsys):
+    from pneuservo_ros.metrics_cli import main
+    t, y, r = first_order(n=300)
+    good = write_bag(tmp_path / 'good', t, y, r)
+    wrong = tmp_path / 'wrong'
+    shutil.copytree(good, wrong)
+    meta = wrong / 'metadata.yaml'
+    meta.write_text(meta.read_text().replace('serialization_format: cdr', 'serialization_format: ros1'))
+    (tmp_path / 'e').mkdir()
+    (tmp_path / 'e' / 'x.mcap').write_bytes(b'')
+    from pneuservo_sim.analysis.writer import BagWriter
+    w = BagWriter(tmp_path / 'nomsgs')
+    w.add_topic(f'{NS}/{c.JOINT_STATE}', 'sensor_msgs/msg/JointState')
+    w.close()
+    for path, words in ((wrong, "serialization format 'ros1'"), (tmp_path / 'e' / 'x.mcap', 'holds: nothing'),
+                        (tmp_path / 'nomsgs', 'joint_state x0')):
+        assert main([str(path)]) == 2
+        err = capsys.readouterr().err
+        assert words in err and 'Traceback' not in err, err
+
+
+def test_the_json_document_has_the_typed_keys(tmp_path):
+    import typing
+
+    from pneuservo_ros.metrics_cli import analyse
+    from pneuservo_sim.analysis.result import MetricsDocument
+    t, y, r = first_order()
+    doc = analyse(write_bag(tmp_path / 'b', t, y, r), case='small')
+    assert set(doc) == set(typing.get_type_hints(MetricsDocument))
