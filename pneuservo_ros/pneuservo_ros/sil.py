@@ -29,6 +29,7 @@ from typing import Any, Sequence
 import yaml
 from pneuservo_sim.analysis.result import disturbance_table, fmt, step_table
 from pneuservo_sim.loop import contract as c
+from pneuservo_sim.loop.lockstep import run_counts
 from pneuservo_sim.loop.scenario import RunSpec, Scenario, load_scenario
 
 from .metrics_cli import analyse
@@ -111,15 +112,15 @@ def expected_counts(sc: Scenario, plant_status: dict[str, Any],
     if sc.mode != 'lockstep':
         out.update({f'{NAMESPACE}/{t}': 1 for t in (c.SETPOINT, c.LOAD_FORCE, c.VALVE_COMMAND)})
     if sc.mode == 'lockstep':
-        n = plant_status['steps'] + 1        # states re-sent after a lost command come on top
+        n = run_counts(plant_status['steps'], CLOCK_EVERY)
         for node, topic in (('setpoint', c.SETPOINT), ('disturbance', c.LOAD_FORCE)):
             st = (signal_status or {}).get(node, {})
             if not st.get('finished'):
                 return None
             out[f'{NAMESPACE}/{topic}'] = st['published']
-        out[c.CLOCK] = (n - 1) // CLOCK_EVERY + 1
+        out[c.CLOCK] = n['clock']
         if not sc.relay:                     # through a lossy relay the command count varies
-            out[f'{NAMESPACE}/valve_command'] = n
+            out[f'{NAMESPACE}/{c.VALVE_COMMAND}'] = n['commands']
     return out
 
 

@@ -18,12 +18,20 @@ import math
 from collections import deque
 from typing import Callable, Iterator
 
-__all__ = ['period_index', 'HeldStream', 'HeldSource']
+__all__ = ['period_index', 'HeldStream', 'HeldSource', 'run_counts']
 
 
 def period_index(stamp_ns: int, period_ns: int) -> int:
     """Period ``k`` of a stamp :math:`k T` in ns (the nearest, so stamps need not be exact)."""
     return (stamp_ns + period_ns // 2) // period_ns
+
+
+def run_counts(steps: int, clock_every: int) -> dict[str, int]:
+    """Messages a lockstep run of ``steps`` periods publishes, without losses: the states
+    :math:`t_0 .. t_n` (``states``), one command per state (``commands``) and ``/clock`` with every
+    ``clock_every``-th state (``clock``). A state re-sent after a lost command comes on top."""
+    n = steps + 1
+    return {'states': n, 'commands': n, 'clock': (n - 1) // clock_every + 1}
 
 
 class HeldStream:

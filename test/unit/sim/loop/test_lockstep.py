@@ -32,3 +32,25 @@ def test_a_refused_sample_moves_the_horizon_and_keeps_the_value():
     rx.add(0, 1.0)
     rx.add(5, None)
     assert rx.known(5) and not rx.known(6) and rx.value(5) == 1.0
+
+
+def test_run_counts_are_what_the_cores_publish(nominal):
+    """The counts ``sil`` waits for equal what the plant and controller cores hand out in a
+    loss-free lockstep run (the plant's /clock goes with every clock_every-th state)."""
+    from pneuservo_sim.loop.controller_core import ControllerCore
+    from pneuservo_sim.loop.controller_file import load_controller
+    from pneuservo_sim.loop.law import TwoDofLaw
+    from pneuservo_sim.loop.lockstep import run_counts
+    from pneuservo_sim.loop.plant_core import PlantCore
+    for steps, every in ((25, 10), (30, 10), (7, 1)):
+        plant = PlantCore(nominal, load_force=False, n_steps=steps)
+        ctrl = ControllerCore(TwoDofLaw(load_controller('small')), setpoints=False)
+        states = [plant.start(0)]
+        commands = 0
+        while states[-1] is not None and not plant.finished:
+            (cmd,) = ctrl.feedback(states[-1].measured, states[-1].stamp_ns)
+            commands += 1
+            states.append(plant.command(cmd.u, cmd.stamp_ns))
+        commands += len(ctrl.feedback(states[-1].measured, states[-1].stamp_ns))   # the last state is answered too
+        clock = sum(1 for k in range(len(states)) if k % every == 0)
+        assert run_counts(steps, every) == {'states': len(states), 'commands': commands, 'clock': clock}
