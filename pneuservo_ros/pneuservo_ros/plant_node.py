@@ -66,7 +66,8 @@ class PlantNode(Node):
             self.create_subscription(WrenchStamped, c.LOAD_FORCE, self._on_force,
                                      qos(c.input_qos(self.mode, c.LOCKSTEP_DEPTH)))
         self.diag = Diagnostics(self, 'plant')
-        self.diag.show(self.core.status)
+        self._shown = self.core.status
+        self.diag.show(self._shown)
         self._wall_start = self._wall_run = self._unix_start = 0.0
         self.get_logger().info(
             f'{self.mode} at {rate:g} Hz in {self.get_namespace()}: plant config {self._cfg.source}, load mass '
@@ -97,8 +98,11 @@ class PlantNode(Node):
             self._publish(sample)
             if self.core.finished:
                 self._finish()
-        log_events(self, self.core.events)
-        self.diag.show(self.core.status)
+        if self.core.events:
+            log_events(self, self.core.events)
+        if self.core.status is not self._shown:
+            self._shown = self.core.status
+            self.diag.show(self._shown)
 
     def _publish(self, s: PlantSample) -> None:
         # joint_state first: the controller answers it while the plant publishes the rest. The

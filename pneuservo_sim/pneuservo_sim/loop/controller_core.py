@@ -19,8 +19,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass
-from typing import Callable
+from typing import Callable, NamedTuple
 
 from .law import TwoDofLaw
 from .lockstep import HeldStream, period_index
@@ -32,8 +31,7 @@ __all__ = ['Command', 'ControllerCore']
 RATE_CHECK_SAMPLES = 200     # real time: feedback intervals between two checks of the rate
 
 
-@dataclass(frozen=True)
-class Command:
+class Command(NamedTuple):
     """A valve command (V); ``stamp_ns`` is the stamp of the state it answers (lockstep) or
     ``None``: stamp it now (real time)."""
 

@@ -18,8 +18,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass
-from typing import Callable
+from typing import Callable, NamedTuple
 
 from ..params import PlantParams
 from ..plant import Plant, PlantState
@@ -32,10 +31,10 @@ __all__ = ['PlantSample', 'PlantCore', 'OK', 'WARN', 'ERROR']
 OK, WARN, ERROR = 'ok', 'warn', 'error'     # status levels (the node maps them to DiagnosticStatus)
 
 
-@dataclass(frozen=True)
-class PlantSample:
+class PlantSample(NamedTuple):
     """What the plant publishes for one instant: stamp, measured position (m), velocity (m/s),
-    pneumatic force :math:`A(P_a - P_b)` (N) and chamber pressures (Pa absolute)."""
+    pneumatic force :math:`A(P_a - P_b)` (N), chamber pressures (Pa absolute) and the true
+    position (m). A named tuple: one is made per period, in the real-time loop too."""
 
     stamp_ns: int
     measured: float
@@ -120,9 +119,9 @@ class PlantCore:
         """New parameters from the next step on (state kept)."""
         self.plant.set_params(params)
 
-    def sample(self, stamp_ns: int) -> PlantSample:
-        """The current state as published, stamped ``stamp_ns``."""
-        s: PlantState = self.plant.state
+    def sample(self, stamp_ns: int, s: PlantState | None = None) -> PlantSample:
+        """The current state (``s``, if the caller has it) as published, stamped ``stamp_ns``."""
+        s = self.plant.state if s is None else s
         return PlantSample(stamp_ns, self.sensor.measure_position(s.position), s.velocity, s.force, s.pressure_a,
                            s.pressure_b, s.position)
 
@@ -184,13 +183,13 @@ class PlantCore:
             fl = 0.0
         u, self._u_k = self._u_k, None
         self.counts['periods_with_command'] += 1
-        self.plant.step(u, fl, self.dt)
+        s = self.plant.step(u, fl, self.dt)
         self.k += 1
         self._wait_since = self.clock()
         if self.status[0] != OK:
             self._set_status(OK, 'lockstep: running')
         self._check_end()
-        return self.sample(self.k * self.period_ns)
+        return self.sample(self.k * self.period_ns, s)
 
     def check_wait(self) -> bool:
         """Lockstep: report a wait longer than ``watchdog_timeout``; True if the state should be
@@ -232,10 +231,10 @@ class PlantCore:
             self._cmd_new = False
             if self._first_cmd_tick is None:
                 self._first_cmd_tick = self.k
-        self.plant.step(u, self._fl, self.dt)
+        s = self.plant.step(u, self._fl, self.dt)
         self.k += 1
         self._check_end()
-        return self.sample(stamp_ns)
+        return self.sample(stamp_ns, s)
 
     @property
     def waiting_for_command(self) -> bool:
