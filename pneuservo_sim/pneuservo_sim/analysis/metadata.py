@@ -57,6 +57,11 @@ def _ns(doc: Any, key: str, where: str) -> int:
     return int(v.get('nanoseconds', v.get('nanoseconds_since_epoch', 0)))
 
 
+def _mode(v: Any) -> str:
+    m = str(v or '').lower()
+    return '' if m == 'none' else m
+
+
 def parse_metadata(doc: Any, where: str = 'metadata.yaml') -> BagMetadata:
     """The typed metadata of a parsed ``metadata.yaml``; :class:`BagError` naming a bad key."""
     info = _get(doc, 'rosbag2_bagfile_information', dict, where)
@@ -76,7 +81,9 @@ def parse_metadata(doc: Any, where: str = 'metadata.yaml') -> BagMetadata:
         relative_file_paths=tuple(_get(info, 'relative_file_paths', list, w, [])), topics=topics,
         message_count=_get(info, 'message_count', int, w, 0), duration_ns=_ns(info, 'duration', w),
         starting_time_ns=_ns(info, 'starting_time', w),
-        compression_format=info.get('compression_format') or '', compression_mode=info.get('compression_mode') or '',
+        # rosbag2 writes FILE / MESSAGE (and '' or NONE for none): matched case-insensitively
+        compression_format=str(info.get('compression_format') or '').lower(),
+        compression_mode=_mode(info.get('compression_mode')),
         custom_data={str(k): str(v) for k, v in (info.get('custom_data') or {}).items()})
 
 

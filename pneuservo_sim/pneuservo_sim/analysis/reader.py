@@ -124,7 +124,9 @@ def read_topics(bag: Bag, topics: Iterable[str]) -> tuple[dict[str, dict[str, np
         return {}, stats
     parts: dict[str, list[dict[str, np.ndarray]]] = {t: [] for t in wanted}
     fast_done = False
-    if bag.storage == 'mcap' and bag.compression != 'file':
+    # the fast path reads the MCAP chunks itself: only where the payloads are plain CDR (per-message
+    # compression compresses each payload, file compression the whole file; rosbags decompresses both)
+    if bag.storage == 'mcap' and not bag.compression:
         results = [read_mcap_fast(f, wanted, stats) for f in bag.files]
         if all(r is not None for r in results):
             for r in results:

@@ -46,3 +46,12 @@ def test_bad_metadata_names_the_key(tmp_path, edit, words):
     with pytest.raises(BagError) as e:
         parse_metadata(doc, 'm.yaml')
     assert words in str(e.value) and str(e.value).startswith('m.yaml')
+
+
+@pytest.mark.parametrize('written, read', [('FILE', 'file'), ('MESSAGE', 'message'), ('NONE', ''), ('', ''),
+                                           ('message', 'message')])
+def test_compression_modes_are_matched_case_insensitively(written, read):
+    from pneuservo_sim.analysis.metadata import parse_metadata
+    doc = yaml.safe_load((SHARED_BAGS / 'mcap_cdr_test_v7' / 'metadata.yaml').read_text())
+    doc['rosbag2_bagfile_information']['compression_mode'] = written
+    assert parse_metadata(doc).compression_mode == read

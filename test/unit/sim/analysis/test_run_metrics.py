@@ -85,7 +85,7 @@ def first_order(t0=0.5, tau=0.1, amp=0.01, n=3000, dt=1e-3):
 
 
 @pytest.mark.parametrize('storage, compression', [('mcap', ''), ('sqlite3', ''), ('sqlite3', 'message'),
-                                                  ('mcap', 'file')])
+                                                  ('mcap', 'file'), ('mcap', 'message'), ('sqlite3', 'file')])
 def test_first_order_step_has_the_analytic_metrics(tmp_path, storage, compression):
     t, y, r = first_order()
     bag = write_bag(tmp_path / 'bag', t, y, r, storage=storage, compression=compression)
@@ -100,7 +100,7 @@ def test_first_order_step_has_the_analytic_metrics(tmp_path, storage, compressio
     assert m['iae'] == pytest.approx(0.01 * tau * (1 - math.exp(-2.499 / tau)) + 0.5e-3 * 0.01, rel=1e-3)
     assert m['counts'] == {c.JOINT_STATE: 3000, 'setpoint': 3000}
     bulk = m['decoded']['bulk']
-    assert bulk == 6000 or (storage == 'mcap' and compression == 'file' and bulk + m['decoded']['per_message'] == 6000)
+    assert bulk + m['decoded']['per_message'] == 6000 and (bulk == 6000 or compression)
 
 
 def test_second_order_step_overshoot_and_peak_time(tmp_path):
@@ -277,3 +277,21 @@ def test_command_link_counts_only_the_plant_run_not_the_stale_keepalives_after_i
     assert whole['command_periods_missing'] == 20 * 4                    # the artefact, without a window
     assert run['commands'] == n and run['command_periods_missing'] == 0 and run['command_periods_expected'] == n
     assert run['command_age_p50_s'] == pytest.approx(1e-3, abs=1e-6)              # float64 at 1.8e9 s
+
+
+def test_every_storage_and_compression_mode_gives_the_same_metrics(tmp_path):
+    """The same run written by rosbags' Writer into MCAP and sqlite3, uncompressed, per-message
+    zstd and file zstd: identical metrics (only how the messages were decoded differs)."""
+    t, y, r = first_order()
+    f = np.where(t >= 1.5, 50.0, 0.0)
+    docs = {}
+    for storage in ('mcap', 'sqlite3'):
+        for compression in ('', 'message', 'file'):
+            m = analyse(write_bag(tmp_path / f'{storage}_{compression or "none"}', t, y, r, f, storage=storage,
+                                  compression=compression))['metrics']
+            m.pop('decoded')
+            m['notes'] = [n for n in m['notes'] if 'not decoded' not in n]
+            docs[(storage, compression)] = m
+    ref = docs[('mcap', '')]
+    for key, m in docs.items():
+        assert m == ref, key
