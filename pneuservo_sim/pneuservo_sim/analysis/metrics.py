@@ -10,6 +10,8 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass
 
+from typing import Any
+
 import numpy as np
 
 from .errors import MetricsError
@@ -57,14 +59,17 @@ def _first_crossing(t: np.ndarray, z: np.ndarray, level: float) -> float:
 
 
 def step_metrics(t: np.ndarray, y: np.ndarray, target: float, initial: float | None = None,
-                 band: float = 0.02) -> StepMetrics:
+                 band: float = 0.02, origin: float | None = None, peak: str = 'sample') -> StepMetrics:
     """Metrics of a step response ``y(t)`` from ``initial`` (default ``y[0]``) to ``target``.
 
     With the normalised response :math:`z = (y - y_0)/(r - y_0)`: rise time is the first time
     :math:`z \\ge 0.9` (linear interpolation), the 10-90 % rise time is :math:`t_{0.9} - t_{0.1}`,
     settling time is the time after which :math:`|z - 1| \\le` ``band`` holds to the end (NaN if
     it does not hold at the last sample), overshoot is :math:`100 \\max(0, \\max z - 1)`.
-    Times are measured from ``t[0]``.
+    Times are measured from ``origin`` (default ``t[0]``), e.g. the commanded step time between
+    two samples. ``peak='parabola'`` places the peak at the vertex of the parabola through the
+    largest sample and its neighbours (error O(dt^2) instead of up to dt/2); the overshoot stays
+    the largest sample's.
     """
     t = np.asarray(t, dtype=float)
     y = np.asarray(y, dtype=float)
@@ -73,7 +78,7 @@ def step_metrics(t: np.ndarray, y: np.ndarray, target: float, initial: float | N
     amp = float(target) - y0
     if amp == 0.0 or not math.isfinite(amp):
         raise MetricsError(f'step amplitude target - initial = {amp!r}: expected a finite, non-zero step')
-    tt = t - t[0]
+    tt = t - (t[0] if origin is None else float(origin))
     z = (y - y0) / amp
     t90 = _first_crossing(tt, z, 0.9)
     t10 = _first_crossing(tt, z, 0.1)
@@ -90,37 +95,62 @@ def step_metrics(t: np.ndarray, y: np.ndarray, target: float, initial: float | N
         frac = (edge - zi) / (zj - zi) if zj != zi else 1.0
         ts = float(tt[i] + frac * (tt[i + 1] - tt[i]))
     ipk = int(np.argmax(z))
+    t_pk = float(tt[ipk])
+    if peak == 'parabola' and 0 < ipk < z.size - 1:
+        z0, z1, z2 = z[ipk - 1], z[ipk], z[ipk + 1]
+        curv = z0 - 2.0 * z1 + z2
+        if curv < 0.0:                     # a strict maximum: vertex between the neighbours
+            d = 0.5 * (z0 - z2) / curv     # in units of the local spacing, |d| <= 1/2
+            t_pk += d * (tt[ipk + 1] - tt[ipk - 1]) / 2.0
     return StepMetrics(rise_time_s=t90, rise_time_10_90_s=t90 - t10 if math.isfinite(t90) else math.nan,
                        settling_time_s=ts, overshoot_pct=100.0 * max(0.0, float(z[ipk]) - 1.0),
-                       steady_state_error=float(target) - float(y[-1]), peak_time_s=float(tt[ipk]))
+                       steady_state_error=float(target) - float(y[-1]), peak_time_s=t_pk)
 
 
 def step_segments(t: np.ndarray, r: np.ndarray, y: np.ndarray, min_step: float = 1e-5,
-                  breaks: np.ndarray | None = None) -> list[dict[str, float]]:
+                  breaks: np.ndarray | None = None, step_times: np.ndarray | None = None,
+                  band: float = 0.02) -> list[dict[str, Any]]:
     """Step metrics of every setpoint change in a run.
 
-    The run is cut where ``|r[i] - r[i-1]| > min_step``; segment ``j`` runs from the sample before
-    change ``j`` (the response's initial value) to the sample before the next change, or before
-    the first of ``breaks`` (times, e.g. load-force changes) after it, so that a step is judged on
-    its own response. Its target is the new setpoint. Each entry is :meth:`StepMetrics.as_dict`
-    plus ``t_start_s``, ``t_end_s`` (first sample after the segment, or the end of the run),
-    ``from`` and ``to`` (setpoint before and after). Segments of fewer than 3 samples are skipped.
+    The run is cut where ``|r[i] - r[i-1]| > min_step`` (``r`` is the setpoint held on the samples
+    ``t``). Step ``j`` is the change from the previous setpoint ``from`` to the new one ``to``,
+    commanded at :math:`t_c`: the latest of ``step_times`` (the setpoint's own stamps of its
+    changes) at or before the first sample that holds the new value, or that sample's time
+    without them. Every time is measured from :math:`t_c`, crossings interpolated linearly
+    between samples, the peak by a parabola (:func:`step_metrics`); the quantities are relative to
+    the commanded step ``from -> to``. ``from_measured`` is the position at :math:`t_c`
+    (interpolated), the measured baseline. The window runs from the sample before the change to the
+    sample before the next change or the first of ``breaks`` after it (e.g. load-force changes).
+    ``t_end_s`` is the end of the window; ``complete`` is false when the run ends inside the window
+    before the response has settled: then ``settling_time_s`` is None and ``overshoot_pct`` is a
+    lower bound (``overshoot_lower_bound``). Windows of fewer than 3 samples are skipped.
     """
     t, r, y = (np.asarray(a, dtype=float) for a in (t, r, y))
     _check(t, r, y)
     changes = np.flatnonzero(np.abs(np.diff(r)) > min_step) + 1
     ends = list(changes[1:]) + [t.size]
     cuts = np.sort(np.asarray(breaks, dtype=float)) if breaks is not None else np.zeros(0)
+    commanded = np.sort(np.asarray(step_times, dtype=float)) if step_times is not None else np.zeros(0)
     out = []
     for a, b in zip(changes, ends):
+        by_run_end = b == t.size
         later = cuts[cuts > t[a] + 1e-12]
-        if later.size:
-            b = min(b, int(np.searchsorted(t, later[0] - 1e-12)))
+        if later.size and later[0] <= t[b - 1] + 1e-12:
+            b = int(np.searchsorted(t, later[0] - 1e-12))
+            by_run_end = False
         if b - a < 3:
             continue
-        sm = step_metrics(t[a - 1:b], y[a - 1:b], target=float(r[a]), initial=float(y[a - 1])).as_dict()
-        sm.update({'t_start_s': float(t[a]), 't_end_s': float(t[b]) if b < t.size else float(t[-1]),
-                   'from': float(r[a - 1]), 'to': float(r[a])})
+        k = int(np.searchsorted(commanded, t[a] + 1e-9, side='right')) - 1
+        t_c = float(commanded[k]) if k >= 0 and commanded[k] > t[a - 1] - 1e-9 else float(t[a])
+        frm, to = float(r[a - 1]), float(r[a])
+        sm = step_metrics(t[a - 1:b], y[a - 1:b], target=to, initial=frm, band=band, origin=t_c,
+                          peak='parabola').as_dict()
+        complete = not (by_run_end and not math.isfinite(sm['settling_time_s']))
+        sm.update({'t_start_s': t_c, 't_end_s': float(t[b]) if b < t.size else float(t[-1]), 'from': frm, 'to': to,
+                   'from_measured': float(np.interp(t_c, t, y)), 'complete': complete})
+        if not complete:
+            sm['settling_time_s'] = None
+            sm['overshoot_lower_bound'] = True
         out.append(sm)
     return out
 

@@ -33,7 +33,8 @@ class EnvelopeCheck(TypedDict, total=False):
 Step = TypedDict('Step', {
     't_start_s': float, 't_end_s': float, 'from': float, 'to': float, 'rise_time_s': float | None,
     'rise_time_10_90_s': float | None, 'settling_time_s': float | None, 'overshoot_pct': float | None,
-    'steady_state_error': float | None, 'peak_time_s': float | None, 'envelope': EnvelopeCheck}, total=False)
+    'steady_state_error': float | None, 'peak_time_s': float | None, 'from_measured': float, 'complete': bool,
+    'overshoot_lower_bound': bool, 'envelope': EnvelopeCheck}, total=False)
 
 
 class Disturbance(TypedDict):

@@ -153,7 +153,10 @@ def run_metrics(sig: RunSignals, valve_limit: float = 10.0, half_stroke: float =
     if c.LOAD_FORCE in sig.t:
         f = sig.values[c.LOAD_FORCE]['force']
         load_changes = sig.t[c.LOAD_FORCE][np.flatnonzero(np.abs(np.diff(f)) > force_step) + 1]
-    steps = step_segments(t, r, y, min_step, breaks=load_changes)   # a load change ends a step's window
+    ts, rs = sig.t[c.SETPOINT], sig.values[c.SETPOINT]['position']
+    commanded = ts[np.flatnonzero(np.abs(np.diff(rs)) > min_step) + 1]    # the setpoint's own stamps of its steps
+    # a load change ends a step's window
+    steps = step_segments(t, r, y, min_step, breaks=load_changes, step_times=commanded)
     for s in steps:
         if envelope is not None:
             end = t.size if s['t_end_s'] >= t[-1] else int(np.searchsorted(t, s['t_end_s'] - 1e-9))

@@ -54,8 +54,9 @@ def analyse(bag: Path, case: str | None = None) -> dict:
 
 
 def write_bag(path: Path, t: np.ndarray, y: np.ndarray, r: np.ndarray, f: np.ndarray | None = None,
-              storage: str = 'mcap', compression: str = '') -> Path:
-    """A bag of joint_state y(t), setpoint r(t) (and load_force f(t)) in one of rosbag2's storages."""
+              storage: str = 'mcap', compression: str = '', setpoints: list[tuple[float, float]] | None = None) -> Path:
+    """A bag of joint_state y(t), setpoint r(t) (and load_force f(t)) in one of rosbag2's storages;
+    ``setpoints`` (time, value) replaces r(t) by setpoint messages at their own stamps."""
     from pneuservo_sim.analysis.writer import TYPESTORE
     from rosbags.rosbag2 import StoragePlugin, Writer
     w = Writer(path, version=9, storage_plugin=StoragePlugin.MCAP if storage == 'mcap' else StoragePlugin.SQLITE3)
@@ -67,10 +68,16 @@ def write_bag(path: Path, t: np.ndarray, y: np.ndarray, r: np.ndarray, f: np.nda
     cs = w.add_connection(f'{NS}/{c.SETPOINT}', 'sensor_msgs/msg/JointState', typestore=TYPESTORE)
     cf = w.add_connection(f'{NS}/{c.LOAD_FORCE}', 'geometry_msgs/msg/WrenchStamped', typestore=TYPESTORE) \
         if f is not None else None
+    sp = iter(sorted(setpoints or []))
+    nxt = next(sp, None)
     for k, tk in enumerate(t):
         ns = int(round(tk * 1e9))
+        while nxt is not None and nxt[0] <= tk:
+            w.write(cs, int(round(nxt[0] * 1e9)), _js(nxt[0], nxt[1]))
+            nxt = next(sp, None)
         w.write(cj, ns, _js(tk, y[k]))
-        w.write(cs, ns, _js(tk, r[k]))
+        if setpoints is None:
+            w.write(cs, ns, _js(tk, r[k]))
         if cf is not None:
             w.write(cf, ns, _force(tk, f[k]))
     w.close()
@@ -295,3 +302,69 @@ def test_every_storage_and_compression_mode_gives_the_same_metrics(tmp_path):
     ref = docs[('mcap', '')]
     for key, m in docs.items():
         assert m == ref, key
+
+
+
+@pytest.mark.parametrize('dt', [1e-2, 1e-3])
+def test_step_times_are_exact_from_the_commanded_stamp_at_100_hz_and_1_khz(tmp_path, dt):
+    """A first- and a second-order response to a step commanded between two samples: rise,
+    settling and peak times match the analytic values to the error of linear interpolation,
+    about dt^2/8 |y''/y'| at the crossing, far below one sample (they used to be a sample long)."""
+    t0, amp = 0.5 + 0.37 * dt, 0.01                   # the setpoint's stamp, off the sample grid
+    t = np.arange(int(round(4.0 / dt))) * dt
+    tau = 0.1
+    y1 = np.where(t >= t0, amp * (1 - np.exp(-(t - t0) / tau)), 0.0)
+    s1, = analyse(write_bag(tmp_path / 'first', t, y1, None, setpoints=[(0.0, 0.0), (t0, amp)]))['metrics']['steps']
+    tol1 = 2 * dt ** 2 / (8 * tau) + 1e-9
+    assert s1['t_start_s'] == pytest.approx(t0, abs=1e-9) and s1['complete']
+    assert s1['rise_time_s'] == pytest.approx(tau * math.log(10), abs=tol1)
+    assert s1['rise_time_10_90_s'] == pytest.approx(tau * math.log(9), abs=2 * tol1)
+    assert s1['settling_time_s'] == pytest.approx(tau * math.log(50), abs=tol1)
+    zeta, wn = 0.3, 8.0
+    wd = wn * math.sqrt(1 - zeta ** 2)
+    tau_ = np.clip(t - t0, 0.0, None)
+    y2 = np.where(t >= t0, amp * (1 - np.exp(-zeta * wn * tau_) * (np.cos(wd * tau_) + zeta / math.sqrt(1 - zeta ** 2)
+                                                                     * np.sin(wd * tau_))), 0.0)
+    s2, = analyse(write_bag(tmp_path / 'second', t, y2, None, setpoints=[(0.0, 0.0), (t0, amp)]))['metrics']['steps']
+    os_exact = 100 * math.exp(-zeta * math.pi / math.sqrt(1 - zeta ** 2))
+    assert s2['peak_time_s'] == pytest.approx(math.pi / wd, abs=(wn * dt) ** 2 * dt + 1e-6)
+    assert s2['overshoot_pct'] == pytest.approx(os_exact, rel=(wn * dt) ** 2)
+    from scipy.optimize import brentq
+    z = lambda x: 1 - math.exp(-zeta * wn * x) * (math.cos(wd * x) + zeta / math.sqrt(1 - zeta ** 2) * math.sin(wd * x))  # noqa: E731
+    t90 = brentq(lambda x: z(x) - 0.9, 1e-6, math.pi / wd)
+    assert s2['rise_time_s'] == pytest.approx(t90, abs=dt ** 2 * wn ** 2 / 8 * 3 + 1e-9)
+
+
+def test_later_steps_are_relative_to_the_commanded_step_and_report_the_measured_baseline(tmp_path):
+    """A second step taken before the first settled: its normalised quantities use the commanded
+    `from` (the previous setpoint), and `from_measured` is where the piston was."""
+    dt = 1e-3
+    t = np.arange(3000) * dt
+    tau = 0.3
+    y = np.where(t >= 0.5, 0.01 * (1 - np.exp(-(t - 0.5) / tau)), 0.0)
+    y1 = float(np.interp(1.0, t, y))                 # 0.01 (1 - e^{-5/3}) when the second step comes
+    y = np.where(t >= 1.0, y1 + (0.02 - y1) * (1 - np.exp(-(t - 1.0) / tau)), y)
+    steps = analyse(write_bag(tmp_path / 'b', t, y, None, setpoints=[(0.0, 0.0), (0.5, 0.01), (1.0, 0.02)]))['metrics']['steps']
+    s = steps[1]
+    assert (s['from'], s['to']) == (0.01, 0.02) and s['from_measured'] == pytest.approx(y1, abs=1e-12)
+    # 90 % of the commanded step 0.01 -> 0.02: y = 0.019 = 0.02 - (0.02 - y1) e^{-x/tau}
+    assert s['rise_time_s'] == pytest.approx(tau * math.log((0.02 - y1) / 0.001), abs=1e-5)
+
+
+def test_a_step_cut_short_by_the_end_of_the_bag_is_marked_incomplete(tmp_path):
+    zeta, wn, dt = 0.2, 10.0, 1e-3
+    wd = wn * math.sqrt(1 - zeta ** 2)
+
+    def response(t: np.ndarray) -> np.ndarray:
+        x = np.clip(t - 0.5, 0.0, None)
+        z = 1 - np.exp(-zeta * wn * x) * (np.cos(wd * x) + zeta / math.sqrt(1 - zeta ** 2) * np.sin(wd * x))
+        return np.where(t >= 0.5, 0.01 * z, 0.0)
+    steps = {}
+    for name, n in (('cut', 700), ('full', 3000)):            # 0.2 s after the step (not settled), 2.5 s
+        t = np.arange(n) * dt
+        steps[name], = analyse(write_bag(tmp_path / name, t, response(t), None,
+                                         setpoints=[(0.0, 0.0), (0.5, 0.01)]))['metrics']['steps']
+    cut, full = steps['cut'], steps['full']
+    assert cut['complete'] is False and cut['settling_time_s'] is None and cut['overshoot_lower_bound'] is True
+    assert cut['overshoot_pct'] <= full['overshoot_pct']
+    assert full['complete'] and full['settling_time_s'] > 0 and 'overshoot_lower_bound' not in full
