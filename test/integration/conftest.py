@@ -43,11 +43,17 @@ def spawn(domain_id, tmp_path):
 
 
 class DdsCapture:
-    """tcpdump on every non-loopback interface that is up, for DDS/RTPS traffic: UDP to the
-    multicast group 239.255.0.1 or to the RTPS port range of the domains the tests use
-    (7400 + 250 * domain + offsets, domains 1..101 -> below 33000)."""
+    """tcpdump for DDS traffic on every interface that is up, loopback included.
 
-    FILTER = 'udp and (dst host 239.255.0.1 or dst portrange 7400-33000 or src portrange 7400-33000)'
+    The filter is the RTPS header itself: a UDP payload that starts with the magic ``RTPS``
+    (``udp[8:4] = 0x52545053``), whatever the ports, so DNS, NTP or any other UDP on an ephemeral
+    port can never trip it (a port-range filter failed a fresh ``make test`` on 4 DNS packets from
+    port 32775). ``lo`` is the positive control: the tests' own DDS traffic runs there, so a
+    capture that sees no RTPS on ``lo`` cannot see any and proves nothing.
+    """
+
+    FILTER = 'udp and udp[8:4] = 0x52545053'
+    CONTROL = 'lo'
 
     def __init__(self, folder) -> None:
         import shutil
@@ -61,8 +67,8 @@ class DdsCapture:
         self.files = {}
         if self.error:
             return
-        ifaces = [p.name for p in Path('/sys/class/net').iterdir() if p.name != 'lo'
-                  and (p / 'operstate').read_text().strip() in ('up', 'unknown')]
+        ifaces = [p.name for p in Path('/sys/class/net').iterdir()
+                  if p.name == self.CONTROL or (p / 'operstate').read_text().strip() in ('up', 'unknown')]
         for iface in ifaces:
             f = Path(folder) / f'{iface}.pcap'
             log = Path(folder) / f'{iface}.log'
@@ -75,7 +81,7 @@ class DdsCapture:
             if not wait_until(lambda: 'listening on' in log.read_text(errors='replace') or p.poll() is not None,
                               20.0) or p.poll() is not None:
                 self.error = f'tcpdump on {iface} did not start: {log.read_text()}'
-        if not ifaces:
+        if not [i for i in ifaces if i != self.CONTROL]:
             self.error = 'no non-loopback interface to capture on'
 
     def stop(self) -> dict[str, int]:

@@ -1,4 +1,4 @@
-"""Network isolation, checked last (file name): no DDS packet left this machine during the
+"""Network isolation, checked last (file name): no DDS (RTPS) packet left this machine during the
 integration tests, and every process they spawned had ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST."""
 from __future__ import annotations
 
@@ -42,7 +42,11 @@ def test_sil_children_run_with_localhost_discovery(tmp_path, domain_id):
 
 
 def test_no_dds_packet_left_the_machine(dds_capture):
+    """No RTPS packet on any interface but loopback during the integration tests; the RTPS seen on
+    loopback (the tests' own DDS traffic) shows the capture could see it."""
     assert dds_capture.error is None, dds_capture.error    # a capture that cannot run fails the test
     counts = dds_capture.stop()
+    control = counts.pop(dds_capture.CONTROL, 0)
+    assert control > 0, f'the capture saw no RTPS packet on {dds_capture.CONTROL} either: it sees nothing ({counts})'
     assert counts and all(n == 0 for n in counts.values()), counts
     assert ENV_CHECKED and not ENV_VIOLATIONS, (len(ENV_CHECKED), ENV_VIOLATIONS)
