@@ -12,7 +12,9 @@ import numpy as np
 from .cdr import decode_payloads, decode_rows
 from .metadata import TopicInfo
 
-__all__ = ['mcap_summary', 'scan_mcap', 'mcap_topics', 'read_mcap_fast']
+__all__ = ['MCAP_MAGIC', 'mcap_summary', 'scan_mcap', 'mcap_topics', 'read_mcap_fast']
+
+MCAP_MAGIC = b'\x89MCAP0\r\n'
 
 _MSG_HEADER = 1 + 8 + 2 + 4 + 8 + 8     # opcode, record length, channel, sequence, log and publish time
 

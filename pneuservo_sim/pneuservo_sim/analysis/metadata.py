@@ -92,6 +92,6 @@ def load_metadata(folder: str | Path) -> BagMetadata:
     p = Path(folder) / 'metadata.yaml'
     try:
         doc = yaml.safe_load(p.read_text())
-    except (OSError, yaml.YAMLError) as exc:
+    except (OSError, UnicodeDecodeError, yaml.YAMLError) as exc:     # a binary file: UnicodeDecodeError
         raise BagError(f'{p}: not rosbag2 metadata ({" ".join(str(exc).split())})') from None
     return parse_metadata(doc, str(p))

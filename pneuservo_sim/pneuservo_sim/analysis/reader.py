@@ -27,7 +27,7 @@ import numpy as np
 
 from .cdr import decode_payloads
 from .errors import BagError
-from .mcap_fast import mcap_topics, read_mcap_fast, scan_mcap
+from .mcap_fast import MCAP_MAGIC, mcap_topics, read_mcap_fast, scan_mcap
 from .metadata import BagMetadata, TopicInfo, load_metadata
 
 __all__ = ['Bag', 'open_bag', 'read_topics']
@@ -71,11 +71,28 @@ def open_bag(path: str | Path) -> Bag:
         raise BagError(f'{p}: no such file or folder')
     topics: dict[str, TopicInfo] = {}
     for f in files:
-        for name, t in mcap_topics(f, notes).items():
+        _check_mcap(f)
+        found = mcap_topics(f, notes)
+        if not found:
+            raise BagError(f'{f}: an MCAP file with no channel: its header or footer is invalid, or it was cut '
+                           'right after its header')
+        for name, t in found.items():
             old = topics.get(name)
             n = (old.count or 0) + (t.count or 0) if old else t.count
             topics[name] = TopicInfo(name, t.msgtype, n, t.serialization)
     return Bag(p, 'mcap', files, topics, False, '', notes)
+
+
+def _check_mcap(f: Path) -> None:
+    """:class:`BagError` naming ``f`` unless it starts with the MCAP magic."""
+    try:
+        with open(f, 'rb') as fh:
+            head = fh.read(len(MCAP_MAGIC))
+    except OSError as exc:
+        raise BagError(f'{f}: cannot read it: {exc.strerror or exc}') from None
+    if head != MCAP_MAGIC:
+        what = 'empty' if not head else f'starts with {head[:8]!r}'
+        raise BagError(f'{f}: not an MCAP file ({what}; an MCAP file starts with {MCAP_MAGIC!r})')
 
 
 # -- decoding -------------------------------------------------------------------------------------

@@ -72,6 +72,10 @@ def read_run(bag: str | Path | Bag, namespace: str = c.NAMESPACE,
         if d is None or d['log_time'].size == 0:
             out.missing.append(topic)
             continue
+        listed = b.topics[topic].count
+        if b.rosbag2 and listed is not None and listed != d['log_time'].size:
+            out.notes.append(f'WARNING: {topic}: metadata.yaml lists {listed} messages, the storage holds '
+                             f'{d["log_time"].size}; the storage is used')
         t = d['stamp'] if 'stamp' in d else d['log_time'] * 1e-9
         order = np.argsort(t, kind='stable')
         out.t[key] = t[order]

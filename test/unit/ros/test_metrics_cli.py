@@ -59,7 +59,17 @@ def test_empty_bags_and_a_wrong_serialisation_format_exit_2_with_the_reason(tmp_
     w = BagWriter(tmp_path / 'nomsgs')
     w.add_topic(f'{NS}/{c.JOINT_STATE}', 'sensor_msgs/msg/JointState')
     w.close()
-    for path, words in ((wrong, "serialization format 'ros1'"), (tmp_path / 'e' / 'x.mcap', 'holds: nothing'),
+    (tmp_path / 'random.mcap').write_bytes(bytes(range(256)) * 8)
+    (tmp_path / 'header_only.mcap').write_bytes((good / next(p.name for p in good.iterdir() if p.suffix == '.mcap'))
+                                                .read_bytes()[:40])
+    binary = tmp_path / 'binary'
+    shutil.copytree(good, binary)
+    (binary / 'metadata.yaml').write_bytes(b'\xff\xfe\x00rosbag2' * 10)
+    for path, words in ((wrong, "serialization format 'ros1'"),
+                        (tmp_path / 'e' / 'x.mcap', 'x.mcap: not an MCAP file (empty'),
+                        (tmp_path / 'random.mcap', 'random.mcap: not an MCAP file (starts with'),
+                        (tmp_path / 'header_only.mcap', 'header_only.mcap: an MCAP file with no channel'),
+                        (binary, f'{binary / "metadata.yaml"}: not rosbag2 metadata'),
                         (tmp_path / 'nomsgs', 'joint_state x0')):
         assert main([str(path)]) == 2
         err = capsys.readouterr().err
@@ -74,3 +84,16 @@ def test_the_json_document_has_the_typed_keys(tmp_path):
     t, y, r = first_order()
     doc = analyse(write_bag(tmp_path / 'b', t, y, r), case='small')
     assert set(doc) == set(typing.get_type_hints(MetricsDocument))
+
+
+def test_metadata_counts_that_differ_from_the_storage_give_a_warning(tmp_path, capsys):
+    from pneuservo_ros.metrics_cli import main
+    t, y, r = first_order(n=300)
+    bag = write_bag(tmp_path / 'b', t, y, r)
+    meta = bag / 'metadata.yaml'
+    meta.write_text(meta.read_text().replace('message_count: 300', 'message_count: 299', 1))
+    out = tmp_path / 'm.json'
+    assert main([str(bag), '--json', str(out)]) == 0
+    notes = json.loads(out.read_text())['metrics']['notes']
+    assert any(n.startswith('WARNING:') and 'metadata.yaml lists 299 messages, the storage holds 300' in n
+               for n in notes), notes
