@@ -292,6 +292,23 @@ def _metrics(path: Path) -> tuple[int, str]:
     return p.returncode, p.stdout + p.stderr
 
 
+def _fuzz_campaign(bag: Path, tmp: Path, per_storage: int = 160) -> None:
+    """The seeded corruption campaign (bench/bag_fuzz.py): random overwrites, bit flips and
+    truncations of the recorder's MCAP bag and of the same run in a sqlite3 bag."""
+    sys.path.insert(0, str(ROOT / 'bench'))
+    import bag_fuzz
+    sq = bag_fuzz.to_sqlite3(bag, tmp / 'sqlite3_copy')
+    for label, src in (('MCAP', bag), ('sqlite3', sq)):
+        counts, examples = bag_fuzz.campaign(src, per_storage, tmp)
+        for kind in bag_fuzz.KINDS:
+            here = {what: n for (k, what), n in counts.items() if k == kind}
+            row(f'bag corruption, {label}, {kind} (seeded, in process, 30 s alarm)', sum(here.values()),
+                ', '.join(f'{n} {what}' for what, n in sorted(here.items())))
+        bad = {w: e for w, e in examples.items() if w not in bag_fuzz.GOOD}
+        if bad:
+            row(f'bag corruption, {label}: FAILURES', sum(n for (k, w), n in counts.items() if w in bad), repr(bad)[:300])
+
+
 def bags_campaign(tmp: Path) -> None:
     bag = _record_bag(tmp)
     src = next(bag.glob('*.mcap'))
@@ -316,6 +333,7 @@ def bags_campaign(tmp: Path) -> None:
         else:
             results['other'] += 1
     row('bag truncated at a random offset (seeded)', n, ', '.join(f'{v} {k}' for k, v in results.items() if v))
+    _fuzz_campaign(bag, tmp)
     empty = tmp / 'empty'
     empty.mkdir()
     (empty / 'empty.mcap').write_bytes(b'')

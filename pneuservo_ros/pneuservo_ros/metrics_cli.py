@@ -155,7 +155,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         doc = analyse(args.bag, scenario=args.scenario, case=args.case, namespace=args.namespace, topics=topics,
                       plots=args.plots, report=args.report)
     except (BagError, ValueError, OSError) as exc:
-        print(f'pneuservo-metrics: error: {exc}', file=sys.stderr)
+        text = str(exc)                    # every message names the bag it is about
+        print(f'pneuservo-metrics: error: {text if args.bag in text else f"{args.bag}: {text}"}', file=sys.stderr)
         return 2
     text = json.dumps(doc, indent=2, default=_json_default)
     if args.json:

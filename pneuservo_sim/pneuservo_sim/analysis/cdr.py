@@ -128,12 +128,20 @@ def decode_rows(msgtype: str, rows: np.ndarray) -> dict[str, np.ndarray] | None:
     return out
 
 
-def _per_message(msgtype: str, payloads: list[bytes]) -> dict[str, np.ndarray]:
-    """rosbags' deserialiser, one message at a time: the same field names as the bulk decoder."""
+def _per_message(msgtype: str, payloads: list[bytes], keep: np.ndarray | None = None) -> dict[str, np.ndarray]:
+    """rosbags' deserialiser, one message at a time: the same field names as the bulk decoder.
+
+    A payload that does not deserialise (a damaged bag) is skipped; ``keep`` (if given) gets
+    False at its index."""
     from .writer import TYPESTORE
     rows: list[dict[str, float]] = []
-    for raw in payloads:
-        m = TYPESTORE.deserialize_cdr(raw, msgtype)
+    for i, raw in enumerate(payloads):
+        try:
+            m = TYPESTORE.deserialize_cdr(raw, msgtype)
+        except Exception:      # noqa: BLE001 - rosbags raises SerdeError, struct.error, IndexError, ...
+            if keep is not None:
+                keep[i] = False
+            continue
         d: dict[str, float] = {}
         h = getattr(m, 'header', None)
         if h is not None:
@@ -155,15 +163,26 @@ def _per_message(msgtype: str, payloads: list[bytes]) -> dict[str, np.ndarray]:
     return {k: np.array([r.get(k, math.nan) for r in rows]) for k in keys}
 
 
-def decode_payloads(msgtype: str, payloads: list[bytes], stats: dict[str, int]) -> dict[str, np.ndarray]:
+def decode_payloads(msgtype: str, payloads: list[bytes], stats: dict[str, int],
+                    log_time: np.ndarray | None = None) -> dict[str, np.ndarray]:
     """Decode CDR ``payloads`` of ``msgtype``: in bulk if they share a layout, else one by one;
-    ``stats`` counts ``bulk`` and ``per_message``."""
+    ``stats`` counts ``bulk``, ``per_message`` and ``undecodable`` (skipped). ``log_time`` (one per
+    payload) is returned as ``log_time`` for the messages decoded."""
     lengths = {len(b) for b in payloads}
     if len(lengths) == 1 and msgtype in BULK_TYPES:
         rows = np.frombuffer(b''.join(payloads), np.uint8).reshape(len(payloads), -1)
         out = decode_rows(msgtype, rows)
         if out is not None:
             stats['bulk'] += len(payloads)
+            if log_time is not None:
+                out['log_time'] = np.asarray(log_time, dtype=np.int64)
             return out
-    stats['per_message'] += len(payloads)
-    return _per_message(msgtype, payloads)
+    keep = np.ones(len(payloads), dtype=bool)
+    out = _per_message(msgtype, payloads, keep)
+    stats['per_message'] += int(keep.sum())
+    stats['undecodable'] = stats.get('undecodable', 0) + int((~keep).sum())
+    if log_time is not None:
+        out['log_time'] = np.asarray(log_time, dtype=np.int64)[keep]
+    if not out and log_time is not None:
+        out = {'log_time': np.zeros(0, dtype=np.int64)}
+    return out

@@ -61,8 +61,12 @@ def mcap_topics(path: Path, notes: list[str]) -> dict[str, TopicInfo]:
             for c in chans.values()}
 
 
-def read_mcap_fast(path: Path, wanted: dict[str, str], stats: dict[str, int]) -> dict[str, list[dict[str, np.ndarray]]] | None:
-    """Fast path over one MCAP file with a summary; ``None`` if it has none (or an unknown codec)."""
+def read_mcap_fast(path: Path, wanted: dict[str, str], stats: dict[str, int],
+                   notes: list[str] | None = None) -> dict[str, list[dict[str, np.ndarray]]] | None:
+    """Fast path over one MCAP file with a summary; ``None`` if it has none (or an unknown codec).
+
+    A chunk that cannot be read (a damaged file: bad lengths, offsets beyond the chunk, a codec
+    error) is skipped with a WARNING in ``notes`` naming its offset and the messages lost per topic."""
     summary = mcap_summary(path)
     if summary is None or not summary.chunk_indexes:
         return None
@@ -74,44 +78,87 @@ def read_mcap_fast(path: Path, wanted: dict[str, str], stats: dict[str, int]) ->
             here = [c for c in ci.message_index_offsets if c in cids]
             if not here:
                 continue
-            fh.seek(ci.chunk_start_offset + 9 + 8 + 8)
-            usize = int.from_bytes(fh.read(8), 'little')
-            fh.read(4)
-            comp = fh.read(int.from_bytes(fh.read(4), 'little')).decode()
-            data = fh.read(int.from_bytes(fh.read(8), 'little'))
-            if comp == 'zstd':
-                import zstandard
-                data = zstandard.ZstdDecompressor().decompress(data, max_output_size=usize)
-            elif comp == 'lz4':
-                import lz4.frame
-                data = lz4.frame.decompress(data)
-            elif comp:
-                return None
-            buf = np.frombuffer(data, np.uint8)
-            idx_base = ci.chunk_start_offset + ci.chunk_length
-            fh.seek(idx_base)
-            idx_block = fh.read(ci.message_index_length)
-            for cid in here:
-                o = ci.message_index_offsets[cid] - idx_base
-                n_bytes = int.from_bytes(idx_block[o + 11:o + 15], 'little')
-                pairs = np.frombuffer(idx_block, '<u8', count=n_bytes // 8, offset=o + 15).reshape(-1, 2)
-                offs = pairs[:, 1].astype(np.intp)
-                rec_len = np.lib.stride_tricks.sliding_window_view(buf, 8)[offs + 1].copy().view('<u8').reshape(-1)
-                lens = (rec_len - (_MSG_HEADER - 9)).astype(np.intp)
-                topic = cids[cid]
-                log_t = pairs[:, 0].astype(np.int64)
-                if lens.size and (lens == lens[0]).all():
-                    rows = np.lib.stride_tricks.sliding_window_view(buf, int(lens[0]))[offs + _MSG_HEADER]
-                    dec = decode_rows(wanted[topic], rows)
-                    if dec is not None:
-                        dec['log_time'] = log_t
-                        out[topic].append(dec)
-                        stats['bulk'] += len(offs)
-                        continue
-                payloads = [data[a + _MSG_HEADER:a + _MSG_HEADER + n] for a, n in zip(offs, lens)]
-                slow.setdefault(topic, []).append((log_t, payloads))
+            try:
+                if _read_chunk(fh, ci, here, cids, wanted, out, slow, stats) is None:
+                    return None
+            except Exception as exc:      # noqa: BLE001 - numpy, zstandard, lz4 and struct each raise their own
+                lost = {cids[c]: n for c, n in _index_counts(fh, ci, here).items()}
+                if notes is not None:
+                    notes.append(f'WARNING: {path.name}: chunk at offset {ci.chunk_start_offset} unreadable '
+                                 f'({type(exc).__name__}: {str(exc)[:80]}); skipped, messages lost: {lost}')
+                stats['skipped'] = stats.get('skipped', 0) + sum(n for n in lost.values() if n > 0)
     for topic, parts in slow.items():
-        dec = decode_payloads(wanted[topic], [b for _, pl in parts for b in pl], stats)
-        dec['log_time'] = np.concatenate([t for t, _ in parts])
+        dec = decode_payloads(wanted[topic], [b for _, pl in parts for b in pl], stats,
+                              np.concatenate([t for t, _ in parts]))
         out[topic].append(dec)
     return out
+
+
+def _index_counts(fh: Any, ci: Any, here: list[int]) -> dict[int, int]:
+    """Messages per channel the chunk's message indexes list (-1 where they cannot be read)."""
+    out = {}
+    idx_base = ci.chunk_start_offset + ci.chunk_length
+    try:
+        fh.seek(idx_base)
+        block = fh.read(ci.message_index_length)
+    except (OSError, ValueError):
+        return {c: -1 for c in here}
+    for c in here:
+        o = ci.message_index_offsets[c] - idx_base
+        n = int.from_bytes(block[o + 11:o + 15], 'little') // 16 if 0 <= o < len(block) else -1
+        out[c] = n
+    return out
+
+
+def _read_chunk(fh: Any, ci: Any, here: list[int], cids: dict[int, str], wanted: dict[str, str],
+                out: dict[str, list[dict[str, np.ndarray]]], slow: dict[str, list[tuple[np.ndarray, list[bytes]]]],
+                stats: dict[str, int]) -> bool | None:
+    """One chunk of the fast path; ``None`` for a codec it does not know."""
+    fh.seek(ci.chunk_start_offset + 9 + 8 + 8)
+    usize = int.from_bytes(fh.read(8), 'little')
+    fh.read(4)
+    comp = fh.read(int.from_bytes(fh.read(4), 'little')).decode()
+    data = fh.read(int.from_bytes(fh.read(8), 'little'))
+    if comp == 'zstd':
+        import zstandard
+        data = zstandard.ZstdDecompressor().decompress(data, max_output_size=usize)
+    elif comp == 'lz4':
+        import lz4.frame
+        data = lz4.frame.decompress(data)
+    elif comp:
+        return None
+    if len(data) != usize:
+        raise ValueError(f'chunk holds {len(data)} bytes, its header says {usize}')
+    buf = np.frombuffer(data, np.uint8)
+    idx_base = ci.chunk_start_offset + ci.chunk_length
+    fh.seek(idx_base)
+    idx_block = fh.read(ci.message_index_length)
+    got: list[tuple[str, dict[str, np.ndarray]]] = []
+    slow_here: list[tuple[str, np.ndarray, list[bytes]]] = []
+    for cid in here:
+        o = ci.message_index_offsets[cid] - idx_base
+        n_bytes = int.from_bytes(idx_block[o + 11:o + 15], 'little')
+        pairs = np.frombuffer(idx_block, '<u8', count=n_bytes // 8, offset=o + 15).reshape(-1, 2)
+        offs = pairs[:, 1].astype(np.intp)
+        if offs.size and (offs.min() < 0 or offs.max() + _MSG_HEADER > buf.size):
+            raise ValueError(f'message offsets beyond the chunk ({buf.size} bytes)')
+        rec_len = np.lib.stride_tricks.sliding_window_view(buf, 8)[offs + 1].copy().view('<u8').reshape(-1)
+        lens = (rec_len - (_MSG_HEADER - 9)).astype(np.intp)
+        if lens.size and (lens.min() < 0 or (offs + _MSG_HEADER + lens).max() > buf.size):
+            raise ValueError('message records run beyond the chunk')
+        topic = cids[cid]
+        log_t = pairs[:, 0].astype(np.int64)
+        if lens.size and (lens == lens[0]).all():
+            rows = np.lib.stride_tricks.sliding_window_view(buf, int(lens[0]))[offs + _MSG_HEADER]
+            dec = decode_rows(wanted[topic], rows)
+            if dec is not None:
+                dec['log_time'] = log_t
+                got.append((topic, dec))
+                continue
+        slow_here.append((topic, log_t, [data[a + _MSG_HEADER:a + _MSG_HEADER + n] for a, n in zip(offs, lens)]))
+    for topic, dec in got:                 # the whole chunk read: keep it
+        out[topic].append(dec)
+        stats['bulk'] += dec['log_time'].size
+    for topic, log_t, payloads in slow_here:
+        slow.setdefault(topic, []).append((log_t, payloads))
+    return True

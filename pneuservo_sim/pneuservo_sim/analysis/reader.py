@@ -101,13 +101,20 @@ def _raw_messages(bag: Bag, wanted: dict[str, str], notes: list[str]) -> Iterabl
     """(topic, log time ns, CDR bytes) of the wanted topics, for the paths that are not MCAP-fast."""
     if bag.rosbag2:
         from rosbags.rosbag2 import Reader, ReaderError
+        n = 0
         try:
             with Reader(bag.path) as reader:
                 conns = [c for c in reader.connections if c.topic in wanted]
                 for conn, t, raw in reader.messages(connections=conns):
+                    n += 1
                     yield conn.topic, t, bytes(raw)
         except ReaderError as exc:
             raise BagError(f'{bag.path}: rosbags cannot read it: {exc}') from None
+        except Exception as exc:     # noqa: BLE001 - sqlite3, zstandard and the mcap storage each raise their own
+            if n == 0:
+                raise BagError(f'{bag.path}: the storage cannot be read ({type(exc).__name__}: {exc})') from None
+            notes.append(f'WARNING: {bag.path.name}: reading stopped after {n} messages '
+                         f'({type(exc).__name__}: {str(exc)[:80]}); the rest is not used')
         return
     from mcap.records import Channel, Message
     for f in bag.files:
@@ -144,7 +151,7 @@ def read_topics(bag: Bag, topics: Iterable[str]) -> tuple[dict[str, dict[str, np
     # the fast path reads the MCAP chunks itself: only where the payloads are plain CDR (per-message
     # compression compresses each payload, file compression the whole file; rosbags decompresses both)
     if bag.storage == 'mcap' and not bag.compression:
-        results = [read_mcap_fast(f, wanted, stats) for f in bag.files]
+        results = [read_mcap_fast(f, wanted, stats, bag.notes) for f in bag.files]
         if all(r is not None for r in results):
             for r in results:
                 for t, lst in r.items():
@@ -158,11 +165,14 @@ def read_topics(bag: Bag, topics: Iterable[str]) -> tuple[dict[str, dict[str, np
             raw[topic][1].append(data)
         for topic, (times, payloads) in raw.items():
             if payloads:
-                dec = decode_payloads(wanted[topic], payloads, stats)
-                dec['log_time'] = np.asarray(times, dtype=np.int64)
-                parts[topic].append(dec)
+                parts[topic].append(decode_payloads(wanted[topic], payloads, stats, np.asarray(times, dtype=np.int64)))
+    if stats.get('undecodable'):
+        bag.notes.append(f'WARNING: {stats["undecodable"]} message(s) could not be decoded (damaged?) and were skipped')
+    if stats.get('skipped'):
+        bag.notes.append(f'WARNING: {stats["skipped"]} message(s) in unreadable chunks were skipped')
     signals: dict[str, dict[str, np.ndarray]] = {}
     for topic, lst in parts.items():
+        lst = [d for d in lst if d['log_time'].size]
         if not lst:
             continue
         keys = set(lst[0]).intersection(*(set(d) for d in lst[1:]))

@@ -97,3 +97,20 @@ def test_metadata_counts_that_differ_from_the_storage_give_a_warning(tmp_path, c
     notes = json.loads(out.read_text())['metrics']['notes']
     assert any(n.startswith('WARNING:') and 'metadata.yaml lists 299 messages, the storage holds 300' in n
                for n in notes), notes
+
+
+@pytest.mark.parametrize('storage', ['mcap', 'sqlite3'])
+def test_damaged_bags_never_end_in_a_traceback(tmp_path, storage):
+    """A test-sized subset of the corruption campaign (bench/faults.py runs 320): every damaged
+    bag gives metrics with a WARNING, metrics of values that still decode, or exit 2 naming the
+    file; never a traceback or a hang."""
+    import sys
+
+    from ...conftest import ROOT
+    sys.path.insert(0, str(ROOT / 'bench'))
+    import bag_fuzz
+    t, y, r = first_order(n=1500)
+    counts, examples = bag_fuzz.campaign(write_bag(tmp_path / 'src', t, y, r, storage=storage), 30, tmp_path, seed=3)
+    outcomes = {what for _, what in counts}
+    assert outcomes <= set(bag_fuzz.GOOD), examples
+    assert 'exit 2 naming the file' in outcomes and sum(counts.values()) == 30
