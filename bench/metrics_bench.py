@@ -97,13 +97,21 @@ def main() -> None:
         t0 = time.perf_counter()
         total = write_bag(path, args.minutes)
         print(f'wrote {total} messages ({args.minutes:g} min at 1 kHz, 4 topics) in {time.perf_counter() - t0:.1f} s')
+        from pneuservo_sim.analysis import mcap_fast
         from pneuservo_sim.analysis.reader import open_bag, read_topics
-        t0 = time.perf_counter()
-        bag = open_bag(path)
-        sig, stats = read_topics(bag, [f'{NS}/{k}' for k in (c.JOINT_STATE, c.SETPOINT, c.VALVE_COMMAND, c.LOAD_FORCE)])
-        dt_bulk = time.perf_counter() - t0
-        n_bulk = sum(v['log_time'].size for v in sig.values())
-        assert n_bulk == total and stats['per_message'] == 0, stats
+        timings = {}
+        for verify in (False, True):              # the chunks carry CRCs (the recorder's writer)
+            mcap_fast.VERIFY_CRC = verify
+            t0 = time.perf_counter()
+            bag = open_bag(path)
+            sig, stats = read_topics(bag, [f'{NS}/{k}' for k in (c.JOINT_STATE, c.SETPOINT, c.VALVE_COMMAND,
+                                                                 c.LOAD_FORCE)])
+            timings[verify] = time.perf_counter() - t0
+            n_bulk = sum(v['log_time'].size for v in sig.values())
+            assert n_bulk == total and stats['per_message'] == 0 and not bag.notes, (stats, bag.notes)
+        dt_bulk = timings[True]
+        print(f'bulk path without CRC checks: {n_bulk} msgs in {timings[False]:.2f} s = '
+              f'{n_bulk / timings[False] / 1e6:.2f} M msgs/s')
         from pneuservo_sim.analysis.writer import TYPESTORE
         from rosbags.rosbag2 import Reader
         t0 = time.perf_counter()
@@ -116,7 +124,8 @@ def main() -> None:
                     break
         dt_one = time.perf_counter() - t0
         bulk, one = n_bulk / dt_bulk, n / dt_one
-        print(f'bulk path (pneuservo-metrics): {n_bulk} msgs in {dt_bulk:.2f} s = {bulk / 1e6:.2f} M msgs/s (goal >= 1 M)')
+        print(f'bulk path (pneuservo-metrics, every chunk CRC checked): {n_bulk} msgs in {dt_bulk:.2f} s = '
+              f'{bulk / 1e6:.2f} M msgs/s (goal >= 1 M)')
         print(f'per-message rosbags deserialisation: {n} msgs in {dt_one:.2f} s = {one / 1e6:.3f} M msgs/s; '
               f'ratio {bulk / one:.1f}x (goal >= 10x)')
         del msg

@@ -4,6 +4,7 @@ array decoded with numpy (:mod:`.cdr`), with no Python object per message.
 """
 from __future__ import annotations
 
+import zlib
 from pathlib import Path
 from typing import Any, Iterator
 
@@ -12,9 +13,10 @@ import numpy as np
 from .cdr import decode_payloads, decode_rows
 from .metadata import TopicInfo
 
-__all__ = ['MCAP_MAGIC', 'mcap_summary', 'scan_mcap', 'mcap_topics', 'read_mcap_fast']
+__all__ = ['MCAP_MAGIC', 'VERIFY_CRC', 'mcap_summary', 'scan_mcap', 'mcap_topics', 'read_mcap_fast']
 
 MCAP_MAGIC = b'\x89MCAP0\r\n'
+VERIFY_CRC = True      # check each chunk's CRC32 (where the writer computed one) before decoding it
 
 _MSG_HEADER = 1 + 8 + 2 + 4 + 8 + 8     # opcode, record length, channel, sequence, log and publish time
 
@@ -116,7 +118,7 @@ def _read_chunk(fh: Any, ci: Any, here: list[int], cids: dict[int, str], wanted:
     """One chunk of the fast path; ``None`` for a codec it does not know."""
     fh.seek(ci.chunk_start_offset + 9 + 8 + 8)
     usize = int.from_bytes(fh.read(8), 'little')
-    fh.read(4)
+    crc = int.from_bytes(fh.read(4), 'little')
     comp = fh.read(int.from_bytes(fh.read(4), 'little')).decode()
     data = fh.read(int.from_bytes(fh.read(8), 'little'))
     if comp == 'zstd':
@@ -129,6 +131,8 @@ def _read_chunk(fh: Any, ci: Any, here: list[int], cids: dict[int, str], wanted:
         return None
     if len(data) != usize:
         raise ValueError(f'chunk holds {len(data)} bytes, its header says {usize}')
+    if crc and VERIFY_CRC and zlib.crc32(data) != crc:     # 0: "not computed" (rosbags' own writer)
+        raise ValueError(f'chunk CRC mismatch (stored {crc:#010x}, computed {zlib.crc32(data):#010x})')
     buf = np.frombuffer(data, np.uint8)
     idx_base = ci.chunk_start_offset + ci.chunk_length
     fh.seek(idx_base)

@@ -5,12 +5,15 @@
 offered QoS profiles and whose schemas are the ``ros2msg`` definitions. Chunks are closed and
 flushed to the OS at least every ``flush_interval`` seconds, so a recorder killed with SIGKILL
 leaves a file that MCAP readers read up to its last complete chunk (``ros2 bag reindex`` rebuilds
-``metadata.yaml`` for it).
+``metadata.yaml`` for it). Every chunk carries the CRC32 of its uncompressed records, as
+rosbag2's libmcap writer writes it by default (rosbags' writer leaves it 0, "not computed"), so a
+reader can tell a damaged chunk from data.
 """
 from __future__ import annotations
 
 import struct
 import time
+import zlib
 from pathlib import Path
 from typing import Any, Iterable, Mapping
 
@@ -25,6 +28,8 @@ TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
 # MCAP Message record header: opcode 0x05, record length, channel id, sequence, log and publish time
 _MESSAGE = struct.Struct('<BQHIQQ')
 _MESSAGE_BODY = _MESSAGE.size - 9
+# the uncompressed CRC in a Chunk record: opcode, record length, start time, end time, size
+_CHUNK_CRC = 1 + 8 + 8 + 8 + 8
 
 
 def qos_from_rclpy(profile: Any) -> Qos:
@@ -107,7 +112,7 @@ class BagWriter:
         bio.write(_MESSAGE.pack(0x05, _MESSAGE_BODY + len(data), cid, 0, t, t))
         bio.write(data)
         if bio.tell() > 2**20:
-            st.close_chunk()
+            self._close_chunk()
         w.counts[cid] += 1
         if t < w.min_timestamp:
             w.min_timestamp = t
@@ -117,12 +122,23 @@ class BagWriter:
         if time.monotonic() - self._last_flush > self.flush_interval:
             self.flush()
 
+    def _close_chunk(self) -> None:
+        """rosbags' ``close_chunk``, then the chunk's CRC32 written into its record in place."""
+        st = self._writer.storage
+        crc = zlib.crc32(st.chunk.bio.getbuffer())
+        st.close_chunk()
+        start = struct.unpack_from('<Q', st.chunks[-1].getbuffer(), 16)[0]     # ChunkIndex.chunk_start_offset
+        end = st.bio.tell()
+        st.bio.seek(start + _CHUNK_CRC)
+        st.bio.write(struct.pack('<I', crc))
+        st.bio.seek(end)
+
     def flush(self) -> None:
         """Close the pending chunk (if it holds messages) and hand it to the OS."""
         storage = self._writer.storage
         # rosbags' MCAP storage keeps one pending chunk; closing it early bounds the loss on a kill.
         if storage is not None and storage.chunk.msgs:
-            storage.close_chunk()
+            self._close_chunk()
         if storage is not None:
             storage.bio.flush()
         self._last_flush = time.monotonic()
@@ -133,5 +149,7 @@ class BagWriter:
             return
         for k, v in (custom_data or {}).items():
             self._writer.set_custom_data(k, v)
+        if self._writer.storage is not None and self._writer.storage.chunk.msgs:
+            self._close_chunk()               # the last chunk with its CRC too
         self._writer.close()
         self.closed = True

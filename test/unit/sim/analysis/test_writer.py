@@ -78,6 +78,45 @@ def test_fast_write_path_writes_the_same_bytes_as_rosbags(tmp_path):
     fast.close()
     ref.close()
     a, b = (tmp_path / 'f' / 'bag' / 'bag.mcap').read_bytes(), (tmp_path / 'r' / 'bag' / 'bag.mcap').read_bytes()
-    assert len(a) > 2**19 and a == b
+    from mcap.reader import make_reader
+    with open(tmp_path / 'f' / 'bag' / 'bag.mcap', 'rb') as fh:
+        starts = [ci.chunk_start_offset for ci in make_reader(fh).get_summary().chunk_indexes]
+    zeroed = bytearray(a)                           # ours carries the chunk CRCs, rosbags' writes 0 there
+    for s0 in starts:
+        assert zeroed[s0 + 33:s0 + 37] != bytes(4)
+        zeroed[s0 + 33:s0 + 37] = bytes(4)
+    assert len(a) > 2**19 and starts and bytes(zeroed) == b
     assert (tmp_path / 'f' / 'bag' / 'metadata.yaml').read_text() == (tmp_path / 'r' / 'bag' / 'metadata.yaml').read_text()
     assert fast.counts == {'/a': 3000, '/b': 2000}
+
+
+def test_chunks_carry_crcs_an_independent_reader_verifies_and_ours_skips_a_damaged_chunk(tmp_path):
+    """The recorder's chunks carry the CRC32 of their records (rosbags' writer writes 0): mcap's
+    own reader with validate_crcs accepts them; a flipped byte inside one chunk's records is
+    caught by the CRC and that chunk is skipped with a WARNING, the others decoded."""
+    from mcap.reader import make_reader
+    from pneuservo_sim.analysis.signals import read_run
+    from pneuservo_sim.analysis.writer import BagWriter
+    bag = tmp_path / 'bag'
+    w = BagWriter(bag, flush_interval=1e9)
+    w.add_topic(f'/pneuservo/{c.JOINT_STATE}', c.JOINT_STATE_TYPE)
+    for k in range(300):
+        w.write(f'/pneuservo/{c.JOINT_STATE}', k * 1_000_000, _joint_state(k))
+        if k % 100 == 99:
+            w.flush()                                   # three chunks of 100 messages
+    w.close()
+    f = next(bag.glob('*.mcap'))
+    with open(f, 'rb') as fh:
+        reader = make_reader(fh, validate_crcs=True)
+        assert sum(1 for _ in reader.iter_messages()) == 300
+        chunks = reader.get_summary().chunk_indexes
+    assert len(chunks) == 3
+    data = bytearray(f.read_bytes())
+    crcs = [int.from_bytes(data[ci.chunk_start_offset + 33:ci.chunk_start_offset + 37], 'little') for ci in chunks]
+    assert all(crcs)
+    target = chunks[1].chunk_start_offset + chunks[1].chunk_length - 20      # a value byte near the chunk's end
+    data[target] ^= 0x10
+    f.write_bytes(bytes(data))
+    sig = read_run(bag)
+    assert sig.counts[c.JOINT_STATE] == 200
+    assert any('CRC mismatch' in n and "'/pneuservo/joint_state': 100" in n for n in sig.notes), sig.notes
