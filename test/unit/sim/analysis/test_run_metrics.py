@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 from pneuservo_sim.loop import contract as c
 
 NS = c.NAMESPACE
@@ -62,8 +63,12 @@ def write_bag(path: Path, t: np.ndarray, y: np.ndarray, r: np.ndarray, f: np.nda
     w = Writer(path, version=9, storage_plugin=StoragePlugin.MCAP if storage == 'mcap' else StoragePlugin.SQLITE3)
     if compression:
         from rosbags.rosbag2.enums import CompressionFormat, CompressionMode
-        w.set_compression(CompressionMode[compression.upper()], CompressionFormat.ZSTD)
+        mode = 'storage' if compression.startswith('chunk') else compression      # chunk-zstd / chunk-lz4
+        w.set_compression(CompressionMode[mode.upper()], CompressionFormat.ZSTD)
     w.open()
+    if compression == 'chunk-lz4':                  # rosbags writes zstd chunks; lz4 ones like rosbag2's preset
+        import lz4.frame
+        w.storage.compression, w.storage.compressor = 'lz4', lz4.frame.compress
     cj = w.add_connection(f'{NS}/{c.JOINT_STATE}', 'sensor_msgs/msg/JointState', typestore=TYPESTORE)
     cs = w.add_connection(f'{NS}/{c.SETPOINT}', 'sensor_msgs/msg/JointState', typestore=TYPESTORE)
     cf = w.add_connection(f'{NS}/{c.LOAD_FORCE}', 'geometry_msgs/msg/WrenchStamped', typestore=TYPESTORE) \
@@ -287,18 +292,19 @@ def test_command_link_counts_only_the_plant_run_not_the_stale_keepalives_after_i
 
 
 def test_every_storage_and_compression_mode_gives_the_same_metrics(tmp_path):
-    """The same run written by rosbags' Writer into MCAP and sqlite3, uncompressed, per-message
-    zstd and file zstd: identical metrics (only how the messages were decoded differs)."""
+    """The same run written by rosbags' Writer into MCAP (uncompressed, per-message zstd, file zstd,
+    zstd and lz4 chunks) and sqlite3 (uncompressed, per-message and file zstd): identical metrics
+    (only how the messages were decoded differs)."""
     t, y, r = first_order()
     f = np.where(t >= 1.5, 50.0, 0.0)
     docs = {}
-    for storage in ('mcap', 'sqlite3'):
-        for compression in ('', 'message', 'file'):
-            m = analyse(write_bag(tmp_path / f'{storage}_{compression or "none"}', t, y, r, f, storage=storage,
-                                  compression=compression))['metrics']
-            m.pop('decoded')
-            m['notes'] = [n for n in m['notes'] if 'not decoded' not in n]
-            docs[(storage, compression)] = m
+    for storage, compression in [('mcap', m) for m in ('', 'message', 'file', 'chunk-zstd', 'chunk-lz4')] + \
+                                [('sqlite3', m) for m in ('', 'message', 'file')]:
+        m = analyse(write_bag(tmp_path / f'{storage}_{compression or "none"}', t, y, r, f, storage=storage,
+                              compression=compression))['metrics']
+        m.pop('decoded')
+        m['notes'] = [n for n in m['notes'] if 'not decoded' not in n]
+        docs[(storage, compression)] = m
     ref = docs[('mcap', '')]
     for key, m in docs.items():
         assert m == ref, key
@@ -368,3 +374,30 @@ def test_a_step_cut_short_by_the_end_of_the_bag_is_marked_incomplete(tmp_path):
     assert cut['complete'] is False and cut['settling_time_s'] is None and cut['overshoot_lower_bound'] is True
     assert cut['overshoot_pct'] <= full['overshoot_pct']
     assert full['complete'] and full['settling_time_s'] > 0 and 'overshoot_lower_bound' not in full
+
+
+def test_a_split_bag_gives_the_metrics_of_the_whole_run(tmp_path):
+    """rosbag2 splits a long recording into several storage files; the metrics of the split bag
+    equal those of the same run in one file."""
+    t, y, r = first_order(n=3000)
+    whole = analyse(write_bag(tmp_path / 'whole', t, y, r))['metrics']
+    halves = [write_bag(tmp_path / f'h{i}', t[sl], y[sl], r[sl]) for i, sl in enumerate((slice(0, 1700), slice(1700, None)))]
+    split = tmp_path / 'split'
+    split.mkdir()
+    docs = [yaml.safe_load((h / 'metadata.yaml').read_text())['rosbag2_bagfile_information'] for h in halves]
+    meta = docs[0]
+    meta['relative_file_paths'] = [f'split_{i}.mcap' for i in range(2)]
+    for i, h in enumerate(halves):
+        shutil.copy(h / f'{h.name}.mcap', split / f'split_{i}.mcap')
+    meta['message_count'] = sum(d['message_count'] for d in docs)
+    for k, tm in enumerate(meta['topics_with_message_count']):
+        tm['message_count'] = sum(d['topics_with_message_count'][k]['message_count'] for d in docs)
+    meta['files'] = [dict(d['files'][0], path=f'split_{i}.mcap') for i, d in enumerate(docs)]
+    meta['duration']['nanoseconds'] = (docs[1]['starting_time']['nanoseconds_since_epoch'] + docs[1]['duration']
+                                       ['nanoseconds'] - meta['starting_time']['nanoseconds_since_epoch'])
+    (split / 'metadata.yaml').write_text(yaml.safe_dump({'rosbag2_bagfile_information': meta}))
+    got = analyse(split)['metrics']
+    for m in (whole, got):
+        m.pop('decoded')
+        m['notes'] = [n for n in m['notes'] if 'not decoded' not in n]
+    assert got == whole
