@@ -30,6 +30,8 @@ _MESSAGE = struct.Struct('<BQHIQQ')
 _MESSAGE_BODY = _MESSAGE.size - 9
 # the uncompressed CRC in a Chunk record: opcode, record length, start time, end time, size
 _CHUNK_CRC = 1 + 8 + 8 + 8 + 8
+_FOOTER = 1 + 8 + 8 + 8 + 4            # Footer record: summary start, summary offset start, summary CRC
+_DATA_END = 1 + 8 + 4                  # DataEnd record: its data section CRC
 
 
 def qos_from_rclpy(profile: Any) -> Qos:
@@ -43,6 +45,30 @@ def qos_from_rclpy(profile: Any) -> Qos:
                liveliness=QosLiveliness[profile.liveliness.name],
                liveliness_lease_duration=t(profile.liveliness_lease_duration),
                avoid_ros_namespace_conventions=bool(profile.avoid_ros_namespace_conventions))
+
+
+def _write_data_section_crc(path: Path) -> None:
+    """Fill in the DataEnd record's CRC32 of the data section (the file up to that record, magic
+    included), which rosbags' writer leaves 0; read back in 8 MiB blocks once, at close."""
+    with open(path, 'r+b') as fh:
+        size = fh.seek(0, 2)
+        fh.seek(size - 8 - _FOOTER)
+        footer = fh.read(_FOOTER)
+        summary_start = struct.unpack_from('<Q', footer, 9)[0]
+        if footer[0] != 0x02 or summary_start < _DATA_END:
+            return                             # no footer or no summary: leave the file as it is
+        end = summary_start - _DATA_END
+        fh.seek(end)
+        if fh.read(1) != b'\x0f':
+            return
+        fh.seek(0)
+        crc, left = 0, end
+        while left:
+            block = fh.read(min(left, 8 << 20))
+            crc = zlib.crc32(block, crc)
+            left -= len(block)
+        fh.seek(end + 9)
+        fh.write(struct.pack('<I', crc))
 
 
 class BagWriter:
@@ -151,5 +177,8 @@ class BagWriter:
             self._writer.set_custom_data(k, v)
         if self._writer.storage is not None and self._writer.storage.chunk.msgs:
             self._close_chunk()               # the last chunk with its CRC too
+        mcap = self._writer.storage.path if self._writer.storage is not None else None
         self._writer.close()
+        if mcap is not None:
+            _write_data_section_crc(mcap)
         self.closed = True

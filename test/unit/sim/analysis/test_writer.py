@@ -85,14 +85,19 @@ def test_fast_write_path_writes_the_same_bytes_as_rosbags(tmp_path):
     for s0 in starts:
         assert zeroed[s0 + 33:s0 + 37] != bytes(4)
         zeroed[s0 + 33:s0 + 37] = bytes(4)
+    import struct
+    summary_start = struct.unpack_from('<Q', a, len(a) - 8 - 29 + 9)[0]
+    data_end = summary_start - 13                   # the DataEnd record and its data-section CRC
+    assert a[data_end] == 0x0F and a[data_end + 9:data_end + 13] != bytes(4)
+    zeroed[data_end + 9:data_end + 13] = bytes(4)
     assert len(a) > 2**19 and starts and bytes(zeroed) == b
     assert (tmp_path / 'f' / 'bag' / 'metadata.yaml').read_text() == (tmp_path / 'r' / 'bag' / 'metadata.yaml').read_text()
     assert fast.counts == {'/a': 3000, '/b': 2000}
 
 
 def test_chunks_carry_crcs_an_independent_reader_verifies_and_ours_skips_a_damaged_chunk(tmp_path):
-    """The recorder's chunks carry the CRC32 of their records (rosbags' writer writes 0): mcap's
-    own reader with validate_crcs accepts them; a flipped byte inside one chunk's records is
+    """The recorder's chunks carry the CRC32 of their records and the DataEnd record that of the
+    data section (rosbags' writer writes 0): mcap's own readers with validate_crcs accept them; a flipped byte inside one chunk's records is
     caught by the CRC and that chunk is skipped with a WARNING, the others decoded."""
     from mcap.reader import make_reader
     from pneuservo_sim.analysis.signals import read_run
@@ -106,10 +111,15 @@ def test_chunks_carry_crcs_an_independent_reader_verifies_and_ours_skips_a_damag
             w.flush()                                   # three chunks of 100 messages
     w.close()
     f = next(bag.glob('*.mcap'))
+    from mcap.records import DataEnd
+    from mcap.stream_reader import StreamReader
     with open(f, 'rb') as fh:
         reader = make_reader(fh, validate_crcs=True)
         assert sum(1 for _ in reader.iter_messages()) == 300
         chunks = reader.get_summary().chunk_indexes
+    with open(f, 'rb') as fh:                       # the data section's CRC too, checked by mcap's stream reader
+        ends = [rec for rec in StreamReader(fh, validate_crcs=True).records if isinstance(rec, DataEnd)]
+    assert len(ends) == 1 and ends[0].data_section_crc != 0
     assert len(chunks) == 3
     data = bytearray(f.read_bytes())
     crcs = [int.from_bytes(data[ci.chunk_start_offset + 33:ci.chunk_start_offset + 37], 'little') for ci in chunks]
