@@ -13,7 +13,8 @@ import numpy as np
 from .cdr import decode_payloads, decode_rows
 from .metadata import TopicInfo
 
-__all__ = ['MCAP_MAGIC', 'VERIFY_CRC', 'mcap_summary', 'scan_mcap', 'mcap_topics', 'read_mcap_fast']
+__all__ = ['MCAP_MAGIC', 'VERIFY_CRC', 'mcap_summary', 'scan_mcap', 'mcap_topics', 'read_mcap_fast',
+           'data_section_damage']
 
 MCAP_MAGIC = b'\x89MCAP0\r\n'
 VERIFY_CRC = True      # check each chunk's CRC32 (where the writer computed one) before decoding it
@@ -63,6 +64,39 @@ def mcap_topics(path: Path, notes: list[str]) -> dict[str, TopicInfo]:
             for c in chans.values()}
 
 
+def data_section_damage(path: Path) -> str | None:
+    """Check the CRC32 of the data section (everything before the DataEnd record, where the writer
+    computed one): a text saying what is wrong, or ``None``. This covers what the chunk CRCs do not
+    (the message indexes between the chunks)."""
+    with open(path, 'rb') as fh:
+        size = fh.seek(0, 2)
+        if size < 8 + 29 + 13:
+            return None
+        fh.seek(size - 8 - 29)
+        footer = fh.read(29)
+        summary_start = int.from_bytes(footer[9:17], 'little')
+        if footer[0] != 0x02 or not 13 <= summary_start <= size:
+            return None
+        end = summary_start - 13
+        fh.seek(end)
+        rec = fh.read(13)
+        stored = int.from_bytes(rec[9:13], 'little')
+        if rec[0] != 0x0F or stored == 0:
+            return None                        # no DataEnd CRC written: nothing to check
+        fh.seek(0)
+        crc, left = 0, end
+        while left:
+            block = fh.read(min(left, 8 << 20))
+            if not block:
+                break
+            crc = zlib.crc32(block, crc)
+            left -= len(block)
+    if crc != stored:
+        return (f'WARNING: {path.name}: data section CRC mismatch (stored {stored:#010x}, computed {crc:#010x}): '
+                'the file is damaged; chunks whose own CRC holds are used')
+    return None
+
+
 def read_mcap_fast(path: Path, wanted: dict[str, str], stats: dict[str, int],
                    notes: list[str] | None = None) -> dict[str, list[dict[str, np.ndarray]]] | None:
     """Fast path over one MCAP file with a summary; ``None`` if it has none (or an unknown codec).
@@ -72,6 +106,9 @@ def read_mcap_fast(path: Path, wanted: dict[str, str], stats: dict[str, int],
     summary = mcap_summary(path)
     if summary is None or not summary.chunk_indexes:
         return None
+    damage = data_section_damage(path) if VERIFY_CRC else None
+    if damage and notes is not None:
+        notes.append(damage)
     cids = {c.id: c.topic for c in summary.channels.values() if c.topic in wanted}
     out: dict[str, list[dict[str, np.ndarray]]] = {t: [] for t in cids.values()}
     slow: dict[str, list[tuple[np.ndarray, list[bytes]]]] = {}

@@ -130,3 +130,26 @@ def test_chunks_carry_crcs_an_independent_reader_verifies_and_ours_skips_a_damag
     sig = read_run(bag)
     assert sig.counts[c.JOINT_STATE] == 200
     assert any('CRC mismatch' in n and "'/pneuservo/joint_state': 100" in n for n in sig.notes), sig.notes
+
+
+def test_a_flip_outside_the_chunks_is_caught_by_the_data_section_crc(tmp_path):
+    """A flipped byte in a message index (between the chunks, which their own CRCs do not cover)
+    gives metrics with a WARNING from the data-section CRC, not silently decoded data."""
+    from mcap.reader import make_reader
+    from pneuservo_sim.analysis.signals import read_run
+    from pneuservo_sim.analysis.writer import BagWriter
+    bag = tmp_path / 'bag'
+    w = BagWriter(bag, flush_interval=1e9)
+    w.add_topic(f'/pneuservo/{c.JOINT_STATE}', c.JOINT_STATE_TYPE)
+    for k in range(100):
+        w.write(f'/pneuservo/{c.JOINT_STATE}', k * 1_000_000, _joint_state(k))
+    w.close()
+    f = next(bag.glob('*.mcap'))
+    assert not [n for n in read_run(bag).notes if 'WARNING' in n]
+    with open(f, 'rb') as fh:
+        ci = make_reader(fh).get_summary().chunk_indexes[0]
+    data = bytearray(f.read_bytes())
+    data[ci.chunk_start_offset + ci.chunk_length + 20] ^= 0x01     # inside the message index records
+    f.write_bytes(bytes(data))
+    notes = read_run(bag).notes
+    assert any('data section CRC mismatch' in n for n in notes), notes
