@@ -66,8 +66,8 @@ def mcap_topics(path: Path, notes: list[str]) -> dict[str, TopicInfo]:
 
 def data_section_damage(path: Path) -> str | None:
     """Check the CRC32 of the data section (everything before the DataEnd record, where the writer
-    computed one): a text saying what is wrong, or ``None``. This covers what the chunk CRCs do not
-    (the message indexes between the chunks)."""
+    computed one) and of the summary section: a text saying what is wrong, or ``None``. These cover
+    what the chunk CRCs do not (the message indexes between the chunks, the summary)."""
     with open(path, 'rb') as fh:
         size = fh.seek(0, 2)
         if size < 8 + 29 + 13:
@@ -91,6 +91,12 @@ def data_section_damage(path: Path) -> str | None:
                 break
             crc = zlib.crc32(block, crc)
             left -= len(block)
+        fh.seek(summary_start)
+        summary = fh.read(size - 8 - 4 - summary_start)
+    stored_summary = int.from_bytes(footer[25:29], 'little')
+    if stored_summary and zlib.crc32(summary) != stored_summary:
+        return (f'WARNING: {path.name}: summary section CRC mismatch: the chunk and message indexes may be '
+                'damaged; chunks whose own CRC holds are used')
     if crc != stored:
         return (f'WARNING: {path.name}: data section CRC mismatch (stored {stored:#010x}, computed {crc:#010x}): '
                 'the file is damaged; chunks whose own CRC holds are used')

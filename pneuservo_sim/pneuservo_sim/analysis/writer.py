@@ -49,7 +49,8 @@ def qos_from_rclpy(profile: Any) -> Qos:
 
 def _write_data_section_crc(path: Path) -> None:
     """Fill in the DataEnd record's CRC32 of the data section (the file up to that record, magic
-    included), which rosbags' writer leaves 0; read back in 8 MiB blocks once, at close."""
+    included) and the footer's CRC32 of the summary section, which rosbags' writer leaves 0; the
+    file is read back once, at close, in 8 MiB blocks."""
     with open(path, 'r+b') as fh:
         size = fh.seek(0, 2)
         fh.seek(size - 8 - _FOOTER)
@@ -69,6 +70,12 @@ def _write_data_section_crc(path: Path) -> None:
             left -= len(block)
         fh.seek(end + 9)
         fh.write(struct.pack('<I', crc))
+        # the footer's summary CRC: the summary section up to and with the footer's fields before it
+        foot = size - 8 - _FOOTER
+        fh.seek(summary_start)
+        summary = fh.read(foot + _FOOTER - 4 - summary_start)
+        fh.seek(foot + _FOOTER - 4)
+        fh.write(struct.pack('<I', zlib.crc32(summary)))
 
 
 class BagWriter:

@@ -90,6 +90,8 @@ def test_fast_write_path_writes_the_same_bytes_as_rosbags(tmp_path):
     data_end = summary_start - 13                   # the DataEnd record and its data-section CRC
     assert a[data_end] == 0x0F and a[data_end + 9:data_end + 13] != bytes(4)
     zeroed[data_end + 9:data_end + 13] = bytes(4)
+    assert a[-12:-8] != bytes(4)                    # the footer's summary CRC
+    zeroed[-12:-8] = bytes(4)
     assert len(a) > 2**19 and starts and bytes(zeroed) == b
     assert (tmp_path / 'f' / 'bag' / 'metadata.yaml').read_text() == (tmp_path / 'r' / 'bag' / 'metadata.yaml').read_text()
     assert fast.counts == {'/a': 3000, '/b': 2000}
@@ -120,6 +122,11 @@ def test_chunks_carry_crcs_an_independent_reader_verifies_and_ours_skips_a_damag
     with open(f, 'rb') as fh:                       # the data section's CRC too, checked by mcap's stream reader
         ends = [rec for rec in StreamReader(fh, validate_crcs=True).records if isinstance(rec, DataEnd)]
     assert len(ends) == 1 and ends[0].data_section_crc != 0
+    import struct
+    import zlib
+    raw = f.read_bytes()                            # the footer's summary CRC, as mcap's own writer computes it
+    _, _, s_start, s_off, s_crc = struct.unpack_from('<BQQQI', raw, len(raw) - 8 - 29)
+    assert s_crc == zlib.crc32(struct.pack('<BQQQ', 0x02, 20, s_start, s_off), zlib.crc32(raw[s_start:len(raw) - 8 - 29]))
     assert len(chunks) == 3
     data = bytearray(f.read_bytes())
     crcs = [int.from_bytes(data[ci.chunk_start_offset + 33:ci.chunk_start_offset + 37], 'little') for ci in chunks]
