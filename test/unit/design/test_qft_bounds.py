@@ -1,0 +1,91 @@
+"""Standard QFT bounds (issue 16, first part): the quadratic-inequality bounds of each spec kind
+agree with a brute-force evaluation of every template point, on a textbook set and on the
+pneumatic set."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from pneuservo_design import qft_bounds as qb
+from pneuservo_design.errors import DesignConfigError
+
+PHASES = np.arange(-360.0, 0.1, 10.0)
+MAGS = np.arange(-40.0, 40.0, 0.02)
+
+
+def _textbook(omega: float) -> tuple[np.ndarray, np.ndarray]:
+    """k/(s(s+a)), k in [1, 10], a in [1, 5] (nominal k=1, a=1), and the load channel 1/(s+a)."""
+    k, a = np.meshgrid(np.linspace(1, 10, 7), np.linspace(1, 5, 5))
+    k, a = np.r_[1.0, k.ravel()], np.r_[1.0, a.ravel()]
+    s = 1j * omega
+    return k / (s * (s + a)), 1 / (s + a)
+
+
+def _pneumatic(omega: float) -> tuple[np.ndarray, np.ndarray]:
+    from pneuservo_design.design_config import DesignCase, load_design_config
+    ps = DesignCase(load_design_config(), load_design_config().case('small')).plants
+    p = ps.response(np.array([omega]))[:, 0]
+    return p[:60], p[:60] / ps.sensor_gain            # a stand-in load channel of the same shape
+
+
+def _agree(spec: qb.Spec) -> float:
+    """The largest distance (dB) from a brute-force disagreement to an interval edge."""
+    bounds = qb.forbidden(spec, PHASES)
+    bad = qb.brute_force(spec, PHASES, MAGS)
+    worst = 0.0
+    for k, iv in enumerate(bounds):
+        inside = np.zeros(MAGS.size, dtype=bool)
+        edges = []
+        for lo, hi in iv:
+            lo_, hi_ = (-math.inf if lo is None else lo), (math.inf if hi is None else hi)
+            inside |= (MAGS > lo_) & (MAGS < hi_)
+            edges += [e for e in (lo, hi) if e is not None]
+        wrong = MAGS[inside != bad[k]]
+        for m in wrong:
+            worst = max(worst, min((abs(m - e) for e in edges), default=math.inf))
+    return worst
+
+
+@pytest.mark.parametrize('plant_set', [_textbook, _pneumatic])
+@pytest.mark.parametrize('omega', [0.5, 3.0, 20.0])
+def test_every_spec_kind_agrees_with_brute_force_to_0_1_db(plant_set, omega):
+    p, gd = plant_set(omega)
+    specs = [qb.stability_spec(p, qb.margin_ms(gm_db=6.0, pm_deg=45.0)), qb.sensitivity_spec(p, 2.0),
+             qb.load_spec(p, gd, 2.0 * float(np.max(np.abs(gd)))), qb.effort_spec(p, 5.0 / abs(p[0]))]
+    for spec in specs:
+        assert qb.brute_force(spec, PHASES, MAGS).any(), spec.name      # a bound that forbids something
+        assert _agree(spec) <= 0.1, spec.name
+    combined = qb.combine(*(qb.forbidden(s, PHASES) for s in specs))
+    any_bad = np.any([qb.brute_force(s, PHASES, MAGS) for s in specs], axis=0)
+    for k, iv in enumerate(combined):                 # the intersection of the bounds: a union of forbidden sets
+        inside = np.zeros(MAGS.size, dtype=bool)
+        for lo, hi in iv:
+            inside |= (MAGS > (-math.inf if lo is None else lo)) & (MAGS < (math.inf if hi is None else hi))
+        assert np.mean(inside != any_bad[k]) < 0.01
+
+
+def test_a_controller_that_violates_a_spec_is_flagged_and_one_that_meets_it_passes():
+    p, _ = _textbook(1.0)
+    spec = qb.stability_spec(p, 1.3)
+    bounds = qb.forbidden(spec, [-180.0])[0]          # at -180 deg: the critical point's neighbourhood
+    assert bounds and any(lo is not None and hi is not None for lo, hi in bounds)   # a closed band around 0 dB
+    assert not spec.holds(np.array([1.0 * np.exp(1j * math.pi)]))[0]                # |L0| = 0 dB at -180: violates
+    assert spec.holds(np.array([0.01 * np.exp(1j * math.pi)]))[0]                   # far below: meets it
+
+
+def test_margins_give_the_textbook_ms():
+    assert qb.margin_ms(pm_deg=60.0) == pytest.approx(1.0)              # 2 asin(1/2) = 60 deg
+    assert qb.margin_ms(gm_db=20 * math.log10(2.0)) == pytest.approx(1.0)  # 1 + 1/M = 2
+
+
+@pytest.mark.parametrize('call, words', [
+    (lambda: qb.stability_spec(np.array([1 + 1j]), -1.2), 'stability M_s: expected a finite bound > 0, got -1.2'),
+    (lambda: qb.sensitivity_spec(np.array([]), 2.0), 'template: expected a non-empty vector'),
+    (lambda: qb.margin_ms(gm_db=-3.0), 'gm_db: expected a gain margin > 0 dB, got -3.0'),
+    (lambda: qb.load_spec(np.array([1j, 2j]), np.array([1.0]), 1.0), 'one value per template point (2)'),
+])
+def test_bad_specs_name_the_value(call, words):
+    with pytest.raises(DesignConfigError) as e:
+        call()
+    assert words in str(e.value)
