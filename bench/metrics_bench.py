@@ -124,7 +124,7 @@ def main() -> None:
                     break
         dt_one = time.perf_counter() - t0
         bulk, one = n_bulk / dt_bulk, n / dt_one
-        print(f'bulk path (pneuservo-metrics, chunk and data-section CRCs checked): {n_bulk} msgs in {dt_bulk:.2f} s = '
+        print(f'bulk path (pneuservo-metrics, chunk, data-section and summary CRCs checked): {n_bulk} msgs in {dt_bulk:.2f} s = '
               f'{bulk / 1e6:.2f} M msgs/s (goal >= 1 M)')
         print(f'per-message rosbags deserialisation: {n} msgs in {dt_one:.2f} s = {one / 1e6:.3f} M msgs/s; '
               f'ratio {bulk / one:.1f}x (goal >= 10x)')

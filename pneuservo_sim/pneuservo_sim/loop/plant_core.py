@@ -125,16 +125,13 @@ class PlantCore:
         return PlantSample(stamp_ns, self.sensor.measure_position(s.position), s.velocity, s.force, s.pressure_a,
                            s.pressure_b, s.position)
 
-    def _set_status(self, level: str, message: str) -> None:
-        self.status = (level, message)
-
     def start(self, stamp_ns: int = 0) -> PlantSample:
         """Start at period 0; the state to publish (lockstep: stamped 0)."""
         self.started = True
         self._last_cmd_wall = self._wait_since = self.clock()    # the watchdog counts from the start
         if self.pacer is not None:
             self.pacer.start()
-        self._set_status(OK, f'{self.mode}: running')
+        self.status = (OK, f'{self.mode}: running')
         return self.sample(stamp_ns)
 
     # -- inputs --------------------------------------------------------------------------------
@@ -187,7 +184,7 @@ class PlantCore:
         self.k += 1
         self._wait_since = self.clock()
         if self.status[0] != OK:
-            self._set_status(OK, 'lockstep: running')
+            self.status = (OK, 'lockstep: running')
         self._check_end()
         return self.sample(self.k * self.period_ns, s)
 
@@ -204,7 +201,7 @@ class PlantCore:
             self.counts['states_resent'] += 1
         what, action = ('command', 'state re-sent, waiting') if resend else ('load force', 'still waiting')
         text = f'lockstep: no {what} for t={self.k * self.dt:.6f} s after {waited:.3f} s wall; {action} (not skipping)'
-        self._set_status(ERROR, text)
+        self.status = (ERROR, text)
         self.events.append((WARN, text))
         return resend
 
@@ -217,13 +214,13 @@ class PlantCore:
                 self.watchdog_tripped = True
                 self.counts['watchdog_trips'] += 1
                 text = f'watchdog: no valve command for {silent:.4f} s (> {self.watchdog_timeout} s): valve neutral'
-                self._set_status(ERROR, text)
+                self.status = (ERROR, text)
                 self.events.append((ERROR, text))
             u = 0.0
         else:
             if self.watchdog_tripped:
                 self.watchdog_tripped = False
-                self._set_status(OK, 'realtime: commands back')
+                self.status = (OK, 'realtime: commands back')
                 self.events.append((OK, 'valve commands back: watchdog cleared'))
             u = self._u
         if self._cmd_new:
@@ -244,7 +241,7 @@ class PlantCore:
     def _check_end(self) -> None:
         if self.k == self.n_steps:
             self.finished = True
-            self._set_status(OK, f'{self.mode}: finished after {self.k} steps')
+            self.status = (OK, f'{self.mode}: finished after {self.k} steps')
 
     # -- figures -------------------------------------------------------------------------------
     def timing(self) -> dict[str, float]:
