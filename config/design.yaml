@@ -42,6 +42,28 @@ cases:
     # load rejection (beyond the paper): after a 100 N load step, back within 0.2 mm of the setpoint
     # within Table 3's settling time, and no steady-state error
     load: {force_n: 100.0, band_m: 2.0e-4, recovery_s: 0.533}
+    # standard QFT design (pneuservo-design qft, qft_config.py): design frequencies (rad/s), specs
+    # (each optional), the fixed structure of K, the prefilter and the search
+    qft:
+      frequencies: [0.5, 1, 2, 3, 5, 7, 10, 15, 20, 30, 50, 70, 100, 150, 200, 300, 500, 1000, 3000, 10000]
+      stability_points: 150    # log-spaced frequencies over that range where the other specs hold too
+      phase_step_deg: 1.0      # the phase grid of the bounds (deg)
+      samples: 2000            # random plants of the box besides the grid (qualify's sample)
+      # |T_i| <= M_s with M_s from the margins (margin_ms): GM 5.5 dB gives M_s = 1.13, above the
+      # paper's standard-QFT GM of 5.16 dB
+      stability: {gm_db: 5.5}
+      tracking: true           # the spread of |T_i| allowed by T_U/T_L within the tracking band
+      # ask the loop for half that spread: the other half is the prefilter's room to fit both
+      # domains (with the whole spread the loop is as slow as the bounds allow and F cannot keep
+      # the steps inside the T_L/T_U envelope)
+      tracking_fraction: 0.5
+      controller: {real_zeros: 1, real_poles: 2, complex_zeros: 0, complex_poles: 0,
+                   gain: [1.0e-3, 1.0e+2], corners_rad_s: [0.1, 3.0e+3], damping: [0.3, 2.0]}
+      prefilter: {zeros: 2, poles: 3, tau_range: [2.0e-3, 3.0]}
+      pso: {swarm: 24, iterations: 60}
+      # Table 3's standard-QFT column, the rows to beat
+      paper: {rise_time_s: 0.661, settling_time_s: 1.06, gm_db: 5.16, pm_deg: 30.8, order: 4}
+      constraints: {rise_time_s: 0.6, settling_time_s: 1.0, overshoot_pct: 0.0}   # prefilter targets
   wide:
     horizon: 6.0
     bounds:
@@ -58,6 +80,28 @@ cases:
              zeta2: [0.2, 40.0], wbc: [1.0, 100.0], Mu: [1.0, 60.0]}
     constraints: {gm_db: 9.5, pm_deg: 56.0, rise_time_s: 1.0, settling_time_s: 1.27, overshoot_pct: 2.9}
     load: {force_n: 100.0, band_m: 2.0e-4, recovery_s: 1.3}
+    # standard QFT design, as for small
+    qft:
+      frequencies: [0.2, 0.5, 1, 2, 3, 5, 7, 10, 15, 20, 30, 50, 70, 100, 150, 200, 300, 500, 1000, 3000, 10000]
+      stability_points: 150
+      phase_step_deg: 2.0
+      samples: 2000
+      # the wide set's heavy loads resonate at 23-30 rad/s with damping down to 0.01: there |T_i|
+      # may peak up to M_s = 2.0 (GM 3.5 dB, above the paper's 3.2), but below 15 rad/s, where a
+      # peak costs tracking, M_s = 1.10 (PM 54 deg)
+      stability: {gm_db: 3.5}
+      stability_below: {rad_s: 15.0, pm_deg: 54.0}
+      tracking: true
+      tracking_fraction: 0.5
+      # |S| <= 2 w/sqrt(w^2 + 4^2): disturbance rejection up to 4 rad/s for every plant (without
+      # it the least-gain loop leaves the lightest-gain plants too slow for the T_L envelope)
+      output_disturbance: {db: 6.0, corner_rad_s: 4.0}
+      controller: {real_zeros: 2, real_poles: 2, complex_zeros: 1, complex_poles: 1,
+                   gain: [1.0e-3, 1.0e+2], corners_rad_s: [0.1, 3.0e+3], damping: [0.3, 2.0]}
+      prefilter: {zeros: 2, poles: 3, tau_range: [2.0e-3, 3.0]}
+      pso: {swarm: 40, iterations: 80}
+      paper: {rise_time_s: 1.49, settling_time_s: 2.0, gm_db: 3.2, pm_deg: 57.0, order: 5}
+      constraints: {rise_time_s: 1.4, settling_time_s: 1.9, overshoot_pct: 2.0}
 
 pso:
   method: constricted        # constricted (Clerc-Kennedy, default) | paper (eqs 34-35)

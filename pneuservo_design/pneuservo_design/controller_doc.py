@@ -96,12 +96,13 @@ def verification_doc(v: Mapping[str, Any]) -> dict[str, Any]:
             'robust_stability': {'wm_t_inf': rs['wm_t_inf'], 'certified': rs['certified']}}
 
 
-def write_controller(path: str | Path, doc: dict[str, Any]) -> Path:
-    """Write a controller YAML atomically (temp file + rename: a failed write keeps the old file)."""
+def write_controller(path: str | Path, doc: dict[str, Any], header: str | None = None) -> Path:
+    """Write a controller YAML atomically (temp file + rename: a failed write keeps the old file),
+    under ``header`` (comment lines; default the H-infinity design's)."""
     p = Path(path)
     p.parent.mkdir(parents=True, exist_ok=True)
     tmp = p.with_suffix(p.suffix + '.tmp')
-    header = ('# Synthesised by pneuservo-design (H-infinity/QFT). Loop convention as in paper_small.yaml:\n'
+    header = header or ('# Synthesised by pneuservo-design (H-infinity/QFT). Loop convention as in paper_small.yaml:\n'
               '# L = K_P K G_p, y/r = F T. Re-run: make design (pneuservo-design synthesize --case ' + doc['case']
               + ' --refine ..., then pneuservo-design refine; the exact steps: source below)\n')
     tmp.write_text(header + yaml.safe_dump(_plain(doc), sort_keys=False, default_flow_style=None, width=110))

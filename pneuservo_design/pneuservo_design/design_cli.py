@@ -7,6 +7,9 @@
 ``pneuservo-design refine --controller FILE [--out FILE] [--seed N] [--set NAME]``  (once more)
 ``pneuservo-design report --controller FILE --out DIR [--set NAME]``
 ``pneuservo-design limits [--set NAME] [--json OUT]``  (what robust stability leaves the load step)
+``pneuservo-design qft --case small|wide [--seed N] [--out FILE] [--bounds-json FILE] [--report DIR]``
+``pneuservo-design qft --check CONTROLLER [--bounds-json FILE]``  (standard QFT, see qft_cli.py)
+``pneuservo-design compare [--samples N]``  (Table 3's four columns, markdown)
 
 ``--set`` names a parameter set of plant.yaml (``printed``, the default, or ``extended``);
 ``--samples`` is the size of the seeded random sample verified besides the grid.
@@ -33,6 +36,8 @@ from .controller_doc import controller_document, design_score, write_controller
 from .design_config import DesignCase, load_design_config
 from .errors import DesignConfigError, FitError, SynthesisError
 from .pipeline import design_case, tradeoff
+from .qft_cli import COMMANDS as QFT_COMMANDS
+from .qft_cli import add_parsers as add_qft_parsers
 from .qualify import DEFAULT_SAMPLES, qualify
 from .refine_passes import refined_candidates
 from .weights import printed_wm_check
@@ -260,6 +265,7 @@ def build_parser() -> argparse.ArgumentParser:
     lim = sub.add_parser('limits', help='the least load-step recovery time robust stability leaves any controller')
     _add_set(lim)
     lim.add_argument('--json', help='write the results as JSON here')
+    add_qft_parsers(sub, _add_samples)
     return p
 
 
@@ -289,7 +295,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             return 2
     commands = {'verify-paper': cmd_verify_paper, 'verify': cmd_verify, 'table': cmd_table,
                 'synthesize': cmd_synthesize, 'report': cmd_report,
-                'limits': cmd_limits, 'refine': cmd_refine}
+                'limits': cmd_limits, 'refine': cmd_refine, **QFT_COMMANDS}
     try:
         if getattr(args, 'set', None) is not None:
             load_plant_config().with_set(args.set)

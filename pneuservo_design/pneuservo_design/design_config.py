@@ -17,6 +17,7 @@ from pneuservo_sim.uncertainty import UncertaintySet, uncertainty_set
 from .bounds import TrackingBounds
 from .errors import DesignConfigError
 from .freq import PlantSet, design_grid
+from .qft_config import QftSettings, parse_qft
 from .uncertainty_weight import UncertaintyWeight, fit_uncertainty_weight, multiplicative_envelope
 from .weights import WEIGHT_NAMES, WeightParams
 
@@ -84,6 +85,7 @@ class CaseConfig:
     search: Mapping[str, tuple[float, float]]
     constraints: Mapping[str, float]
     load: LoadStep = LoadStep()
+    qft: QftSettings | None = None
 
 
 @dataclass(frozen=True)
@@ -114,7 +116,7 @@ def _case(name: str, d: Any, where: str) -> CaseConfig:
     if not isinstance(d, Mapping):
         raise DesignConfigError(f'{where}: expected a mapping, got {d!r}')
     known = {'horizon', 'bounds', 'table2', 'table3', 'controller_order', 'prefilter', 'search', 'constraints',
-             'load'}
+             'load', 'qft'}
     unknown = sorted(set(d) - known)
     if unknown:
         raise DesignConfigError(f'{where}: unknown key(s) {unknown}; expected {sorted(known)}')
@@ -146,7 +148,8 @@ def _case(name: str, d: Any, where: str) -> CaseConfig:
         prefilter_zeros=_int(pre, 'zeros', f'{where}.prefilter', 0, 4),
         prefilter_poles=_int(pre, 'poles', f'{where}.prefilter', 1, 4),
         tau_range=(float(tr[0]), float(tr[1])), search=box,
-        constraints={k: float(v) for k, v in cons.items()}, load=_load(d.get('load'), where))
+        constraints={k: float(v) for k, v in cons.items()}, load=_load(d.get('load'), where),
+        qft=parse_qft(d['qft'], f'{where}.qft') if 'qft' in d else None)
 
 
 def parse_design_config(doc: Any, source: str = '<memory>') -> DesignConfig:

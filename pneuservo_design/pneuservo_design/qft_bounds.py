@@ -21,7 +21,8 @@ forbidden magnitude intervals in dB per phase (``None`` for :math:`\mp\infty`). 
 be an upper curve, a lower curve or a closed contour. :func:`brute_force` evaluates a dense grid
 of :math:`L_0` against every template point directly, the independent check.
 
-Not yet here (issue 16): the tracking spec, automatic loop shaping, the prefilter, the command.
+* tracking, :math:`|T_i| \le \delta |T_k|` for every pair of template points:
+  :math:`a = g_i, b = d = g_i g_k, c = g_k, W = \delta` (see :func:`tracking_spec`).
 """
 from __future__ import annotations
 
@@ -33,8 +34,8 @@ import numpy as np
 
 from .errors import DesignConfigError
 
-__all__ = ['Spec', 'stability_spec', 'sensitivity_spec', 'load_spec', 'effort_spec', 'forbidden', 'combine',
-           'brute_force', 'margin_ms']
+__all__ = ['Spec', 'stability_spec', 'sensitivity_spec', 'load_spec', 'effort_spec', 'tracking_spec',
+           'extreme_points', 'tracking_spread_db', 'forbidden', 'combine', 'brute_force', 'margin_ms']
 
 Interval = tuple[float | None, float | None]     # forbidden |L0| in dB; None: -inf (lo) or +inf (hi)
 
@@ -112,6 +113,53 @@ def load_spec(template: np.ndarray, gd: np.ndarray, w: float) -> Spec:
     return Spec('input_disturbance', gd, 0 * g, np.ones_like(g), g, _bound('input_disturbance', w))
 
 
+def extreme_points(template: np.ndarray, phase_deg: Sequence[float] = tuple(range(-360, 1, 3)),
+                   mag_db: Sequence[float] | None = None) -> tuple[np.ndarray, np.ndarray]:
+    r"""The template points that attain :math:`\max_i |T_i|` and :math:`\min_i |T_i|` somewhere on a
+    grid of nominal loops (phases x magnitudes, default -360..0 deg every 3 deg and -60..60 dB every
+    0.5 dB): the candidates of the tracking bound's pairs.
+
+    Only these pairs can make the spread; the bound itself is then solved exactly for them.
+    """
+    g = _ratios(template)
+    mags = np.arange(-60.0, 60.0, 0.5) if mag_db is None else np.asarray(mag_db, dtype=float)
+    hi, lo = {0}, {0}
+    for ph in np.asarray(phase_deg, dtype=float):
+        li = (10 ** (mags / 20) * np.exp(1j * math.radians(ph)))[:, None] * g[None, :]
+        m = np.abs(li) / np.abs(1 + li)
+        hi.update(np.argmax(m, axis=1).tolist())
+        lo.update(np.argmin(m, axis=1).tolist())
+    return np.array(sorted(hi)), np.array(sorted(lo))
+
+
+def tracking_spec(template: np.ndarray, spread_db: float,
+                  points: tuple[np.ndarray, np.ndarray] | None = None) -> Spec:
+    r"""Tracking: the spread :math:`\max_i 20\log|T_i| - \min_k 20\log|T_k| \le` ``spread_db``
+    (from T_U/T_L, eqs 27-30), as the pairwise :math:`|T_i| \le \delta |T_k|`: dividing by
+    :math:`|L_0|`, :math:`|g_i + g_i g_k L_0| \le \delta |g_k + g_i g_k L_0|`, i.e.
+    :math:`a = g_i, b = d = g_i g_k, c = g_k`. The pairs are ``i`` in ``points[0]`` (candidates for
+    the largest :math:`|T|`) and ``k`` in ``points[1]`` (the smallest), default
+    :func:`extreme_points`."""
+    if not (isinstance(spread_db, (int, float)) and math.isfinite(spread_db) and spread_db > 0):
+        raise DesignConfigError(f'tracking: expected an allowed spread of |T| > 0 dB (T_U above T_L), got '
+                                f'{spread_db!r}')
+    g = _ratios(template)
+    up, low = extreme_points(template) if points is None else points
+    gi, gk = np.meshgrid(g[np.asarray(up, dtype=int)], g[np.asarray(low, dtype=int)], indexing='ij')
+    keep = gi != gk
+    gi, gk = gi[keep], gk[keep]
+    return Spec('tracking', gi, gi * gk, gk, gi * gk, 10 ** (spread_db / 20))
+
+
+def tracking_spread_db(template: np.ndarray, l0: np.ndarray) -> np.ndarray:
+    r"""The spread of :math:`20\log|T_i|` over every template point for each nominal loop value
+    ``l0``, evaluated directly (the brute-force side of the tracking bound)."""
+    g = _ratios(template)
+    li = np.asarray(l0)[..., None] * g
+    m = 20 * np.log10(np.abs(li / (1 + li)))
+    return m.max(axis=-1) - m.min(axis=-1)
+
+
 def effort_spec(template: np.ndarray, w: float) -> Spec:
     """Control effort :math:`|K S_i| \\le W`, with :math:`K = L_0/P_0`."""
     t = np.asarray(template, dtype=complex)
@@ -129,41 +177,77 @@ def _merge(iv: list[tuple[float, float]]) -> list[tuple[float, float]]:
     return out
 
 
-def _forbidden_m(A: float, B: float, C: float) -> list[tuple[float, float]]:
-    """Where :math:`A m^2 + B m + C > 0` for :math:`m > 0`, as intervals of m (0 and inf allowed)."""
-    inf = math.inf
-    if abs(A) < 1e-14 * (abs(B) + abs(C) + 1e-300):
-        if abs(B) < 1e-300:
-            return [(0.0, inf)] if C > 0 else []
+def _forbidden_m(A: np.ndarray, B: np.ndarray, C: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Where :math:`A m^2 + B m + C > 0` for :math:`m > 0`, elementwise: at most two intervals per
+    element, as ``(lo, hi)`` arrays of shape ``A.shape + (2,)`` (NaN: no interval; 0 and inf allowed)."""
+    inf = np.inf
+    lo = np.full(A.shape + (2,), np.nan)
+    hi = np.full(A.shape + (2,), np.nan)
+    lin = np.abs(A) < 1e-14 * (np.abs(B) + np.abs(C) + 1e-300)
+    with np.errstate(divide='ignore', invalid='ignore'):
+        # linear: B m + C > 0
         r = -C / B
-        if B > 0:
-            return [(max(r, 0.0), inf)]
-        return [(0.0, r)] if r > 0 else []
-    disc = B * B - 4 * A * C
-    if disc <= 0:
-        return [(0.0, inf)] if A > 0 else []
-    s = math.sqrt(disc)
-    r1, r2 = sorted(((-B - s) / (2 * A), (-B + s) / (2 * A)))
-    if A > 0:                                  # positive outside the roots
-        iv = [(0.0, r1)] if r1 > 0 else []
-        return iv + [(max(r2, 0.0), inf)]
-    return [(max(r1, 0.0), r2)] if r2 > 0 else []   # positive between the roots
+        const = lin & (np.abs(B) < 1e-300)
+        sel = const & (C > 0)
+        lo[sel, 0], hi[sel, 0] = 0.0, inf
+        up = lin & ~const & (B > 0)
+        lo[up, 0], hi[up, 0] = np.maximum(r[up], 0.0), inf
+        down = lin & ~const & (B < 0) & (r > 0)
+        lo[down, 0], hi[down, 0] = 0.0, r[down]
+        # quadratic
+        q = ~lin
+        disc = B * B - 4 * A * C
+        sq = np.sqrt(np.maximum(disc, 0.0))
+        r1 = np.minimum((-B - sq) / (2 * A), (-B + sq) / (2 * A))
+        r2 = np.maximum((-B - sq) / (2 * A), (-B + sq) / (2 * A))
+    none = q & (disc <= 0)
+    sel = none & (A > 0)                       # positive everywhere
+    lo[sel, 0], hi[sel, 0] = 0.0, inf
+    two = q & (disc > 0)
+    sel = two & (A > 0) & (r1 > 0)             # positive outside the roots
+    lo[sel, 0], hi[sel, 0] = 0.0, r1[sel]
+    sel = two & (A > 0)
+    lo[sel, 1], hi[sel, 1] = np.maximum(r2[sel], 0.0), inf
+    sel = two & (A < 0) & (r2 > 0)             # positive between the roots
+    lo[sel, 0], hi[sel, 0] = np.maximum(r1[sel], 0.0), r2[sel]
+    return lo, hi
+
+
+def _db(m: float) -> float | None:
+    return None if m <= 0 else (None if m == math.inf else 20 * math.log10(m))
 
 
 def forbidden(spec: Spec, phase_deg: Sequence[float]) -> list[list[Interval]]:
-    """The spec's forbidden |L0| intervals in dB at each phase (the union over the template)."""
-    out = []
+    """The spec's forbidden |L0| intervals in dB at each phase (the union over the template).
+
+    All phases and template points are solved at once (arrays of shape ``(phases, points)``),
+    and the union is one sort-and-sweep over all phases: sorted by lower edge, an interval starts
+    where its edge lies beyond the running maximum of the upper edges before it.
+    """
+    phi = np.radians(np.asarray(phase_deg, dtype=float))[:, None]
     w2 = spec.w ** 2
-    for ph in phase_deg:
-        u = np.exp(1j * math.radians(ph))
-        A = np.abs(spec.b) ** 2 - w2 * np.abs(spec.d) ** 2
-        B = 2 * np.real(np.conj(spec.a) * spec.b * u) - 2 * w2 * np.real(np.conj(spec.c) * spec.d * u)
-        C = np.abs(spec.a) ** 2 - w2 * np.abs(spec.c) ** 2
-        iv: list[tuple[float, float]] = []
-        for k in range(A.size):
-            iv += _forbidden_m(float(A[k]), float(B[k]), float(C[k]))
-        out.append([(None if lo <= 0 else 20 * math.log10(lo), None if hi == math.inf else 20 * math.log10(hi))
-                    for lo, hi in _merge(iv) if hi > lo])
+    q = np.conj(spec.a) * spec.b - w2 * np.conj(spec.c) * spec.d     # B = 2 Re(q e^{j phi})
+    B = 2 * (q.real[None, :] * np.cos(phi) - q.imag[None, :] * np.sin(phi))
+    A = np.broadcast_to(np.abs(spec.b) ** 2 - w2 * np.abs(spec.d) ** 2, B.shape)
+    C = np.broadcast_to(np.abs(spec.a) ** 2 - w2 * np.abs(spec.c) ** 2, B.shape)
+    lo, hi = _forbidden_m(np.array(A), B, np.array(C))
+    lo, hi = lo.reshape(lo.shape[0], -1), hi.reshape(hi.shape[0], -1)
+    valid = ~np.isnan(lo) & (hi > lo)
+    lo, hi = np.where(valid, lo, np.inf), np.where(valid, hi, -np.inf)     # empty ones sort last
+    order = np.argsort(lo, axis=1, kind='stable')
+    lo, hi = np.take_along_axis(lo, order, 1), np.take_along_axis(hi, order, 1)
+    reach = np.maximum.accumulate(hi, axis=1)
+    n = valid.sum(axis=1)
+    col = np.arange(lo.shape[1])[None, :]
+    prev = np.concatenate([np.full((lo.shape[0], 1), -np.inf), reach[:, :-1]], axis=1)
+    start = (col < n[:, None]) & (lo > prev)       # a new interval begins where the sweep left a gap
+    rows, cols = np.nonzero(start)
+    nxt = np.r_[cols[1:], 0]
+    same = np.r_[rows[1:] == rows[:-1], False]
+    ends = np.where(same, nxt - 1, n[rows] - 1)
+    out: list[list[Interval]] = [[] for _ in range(lo.shape[0])]
+    for r, a, b in zip(rows.tolist(), cols.tolist(), ends.tolist()):
+        out[r].append((_db(float(lo[r, a])), _db(float(reach[r, b]))))
     return out
 
 

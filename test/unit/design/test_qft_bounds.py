@@ -84,8 +84,52 @@ def test_margins_give_the_textbook_ms():
     (lambda: qb.sensitivity_spec(np.array([]), 2.0), 'template: expected a non-empty vector'),
     (lambda: qb.margin_ms(gm_db=-3.0), 'gm_db: expected a gain margin > 0 dB, got -3.0'),
     (lambda: qb.load_spec(np.array([1j, 2j]), np.array([1.0]), 1.0), 'one value per template point (2)'),
+    (lambda: qb.tracking_spec(np.array([1j, 2j]), -3.0), 'allowed spread of |T| > 0 dB (T_U above T_L), got -3.0'),
 ])
 def test_bad_specs_name_the_value(call, words):
     with pytest.raises(DesignConfigError) as e:
         call()
     assert words in str(e.value)
+
+
+def _tracking_agree(p: np.ndarray, spread: float) -> tuple[float, bool]:
+    """Largest distance (dB) from an interval edge at which the tracking bound and the spread of
+    |T_i| over *every* template point, evaluated directly, disagree."""
+    spec = qb.tracking_spec(p, spread)
+    bounds = qb.forbidden(spec, PHASES)
+    l0 = 10 ** (MAGS[None, :] / 20) * np.exp(1j * np.radians(PHASES)[:, None])
+    bad = qb.tracking_spread_db(p, l0) > spread
+    worst = 0.0
+    for k, iv in enumerate(bounds):
+        inside = np.zeros(MAGS.size, dtype=bool)
+        edges = []
+        for lo, hi in iv:
+            inside |= (MAGS > (-math.inf if lo is None else lo)) & (MAGS < (math.inf if hi is None else hi))
+            edges += [e for e in (lo, hi) if e is not None]
+        for m in MAGS[inside != bad[k]]:
+            worst = max(worst, min((abs(m - e) for e in edges), default=math.inf))
+    return worst, bool(bad.any())
+
+
+@pytest.mark.parametrize('plant_set', [_textbook, _pneumatic])
+@pytest.mark.parametrize('omega', [0.5, 3.0, 20.0])
+def test_the_tracking_bound_agrees_with_the_spread_over_every_template_point(plant_set, omega):
+    p, _ = plant_set(omega)
+    for spread in (0.5, 3.0):
+        worst, forbids = _tracking_agree(p, spread)
+        assert forbids
+        assert worst <= 0.1, (omega, spread, worst)
+
+
+def test_the_tracking_bound_catches_a_spread_a_narrower_pair_set_would_miss():
+    """Pairs with the nominal only (a common shortcut) miss the spread between two off-nominal plants
+    when the nominal lies inside the template."""
+    k, a = np.meshgrid(np.linspace(1, 10, 7), np.linspace(1, 5, 5))
+    k, a = np.r_[5.0, k.ravel()], np.r_[3.0, a.ravel()]
+    p = k / (3j * (3j + a))
+    full = qb.tracking_spec(p, 1.0)
+    nominal_only = qb.tracking_spec(p, 1.0, points=(np.array([0]), np.arange(p.size)))
+    l0 = 10 ** (MAGS / 20) * np.exp(1j * math.radians(-150.0))
+    truth = qb.tracking_spread_db(p, l0) > 1.0
+    assert np.array_equal(~full.holds(l0), truth)
+    assert not np.array_equal(~nominal_only.holds(l0), truth)

@@ -10,7 +10,7 @@ from pneuservo_sim.loop.scenario import load_scenario, run_offline
 from ....conftest import ROOT
 
 
-@pytest.mark.parametrize('name', ['demo', 'paper_small', 'small', 'paper_wide', 'wide'])
+@pytest.mark.parametrize('name', ['demo', 'paper_small', 'small', 'qft_small', 'paper_wide', 'wide', 'qft_wide'])
 def test_shipped_scenarios_load(name):
     sc = load_scenario(ROOT / 'config' / 'scenarios' / f'{name}.yaml')
     assert sc.mode == 'lockstep' and len(sc.runs) == 2
