@@ -64,9 +64,11 @@ design: build
 params: build
 	$(ENV) python -m pneuservo_ros.param_files --write
 
-# The README's verification tables (pneuservo-design table), written where the README quotes them.
+# The README's verification tables (pneuservo-design table) and Table 3's four columns
+# (pneuservo-design compare), as the README quotes them.
 tables: build
 	$(ENV) pneuservo-design table
+	$(ENV) pneuservo-design compare
 
 # Which of issue 3's goal sets a global fixed-order search can meet together (10 + 17 min).
 frontier: build

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -42,9 +43,9 @@ def _print_check(name: str, chk: dict[str, Any]) -> None:
 def cmd_qft(args: argparse.Namespace) -> int:
     from .controller_doc import write_controller
     from .design_config import DesignCase, load_design_config
+    from .pso import default_workers
     from .qft_case import case_bounds
     from .qft_design import check_against_bounds, design_qft, qft_document, settings_of
-    from .pso import default_workers
     design = load_design_config(args.design)
     if args.check:
         spec = load_controller(args.check)
@@ -56,7 +57,7 @@ def cmd_qft(args: argparse.Namespace) -> int:
             _json(args.bounds_json, bounds.to_json())
         return 0 if chk['all_met'] and chk['robust_stable'] else 1
     if not args.case:
-        print('pneuservo-design qft: error: give --case small|wide (design) or --check CONTROLLER', flush=True)
+        print('pneuservo-design qft: error: give --case small|wide (design) or --check CONTROLLER', file=sys.stderr)
         return 2
     res = design_qft(design, args.case, seed=args.seed, workers=args.workers or default_workers(),
                      progress=not args.no_progress)

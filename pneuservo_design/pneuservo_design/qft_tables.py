@@ -55,5 +55,5 @@ def _bounds(q) -> str:  # noqa: ANN001 - a Qualification
     parts = [q.grid] + ([q.sample] if q.sample else [])
     fb = max(p['bounds']['freq_worst_db'] for p in parts)
     tb = max(p['bounds']['time_worst'] for p in parts)
-    return (('met' if fb <= 1e-9 else f'+{fb:.2f} dB') + ' / '
+    return (('met' if fb <= 1e-9 else f'+{fb:.2f} dB' if fb >= 0.01 else f'+{fb:.1g} dB') + ' / '
             + ('met' if all(p['bounds']['time_ok'] for p in parts) else f'+{100 * tb:.2f} %'))

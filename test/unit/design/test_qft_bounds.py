@@ -133,3 +133,21 @@ def test_the_tracking_bound_catches_a_spread_a_narrower_pair_set_would_miss():
     truth = qb.tracking_spread_db(p, l0) > 1.0
     assert np.array_equal(~full.holds(l0), truth)
     assert not np.array_equal(~nominal_only.holds(l0), truth)
+
+
+def test_each_spec_kind_flags_a_loop_that_violates_it_and_passes_one_that_meets_it():
+    """On the textbook set at 3 rad/s: a loop far above the template (|L0| = 60 dB) and one far
+    below (-60 dB) meet or violate each spec as its closed-loop function says they must."""
+    p, gd = _textbook(3.0)
+    high, low = np.array([1e3 * np.exp(-2.5j)]), np.array([1e-3 * np.exp(-2.5j)])
+    near = np.array([1.0 * np.exp(1j * math.pi)])                     # L0 = -1: on the critical point
+    cases = [  # spec, a loop that meets it, one that violates it
+        (qb.stability_spec(p, 1.2), low, near),                       # |T| = |L| small / |T| huge
+        (qb.sensitivity_spec(p, 2.0), high, near),                    # |S| = 1/|L| small / huge
+        (qb.load_spec(p, gd, 0.5 * float(np.abs(gd).max())), high, low),   # |G_d S|: rejected / |G_d|
+        (qb.effort_spec(p, 1.0), low, high),                          # |K S| = |L0/P0| / about 1/|P|
+        (qb.tracking_spec(p, 0.5), high, low),                        # spread ~0 / spread of |g| in dB
+    ]
+    for spec, good, bad in cases:
+        assert spec.holds(good)[0], spec.name
+        assert not spec.holds(bad)[0], spec.name
