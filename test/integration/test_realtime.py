@@ -60,8 +60,9 @@ def test_realtime_loop_at_1khz_applies_commands_reaches_the_setpoint_and_answers
 
 def test_late_recorder_and_echo_see_live_data_only(spawn, probe, tmp_path):
     """Volatile signals in real time: a recorder started 3 s into a running loop records every loop
-    topic, only samples stamped after it started, at the full rate; a late subscriber's first
-    sample is fresh (with the old transient-local depth of 20000 it was 26 s old)."""
+    topic, only samples stamped after it started, and loses none that a live subscriber got; a
+    late subscriber's first sample is fresh (with the old transient-local depth of 20000 it was
+    26 s old)."""
     from rosbags.highlevel import AnyReader
     from sensor_msgs.msg import JointState
     node, ex = probe
@@ -117,6 +118,12 @@ def test_late_recorder_and_echo_see_live_data_only(spawn, probe, tmp_path):
         assert min(ts) >= t_start, f'{topic}: a sample stamped {t_start - min(ts):.3f} s before the recorder started'
     js = sorted(stamps[f'{NS}/{c.JOINT_STATE}'])
     span = js[-1] - js[0]
-    assert len(js) >= 0.97 * span * rate, (len(js), span)        # the full rate, nothing lost
+    # nothing lost: every sample the test's own live subscriber got within the bag's span is in the
+    # bag (a period the plant skipped on a loaded VM is in neither, so this does not hang on speed)
+    live = {round(m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec, 6) for m in late}
+    within = {v for v in live if js[0] <= v <= js[-1]}
+    lost = within - {round(v, 6) for v in js}
+    assert len(within) > 0.5 * span * rate and not lost, (len(within), sorted(lost)[:5], span)
+    assert len(js) >= 0.8 * span * rate, (len(js), span)          # and the loop ran at about its rate
     assert max(b - a for a, b in zip(js, js[1:])) < 20 / rate
     assert Path(plant.log).exists()
