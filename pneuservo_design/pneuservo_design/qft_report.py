@@ -29,8 +29,8 @@ def write_qft_report(res: QftResult, design: DesignConfig, out: Path) -> Path:
     out.mkdir(parents=True, exist_ok=True)
     ctx = DesignCase(design, design.case(res.case))
     b, t = res.bounds, res.bounds.templates
-    tracked = [k for k, fb in enumerate(b.frequencies) if 'tracking' in fb.specs]
-    shown = sorted(set(tracked[::max(1, len(tracked) // 6)] + [len(b.frequencies) - 1]))
+    listed = [k for k, fb in enumerate(b.frequencies) if fb.omega in set(res.settings.frequencies)]
+    shown = listed[::-(-len(listed) // 8)]          # at most 8 of the frequencies design.yaml lists
     colors = plt.cm.viridis(np.linspace(0, 1, len(shown)))
 
     fig, ax = plt.subplots(figsize=(8, 6))

@@ -27,7 +27,7 @@ def design(tmp_path_factory):
 def test_qft_writes_a_controller_file_the_law_runs_and_the_bounds_json(design, tmp_path, capsys):
     out, bj = tmp_path / 'qft_small.yaml', tmp_path / 'b.json'
     assert main(['--design', str(design), 'qft', '--case', 'small', '--seed', '1', '--workers', '1', '--out', str(out),
-                 '--bounds-json', str(bj), '--no-progress']) == 0
+                 '--bounds-json', str(bj), '--report', str(tmp_path / 'rep'), '--no-progress']) == 0
     text = capsys.readouterr().out
     assert 'Table 3 (standard QFT)' in text and 'closed loop stable for' in text
     spec = load_controller(str(out))
@@ -35,6 +35,9 @@ def test_qft_writes_a_controller_file_the_law_runs_and_the_bounds_json(design, t
     law = TwoDofLaw(spec, 1000.0)
     u = [law.step(0.01, 0.0) for _ in range(5)]
     assert all(np.isfinite(u)) and u[0] > 0                 # a setpoint above the piston drives it up
+    for name in ('templates', 'bounds', 'tracking', 'steps'):
+        png = tmp_path / 'rep' / f'{name}.png'
+        assert png.read_bytes()[:8] == b'\x89PNG\r\n\x1a\n' and f'({name}.png)' in (tmp_path / 'rep' / 'report.md').read_text()
     doc = json.loads(bj.read_text())
     assert doc['case'] == 'small' and len(doc['frequencies']) > 20
     # the check mode on the file just written: its own bounds are met
