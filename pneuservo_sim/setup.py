@@ -11,7 +11,7 @@ setup(
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
-        ('share/' + package_name + '/config', ['../config/plant.yaml']),
+        ('share/' + package_name + '/config', ['../config/plant.yaml', '../config/montecarlo.yaml']),
         ('share/' + package_name + '/config/controllers', glob('../config/controllers/*.yaml')),
         ('share/' + package_name + '/config/scenarios', glob('../config/scenarios/*.yaml')),
     ],

@@ -19,7 +19,7 @@ __all__ = ['OWNER', 'share_directory', 'find_config', 'named_config']
 
 # which package installs what under config/ (each package's setup.py)
 OWNER = {'plant.yaml': 'pneuservo_sim', 'controllers': 'pneuservo_sim', 'scenarios': 'pneuservo_sim',
-         'design.yaml': 'pneuservo_design'}
+         'montecarlo.yaml': 'pneuservo_sim', 'design.yaml': 'pneuservo_design'}
 
 
 def share_directory(package: str) -> Path | None:

@@ -1,0 +1,163 @@
+r"""The samples of a Monte Carlo run: a case's uncertainty box plus the nonlinearity ranges.
+
+Every dimension is a coordinate :math:`u \in [0, 1)` of a scrambled Sobol sequence (or a Latin
+hypercube), mapped to its range: uniform, and log-uniform for the load mass. The valve model is
+one more coordinate (``u < 1/2``: the first model). ``supply_pressure_rel`` scales the nominal
+supply pressure by :math:`1 + r`.
+
+**Determinism.** Sample ``i`` depends on the seed and ``i`` only. Sobol: the sequence of the
+seed's scrambling, fast-forwarded to ``i`` (its points are the same whatever the total).
+Latin hypercube: stratified over blocks of :data:`LHS_BLOCK` samples, block ``b`` drawn from the
+generator ``(seed, b)``. So any chunking, any number of workers and a replay of one sample give
+the same parameters. The sensor noise of sample ``i`` is seeded with ``(seed, i)`` too
+(``sensor_seed``).
+"""
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Mapping, Sequence
+
+import numpy as np
+from scipy.stats import qmc
+
+from ..document import Document
+from ..errors import ConfigError
+from ..files import find_config
+from ..params import PlantParams
+from ..uncertainty import UncertaintySet
+
+__all__ = ['MonteCarloConfig', 'parse_montecarlo_config', 'load_montecarlo_config', 'Sampler', 'LHS_BLOCK',
+           'VALVE_MODELS']
+
+LHS_BLOCK = 1024
+VALVE_MODELS = ('linear', 'orifice')
+_RELATIVE = {'supply_pressure_rel': 'supply_pressure'}
+_FIELDS = set(PlantParams.__dataclass_fields__) - {'valve_model', 'sensor_seed'}
+
+
+@dataclass(frozen=True)
+class MonteCarloConfig:
+    """``config/montecarlo.yaml``, validated: the sampler, the valve models and the ranges."""
+
+    sampler: str = 'sobol'
+    valve_models: tuple[str, ...] = VALVE_MODELS
+    ranges: Mapping[str, tuple[float, float]] = None  # type: ignore[assignment]
+    source: str = '<memory>'
+
+
+def parse_montecarlo_config(doc: Any, source: str = '<memory>') -> MonteCarloConfig:
+    """Validate a parsed montecarlo.yaml; errors name the key and the value and say what was expected."""
+    d = Document(doc if isinstance(doc, Mapping) else {}, source, ConfigError)
+    if not isinstance(doc, Mapping):
+        raise ConfigError(f'{source}: expected a mapping, got {type(doc).__name__}')
+    unknown = sorted(set(doc) - {'sampler', 'valve_models', 'ranges'})
+    if unknown:
+        raise ConfigError(f'{source}: unknown key(s) {unknown}; expected sampler, valve_models, ranges')
+    sampler = d.choice('sampler', ('sobol', 'lhs'), 'sobol')
+    models = doc.get('valve_models', list(VALVE_MODELS))
+    if (not isinstance(models, list) or not models or len(set(models)) != len(models)
+            or not set(models) <= set(VALVE_MODELS)):
+        raise ConfigError(f'{d.name("valve_models")} = {models!r}: expected a non-empty list of distinct '
+                          f'models out of {list(VALVE_MODELS)}')
+    raw = doc.get('ranges') or {}
+    if not isinstance(raw, Mapping):
+        raise ConfigError(f'{d.name("ranges")} = {raw!r}: expected a mapping of parameter: [min, max]')
+    ranges = {}
+    for key, v in raw.items():
+        if key not in _FIELDS and key not in _RELATIVE:
+            raise ConfigError(f'{d.name("ranges")}.{key}: unknown parameter; expected a PlantParams field '
+                              f'or {sorted(_RELATIVE)}')
+        if (not isinstance(v, list) or len(v) != 2 or not all(isinstance(x, (int, float)) and not isinstance(x, bool)
+                                                               and math.isfinite(x) for x in v)):
+            raise ConfigError(f'{d.name("ranges")}.{key} = {v!r}: expected [min, max] (two finite numbers)')
+        if v[0] > v[1]:
+            raise ConfigError(f'{d.name("ranges")}.{key} = {v!r}: min {v[0]} > max {v[1]}')
+        ranges[str(key)] = (float(v[0]), float(v[1]))
+    return MonteCarloConfig(sampler, tuple(models), ranges, source)
+
+
+def load_montecarlo_config(path: str | Path | None = None) -> MonteCarloConfig:
+    """Load ``path`` (default ``config/montecarlo.yaml`` through :func:`pneuservo_sim.files.find_config`)."""
+    p = Path(path) if path is not None else find_config('montecarlo.yaml')
+    if p is None:
+        raise ConfigError('montecarlo.yaml: not found (set PNEUSERVO_ROOT or install pneuservo_sim)')
+    return parse_montecarlo_config(dict(Document.load(p, ConfigError).data), str(p))
+
+
+class Sampler:
+    """Sample ``i`` of a run: the box of ``uset`` (a case's uncertainty set) and the ranges of
+    ``config``, seeded by ``seed``. :attr:`names` lists the dimensions in coordinate order."""
+
+    def __init__(self, uset: UncertaintySet, config: MonteCarloConfig, seed: int = 0) -> None:
+        if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+            raise ConfigError(f'seed {seed!r}: expected an integer >= 0')
+        self.uset, self.config, self.seed = uset, config, int(seed)
+        box = dict(uset.bounds)
+        box.update(config.ranges)
+        self.names = tuple(box)
+        self.lo = np.array([box[k][0] for k in self.names])
+        self.hi = np.array([box[k][1] for k in self.names])
+        self.log = np.array([k == 'load_mass' for k in self.names])
+        self.dims = len(self.names) + (1 if len(config.valve_models) > 1 else 0)
+
+    def unit(self, start: int, count: int) -> np.ndarray:
+        """Coordinates in [0, 1) of samples ``start .. start + count - 1``, shape ``(count, dims)``."""
+        if start < 0 or count < 0:
+            raise ConfigError(f'samples {start}..{start + count}: expected start >= 0 and count >= 0')
+        if count == 0:
+            return np.empty((0, self.dims))
+        if self.config.sampler == 'sobol':
+            s = qmc.Sobol(self.dims, scramble=True, seed=np.random.default_rng([self.seed, 0]))
+            if start:
+                s.fast_forward(start)
+            with warnings.catch_warnings():     # balance over powers of 2: a run's total, not a chunk's
+                warnings.simplefilter('ignore', UserWarning)
+                return s.random(count)
+        out = []
+        for b in range(start // LHS_BLOCK, (start + count - 1) // LHS_BLOCK + 1):
+            block = qmc.LatinHypercube(self.dims, seed=np.random.default_rng([self.seed, 1, b])).random(LHS_BLOCK)
+            lo, hi = max(start, b * LHS_BLOCK) - b * LHS_BLOCK, min(start + count, (b + 1) * LHS_BLOCK) - b * LHS_BLOCK
+            out.append(block[lo:hi])
+        return np.concatenate(out)
+
+    def values(self, start: int, count: int) -> tuple[np.ndarray, list[str]]:
+        """The physical values ``(count, len(names))`` and the valve model of each sample."""
+        u = self.unit(start, count)
+        x = u[:, :len(self.names)]
+        lo_t = np.where(self.log, np.log(self.lo), self.lo)
+        hi_t = np.where(self.log, np.log(self.hi), self.hi)
+        v = lo_t + x * (hi_t - lo_t)
+        v[:, self.log] = np.exp(v[:, self.log])
+        v = np.clip(v, self.lo, self.hi)
+        models = list(self.config.valve_models)
+        if len(models) > 1:
+            pick = np.minimum((u[:, -1] * len(models)).astype(int), len(models) - 1)
+            return v, [models[k] for k in pick]
+        return v, models * count
+
+    def params(self, start: int, count: int) -> list[PlantParams]:
+        """The plants of samples ``start .. start + count - 1``."""
+        v, models = self.values(start, count)
+        nominal = self.uset.nominal
+        out = []
+        for j, (row, model) in enumerate(zip(v, models)):
+            kw: dict[str, Any] = {}
+            for name, val in zip(self.names, row):
+                if name in _RELATIVE:
+                    kw[_RELATIVE[name]] = getattr(nominal, _RELATIVE[name]) * (1.0 + float(val))
+                else:
+                    kw[name] = float(val)
+            if 'static_friction' in kw:
+                kw['static_friction'] = max(kw['static_friction'], kw.get('coulomb_friction', nominal.coulomb_friction))
+            seed = int(np.random.default_rng([self.seed, 2, start + j]).integers(0, 2 ** 62))
+            out.append(nominal.replace(valve_model=model, sensor_seed=seed, **kw))
+        return out
+
+    def indices(self, n: int, chunk: int) -> Sequence[tuple[int, int]]:
+        """``(start, count)`` of the chunks of a run of ``n`` samples."""
+        if n < 1 or chunk < 1:
+            raise ConfigError(f'samples {n!r}, chunk {chunk!r}: expected integers >= 1')
+        return [(s, min(chunk, n - s)) for s in range(0, n, chunk)]

@@ -1,0 +1,79 @@
+"""Monte Carlo samples: sample i is a function of the seed and i alone (any chunking), inside its
+ranges, mass log-uniform, valve models mixed; bad configs name the value."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from pneuservo_sim.errors import ConfigError
+from pneuservo_sim.montecarlo.sampling import LHS_BLOCK, Sampler, load_montecarlo_config, parse_montecarlo_config
+from pneuservo_sim.plant_config import load_plant_config
+from pneuservo_sim.uncertainty import uncertainty_set
+
+
+@pytest.fixture(scope='module')
+def uset():
+    return uncertainty_set(load_plant_config(), 'wide')
+
+
+@pytest.mark.parametrize('sampler', ['sobol', 'lhs'])
+def test_sample_i_is_the_same_whatever_the_chunking(uset, sampler):
+    cfg = parse_montecarlo_config({**_doc(), 'sampler': sampler})
+    s = Sampler(uset, cfg, seed=7)
+    start = LHS_BLOCK - 40                                   # the LHS pieces straddle a block boundary
+    whole = s.params(start, 100)
+    pieces = s.params(start, 13) + s.params(start + 13, 50) + s.params(start + 63, 37)
+    assert whole == pieces
+    assert s.params(start + 55, 1) == [whole[55]]            # a replay of one sample
+    again = Sampler(uset, cfg, seed=7).params(start, 100)
+    assert again == whole
+    other = Sampler(uset, cfg, seed=8).params(start, 100)
+    assert other != whole
+
+
+def test_samples_lie_in_their_ranges_mass_log_uniform_models_mixed(uset):
+    cfg = load_montecarlo_config()
+    s = Sampler(uset, cfg, seed=0)
+    ps = s.params(0, 2048)
+    lo_m, hi_m = uset.bounds['load_mass']
+    masses = np.array([p.load_mass for p in ps])
+    assert masses.min() >= lo_m and masses.max() <= hi_m
+    assert abs(np.mean(masses < math.sqrt(lo_m * hi_m)) - 0.5) < 0.02      # log-uniform: half below the geometric mean
+    for key, (lo, hi) in uset.bounds.items():
+        v = np.array([getattr(p, key) for p in ps])
+        assert v.min() >= lo and v.max() <= hi and v.max() - v.min() > 0.9 * (hi - lo), key
+    ps_nom = uset.nominal.supply_pressure
+    sp = np.array([p.supply_pressure for p in ps]) / ps_nom - 1
+    assert sp.min() >= -0.1 - 1e-12 and sp.max() <= 0.1 + 1e-12 and sp.max() - sp.min() > 0.19
+    assert all(p.static_friction >= p.coulomb_friction for p in ps)
+    models = [p.valve_model for p in ps]
+    assert abs(models.count('orifice') / len(models) - 0.5) < 0.02
+    assert len({p.sensor_seed for p in ps}) == len(ps)                    # every sample its own noise
+
+
+def _doc() -> dict:
+    return {'sampler': 'sobol', 'valve_models': ['linear', 'orifice'], 'ranges': {'coulomb_friction': [0.0, 20.0]}}
+
+
+@pytest.mark.parametrize('change, words', [
+    ({'ranges': {'coulomb_friction': [20.0, 0.0]}}, 'coulomb_friction = [20.0, 0.0]: min 20.0 > max 0.0'),
+    ({'ranges': {'spin_rate': [0, 1]}}, 'ranges.spin_rate: unknown parameter'),
+    ({'ranges': {'coulomb_friction': [0, 'x']}}, "coulomb_friction = [0, 'x']: expected [min, max]"),
+    ({'sampler': 'halton'}, 'halton'),
+    ({'valve_models': ['linear', 'magic']}, "valve_models = ['linear', 'magic']"),
+    ({'extra': 1}, "unknown key(s) ['extra']"),
+])
+def test_bad_configs_name_the_value(change, words):
+    with pytest.raises(ConfigError) as e:
+        parse_montecarlo_config({**_doc(), **change}, 'montecarlo.yaml')
+    assert words in str(e.value)
+
+
+def test_bad_seeds_and_chunks_name_the_value(uset):
+    cfg = parse_montecarlo_config(_doc())
+    with pytest.raises(ConfigError, match='seed -1'):
+        Sampler(uset, cfg, seed=-1)
+    with pytest.raises(ConfigError, match='samples 0, chunk 10'):
+        Sampler(uset, cfg).indices(0, 10)
+    assert Sampler(uset, cfg).indices(25, 10) == [(0, 10), (10, 10), (20, 5)]
