@@ -127,8 +127,8 @@ class Sampler:
         """The physical values ``(count, len(names))`` and the valve model of each sample."""
         u = self.unit(start, count)
         x = u[:, :len(self.names)]
-        lo_t = np.where(self.log, np.log(self.lo), self.lo)
-        hi_t = np.where(self.log, np.log(self.hi), self.hi)
+        lo_t, hi_t = self.lo.copy(), self.hi.copy()
+        lo_t[self.log], hi_t[self.log] = np.log(self.lo[self.log]), np.log(self.hi[self.log])
         v = lo_t + x * (hi_t - lo_t)
         v[:, self.log] = np.exp(v[:, self.log])
         v = np.clip(v, self.lo, self.hi)
