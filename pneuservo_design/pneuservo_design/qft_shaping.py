@@ -27,7 +27,7 @@ import scipy.optimize
 
 from .freq import PlantSet
 from .pso import PsoResult, pso_minimize
-from .qft_case import QftBounds
+from .qft_case import FrequencyBounds, QftBounds
 from .qft_config import QftSettings
 
 __all__ = ['Structure', 'ShapingProblem', 'ShapingResult', 'shape_loop', 'shaping_cost']
@@ -35,6 +35,11 @@ __all__ = ['Structure', 'ShapingProblem', 'ShapingResult', 'shape_loop', 'shapin
 DEPTH_WEIGHT = 10.0
 UNSTABLE = 1.0e4
 POLISH = 100          # Nelder-Mead iterations per parameter after the PSO (serial: the bulk of the time)
+
+
+def _pair(w: float, zeta: float) -> list[float]:
+    """:math:`1 + 2\\zeta s/\\omega + s^2/\\omega^2` in descending powers of s."""
+    return [1.0 / (w * w), 2.0 * zeta / w, 1.0]
 
 
 @dataclass(frozen=True)
@@ -64,15 +69,10 @@ class Structure:
             num, i = np.polymul(num, [1.0 / x[i], 1.0]), i + 1
         for _ in range(self.real_poles):
             den, i = np.polymul(den, [1.0 / x[i], 1.0]), i + 1
-        for target in ('num', 'den'):
-            for _ in range(self.complex_zeros if target == 'num' else self.complex_poles):
-                w, z = x[i], x[i + 1]
-                f = [1.0 / (w * w), 2.0 * z / w, 1.0]
-                if target == 'num':
-                    num = np.polymul(num, f)
-                else:
-                    den = np.polymul(den, f)
-                i += 2
+        for _ in range(self.complex_zeros):
+            num, i = np.polymul(num, _pair(x[i], x[i + 1])), i + 2
+        for _ in range(self.complex_poles):
+            den, i = np.polymul(den, _pair(x[i], x[i + 1])), i + 2
         return num / den[0], den / den[0]
 
 
@@ -94,7 +94,7 @@ class ShapingProblem:
         the final check (:func:`pneuservo_design.qft_design.check_against_bounds`) takes them all."""
         t = bounds.templates
         light = QftBounds(bounds.case, bounds.phase_deg, t, [
-            type(fb)(fb.omega, {}, fb.combined) for fb in bounds.frequencies])
+            FrequencyBounds(fb.omega, {}, fb.combined) for fb in bounds.frequencies])
         ps, n = t.plant_set, t.grid + 1
         grid = PlantSet(ps.b0[:n], ps.a1[:n], ps.a0[:n], ps.sensor_gain, ps.params[:n])
         return cls(t.omega, t.plants[0], light, grid, Structure.of(st))

@@ -11,7 +11,7 @@ from pneuservo_sim.loop.controller_file import load_controller
 from .design_config import DesignConfig
 from .qft_design import settings_of
 from .qualify import DEFAULT_SAMPLES, TABLE3_KEYS, beats_rows, qualify
-from .tables import CASES, _mark, _num
+from .tables import CASES, _mark, _num, bounds_cell
 
 __all__ = ['compare_table']
 
@@ -30,9 +30,9 @@ def compare_table(design: DesignConfig, *, samples: int = DEFAULT_SAMPLES, seed:
         q_qft = qualify(design, load_controller(f'qft_{case}'), samples=samples, seed=seed)
         q_hyb = qualify(design, load_controller(case), samples=samples, seed=seed)
         cols[(case, 'paper QFT')] = (paper_qft, None, '')
-        cols[(case, 'our QFT')] = (q_qft.worst, beats_rows(paper_qft, q_qft.worst), _bounds(q_qft))
+        cols[(case, 'our QFT')] = (q_qft.worst, beats_rows(paper_qft, q_qft.worst), bounds_cell(q_qft))
         cols[(case, 'paper hybrid')] = (paper_hyb, None, '')
-        cols[(case, 'our hybrid')] = (q_hyb.worst, beats_rows(paper_hyb, q_hyb.worst), _bounds(q_hyb))
+        cols[(case, 'our hybrid')] = (q_hyb.worst, beats_rows(paper_hyb, q_hyb.worst), bounds_cell(q_hyb))
     head = ['row'] + [f'{case}: {who}' for case, who in cols]
     lines = [f'Worst case over the grid and {samples} random plants (seed {seed}); paper columns as printed in '
              'Table 3 (its standard-QFT column has no overshoot row). ✓/✗: ours meets or beats the paper\'s column '
@@ -50,10 +50,3 @@ def compare_table(design: DesignConfig, *, samples: int = DEFAULT_SAMPLES, seed:
     lines.append('| tracking bounds freq / time | ' + ' | '.join(b for _, _, b in cols.values()) + ' |')
     return '\n'.join(lines) + '\n'
 
-
-def _bounds(q) -> str:  # noqa: ANN001 - a Qualification
-    parts = [q.grid] + ([q.sample] if q.sample else [])
-    fb = max(p['bounds']['freq_worst_db'] for p in parts)
-    tb = max(p['bounds']['time_worst'] for p in parts)
-    return (('met' if fb <= 1e-9 else f'+{fb:.2f} dB' if fb >= 0.01 else f'+{fb:.1g} dB') + ' / '
-            + ('met' if all(p['bounds']['time_ok'] for p in parts) else f'+{100 * tb:.2f} %'))

@@ -16,7 +16,7 @@ from pneuservo_sim.plant_config import load_plant_config
 from .design_config import DesignConfig
 from .qualify import DEFAULT_SAMPLES, Qualification, qualify
 
-__all__ = ['readme_tables', 'CASES']
+__all__ = ['readme_tables', 'bounds_cell', 'CASES']
 
 CASES = ('small', 'wide')
 _ROWS = (('rise_time_s', 'rise time 0–90 % (s)', '{:.3f}'), ('settling_time_s', 'settling 2 % (s)', '{:.3f}'),
@@ -49,14 +49,20 @@ def _t3(key: str, table3: dict[str, float]) -> str:
     return _num(fmt, v)
 
 
-def _checks(q: Qualification) -> dict[str, str]:
+def bounds_cell(q: Qualification) -> str:
+    """The tracking-bound check of a qualification over grid and sample: ``freq / time``, each
+    ``met`` or how far outside (dB, % of the step)."""
     parts = [q.grid] + ([q.sample] if q.sample else [])
     fb = max(p['bounds']['freq_worst_db'] for p in parts)
     tb = max(p['bounds']['time_worst'] for p in parts)
-    freq = 'met' if fb <= 1e-9 else f'+{fb:.2f} dB'
+    freq = 'met' if fb <= 1e-9 else (f'+{fb:.2f} dB' if fb >= 0.01 else f'+{fb:.1g} dB')
     time = 'met' if all(p['bounds']['time_ok'] for p in parts) else f'+{100 * tb:.2f} %'
+    return f'{freq} / {time}'
+
+
+def _checks(q: Qualification) -> dict[str, str]:
     rs = q.grid['robust_stability']
-    return {'bounds': f'{freq} / {time}' + _mark(q.bounds_ok),
+    return {'bounds': bounds_cell(q) + _mark(q.bounds_ok),
             'robust': f'{rs["wm_t_inf"]:.3f}' + _mark(q.robust)}
 
 

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Mapping, Sequence
 
@@ -44,15 +44,15 @@ class MonteCarloConfig:
 
     sampler: str = 'sobol'
     valve_models: tuple[str, ...] = VALVE_MODELS
-    ranges: Mapping[str, tuple[float, float]] = None  # type: ignore[assignment]
+    ranges: Mapping[str, tuple[float, float]] = field(default_factory=dict)
     source: str = '<memory>'
 
 
 def parse_montecarlo_config(doc: Any, source: str = '<memory>') -> MonteCarloConfig:
     """Validate a parsed montecarlo.yaml; errors name the key and the value and say what was expected."""
-    d = Document(doc if isinstance(doc, Mapping) else {}, source, ConfigError)
     if not isinstance(doc, Mapping):
         raise ConfigError(f'{source}: expected a mapping, got {type(doc).__name__}')
+    d = Document(doc, source, ConfigError)
     unknown = sorted(set(doc) - {'sampler', 'valve_models', 'ranges'})
     if unknown:
         raise ConfigError(f'{source}: unknown key(s) {unknown}; expected sampler, valve_models, ranges')
