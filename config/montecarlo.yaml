@@ -7,7 +7,18 @@ valve_models: [linear, orifice]   # drawn with equal probability per sample
 ranges:
   coulomb_friction: [0.0, 20.0]        # N
   static_friction: [0.0, 30.0]         # N (Stribeck peak; the plant clamps it to >= Coulomb)
-  valve_time_constant: [0.0, 5.0e-3]   # s
+  valve_time_constant: [0.5e-3, 5.0e-3] # s (proportional valves: 30-300 Hz; 0 = static, the paper, is the plant default)
   supply_pressure_rel: [-0.1, 0.1]     # +-10 % of the nominal supply pressure
   sensor_noise_std: [0.0, 2.0e-3]      # V
   sensor_quantisation: [0.0, 1.0e-3]   # V per count
+# What every sample runs (pneuservo-mc --scenario FILE takes a file with these keys). null: the
+# controller's case in config/design.yaml decides (load_time_s: the case's horizon, 3 s / 6 s;
+# duration_s: twice that; force_n and band_m: the case's load step).
+scenario:
+  step_m: 0.01          # m, the setpoint step at t = 0 from rest at mid-stroke
+  force_n: null         # N, the load step at load_time_s
+  load_time_s: null     # s
+  duration_s: null      # s
+  band_m: null          # m, load recovery (and at rest at the end: position span over the last 5 %)
+  rate_hz: 1000.0       # Hz, control rate
+  substeps: 10          # RK4 sub-steps per period at least (stiff samples get more, chunk.substeps_for)

@@ -23,6 +23,7 @@ setup(
             # CLI that runs it is installed here: pneuservo_sim stays free of controller code.
             'pneuservo-sim = pneuservo_sim.loop.cli:main',
             'pneuservo-design = pneuservo_design.design_cli:main',
+            'pneuservo-mc = pneuservo_design.mc_cli:main',
         ],
     },
 )

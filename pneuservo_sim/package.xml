@@ -12,7 +12,9 @@
   <exec_depend>python3-numba</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>ament_index_python</exec_depend>
-  <!-- python-control (the linearisation, loaded only when asked for), rosbags and mcap have no rosdep keys: pip, see requirements.txt -->
+  <exec_depend>python3-tqdm</exec_depend>
+  <!-- python-control (the linearisation, loaded only when asked for), rosbags, mcap and dask/distributed
+       (pneuservo_sim.montecarlo.cluster, pneuservo-mc) are taken from pip: see requirements.txt -->
 
   <test_depend>python3-pytest</test_depend>
 

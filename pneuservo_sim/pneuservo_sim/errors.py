@@ -1,7 +1,7 @@
 """Exceptions of :mod:`pneuservo_sim`; each subclasses the builtin a caller would expect."""
 from __future__ import annotations
 
-__all__ = ['ConfigError', 'ParameterError', 'SimulationError']
+__all__ = ['ConfigError', 'ParameterError', 'SimulationError', 'SchedulerError', 'MonteCarloError']
 
 
 class ConfigError(ValueError):
@@ -14,3 +14,11 @@ class ParameterError(ValueError):
 
 class SimulationError(ArithmeticError):
     """The integration produced or was given a non-finite value."""
+
+
+class SchedulerError(ConnectionError):
+    """A Dask scheduler could not be reached (or was lost); names the address and the time waited."""
+
+
+class MonteCarloError(RuntimeError):
+    """A Monte Carlo run failed (a chunk raised, or a run folder is not one); names what and where."""

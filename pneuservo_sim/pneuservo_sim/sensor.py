@@ -1,11 +1,24 @@
 """The position potentiometer: ``y_m = K_P * y`` plus optional seeded noise and quantisation."""
 from __future__ import annotations
 
+import numba
 import numpy as np
 
 from .params import PlantParams
 
-__all__ = ['Potentiometer']
+__all__ = ['Potentiometer', 'measure_volts']
+
+
+@numba.njit(cache=True, nogil=True, error_model='numpy')
+def measure_volts(position: float, gain: float, noise_std: float, quantisation: float, z: float) -> float:
+    """The reading for ``position`` (m) with the standard normal draw ``z`` (used only when
+    ``noise_std > 0``): the one formula of :class:`Potentiometer` and the Monte Carlo kernel."""
+    v = gain * position
+    if noise_std > 0.0:
+        v += noise_std * z
+    if quantisation > 0.0:
+        v = quantisation * np.rint(v / quantisation)
+    return v
 
 
 class Potentiometer:
@@ -28,12 +41,8 @@ class Potentiometer:
 
     def measure(self, position: float) -> float:
         """Voltage for ``position`` (m)."""
-        v = self.gain * position
-        if self.noise_std > 0.0:
-            v += self.noise_std * float(self._rng.standard_normal())
-        if self.quantisation > 0.0:
-            v = self.quantisation * round(v / self.quantisation)
-        return v
+        z = float(self._rng.standard_normal()) if self.noise_std > 0.0 else 0.0
+        return measure_volts(float(position), self.gain, self.noise_std, self.quantisation, z)
 
     def measure_position(self, position: float) -> float:
         """The measured position in metres: :meth:`measure` divided by ``K_P`` (noise and counts kept)."""

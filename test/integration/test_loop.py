@@ -59,41 +59,17 @@ def test_sil_scenario_runs_and_writes_bag_metrics_report(sil_run):
 
 
 def test_lockstep_samples_equal_the_offline_closed_loop(sil_run):
+    from pneuservo_sim.analysis.offline_match import TOLERANCE, offline_differences
     from pneuservo_sim.analysis.signals import read_run
     from pneuservo_sim.loop.scenario import load_scenario, run_offline
     sc_path, out, proc = sil_run
     assert proc.returncode == 0, proc.stderr
     sc = load_scenario(sc_path)
     ref = run_offline(sc, sc.run('a'))
-    sig = read_run(out / 'a' / 'bag', NS)
-    n = ref.t.size
-
-    def once(topic: str, field: str) -> np.ndarray:
-        """One sample per period: a state the plant re-sent while it waited (and the controller's
-        repeated answer to it) appears twice in the bag with the same stamp."""
-        t = sig.t[topic]
-        first = np.concatenate([[True], np.diff(t) > 0])
-        return (t if field == 't' else sig.values[topic][field])[first][:n]
-    def held(topic: str, field: str) -> np.ndarray:
-        """Setpoint and load force are held streams (a sample per change and per /clock tick):
-        the value of period k is the latest sample stamped <= t_k."""
-        t, v = sig.t[topic], sig.values[topic][field]
-        i = np.searchsorted(t, ref.t + 1e-9, side='right') - 1
-        assert (i >= 0).all(), topic
-        return v[i]
-    pairs = {
-        'time': (once(c.JOINT_STATE, 't'), ref.t),
-        'measured position': (once(c.JOINT_STATE, 'position'), ref.measured),
-        'velocity': (once(c.JOINT_STATE, 'velocity'), ref.velocity),
-        'pressure a': (once(c.PRESSURE_A, 'pressure'), ref.pressure_a),
-        'pressure b': (once(c.PRESSURE_B, 'pressure'), ref.pressure_b),
-        'command': (once(c.VALVE_COMMAND, 'u'), ref.u),
-        'load force': (held(c.LOAD_FORCE, 'force'), ref.load_force),
-        'setpoint': (held('setpoint', 'position'), ref.setpoint),
-    }
-    for name, (ros, off) in pairs.items():
-        scale = max(1.0, float(np.max(np.abs(off))))
-        assert np.max(np.abs(ros - off)) <= 1e-9 * scale, name
+    diffs = offline_differences(read_run(out / 'a' / 'bag', NS), ref)
+    assert set(diffs) >= {'measured position', 'command', 'load force', 'setpoint'}
+    for name, d in diffs.items():
+        assert d <= TOLERANCE, name
     assert np.ptp(ref.load_force) > 10 and np.ptp(ref.measured) > 1e-3    # the run did something
 
 

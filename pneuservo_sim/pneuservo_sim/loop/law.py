@@ -23,6 +23,7 @@ import scipy.signal
 
 from .controller_file import ControllerSpec, TransferFunctionSpec
 from .errors import DiscretisationError
+from .law_kernel import law_step, law_step_rows
 
 __all__ = ['DiscreteSS', 'residualize_fast_poles', 'tustin', 'TwoDofLaw', 'BatchState', 'AUTO_CLAMP_POLE']
 
@@ -137,7 +138,7 @@ def tustin(tf: TransferFunctionSpec, dt: float, *, prewarp: float | None = None,
     # s = (2/T')(z-1)/(z+1) with T' = T (plain) or 2 tan(w T/2)/w (prewarped at w)
     t_eff = dt if prewarp is None else 2.0 * math.tan(prewarp * dt / 2.0) / prewarp
     ad, bd, cd, dd, _ = scipy.signal.cont2discrete((a, b, c, d), t_eff, method='bilinear')
-    return DiscreteSS(np.asarray(ad), np.asarray(bd)[:, 0].copy(), np.asarray(cd)[0].copy(),
+    return DiscreteSS(np.ascontiguousarray(ad, dtype=float), np.asarray(bd)[:, 0].copy(), np.asarray(cd)[0].copy(),
                       float(np.asarray(dd)[0, 0]), dt)
 
 
@@ -187,6 +188,7 @@ class TwoDofLaw:
         self.k = tustin(spec.K, self.dt, prewarp=prewarp, stiff_factor=stiff_factor)
         self.f = tustin(spec.F, self.dt, prewarp=prewarp, stiff_factor=stiff_factor)
         self.sensor_gain = spec.sensor_gain
+        self._sf, self._sk = np.empty(self.f.order), np.empty(self.k.order)    # law_step's scratch
         self.saturated = False
         self.last_unsaturated = 0.0
         self.reset()
@@ -206,22 +208,13 @@ class TwoDofLaw:
         self.last_unsaturated = 0.0
 
     def step(self, setpoint: float, position: float) -> float:
-        """One control period: setpoint and measured position in metres -> valve command in volts."""
-        rv = self.sensor_gain * setpoint
+        """One control period: setpoint and measured position in metres -> valve command in volts
+        (:func:`~.law_kernel.law_step`)."""
         f, k = self.f, self.k
-        rf = float(f.c @ self._xf) + f.d * rv
-        self._xf = f.a @ self._xf + f.b * rv
-        e = rf - self.sensor_gain * position
-        ck_x = float(k.c @ self._xk)
-        u_unsat = ck_x + k.d * e
-        xk_next = k.a @ self._xk + k.b * e
-        lim = self.valve_limit
-        u = min(max(u_unsat, -lim), lim)
+        u, u_unsat = law_step(self._xf, self._xk, f.a, f.b, f.c, f.d, k.a, k.b, k.c, k.d, self.sensor_gain,
+                              float(setpoint), float(position), self.valve_limit, self.anti_windup == 'clamp',
+                              self._sf, self._sk)
         self.saturated = u != u_unsat
-        if self.saturated and self.anti_windup == 'clamp':
-            if (float(k.c @ xk_next) - ck_x) * u_unsat > 0.0:
-                xk_next = self._xk
-        self._xk = xk_next
         self.last_unsaturated = u_unsat
         return u
 
@@ -230,21 +223,15 @@ class TwoDofLaw:
         return BatchState(np.zeros((n, self.f.order)), np.zeros((n, self.k.order)))
 
     def step_batch(self, state: 'BatchState', setpoint: np.ndarray, position: np.ndarray) -> np.ndarray:
-        """:meth:`step` for ``n`` loops at once (one row of ``state`` each); same arithmetic and the
-        same anti-windup rule, so row ``i`` follows the scalar law fed with row ``i``'s signals."""
-        rv = self.sensor_gain * np.asarray(setpoint, float)
+        """:meth:`step` for ``n`` loops at once (one row of ``state`` each), the same kernel row by
+        row, so row ``i`` follows the scalar law fed with row ``i``'s signals bit for bit."""
         f, k = self.f, self.k
-        rf = state.xf @ f.c + f.d * rv
-        state.xf = state.xf @ f.a.T + rv[:, None] * f.b[None, :]
-        e = rf - self.sensor_gain * np.asarray(position, float)
-        ck_x = state.xk @ k.c
-        u_unsat = ck_x + k.d * e
-        xk_next = state.xk @ k.a.T + e[:, None] * k.b[None, :]
-        u = np.clip(u_unsat, -self.valve_limit, self.valve_limit)
-        if self.anti_windup == 'clamp':
-            hold = (u != u_unsat) & ((xk_next @ k.c - ck_x) * u_unsat > 0.0)
-            xk_next[hold] = state.xk[hold]
-        state.xk = xk_next
+        n = state.xf.shape[0]
+        u = np.empty(n)
+        law_step_rows(state.xf, state.xk, f.a, f.b, f.c, f.d, k.a, k.b, k.c, k.d, self.sensor_gain,
+                      np.ascontiguousarray(np.broadcast_to(np.asarray(setpoint, float), (n,))),
+                      np.ascontiguousarray(np.broadcast_to(np.asarray(position, float), (n,))),
+                      self.valve_limit, self.anti_windup == 'clamp', u)
         return u
 
 

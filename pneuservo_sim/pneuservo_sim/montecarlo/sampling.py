@@ -46,6 +46,7 @@ class MonteCarloConfig:
     valve_models: tuple[str, ...] = VALVE_MODELS
     ranges: Mapping[str, tuple[float, float]] = field(default_factory=dict)
     source: str = '<memory>'
+    scenario: Mapping[str, Any] = field(default_factory=dict)    # raw; checked by chunk.parse_scenario
 
 
 def parse_montecarlo_config(doc: Any, source: str = '<memory>') -> MonteCarloConfig:
@@ -53,9 +54,12 @@ def parse_montecarlo_config(doc: Any, source: str = '<memory>') -> MonteCarloCon
     if not isinstance(doc, Mapping):
         raise ConfigError(f'{source}: expected a mapping, got {type(doc).__name__}')
     d = Document(doc, source, ConfigError)
-    unknown = sorted(set(doc) - {'sampler', 'valve_models', 'ranges'})
+    unknown = sorted(set(doc) - {'sampler', 'valve_models', 'ranges', 'scenario'})
     if unknown:
-        raise ConfigError(f'{source}: unknown key(s) {unknown}; expected sampler, valve_models, ranges')
+        raise ConfigError(f'{source}: unknown key(s) {unknown}; expected sampler, valve_models, ranges, scenario')
+    scenario = doc.get('scenario') or {}
+    if not isinstance(scenario, Mapping):
+        raise ConfigError(f'{d.name("scenario")} = {scenario!r}: expected a mapping (see chunk.McScenario)')
     sampler = d.choice('sampler', ('sobol', 'lhs'), 'sobol')
     models = doc.get('valve_models', list(VALVE_MODELS))
     if (not isinstance(models, list) or not models or len(set(models)) != len(models)
@@ -76,7 +80,7 @@ def parse_montecarlo_config(doc: Any, source: str = '<memory>') -> MonteCarloCon
         if v[0] > v[1]:
             raise ConfigError(f'{d.name("ranges")}.{key} = {v!r}: min {v[0]} > max {v[1]}')
         ranges[str(key)] = (float(v[0]), float(v[1]))
-    return MonteCarloConfig(sampler, tuple(models), ranges, source)
+    return MonteCarloConfig(sampler, tuple(models), ranges, source, dict(scenario))
 
 
 def load_montecarlo_config(path: str | Path | None = None) -> MonteCarloConfig:

@@ -1,0 +1,131 @@
+"""The chunks of a run on Dask distributed: an embedded :class:`~distributed.LocalCluster` on this
+machine by default, or the scheduler of a real cluster.
+
+One chunk is one task (:func:`.chunk.run_chunk`), the job passed with it. A
+worker lost mid-run costs only its tasks, which the scheduler runs again elsewhere; the results
+are put in place by sample index, so they are the same whatever ran where. Only this module
+imports ``distributed``; the workers import the kernel modules (numpy, scipy, numba).
+"""
+from __future__ import annotations
+
+import logging
+import os
+import re
+import time
+import uuid
+from dataclasses import dataclass
+from typing import Any, Iterable
+
+import numpy as np
+
+from ..errors import MonteCarloError, SchedulerError
+from .chunk import ChunkResult, Job, run_chunk
+from .kernel import METRICS
+
+__all__ = ['McResult', 'connect', 'run_on_cluster', 'assemble', 'CONNECT_TIMEOUT_S', 'check_address']
+
+CONNECT_TIMEOUT_S = 5.0
+_ADDRESS = re.compile(r'^(tcp|tls)://[A-Za-z0-9_.\-\[\]:]+:\d{1,5}$')
+
+
+@dataclass
+class McResult:
+    """Every sample of a run, by index: sampled ``values`` (n, len(names)), valve ``models``,
+    ``substeps`` and ``metrics`` (n, len(METRICS)); ``wall_s`` of the whole run, the summed
+    kernel time of its chunks ``task_s`` and the number of chunks and workers."""
+
+    names: tuple[str, ...]
+    values: np.ndarray
+    models: list[str]
+    substeps: np.ndarray
+    metrics: np.ndarray
+    wall_s: float
+    task_s: float
+    chunks: int
+    workers: int
+
+    def metric(self, name: str) -> np.ndarray:
+        return self.metrics[:, METRICS.index(name)]
+
+
+def check_address(address: str) -> str:
+    """``tcp://HOST:PORT`` (or ``tls://``), else a :class:`SchedulerError` naming it."""
+    if not _ADDRESS.match(address):
+        raise SchedulerError(f'--scheduler {address!r}: expected tcp://HOST:PORT (e.g. tcp://127.0.0.1:8786)')
+    return address
+
+
+def connect(scheduler: str | None = None, workers: int | None = None,
+            timeout: float = CONNECT_TIMEOUT_S) -> tuple[Any, Any]:
+    """A ``(client, cluster)`` pair: the scheduler at ``scheduler`` (``cluster`` None) or a new
+    :class:`~distributed.LocalCluster` of ``workers`` single-thread processes on 127.0.0.1
+    (default: one per core). Raises :class:`SchedulerError` within ``timeout`` seconds if the
+    scheduler does not answer."""
+    from distributed import Client, LocalCluster
+    if scheduler:
+        check_address(scheduler)
+        t0 = time.monotonic()
+        try:
+            return Client(scheduler, timeout=timeout, set_as_default=False), None
+        except (OSError, TimeoutError) as exc:
+            raise SchedulerError(f'--scheduler {scheduler}: no Dask scheduler answered within '
+                                 f'{time.monotonic() - t0:.1f} s ({type(exc).__name__}: {exc})') from None
+    n = workers or os.cpu_count() or 1
+    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host='127.0.0.1',
+                           dashboard_address=None, silence_logs=logging.ERROR)
+    return Client(cluster, set_as_default=False), cluster
+
+
+def assemble(names: tuple[str, ...], n: int, results: Iterable[ChunkResult]) -> tuple[np.ndarray, list[str],
+                                                                                     np.ndarray, np.ndarray, float]:
+    """Put chunk results in sample order: values, models, substeps, metrics and the summed task time."""
+    values = np.full((n, len(names)), np.nan)
+    metrics = np.full((n, len(METRICS)), np.nan)
+    substeps = np.zeros(n, dtype=np.int64)
+    models = [''] * n
+    task = 0.0
+    for r in results:
+        s = slice(r.start, r.start + r.count)
+        values[s], metrics[s], substeps[s] = r.values, r.metrics, r.substeps
+        models[s] = r.models
+        task += r.seconds
+    return values, models, substeps, metrics, task
+
+
+def run_on_cluster(client: Any, job: Job, chunks: list[tuple[int, int]], progress: bool = True) -> McResult:
+    """Run ``chunks`` of ``job`` as tasks on ``client``'s cluster and wait for all of them, with a
+    progress bar (samples, samples/s and closed-loop plant-s/s)."""
+    from distributed import as_completed
+    n = sum(c for _, c in chunks)
+    names = job.sampler().names
+    t0 = time.perf_counter()
+    token = uuid.uuid4().hex[:8]
+    # the job goes with every task (tens of kB), not scattered: a task that is run again after
+    # its worker died needs nothing that died with it
+    futures = [client.submit(run_chunk, job, s, c, key=f'pneuservo-mc-{token}-{s}', pure=False)
+               for s, c in chunks]
+    bar = None
+    if progress:
+        from tqdm import tqdm
+        bar = tqdm(total=n, unit='sample', desc='pneuservo-mc', smoothing=0.1)
+    done: list[ChunkResult] = []
+    try:
+        for fut in as_completed(futures, loop=client.loop):
+            try:
+                r = fut.result()
+            except Exception as exc:         # a task raised, or was lost too often (KilledWorker)
+                raise MonteCarloError(f'chunk {fut.key}: {type(exc).__name__}: {exc}') from None
+            done.append(r)
+            if bar is not None:
+                bar.update(r.count)
+                el = time.perf_counter() - t0
+                bar.set_postfix_str(f'{job.scenario.duration_s * bar.n / el:.0f} plant-s/s')
+    finally:
+        if bar is not None:
+            bar.close()
+        for f in futures:
+            f.release()
+    wall = time.perf_counter() - t0
+    values, models, substeps, metrics, task = assemble(names, n, done)
+    workers = len(client.scheduler_info().get('workers', {}))
+    return McResult(names, values, models, substeps, metrics, wall, task, len(chunks), workers)
