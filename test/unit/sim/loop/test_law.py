@@ -153,3 +153,33 @@ def test_reset_at_a_position_away_from_the_setpoint_resumes_without_a_jump(name)
     assert u_old[0] == pytest.approx(dk * kp * (r - y), rel=1e-9, abs=1e-15)
     assert np.max(np.abs(u)) <= np.max(np.abs(u_old)) + 1e-12
     assert np.max(np.abs(np.diff([0.0, *u]))) < 0.2   # no step in the command: < 0.2 V per period
+
+
+@pytest.mark.parametrize('aw', ['clamp', 'none'])
+def test_batch_rows_follow_the_scalar_law_bit_for_bit(aw):
+    """step_batch and step run one compiled kernel (law_kernel.law_step): same numbers, saturating
+    or not, and the scalar law's state arithmetic against the matrix form it replaces."""
+    pi = ControllerSpec('small', TransferFunctionSpec((0.2, 0.4, 3.0), (1.0, 5.0, 0.0)),
+                        TransferFunctionSpec((1.0,), (0.05, 1.0)), 400.0)
+    law = TwoDofLaw(pi, valve_limit=0.5, anti_windup=aw)
+    n = 5
+    rng = np.random.default_rng(0)
+    r = rng.uniform(-0.02, 0.02, (200, n))
+    y = rng.uniform(-0.02, 0.02, (200, n))
+    st = law.batch(n)
+    batch = np.array([law.step_batch(st, r[k], y[k]) for k in range(200)])
+    for i in range(n):
+        scalar = TwoDofLaw(pi, valve_limit=0.5, anti_windup=aw)
+        scalar.reset(0.0)
+        u = np.array([scalar.step(r[k, i], y[k, i]) for k in range(200)])
+        assert np.array_equal(u, batch[:, i])
+    assert np.mean(np.abs(batch) >= 0.5) > 0.1                        # it saturated
+    # the matrix form, unsaturated: rf = C_F x_F + D_F K_P r, u = C_K x_K + D_K e
+    law = TwoDofLaw(pi, valve_limit=1e6, anti_windup=aw)
+    xf, xk = law.f.steady_state(0.0), np.zeros(law.k.order)
+    for k in range(50):
+        rv = 400.0 * r[k, 0]
+        e = float(law.f.c @ xf) + law.f.d * rv - 400.0 * y[k, 0]
+        want = float(law.k.c @ xk) + law.k.d * e
+        xf, xk = law.f.a @ xf + law.f.b * rv, law.k.a @ xk + law.k.b * e
+        assert law.step(r[k, 0], y[k, 0]) == pytest.approx(want, rel=1e-12, abs=1e-12)

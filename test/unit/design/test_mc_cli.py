@@ -1,0 +1,129 @@
+"""pneuservo-mc: spec rows and their yields, a whole (small) run with its files, replay of one
+sample, the runs table, and bad input (exit 2, the value named, no traceback)."""
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+from pneuservo_design.mc_cli import main
+from pneuservo_design.mc_summary import SpecRow, read_samples_csv, spec_rows, summarise
+from pneuservo_sim.montecarlo.cluster import McResult
+from pneuservo_sim.montecarlo.kernel import METRICS
+
+ROOT = Path(__file__).resolve().parents[3]
+
+
+def _result(metrics: np.ndarray) -> McResult:
+    n = len(metrics)
+    return McResult(('load_mass',), np.linspace(1, 2, n)[:, None], ['linear'] * n, np.full(n, 10),
+                    metrics, 1.0, 1.0, 1, 1)
+
+
+def test_rows_yield_and_worst_nan_fails():
+    m = np.zeros((5, len(METRICS)))
+    rise = METRICS.index('rise_time_s')
+    m[:, rise] = [0.2, 0.3, math.nan, 0.25, 0.5]
+    m[:, METRICS.index('stable')] = [1, 1, 0, 1, 1]
+    rows = [SpecRow('rise', 'rise_time_s', 0.29, 'Table 3'), SpecRow('stable', 'stable', 1.0, 's', at_least=True)]
+    s = summarise(_result(m), rows)
+    r = {x['row']: x for x in s['rows']}
+    assert r['rise']['passed'] == 2 and r['rise']['failed'] == 3 and r['rise']['yield'] == pytest.approx(0.4)
+    assert [w['index'] for w in s['worst']['rise'][:3]] == [2, 4, 1]          # NaN first, then the largest
+    assert r['stable']['passed'] == 4 and s['worst']['stable'][0]['index'] == 2
+    assert s['yield_all_rows'] == pytest.approx(0.4)
+    assert s['quantiles']['rise_time_s']['nan'] == 1 and s['quantiles']['rise_time_s']['max'] == 0.5
+
+
+def test_table3_dash_overshoot_reads_as_at_most_0_1_pct():
+    rows = spec_rows({'overshoot_pct': 0.0, 'rise_time_s': 0.3}, {'settling_time_s': 0.5}, 0.5, 1e-5)
+    names = {r.name: r for r in rows}
+    assert names['overshoot_pct (Table 3)'].limit == 0.1
+    assert {'rise_time_s (Table 3)', 'settling_time_s (constraints)', 'inside T_L/T_U', 'load recovery',
+            'stable'} <= set(names)
+
+
+@pytest.fixture(scope='module')
+def run_dir(tmp_path_factory):
+    d = tmp_path_factory.mktemp('mc')
+    sc = d / 'short.yaml'
+    sc.write_text(yaml.safe_dump({'load_time_s': 0.4, 'duration_s': 0.8}))
+    rc = main(['--controller', 'paper_small', '--samples', '12', '--seed', '4', '--chunk', '5', '--workers', '1',
+               '--scenario', str(sc), '--no-progress', '--out', str(d / 'run')])
+    assert rc == 0
+    return d / 'run'
+
+
+def test_a_run_writes_samples_summary_and_report(run_dir):
+    head, rows = read_samples_csv(run_dir / 'samples.csv')
+    assert len(rows) == 12 and rows[:, 0].tolist() == list(range(12))
+    s = json.loads((run_dir / 'summary.json').read_text())
+    assert s['samples'] == 12 and s['run']['chunks'] == 3 and s['job']['scenario']['duration_s'] == 0.8
+    # every yield is what samples.csv says
+    for r in s['rows']:
+        v = rows[:, head.index(r['metric'])]
+        ok = (v >= r['limit']) if r['at_least'] else (v <= r['limit'])
+        assert r['passed'] == int(np.sum(ok & ~np.isnan(v))), r['row']
+        assert len(s['worst'][r['row']]) == 10
+    assert (run_dir / 'report.md').read_text().startswith('# Monte Carlo: paper_small (small), 12 samples')
+    for png in ('histograms.png', 'scatter_rise.png', 'worst.png'):
+        assert (run_dir / png).stat().st_size > 10_000
+
+
+def test_replay_gives_the_sample_again_with_its_time_series(run_dir, capsys):
+    assert main(['replay', str(run_dir), '--sample', '7']) == 0
+    doc = json.loads((run_dir / 'replay_7' / 'replay.json').read_text())
+    assert doc['equals_run'] and all(doc['offline_equals_kernel'].values())
+    series = np.genfromtxt(run_dir / 'replay_7' / 'series.csv', delimiter=',', names=True)
+    assert series.size == 800 and np.ptp(series['load_force']) == 100.0
+    assert 'metrics equal the run' in capsys.readouterr().out
+
+
+def test_runs_table_has_one_line_per_row(run_dir):
+    from pneuservo_design.mc_cli import runs_table
+    text = runs_table([run_dir], linear=False)
+    s = json.loads((run_dir / 'summary.json').read_text())
+    assert text.count('\n| ') == len(s['rows']) + 1 and '**paper_small** (small): 12 samples' in text
+
+
+def _bad(tmp_path: Path, doc: dict) -> str:
+    p = tmp_path / 'mc.yaml'
+    p.write_text(yaml.safe_dump(doc))
+    return str(p)
+
+
+@pytest.mark.parametrize('args, words', [
+    (['--controller', 'nosuch', '--samples', '4'], "'nosuch'"),
+    (['--controller', 'small', '--samples', '0'], "--samples '0'"),
+    (['--controller', 'small', '--samples', '-3'], "--samples '-3'"),
+    (['--controller', 'small', '--samples', '4', '--chunk', '0'], "--chunk '0'"),
+    (['--controller', 'small', '--samples', '4', '--set', 'nosuch'], 'nosuch'),
+    (['--controller', 'small', '--samples', '4', '--scheduler', 'localhost'], "'localhost'"),
+    (['--controller', 'small', '--samples', '4', '--config', {'ranges': {'coulomb_friction': [5.0, 1.0]}}],
+     'min 5.0 > max 1.0'),
+    (['--controller', 'small', '--samples', '4', '--config', {'ranges': {'warp_drive': [0, 1]}}], 'warp_drive'),
+])
+def test_bad_input_exits_2_naming_the_value(tmp_path, capsys, args, words):
+    args = [_bad(tmp_path, a) if isinstance(a, dict) else a for a in args]
+    try:
+        rc = main(args + ['--out', str(tmp_path / 'out'), '--no-progress'])
+    except SystemExit as exc:                 # argparse's own refusals
+        rc = exc.code
+    assert rc == 2
+    err = capsys.readouterr().err
+    assert words in err and 'Traceback' not in err
+    assert not (tmp_path / 'out' / 'samples.csv').exists()
+
+
+def test_an_unreachable_scheduler_exits_2(tmp_path, capsys):
+    import socket
+    with socket.socket() as s:
+        s.bind(('127.0.0.1', 0))
+        port = s.getsockname()[1]
+    rc = main(['--controller', 'small', '--samples', '4', '--scheduler', f'tcp://127.0.0.1:{port}', '--no-progress',
+               '--out', str(tmp_path / 'out')])
+    assert rc == 2
+    assert f'tcp://127.0.0.1:{port}: no Dask scheduler answered' in capsys.readouterr().err

@@ -1,0 +1,67 @@
+"""The Dask path: a LocalCluster gives every sample the same numbers as the in-process loop,
+whatever the number of workers and the chunk size; its workers load no design tools; an
+unreachable or malformed scheduler address is a clear error, and quickly."""
+from __future__ import annotations
+
+import socket
+import time
+
+import numpy as np
+import pytest
+from pneuservo_sim.errors import SchedulerError
+from pneuservo_sim.montecarlo.chunk import McScenario, run_in_process
+from pneuservo_sim.montecarlo.cluster import assemble, check_address, connect, run_on_cluster
+from pneuservo_sim.montecarlo.sampling import load_montecarlo_config
+
+from .test_kernel import _job
+
+N = 20
+
+
+@pytest.fixture(scope='module')
+def job():
+    return _job(load_montecarlo_config(), 'small', McScenario(load_time_s=0.3, duration_s=0.6))
+
+
+@pytest.fixture(scope='module')
+def reference(job):
+    return assemble(job.sampler().names, N, run_in_process(job, [(0, N)]))
+
+
+@pytest.mark.parametrize('workers, chunk', [(1, 20), (2, 3), (2, 7)])
+def test_local_cluster_equals_the_in_process_loop(job, reference, workers, chunk):
+    client, cluster = connect(None, workers)
+    try:
+        res = run_on_cluster(client, job, job.sampler().indices(N, chunk), progress=False)
+        heavy = client.run(lambda: sorted(m for m in ('control', 'slycot', 'matplotlib', 'pneuservo_design')
+                                          if m in __import__('sys').modules))
+    finally:
+        client.close()
+        cluster.close()
+    values, models, substeps, metrics, _ = reference
+    assert res.workers == workers and res.chunks == -(-N // chunk)
+    assert np.array_equal(res.metrics, metrics, equal_nan=True)
+    assert np.array_equal(res.values, values) and res.models == models
+    assert np.array_equal(res.substeps, substeps)
+    assert all(v == [] for v in heavy.values()), heavy
+    assert np.isfinite(res.metric('iae_m_s')).all()
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(('127.0.0.1', 0))
+        return s.getsockname()[1]
+
+
+def test_an_unreachable_scheduler_fails_within_10_s():
+    address = f'tcp://127.0.0.1:{_free_port()}'            # nobody listens there
+    t0 = time.monotonic()
+    with pytest.raises(SchedulerError, match=address.replace('.', r'\.')):
+        connect(address)
+    assert time.monotonic() - t0 < 10.0
+
+
+@pytest.mark.parametrize('address', ['127.0.0.1:8786', 'tcp://host', 'http://127.0.0.1:8786', ''])
+def test_a_malformed_scheduler_address_is_named(address):
+    with pytest.raises(SchedulerError, match='expected tcp://HOST:PORT'):
+        check_address(address)
