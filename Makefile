@@ -6,7 +6,7 @@ ENV := ./env.sh
 PKGS := pneuservo_sim pneuservo_design pneuservo_ros
 SRC := $(shell find $(PKGS) config -type f -not -path '*/__pycache__/*' 2>/dev/null)
 
-.PHONY: all demo test bench faults design tables params frontier build clean
+.PHONY: all demo test bench faults design tables params frontier mc build clean
 
 all: build
 
@@ -38,6 +38,7 @@ bench: build
 	$(ENV) python bench/design_bench.py
 	$(ENV) python bench/sil_bench.py
 	$(ENV) python bench/metrics_bench.py
+	$(ENV) python bench/mc_bench.py
 
 # The counted fault campaign (bench/faults.py): prints a table of case, tried, outcome.
 faults: build
@@ -74,6 +75,15 @@ tables: build
 frontier: build
 	$(ENV) python bench/design_frontier.py --case small
 	$(ENV) python bench/design_frontier.py --case wide
+
+# The README's Monte Carlo results: every committed controller, 10 000 samples each on the nonlinear
+# plant (config/montecarlo.yaml), runs in out/mc/<controller>, then the table the README quotes.
+MC_CONTROLLERS := small paper_small qft_small wide paper_wide qft_wide
+MC_SAMPLES ?= 10000
+mc: build
+	@for c in $(MC_CONTROLLERS); do \
+	  $(ENV) pneuservo-mc --controller $$c --samples $(MC_SAMPLES) --seed 0 --out out/mc/$$c || exit 1; done
+	$(ENV) pneuservo-mc table $(addprefix out/mc/,$(MC_CONTROLLERS))
 
 clean:
 	rm -rf build install log out

@@ -27,26 +27,16 @@ from typing import Any, Sequence
 __all__ = ['main', 'run_mc', 'runs_table']
 
 
-def _positive(name: str):  # noqa: ANN202 - an argparse type
+def _at_least(name: str, lo: int):  # noqa: ANN202 - an argparse type
     def parse(text: str) -> int:
         try:
             v = int(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(f'{name} {text!r}: expected an integer >= 1') from None
-        if v < 1:
-            raise argparse.ArgumentTypeError(f'{name} {text!r}: expected an integer >= 1')
+            v = lo - 1
+        if v < lo:
+            raise argparse.ArgumentTypeError(f'{name} {text!r}: expected an integer >= {lo}')
         return v
     return parse
-
-
-def _seed(text: str) -> int:
-    try:
-        v = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f'--seed {text!r}: expected an integer >= 0') from None
-    if v < 0:
-        raise argparse.ArgumentTypeError(f'--seed {text!r}: expected an integer >= 0')
-    return v
 
 
 def run_mc(controller: str, samples: int, seed: int, out: Path, *, parameter_set: str = 'default',
@@ -86,7 +76,8 @@ def run_mc(controller: str, samples: int, seed: int, out: Path, *, parameter_set
 
 def runs_table(dirs: Sequence[str | Path], linear: bool = True) -> str:
     """Markdown: per run, each spec row's linear-grid worst case (``pneuservo-design``'s qualify on
-    the case's grid and 2000 random plants), Monte Carlo yield and worst sample."""
+    the case's grid and 2000 random plants), Monte Carlo yield, median (of the finite values) and
+    worst sample."""
     from pneuservo_sim.loop.controller_file import load_controller
 
     from .design_config import load_design_config
@@ -106,32 +97,34 @@ def runs_table(dirs: Sequence[str | Path], linear: bool = True) -> str:
         out.append(f'**{Path(job.spec.path).stem}** ({job.case}): {run["samples"]} samples, seed {run["seed"]}, '
                    f'{run["workers"]} workers, {run["wall_s"]:.0f} s; all rows met by '
                    f'{100 * summary["yield_all_rows"]:.2f} %.\n')
-        out.append('| row | limit | linear grid, worst | Monte Carlo yield | Monte Carlo worst (sample) |')
-        out.append('|---|---|---|---|---|')
+        out.append('| row | limit | linear grid, worst | Monte Carlo yield | median | Monte Carlo worst (sample) |')
+        out.append('|---|---|---|---|---|---|')
         for r in summary['rows']:
             w = summary['worst'][r['row']][0]
             lin = grid.get(r['metric'], '')
             lin_cell = ('inside' if lin == 0.0 else 'outside') if r['metric'] == 'envelope_violation_m' and linear \
                 else _fmt(lin) if lin != '' else '–'
             op = '≥' if r['at_least'] else '≤'
-            out.append(f'| {r["row"]} | {op} {_fmt(r["limit"])} | {lin_cell} | {100 * r["yield"]:.2f} % | '
+            med = summary['quantiles'][r['metric']].get('q50')
+            out.append(f'| {r["row"]} | {op} {_fmt(r["limit"])} | {lin_cell} | {100 * r["yield"]:.2f} % | {_fmt(med)} | '
                        f'{_fmt(w[r["metric"]])} (#{w["index"]}, {w["valve_model"]}, M = {w["load_mass"]:.3g} kg) |')
         out.append('')
     return '\n'.join(out)
 
 
 def _run_parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog='pneuservo-mc', description=__doc__.splitlines()[0],
+    ap = argparse.ArgumentParser(prog='pneuservo-mc', description='Monte Carlo qualification of a controller on '
+                                 'the nonlinear plant, on this machine or on a Dask cluster.',
                                  epilog='Also: pneuservo-mc replay DIR --sample I [--sil]; pneuservo-mc table DIR...')
     ap.add_argument('--controller', required=True, help='controller file or name in config/controllers')
-    ap.add_argument('--samples', required=True, type=_positive('--samples'), help='number of samples N')
-    ap.add_argument('--seed', type=_seed, default=0, help='sampler seed (default 0)')
+    ap.add_argument('--samples', required=True, type=_at_least('--samples', 1), help='number of samples N')
+    ap.add_argument('--seed', type=_at_least('--seed', 0), default=0, help='sampler seed (default 0)')
     ap.add_argument('--set', default='default', help="plant.yaml's parameter set: default (printed) or extended")
     ap.add_argument('--config', help='Monte Carlo config (default config/montecarlo.yaml)')
     ap.add_argument('--scenario', help='a YAML with the keys of montecarlo.yaml scenario: (overrides them)')
     ap.add_argument('--scheduler', help='Dask scheduler address tcp://HOST:PORT (default: a local cluster)')
-    ap.add_argument('--workers', type=_positive('--workers'), help='local cluster workers (default: one per core)')
-    ap.add_argument('--chunk', type=_positive('--chunk'), default=256, help='samples per task (default 256)')
+    ap.add_argument('--workers', type=_at_least('--workers', 1), help='local cluster workers (default: one per core)')
+    ap.add_argument('--chunk', type=_at_least('--chunk', 1), default=256, help='samples per task (default 256)')
     ap.add_argument('--no-progress', action='store_true', help='no progress bar')
     ap.add_argument('--no-report', action='store_true', help='no report.md and PNGs')
     ap.add_argument('--out', required=True, help='output folder')

@@ -14,7 +14,7 @@ import numba
 import numpy as np
 
 from .model import (I_A, I_B, I_CRHO, I_F, I_FC, I_FS, I_HALF, I_INV_M, I_INV_TAU, I_K, I_LEAK, I_N, I_PATM, I_PS,
-                    I_RLAM, I_RT, I_UMAX, I_V0, I_VALVE, N_PARAMS, _inline, _jit, advance)
+                    I_RLAM, I_RT, I_UMAX, I_V0, I_VALVE, I_VREG, I_VS, N_PARAMS, _inline, _jit, advance)
 
 __all__ = ['lanes_supported', 'lane_chunks', 'to_lanes', 'from_lanes', 'lane_table', 'advance_chunks', 'advance_lanes',
            'advance_batch']
@@ -40,9 +40,10 @@ def _flow_lanes(p1: float, p2: float, b: float, r_lam: float, inv: float, slope:
 @_inline
 def _rhs_lanes(y: float, v: float, pa: float, pb: float, uv: float, u: float, fl: float, orifice: bool,
                a: float, half: float, v0: float, ps: float, pe: float, k: float, n: float, rt: float,
-               f: float, inv_tau: float, inv_m: float, inv_umax: float, leak: float, g: float, b: float, rl: float,
+               ff: float, inv_tau: float, inv_m: float, inv_umax: float, leak: float, g: float, b: float, rl: float,
                inv: float, slope: float) -> tuple[float, float, float, float, float]:
-    """:func:`_rhs` with viscous friction only, branch-free, on scalars (rows of :func:`lane_table`)."""
+    """:func:`_rhs` branch-free on scalars (rows of :func:`lane_table`), with the friction force
+    ``ff`` at this ``v`` (:func:`_friction_lanes`)."""
     yc = min(max(y, -half), half)
     va = v0 + a * yc
     vb = v0 - a * yc
@@ -59,10 +60,25 @@ def _rhs_lanes(y: float, v: float, pa: float, pb: float, uv: float, u: float, fl
         mb = 0.0 if ((m1 > 0.0 and pb >= ps) or (m1 < 0.0 and pb <= pe)) else m1
     dpa = n * (rt * ma - pa * a * v) / va
     dpb = n * (rt * mb + pb * a * v) / vb
-    force = a * (pa - pb) - fl - f * v
+    force = a * (pa - pb) - fl - ff
     stop = (y >= half and v >= 0.0 and force > 0.0) or (y <= -half and v <= 0.0 and force < 0.0)
     force = 0.0 if stop else force
     return v, force * inv_m, dpa, dpb, (u - uv) * inv_tau
+
+
+@_inline
+def _friction_lanes(v: float, f: float, fc: float, fs: float, vst: float, vreg: float, friction: bool) -> float:
+    """The friction force of :func:`_rhs`: viscous, and with ``friction`` (a compile-time constant)
+    Coulomb/Stribeck too, selected per plant with :func:`_rhs`'s operations in their order
+    (``tanh`` and ``exp`` are calls, so that loop does not vectorise)."""
+    ff = f * v
+    if friction:
+        sgn = math.tanh(v / vreg)
+        ffc = ff + fc * sgn
+        q = v / vst
+        ffs = ffc + (fs - fc) * math.exp(-q * q) * sgn
+        ff = (ffs if fs > 0.0 else ffc) if (fc > 0.0 or fs > 0.0) else ff
+    return ff
 
 
 def _lanes_kernel(orifice: bool):  # noqa: ANN202 - returns a numba dispatcher
@@ -71,13 +87,14 @@ def _lanes_kernel(orifice: bool):  # noqa: ANN202 - returns a numba dispatcher
     @_jit
     def lanes(ys: np.ndarray, vs: np.ndarray, pas: np.ndarray, pbs: np.ndarray, uvs: np.ndarray,
               us: np.ndarray, fls: np.ndarray, dt: float, nsub: int, c: np.ndarray) -> None:
-        _lanes_body(ys, vs, pas, pbs, uvs, us, fls, dt, nsub, orifice, c)
+        _lanes_body(ys, vs, pas, pbs, uvs, us, fls, dt, nsub, orifice, False, c)
     return lanes
 
 
 @_inline
 def _lanes_body(ys: np.ndarray, vs: np.ndarray, pas: np.ndarray, pbs: np.ndarray, uvs: np.ndarray,
-                us: np.ndarray, fls: np.ndarray, dt: float, nsub: int, orifice: bool, c: np.ndarray) -> None:
+                us: np.ndarray, fls: np.ndarray, dt: float, nsub: int, orifice: bool, friction: bool,
+                c: np.ndarray) -> None:
     # Plants as lanes: every array is one contiguous 1-D row over plants indexed from 0 (2-D
     # indexing or an offset range defeats LLVM's vectoriser), so the plant loop runs in SIMD.
     h = dt / nsub
@@ -86,6 +103,7 @@ def _lanes_body(ys: np.ndarray, vs: np.ndarray, pas: np.ndarray, pbs: np.ndarray
     crt, cf, cinv_tau, cinv_m, cleak = c[I_RT], c[I_F], c[I_INV_TAU], c[I_INV_M], c[I_LEAK]
     cg, cb, crl = c[I_CRHO], c[I_B], c[I_RLAM]
     cinv, cslope, cinv_umax = c[N_PARAMS], c[N_PARAMS + 1], c[N_PARAMS + 2]
+    cfc, cfs, cvst, cvreg = c[I_FC], c[I_FS], c[I_VS], c[I_VREG]
     for i in range(ys.shape[0]):   # saturate the command (in place); no valve lag: valve = command
         u = min(max(us[i], -c[I_UMAX, i]), c[I_UMAX, i])
         us[i] = u
@@ -98,17 +116,25 @@ def _lanes_body(ys: np.ndarray, vs: np.ndarray, pas: np.ndarray, pbs: np.ndarray
             a, half, v0, ps, pe, k, n, rt = ca[i], chalf[i], cv0[i], cps[i], cpe[i], ck[i], cn[i], crt[i]
             f, inv_tau, inv_m, inv_umax, leak, g, b, rl = cf[i], cinv_tau[i], cinv_m[i], cinv_umax[i], cleak[i], cg[i], cb[i], crl[i]
             inv, slope = cinv[i], cslope[i]
+            fc, fs, vst, vreg = cfc[i], cfs[i], cvst[i], cvreg[i]
+            ff = _friction_lanes(v, f, fc, fs, vst, vreg, friction)
             k1 = _rhs_lanes(y, v, pa, pb, uv, u, fl, orifice,
-                            a, half, v0, ps, pe, k, n, rt, f, inv_tau, inv_m, inv_umax, leak, g, b, rl, inv, slope)
-            k2 = _rhs_lanes(y + 0.5 * h * k1[0], v + 0.5 * h * k1[1], pa + 0.5 * h * k1[2],
+                            a, half, v0, ps, pe, k, n, rt, ff, inv_tau, inv_m, inv_umax, leak, g, b, rl, inv, slope)
+            v2 = v + 0.5 * h * k1[1]
+            ff = _friction_lanes(v2, f, fc, fs, vst, vreg, friction)
+            k2 = _rhs_lanes(y + 0.5 * h * k1[0], v2, pa + 0.5 * h * k1[2],
                             pb + 0.5 * h * k1[3], uv + 0.5 * h * k1[4], u, fl, orifice,
-                            a, half, v0, ps, pe, k, n, rt, f, inv_tau, inv_m, inv_umax, leak, g, b, rl, inv, slope)
-            k3 = _rhs_lanes(y + 0.5 * h * k2[0], v + 0.5 * h * k2[1], pa + 0.5 * h * k2[2],
+                            a, half, v0, ps, pe, k, n, rt, ff, inv_tau, inv_m, inv_umax, leak, g, b, rl, inv, slope)
+            v3 = v + 0.5 * h * k2[1]
+            ff = _friction_lanes(v3, f, fc, fs, vst, vreg, friction)
+            k3 = _rhs_lanes(y + 0.5 * h * k2[0], v3, pa + 0.5 * h * k2[2],
                             pb + 0.5 * h * k2[3], uv + 0.5 * h * k2[4], u, fl, orifice,
-                            a, half, v0, ps, pe, k, n, rt, f, inv_tau, inv_m, inv_umax, leak, g, b, rl, inv, slope)
-            k4 = _rhs_lanes(y + h * k3[0], v + h * k3[1], pa + h * k3[2], pb + h * k3[3],
+                            a, half, v0, ps, pe, k, n, rt, ff, inv_tau, inv_m, inv_umax, leak, g, b, rl, inv, slope)
+            v4 = v + h * k3[1]
+            ff = _friction_lanes(v4, f, fc, fs, vst, vreg, friction)
+            k4 = _rhs_lanes(y + h * k3[0], v4, pa + h * k3[2], pb + h * k3[3],
                             uv + h * k3[4], u, fl, orifice,
-                            a, half, v0, ps, pe, k, n, rt, f, inv_tau, inv_m, inv_umax, leak, g, b, rl, inv, slope)
+                            a, half, v0, ps, pe, k, n, rt, ff, inv_tau, inv_m, inv_umax, leak, g, b, rl, inv, slope)
             y += s * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0])
             v += s * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1])
             pa += s * (k1[2] + 2.0 * k2[2] + 2.0 * k3[2] + k4[2])

@@ -9,9 +9,10 @@ of the step. :func:`run_chunk` is the Dask task; it returns the chunk's paramete
 piston with Coulomb/Stribeck friction is stiff: the smoothed friction :math:`F_s \tanh(v/v_r)`
 has the slope :math:`F_s / v_r` at rest, so :math:`\lambda \approx (f + F_s / v_r)/M`; a valve
 lag adds :math:`1/\tau`, the pneumatic spring :math:`\omega_n = \sqrt{2 n A^2 P_i/(V_0 M)}`.
-Each sample gets :math:`\max(n_0, \lceil T \lambda / 2 \rceil)` sub-steps (:func:`substeps_for`,
-at most :data:`MAX_SUBSTEPS`), a function of its parameters, so its figures do not depend on the
-chunk either; the replay and the SIL run use the same number.
+Each sample gets the least :math:`n_0 2^j \ge \lceil T \lambda / 2 \rceil` sub-steps
+(:func:`substeps_for`, at most :data:`MAX_SUBSTEPS`; powers of two, so that a block holds few
+distinct counts, one lane group each), a function of its parameters, so its figures do not
+depend on the chunk either; the replay and the SIL run use the same number.
 """
 from __future__ import annotations
 
@@ -41,6 +42,7 @@ __all__ = ['McScenario', 'parse_scenario', 'SCENARIO_KEYS', 'Job', 'ChunkResult'
 MAX_SUBSTEPS = 1000
 RK4_REACH = 2.0         # h |lambda| allowed, below RK4's real-axis limit 2.785
 BLOCK = 256             # samples per kernel call (bounds the noise draws held: BLOCK x steps floats)
+LANES = True            # the lane kernel (False: kernel.run_samples, the reference it equals bit for bit)
 
 
 @dataclass(frozen=True)
@@ -144,7 +146,11 @@ def substeps_for(p: PlantParams, dt: float, base: int = 10) -> int:
         lam = max(lam, 1.0 / p.valve_time_constant)
     lam = max(lam, math.sqrt(2.0 * p.polytropic_exponent * p.piston_area ** 2 * p.chamber_pressure
                              / (p.volume_mid * p.load_mass)))
-    return int(min(MAX_SUBSTEPS, max(base, math.ceil(dt * lam / RK4_REACH))))
+    need = math.ceil(dt * lam / RK4_REACH)
+    n = base
+    while n < need and 2 * n <= MAX_SUBSTEPS:
+        n *= 2
+    return n
 
 
 def _envelope(job: Job) -> tuple[np.ndarray, np.ndarray]:
@@ -156,15 +162,12 @@ def _envelope(job: Job) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _groups(packed: np.ndarray, nsub: np.ndarray) -> list[tuple[np.ndarray, bool]]:
-    """Row groups of a block: each set of plants the lane kernel covers with one valve model and one
-    number of sub-steps (``True``), and the rest (``False``, one sample after the other)."""
-    lanes_ok = (packed[:, I_FC] <= 0.0) & (packed[:, I_FS] <= 0.0)
+    """Row groups of a block for the lane kernel: one per valve model and number of sub-steps, and
+    whether any of its plants has Coulomb/Stribeck friction."""
     out = []
-    keys = {(float(packed[i, I_VALVE]), int(nsub[i])) for i in np.flatnonzero(lanes_ok)}
-    for valve, ns in sorted(keys):
-        out.append((np.flatnonzero(lanes_ok & (packed[:, I_VALVE] == valve) & (nsub == ns)), True))
-    if not lanes_ok.all():
-        out.append((np.flatnonzero(~lanes_ok), False))
+    for valve, ns in sorted({(float(packed[i, I_VALVE]), int(nsub[i])) for i in range(len(packed))}):
+        rows = np.flatnonzero((packed[:, I_VALVE] == valve) & (nsub == ns))
+        out.append((rows, bool(np.any(packed[rows, I_FC] > 0.0) or np.any(packed[rows, I_FS] > 0.0))))
     return out
 
 
@@ -175,11 +178,10 @@ def run_params(job: Job, plist: list[PlantParams]) -> tuple[np.ndarray, np.ndarr
     nsub = np.array([substeps_for(p, dt, sc.substeps) for p in plist], dtype=np.int64)
     out = np.empty((len(plist), len(METRICS)))
     lo, hi = _envelope(job)
-    laws: dict[float, TwoDofLaw] = {}
+    law = job.law(plist[0].valve_limit)        # the matrices; each sample's own valve limit goes in `limits`
+    f, k = law.f, law.k
     for b in range(0, len(plist), BLOCK):
         block = plist[b:b + BLOCK]
-        law = laws.setdefault(block[0].valve_limit, job.law(block[0].valve_limit))
-        f, k = law.f, law.k
         noise = np.zeros((len(block), steps))
         xf0 = np.empty((len(block), f.order))
         for j, p in enumerate(block):
@@ -196,16 +198,14 @@ def run_params(job: Job, plist: list[PlantParams]) -> tuple[np.ndarray, np.ndarr
         run_args = (law.anti_windup == 'clamp', dt, steps, sc.n_load, sc.step_m, sc.force_n, sc.band_m, lo, hi)
         ns = nsub[b:b + BLOCK]
         res = out[b:b + BLOCK]
-        for rows, lanes in _groups(packed, ns):
-            if lanes:
+        for rows, friction in _groups(packed, ns):
+            o = np.empty((len(rows), len(METRICS)))
+            if LANES:
                 xl = model_lanes.to_lanes(x0[rows], 1)[0]
                 cl = model_lanes.lane_table(packed[rows], 1)[0]
-                o = np.empty((len(rows), len(METRICS)))
-                run_lanes(xl, cl, bool(packed[rows[0], I_VALVE]), int(ns[rows[0]]), xf0[rows],
-                          np.ascontiguousarray(noise[rows].T),
-                          sensor[rows], *law_args, limits[rows], *run_args, o)
-            else:
-                o = np.empty((len(rows), len(METRICS)))
+                run_lanes(xl, cl, bool(packed[rows[0], I_VALVE]), friction, int(ns[rows[0]]), xf0[rows],
+                          np.ascontiguousarray(noise[rows].T), sensor[rows], *law_args, limits[rows], *run_args, o)
+            else:                                   # the reference path, one sample after the other
                 run_samples(packed[rows], ns[rows], x0[rows], xf0[rows], noise[rows], sensor[rows], *law_args,
                             limits[rows], *run_args, o)
             res[rows] = o

@@ -79,19 +79,25 @@ def test_sample_metrics_are_those_of_its_offline_lockstep_run(full_job, index):
     assert got['steady_error_m'] == pytest.approx(np.mean(tail - sc.step_m), abs=1e-15)
 
 
-def test_lane_path_equals_row_path_bit_for_bit(monkeypatch):
-    cfg = MonteCarloConfig(valve_models=('linear', 'orifice'),
-                           ranges={'sensor_noise_std': (0.0, 2e-3), 'valve_time_constant': (5e-4, 5e-3)})
-    job = _job(cfg, 'wide')
-    plist = job.sampler().params(0, 40)
-    groups = chunk_mod._groups(np.stack([chunk_mod.pack_params(p) for p in plist]),
-                               np.array([substeps_for(p, SC.dt) for p in plist]))
-    assert all(lanes for _, lanes in groups) and len(groups) >= 2      # both valve models, as lanes
+@pytest.mark.parametrize('friction', [False, True])
+def test_lane_path_equals_row_path_bit_for_bit(monkeypatch, friction):
+    """The SIMD lane kernels (both valve models; with and without Coulomb/Stribeck friction, which
+    also brings several sub-step counts) against run_samples, the single plant's kernel per sample."""
+    ranges = {'sensor_noise_std': (0.0, 2e-3), 'sensor_quantisation': (0.0, 1e-3),
+              'valve_time_constant': (5e-4, 5e-3)}
+    if friction:
+        ranges.update({'coulomb_friction': (0.0, 20.0), 'static_friction': (0.0, 30.0)})
+    job = _job(MonteCarloConfig(valve_models=('linear', 'orifice'), ranges=ranges), 'small')
+    plist = job.sampler().params(0, 48)
+    nsub = np.array([substeps_for(p, SC.dt) for p in plist])
+    groups = chunk_mod._groups(np.stack([chunk_mod.pack_params(p) for p in plist]), nsub)
+    assert len(groups) >= 2 and all(f == friction for _, f in groups)
+    assert (len(set(nsub.tolist())) > 1) == friction
     _, lanes = run_params(job, plist)
-    monkeypatch.setattr(chunk_mod, '_groups', lambda packed, nsub: [(np.arange(len(packed)), False)])
+    monkeypatch.setattr(chunk_mod, 'LANES', False)
     _, rows = run_params(job, plist)
     assert np.array_equal(lanes, rows, equal_nan=True)
-    assert (lanes[:, METRICS.index('iae_m_s')] > 0).all() and np.isfinite(lanes[:, METRICS.index('load_peak_m')]).all()
+    assert (lanes[:, METRICS.index('iae_m_s')] > 0).all() and np.isfinite(lanes[:, METRICS.index('rise_time_s')]).all()
 
 
 def test_a_stiff_sample_gets_the_substeps_it_needs(full_job, monkeypatch):

@@ -1,0 +1,101 @@
+"""pneuservo-mc speed, as ratios measured in one run (issue 17).
+
+* Throughput, closed-loop plant-seconds per wall-second at 1 kHz (small case, the committed
+  ``small`` controller, 10 mm step then 100 N for 3 s + 3 s), on a LocalCluster of 2 workers:
+  the case's box with the linear valve, with the orifice valve, and with every nonlinearity of
+  ``config/montecarlo.yaml`` (friction, valve lag, supply pressure, sensor noise and counts).
+  Goal: >= 5000 plant-s/s with the linear valve.
+* Against the batch plant alone (``BatchPlant.step`` on the same plants, a fixed command, no law,
+  numba on both cores). Goal: within 20 %.
+* Scaling 1 -> 2 workers on the same chunks. Goal: >= 1.7x.
+* Cluster overhead: one worker against the plain in-process loop on the same chunks. Goal: <= 10 %.
+* Peak RSS per worker after N = 1e3 and N = 1e5 samples (0.2 s each, so the large run is short):
+  flat.
+
+Every figure is printed with the work it stands for: samples completed with finite metrics.
+"""
+from __future__ import annotations
+
+import resource
+import time
+
+import numpy as np
+from pneuservo_design.mc_job import build_job
+from pneuservo_sim.montecarlo.chunk import McScenario, run_in_process
+from pneuservo_sim.montecarlo.cluster import connect, run_on_cluster
+from pneuservo_sim.montecarlo.sampling import MonteCarloConfig, load_montecarlo_config
+from pneuservo_sim.plant import BatchPlant
+
+
+def _job(config: MonteCarloConfig, scenario: McScenario | None = None):
+    job, _ = build_job('small', seed=0)
+    return job.__class__(job.spec, job.nominal, job.bounds, config, 0, scenario or job.scenario, job.envelope,
+                         job.case)
+
+
+def _cluster_run(job, n: int, chunk: int, workers: int):
+    client, cluster = connect(None, workers)
+    try:
+        run_on_cluster(client, job, job.sampler().indices(2 * workers, 1), progress=False)   # warm the JIT caches
+        res = run_on_cluster(client, job, job.sampler().indices(n, chunk), progress=False)
+        rss = client.run(lambda: resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0)
+    finally:
+        client.close()
+        cluster.close()
+    return res, max(rss.values())
+
+
+def _done(res) -> int:
+    return int(np.isfinite(res.metric('iae_m_s')).sum())
+
+
+def _batch_alone(job, n: int) -> float:
+    """plant-s/s of BatchPlant.step on the job's first n plants (numba threads: all cores)."""
+    plant = BatchPlant(job.sampler().params(0, n), substeps=job.scenario.substeps)
+    plant.step(0.1, 0.0, 1e-3)
+    steps = 1000
+    t0 = time.perf_counter()
+    for k in range(steps):
+        plant.step(0.5 * np.sin(k * 1e-2), 0.0, 1e-3)
+    return n * steps * 1e-3 / (time.perf_counter() - t0)
+
+
+def main() -> None:
+    n, chunk = 4096, 256
+    rows = []
+    box = {m: _job(MonteCarloConfig(valve_models=(m,))) for m in ('linear', 'orifice')}
+    full = _job(load_montecarlo_config())
+    for label, job, nn in (('box, linear valve', box['linear'], n), ('box, orifice valve', box['orifice'], n),
+                           ('montecarlo.yaml (all nonlinearities)', full, 1024)):
+        res, _ = _cluster_run(job, nn, chunk if nn == n else 128, 2)
+        rate = nn * job.scenario.duration_s / res.wall_s
+        alone = _batch_alone(job, 1024)
+        rows.append((label, rate, alone, _done(res), nn, float(res.substeps.mean())))
+    print('Closed-loop throughput, 2 workers (small case, 6 s per sample at 1 kHz):')
+    for label, rate, alone, done, nn, ns in rows:
+        goal = ' (goal >= 5000)' if label.endswith('linear valve') else ''
+        per = f' (per sub-step {rate * ns / 10 / alone:.2f})' if ns > 10 else ''
+        print(f'  {label:38s} {rate:7.0f} plant-s/s{goal}; batch plant alone (10 sub-steps) {alone:7.0f} plant-s/s '
+              f'-> {rate / alone:5.2f} of it{per} (goal >= 0.80); {done}/{nn} samples finite, {ns:.1f} sub-steps mean')
+    job = box['linear']
+    one, _ = _cluster_run(job, n, chunk, 1)
+    two, _ = _cluster_run(job, n, chunk, 2)
+    print(f'Scaling 1 -> 2 workers ({n} samples, box, linear): {one.wall_s:.2f} s -> {two.wall_s:.2f} s = '
+          f'{one.wall_s / two.wall_s:.2f}x (goal >= 1.7x); {_done(one)} + {_done(two)} samples finite')
+    chunks = job.sampler().indices(n, chunk)
+    run_in_process(job, chunks[:1])                                                    # JIT warm-up
+    t0 = time.perf_counter()
+    ref = run_in_process(job, chunks)
+    plain = time.perf_counter() - t0
+    print(f'Cluster overhead (1 worker against the in-process loop on the same {len(chunks)} chunks): '
+          f'{one.wall_s:.2f} s against {plain:.2f} s: {100 * (one.wall_s / plain - 1):+.1f} % (goal <= 10 %); '
+          f'{sum(int(np.isfinite(r.metrics[:, 7]).sum()) for r in ref)} samples finite in-process')
+    short = _job(MonteCarloConfig(valve_models=('linear',)), McScenario(load_time_s=0.1, duration_s=0.2))
+    for nn in (1000, 100_000):
+        res, rss = _cluster_run(short, nn, 2048 if nn > 1000 else 256, 2)
+        print(f'Peak RSS per worker after N = {nn:>6}: {rss:6.0f} MiB ({_done(res)} samples finite, '
+              f'{res.wall_s:.1f} s)')
+
+
+if __name__ == '__main__':
+    main()
