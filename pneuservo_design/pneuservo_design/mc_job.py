@@ -59,8 +59,13 @@ def build_job(controller: str, *, parameter_set: str | None = None, seed: int = 
 
 
 def case_rows(design: DesignConfig, job: Job) -> list[SpecRow]:
-    """The spec rows of the job's case (:func:`~.mc_summary.spec_rows`)."""
+    """The spec rows of the job's case (:func:`~.mc_summary.spec_rows`): Table 3's H-infinity/QFT
+    column and the case's ``constraints``, or for a standard QFT design (``design.method`` of its
+    file) Table 3's standard-QFT column and ``qft.constraints``, the rows that design answers to."""
     c = design.case(job.case)
+    if job.spec.extra.get('design', {}).get('method') == 'standard QFT':
+        return spec_rows(dict(c.qft.paper), dict(c.qft.constraints), c.load.recovery_s,
+                         design.time_tolerance * abs(job.scenario.step_m), table='Table 3 QFT')
     return spec_rows(dict(c.table3), dict(c.constraints), c.load.recovery_s,
                      design.time_tolerance * abs(job.scenario.step_m))
 

@@ -51,7 +51,7 @@ def _hist(res: McResult, rows: list[SpecRow], path: Path) -> None:
             ax.hist(fin, bins=60, color='tab:blue', alpha=0.8)
         for r in rows:
             if r.metric == m:
-                ax.axvline(r.limit, color='tab:red' if r.source == 'Table 3' else 'tab:orange', lw=1.2,
+                ax.axvline(r.limit, color='tab:red' if r.source.startswith('Table 3') else 'tab:orange', lw=1.2,
                            label=f'{r.source} {r.limit:.3g}')
         bad = int((~np.isfinite(v)).sum())
         ax.set_title(m + (f' ({bad} not finite)' if bad else ''), fontsize=9)

@@ -1,7 +1,7 @@
 """What a Monte Carlo run says against the specs: yield per row, quantiles, the worst samples.
 
 A *row* is one spec a sample meets or not (:func:`spec_rows`): Table 3's rise time, settling time
-and overshoot (Table 3's '-' read as at most :data:`~.qualify.OVERSHOOT_NONE_PCT` %, as in
+and overshoot (the standard-QFT column for a standard QFT design) (Table 3's '-' read as at most :data:`~.qualify.OVERSHOOT_NONE_PCT` %, as in
 :func:`~.qualify.beats_rows`), the same rows against the case's own ``constraints``, the T_L/T_U
 step envelope (``time_tolerance`` of the step), the load recovery of the case's ``load`` block,
 no end-stop contact, and stable. A metric that is NaN (never reached, or a diverged sample)
@@ -50,10 +50,10 @@ class SpecRow:
 
 
 def spec_rows(table3: dict[str, float], constraints: dict[str, float], recovery_s: float | None,
-              envelope_tolerance_m: float | None) -> list[SpecRow]:
-    """The rows of a case (module notes)."""
+              envelope_tolerance_m: float | None, table: str = 'Table 3') -> list[SpecRow]:
+    """The rows of a case (module notes); ``table`` names the column ``table3`` comes from."""
     rows = []
-    for source, goals in (('Table 3', table3), ('constraints', constraints)):
+    for source, goals in ((table, table3), ('constraints', constraints)):
         for metric in ('rise_time_s', 'settling_time_s', 'overshoot_pct'):
             if metric in goals:
                 limit = float(goals[metric])

@@ -127,3 +127,16 @@ def test_an_unreachable_scheduler_exits_2(tmp_path, capsys):
                '--out', str(tmp_path / 'out')])
     assert rc == 2
     assert f'tcp://127.0.0.1:{port}: no Dask scheduler answered' in capsys.readouterr().err
+
+
+def test_a_standard_qft_design_answers_to_table_3s_qft_column():
+    from pneuservo_design.mc_job import build_job, case_rows
+    job, design = build_job('qft_small')
+    rows = {r.name: r.limit for r in case_rows(design, job)}
+    qft = design.case('small').qft
+    assert rows['rise_time_s (Table 3 QFT)'] == qft.paper['rise_time_s']
+    assert rows['settling_time_s (constraints)'] == qft.constraints['settling_time_s']
+    job, design = build_job('paper_small')
+    rows = {r.name: r.limit for r in case_rows(design, job)}
+    assert rows['rise_time_s (Table 3)'] == design.case('small').table3['rise_time_s']
+    assert not any('QFT' in name for name in rows)
