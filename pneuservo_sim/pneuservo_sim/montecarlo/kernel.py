@@ -1,11 +1,13 @@
 r"""The closed loop of one Monte Carlo sample, compiled: law, sensor, plant and streaming metrics.
 
 One call runs whole samples from rest at mid-stroke to the end (the parallelism is Dask's: one
-chunk per task, one thread per worker): :func:`run_samples` one sample after the other, or
-:func:`run_lanes` a group of plants that the SIMD lane kernel of :mod:`pneuservo_sim.model_lanes`
-covers (one valve model, one number of sub-steps) side by side, several times faster. Both
-give every sample the same numbers bit for bit. Period :math:`k` (:math:`t_k
-= kT`) does what the lockstep cores do (:mod:`pneuservo_sim.loop.closed_loop`): measure
+chunk per task, one thread per worker). :func:`run_lanes` runs a group of plants with one valve
+model and one number of sub-steps side by side in the SIMD lanes of
+:mod:`pneuservo_sim.model_lanes` (what :mod:`.chunk` uses); :func:`run_samples`, the reference,
+runs one sample after the other through the single plant's kernel. Both give every sample the
+same numbers bit for bit (tested); the lanes are 15x faster on the box with the linear valve
+(113 ns against 1.8 us per sample and period, one thread). Period :math:`k` (:math:`t_k = kT`)
+does what the lockstep cores do (:mod:`pneuservo_sim.loop.closed_loop`): measure
 :math:`y_{m,k}` (:func:`~pneuservo_sim.sensor.measure_volts` with the sample's ``k``-th normal
 draw), step the law (:func:`~pneuservo_sim.loop.law_kernel.law_step`), advance the plant over
 :math:`[t_k, t_{k+1})` (:func:`~pneuservo_sim.model.advance`, the single plant's kernel) with the
