@@ -33,6 +33,14 @@ def domain_id() -> int:
         os.environ['ROS_DOMAIN_ID'] = old
 
 
+def free_port() -> int:
+    """A TCP port on 127.0.0.1 that nobody listens on (the OS picks it)."""
+    import socket
+    with socket.socket() as s:
+        s.bind(('127.0.0.1', 0))
+        return s.getsockname()[1]
+
+
 @pytest.fixture(scope='session')
 def plant_config():
     from pneuservo_sim.plant_config import load_plant_config

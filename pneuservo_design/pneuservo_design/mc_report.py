@@ -13,14 +13,14 @@ from pneuservo_sim.montecarlo.kernel import METRICS
 
 from .mc_summary import SpecRow
 
-__all__ = ['write_report', 'yield_table', 'HIST_METRICS']
+__all__ = ['write_report', 'yield_table', 'fmt_value', 'HIST_METRICS']
 
 HIST_METRICS = ('rise_time_s', 'settling_time_s', 'overshoot_pct', 'envelope_violation_m', 'load_peak_m',
                 'load_recovery_s', 'iae_m_s', 'saturation_fraction')
 WORST_ROWS = 3          # replayed responses per row in worst.png
 
 
-def _fmt(v: Any) -> str:
+def fmt_value(v: Any) -> str:
     if v is None:
         return 'NaN'
     if isinstance(v, str):
@@ -36,8 +36,8 @@ def yield_table(summary: dict[str, Any]) -> list[str]:
     for r in summary['rows']:
         w = summary['worst'][r['row']][0] if summary['worst'].get(r['row']) else None
         op = '≥' if r['at_least'] else '≤'
-        cell = f'#{w["index"]} ({_fmt(w[r["metric"]])})' if w else ''
-        out.append(f'| {r["row"]} | {op} {_fmt(r["limit"])} | {100 * r["yield"]:.2f} % | {r["failed"]} | {cell} |')
+        cell = f'#{w["index"]} ({fmt_value(w[r["metric"]])})' if w else ''
+        out.append(f'| {r["row"]} | {op} {fmt_value(r["limit"])} | {100 * r["yield"]:.2f} % | {r["failed"]} | {cell} |')
     return out
 
 
@@ -138,10 +138,10 @@ def write_report(out: Path, res: McResult, job: Job, rows: list[SpecRow], summar
              f'{run["samples_per_s"]:.1f} samples/s, {run["plant_s_per_s"]:.0f} closed-loop plant-s/s.',
              '', f'All rows met by {100 * summary["yield_all_rows"]:.2f} % of the samples.', '']
     lines += yield_table(summary)
-    lines += ['', '| metric | q01 | q05 | median | q95 | q99 | max | NaN | inf |', '|---|---|---|---|---|---|---|---|---|']
+    lines += ['', '| metric | q01 | q05 | median | q95 | q99 | max | NaN | inf |', '|' + '---|' * 9]
     for m in METRICS:
         q = summary['quantiles'][m]
-        lines.append(f'| {m} | ' + ' | '.join(_fmt(q.get(k)) for k in ('q01', 'q05', 'q50', 'q95', 'q99', 'max'))
+        lines.append(f'| {m} | ' + ' | '.join(fmt_value(q.get(k)) for k in ('q01', 'q05', 'q50', 'q95', 'q99', 'max'))
                      + f' | {q["nan"]} | {q["inf"]} |')
     lines += ['', '![histograms](histograms.png)', '', '![rise time against M and P_i](scatter_rise.png)', '',
               f'![worst responses](worst.png) (samples {picked}; `pneuservo-mc replay DIR --sample I` for one)', '']

@@ -1,7 +1,8 @@
 """What a Monte Carlo run says against the specs: yield per row, quantiles, the worst samples.
 
 A *row* is one spec a sample meets or not (:func:`spec_rows`): Table 3's rise time, settling time
-and overshoot (the standard-QFT column for a standard QFT design) (Table 3's '-' read as at most :data:`~.qualify.OVERSHOOT_NONE_PCT` %, as in
+and overshoot (the standard-QFT column for a standard QFT design) (Table 3's '-' read as at
+most :data:`~.qualify.OVERSHOOT_NONE_PCT` %, as in
 :func:`~.qualify.beats_rows`), the same rows against the case's own ``constraints``, the T_L/T_U
 step envelope (``time_tolerance`` of the step), the load recovery of the case's ``load`` block,
 no end-stop contact, and stable. A metric that is NaN (never reached, or a diverged sample)

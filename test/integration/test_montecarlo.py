@@ -11,24 +11,18 @@ import socket
 import subprocess
 import sys
 import threading
-import time
 from pathlib import Path
 
 import numpy as np
 import pytest
 import yaml
 
-from .procs import ENV_SH
+from ..conftest import free_port
+from .procs import ENV_SH, wait_until
 
 DASK = str(Path(sys.executable).parent / 'dask')
 N = 160
 ARGS = ['--controller', 'small', '--samples', str(N), '--seed', '2', '--chunk', '4']
-
-
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(('127.0.0.1', 0))
-        return s.getsockname()[1]
 
 
 class Proc:
@@ -56,15 +50,6 @@ class Proc:
         self._fh.close()
 
 
-def _wait(cond, timeout: float, what: str) -> None:
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if cond():
-            return
-        time.sleep(0.2)
-    raise AssertionError(f'timed out after {timeout} s waiting for {what}')
-
-
 def _workers(address: str) -> int:
     from distributed import Client
     with Client(address, timeout=5, set_as_default=False) as c:
@@ -75,7 +60,7 @@ def _workers(address: str) -> int:
 def cluster(tmp_path_factory):
     """A scheduler and two single-thread workers, all on 127.0.0.1."""
     tmp = tmp_path_factory.mktemp('dask')
-    port = _free_port()
+    port = free_port()
     address = f'tcp://127.0.0.1:{port}'
     procs = {'scheduler': Proc([DASK, 'scheduler', '--host', '127.0.0.1', '--port', str(port), '--no-dashboard'],
                                tmp / 'scheduler.log')}
@@ -83,11 +68,11 @@ def cluster(tmp_path_factory):
         def up() -> bool:
             with socket.socket() as s:
                 return s.connect_ex(('127.0.0.1', port)) == 0
-        _wait(up, 30, 'the scheduler')
+        assert wait_until(up, 30, 0.2), 'the scheduler did not listen within 30 s'
         for name in ('w0', 'w1'):
             procs[name] = Proc([DASK, 'worker', address, '--name', name, '--nthreads', '1', '--host', '127.0.0.1',
                                 '--no-dashboard'], tmp / f'{name}.log')
-        _wait(lambda: _workers(address) == 2, 60, 'two workers')
+        assert wait_until(lambda: _workers(address) == 2, 60, 0.2), 'two workers did not join within 60 s'
         yield address, procs, tmp
     finally:
         for p in procs.values():
@@ -140,7 +125,7 @@ def test_a_worker_killed_mid_run_changes_nothing(cluster, local_run, scenario, t
     def started() -> bool:
         done = [int(m) for m in re.findall(rf'(\d+)/{N}', ''.join(err))]
         return bool(done) and max(done) >= 8
-    _wait(started, 120, 'the first chunks')
+    assert wait_until(started, 120, 0.2), 'no chunk finished within 120 s'
     procs['w0'].kill()                                     # nanny and worker, no restart
     stdout = p.stdout.read()
     p.wait(600)

@@ -36,7 +36,8 @@ from ..uncertainty import UncertaintySet
 from .kernel import METRICS, run_lanes, run_samples
 from .sampling import MonteCarloConfig, Sampler
 
-__all__ = ['McScenario', 'parse_scenario', 'SCENARIO_KEYS', 'Job', 'ChunkResult', 'substeps_for', 'run_chunk', 'run_in_process', 'MAX_SUBSTEPS',
+__all__ = ['McScenario', 'parse_scenario', 'SCENARIO_KEYS', 'Job', 'ChunkResult', 'substeps_for', 'run_chunk',
+           'run_in_process', 'MAX_SUBSTEPS',
            'RK4_REACH']
 
 MAX_SUBSTEPS = 1000
@@ -217,9 +218,8 @@ def run_params(job: Job, plist: list[PlantParams]) -> tuple[np.ndarray, np.ndarr
 def run_chunk(job: Job, start: int, count: int) -> ChunkResult:
     """The Dask task: samples ``start .. start + count - 1`` of ``job`` (module notes)."""
     t0 = time.perf_counter()
-    sampler = job.sampler()
-    values, models = sampler.values(start, count)
-    nsub, metrics = run_params(job, sampler.params(start, count))
+    values, models, plist = job.sampler().draw(start, count)
+    nsub, metrics = run_params(job, plist)
     return ChunkResult(start, values, models, nsub, metrics, time.perf_counter() - t0)
 
 

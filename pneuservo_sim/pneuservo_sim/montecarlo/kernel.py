@@ -170,7 +170,8 @@ def run_samples(params: np.ndarray, substeps: np.ndarray, x0: np.ndarray, xf0: n
         for k in range(steps):
             _observe(a, k, x[0], half, step_m, n_load, steps, tail, dt, band_m, env_lo, env_hi)
             ym = measure_volts(x[0], gain, std, quant, noise[i, k]) / gain
-            u, u_unsat = law_step(xf, xk, fa, fb, fc, fd, ka, kb, kc, kd, law_gain, step_m, ym, limits[i], clamp, sf, sk)
+            u, u_unsat = law_step(xf, xk, fa, fb, fc, fd, ka, kb, kc, kd, law_gain, step_m, ym, limits[i], clamp,
+                                  sf, sk)
             if u != u_unsat:
                 a[A_SAT] += 1.0
             advance(x, u, force_n if k >= n_load else 0.0, dt, substeps[i], p)
@@ -198,7 +199,8 @@ def _lanes_matvec(a: np.ndarray, x: np.ndarray, out: np.ndarray) -> None:
         _lanes_dot(a[r], x, out[r])
 
 
-def run_lanes(xl: np.ndarray, cl: np.ndarray, orifice: bool, friction: bool, substeps: int, xf0: np.ndarray, noise_t: np.ndarray,
+def run_lanes(xl: np.ndarray, cl: np.ndarray, orifice: bool, friction: bool, substeps: int, xf0: np.ndarray,
+              noise_t: np.ndarray,
               sensor: np.ndarray, fa: np.ndarray, fb: np.ndarray, fc: np.ndarray, fd: float,
               ka: np.ndarray, kb: np.ndarray, kc: np.ndarray, kd: float, law_gain: float, limits: np.ndarray,
               clamp: bool, dt: float, steps: int, n_load: int, step_m: float, force_n: float, band_m: float,
@@ -356,7 +358,8 @@ def _lanes_loop(orifice: bool, friction: bool):  # noqa: ANN202 - returns a numb
         for i in range(n):
             a[A_T90], a[A_ZPREV], a[A_LAST], a[A_ZOUT], a[A_ZAFTER] = t90[i], zprev[i], last[i], zout[i], zafter[i]
             a[A_ZMAX], a[A_ENV], a[A_PEAK], a[A_LLAST], a[A_STEADY] = zmax[i], env[i], peak[i], llast[i], steady[i]
-            a[A_IAE], a[A_SAT], a[A_STOP], a[A_YLO], a[A_YHI], a[A_DIV] = iae[i], sat[i], stop[i], ylo[i], yhi[i], div[i]
+            a[A_IAE], a[A_SAT], a[A_STOP] = iae[i], sat[i], stop[i]
+            a[A_YLO], a[A_YHI], a[A_DIV] = ylo[i], yhi[i], div[i]
             _finish(a, steps, n_load, tail, dt, band_m, out[i])
     return run
 

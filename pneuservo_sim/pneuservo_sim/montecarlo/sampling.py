@@ -144,6 +144,10 @@ class Sampler:
 
     def params(self, start: int, count: int) -> list[PlantParams]:
         """The plants of samples ``start .. start + count - 1``."""
+        return self.draw(start, count)[2]
+
+    def draw(self, start: int, count: int) -> tuple[np.ndarray, list[str], list[PlantParams]]:
+        """:meth:`values` and :meth:`params` of samples ``start .. start + count - 1`` at once."""
         v, models = self.values(start, count)
         nominal = self.uset.nominal
         out = []
@@ -158,7 +162,7 @@ class Sampler:
                 kw['static_friction'] = max(kw['static_friction'], kw.get('coulomb_friction', nominal.coulomb_friction))
             seed = int(np.random.default_rng([self.seed, 2, start + j]).integers(0, 2 ** 62))
             out.append(nominal.replace(valve_model=model, sensor_seed=seed, **kw))
-        return out
+        return v, models, out
 
     def indices(self, n: int, chunk: int) -> Sequence[tuple[int, int]]:
         """``(start, count)`` of the chunks of a run of ``n`` samples."""

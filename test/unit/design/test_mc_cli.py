@@ -14,6 +14,8 @@ from pneuservo_design.mc_summary import SpecRow, read_samples_csv, spec_rows, su
 from pneuservo_sim.montecarlo.cluster import McResult
 from pneuservo_sim.montecarlo.kernel import METRICS
 
+from ...conftest import free_port
+
 ROOT = Path(__file__).resolve().parents[3]
 
 
@@ -119,10 +121,7 @@ def test_bad_input_exits_2_naming_the_value(tmp_path, capsys, args, words):
 
 
 def test_an_unreachable_scheduler_exits_2(tmp_path, capsys):
-    import socket
-    with socket.socket() as s:
-        s.bind(('127.0.0.1', 0))
-        port = s.getsockname()[1]
+    port = free_port()
     rc = main(['--controller', 'small', '--samples', '4', '--scheduler', f'tcp://127.0.0.1:{port}', '--no-progress',
                '--out', str(tmp_path / 'out')])
     assert rc == 2

@@ -3,7 +3,6 @@ whatever the number of workers and the chunk size; its workers load no design to
 unreachable or malformed scheduler address is a clear error, and quickly."""
 from __future__ import annotations
 
-import socket
 import time
 
 import numpy as np
@@ -13,6 +12,7 @@ from pneuservo_sim.montecarlo.chunk import McScenario, run_in_process
 from pneuservo_sim.montecarlo.cluster import assemble, check_address, connect, run_on_cluster
 from pneuservo_sim.montecarlo.sampling import load_montecarlo_config
 
+from ....conftest import free_port
 from .test_kernel import _job
 
 N = 20
@@ -47,14 +47,8 @@ def test_local_cluster_equals_the_in_process_loop(job, reference, workers, chunk
     assert np.isfinite(res.metric('iae_m_s')).all()
 
 
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(('127.0.0.1', 0))
-        return s.getsockname()[1]
-
-
 def test_an_unreachable_scheduler_fails_within_10_s():
-    address = f'tcp://127.0.0.1:{_free_port()}'            # nobody listens there
+    address = f'tcp://127.0.0.1:{free_port()}'            # nobody listens there
     t0 = time.monotonic()
     with pytest.raises(SchedulerError, match=address.replace('.', r'\.')):
         connect(address)
