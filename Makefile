@@ -6,7 +6,7 @@ ENV := ./env.sh
 PKGS := pneuservo_sim pneuservo_design pneuservo_ros
 SRC := $(shell find $(PKGS) config -type f -not -path '*/__pycache__/*' 2>/dev/null)
 
-.PHONY: all demo test bench faults design tables params frontier mc build clean
+.PHONY: all demo test test-fast test-portable bench faults design tables params frontier mc build clean
 
 all: build
 
@@ -18,20 +18,38 @@ $(VENV)/.stamp: requirements.txt
 	$(VENV)/bin/python -m pip install -q -r requirements.txt
 	@touch $@
 
+# colcon installs the three packages; then every numba kernel is compiled once into build/numba_cache
+# (about a minute on 2 cores), so that no node start, sil run or test pays for it.
 install/.stamp: $(VENV)/.stamp $(SRC)
 	$(ENV) colcon --log-base build/colcon_log build --base-paths $(PKGS) \
 	  --build-base build/colcon --install-base install --event-handlers console_cohesion- summary-
+	$(ENV) python -m pneuservo_sim.precompile
 	@touch $@
 
 build: install/.stamp
 
+# Everything, what .ci/run calls: the unit tests on every core (pytest-xdist; the tests that share
+# the README's qualifications stay on one worker), then the integration tests one at a time, since
+# their nodes run at 1 kHz on the wall clock. Markers: pytest.ini.
+XDIST := -n auto --dist loadgroup
 test: build
-	$(ENV) python -m pytest test
+	@rc=0; $(ENV) python -m pytest test/unit $(XDIST) || rc=$$?; \
+	$(ENV) python -m pytest test/integration || rc=$$?; exit $$rc
 
-# The demo: config/scenarios/demo.yaml over ROS 2 topics in lockstep (plant, controller, setpoint,
-# disturbance and recorder as processes), bags + metrics + report in out/demo.
-demo: build
-	$(ENV) sil --scenario config/scenarios/demo.yaml --out out/demo
+# The edit-run loop: the unit tests without the slow ones (under 2 min).
+test-fast: build
+	$(ENV) python -m pytest test/unit -m 'not slow' $(XDIST)
+
+# The numeric tests (test/unit) on other code paths of the same machine, as another CPU would
+# take them: numba compiled for a generic x86-64 (no AVX2/FMA; its own cache), numpy's SIMD
+# dispatch limited to x86-64-v2 (no AVX2/FMA/AVX-512 kernels) and one BLAS thread; then the
+# default CPU and thread counts. Both must pass. OPENBLAS_CORETYPE and OPENBLAS_L2_SIZE are left
+# as the environment has them.
+PORTABLE_ENV := NUMBA_CPU_NAME=generic NUMBA_CACHE_DIR=$(CURDIR)/build/numba_cache_generic \
+  NPY_DISABLE_CPU_FEATURES=X86_V3 OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
+test-portable: build
+	@rc=0; $(ENV) env $(PORTABLE_ENV) python -m pytest test/unit $(XDIST) || rc=$$?; \
+	$(ENV) python -m pytest test/unit $(XDIST) || rc=$$?; exit $$rc
 
 bench: build
 	$(ENV) python bench/plant_bench.py

@@ -11,6 +11,14 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 
+
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """``unit`` or ``integration`` from the folder a test lives in."""
+    for item in items:
+        parts = Path(str(item.fspath)).relative_to(ROOT / 'test').parts
+        if parts[0] in ('unit', 'integration'):
+            item.add_marker(parts[0])
+
 if os.environ.get('ROS_AUTOMATIC_DISCOVERY_RANGE') != 'LOCALHOST':
     raise pytest.UsageError('run the tests through env.sh (make test): ROS_AUTOMATIC_DISCOVERY_RANGE '
                             f'is {os.environ.get("ROS_AUTOMATIC_DISCOVERY_RANGE")!r}, expected LOCALHOST')

@@ -7,8 +7,11 @@ import math
 from pathlib import Path
 from typing import Any
 
+from pneuservo_sim import numfmt
+
 from .qualify import Qualification
 from .qualify import beats_rows as beats_table3
+from .timeresp import STEADY_ERROR_FLOOR_M
 
 __all__ = ['ROWS', 'compare_rows', 'fmt', 'text_table', 'summary_json', 'dump_json', 'print_qualification']
 
@@ -80,7 +83,9 @@ def _finite(o: Any) -> Any:
 
 
 def _row_value(key: str, v: Any) -> str:
-    if key == 'load_peak_m' or key == 'load_steady_error_m':
+    if key == 'load_steady_error_m' and v is not None and math.isfinite(v):
+        return numfmt.fixed(1e3 * v, 4, floor=1e3 * STEADY_ERROR_FLOOR_M)
+    if key == 'load_peak_m':
         return '-' if v is None else (f'{1e3 * v:.3f}' if math.isfinite(v) else fmt(v))
     return fmt(v)
 
@@ -109,7 +114,8 @@ def print_qualification(q: Qualification, table3: dict[str, float], title: str) 
     w = q.worst
     print(f'load step {ls["force_n"]:g} N: peak {1e3 * w["load_peak_m"]:.3f} mm, back within {1e3 * ls["band_m"]:g} mm '
           f'after {fmt(w["load_recovery_s"])} s (goal {ls["recovery_goal_s"]:g} s), steady-state error '
-          f'{w["load_steady_error_m"]:.2g} m: {"met" if q.load_ok else "NOT met"}')
+          f'{numfmt.sig(w["load_steady_error_m"], 2, floor=STEADY_ERROR_FLOOR_M)} m: '
+          f'{"met" if q.load_ok else "NOT met"}')
     for model, r in q.nonlinear.items():
         nw = r.worst
         lin = {k: w.get(k) for k in nw}

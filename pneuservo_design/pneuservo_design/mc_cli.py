@@ -103,12 +103,12 @@ def runs_table(dirs: Sequence[str | Path], linear: bool = True) -> str:
             w = summary['worst'][r['row']][0]
             lin = grid.get(r['metric'], '')
             lin_cell = ('inside' if lin == 0.0 else 'outside') if r['metric'] == 'envelope_violation_m' and linear \
-                else fmt_value(lin) if lin != '' else '–'
+                else fmt_value(lin, r['metric']) if lin != '' else '–'
             op = '≥' if r['at_least'] else '≤'
             med = summary['quantiles'][r['metric']].get('q50')
-            worst = f'{fmt_value(w[r["metric"]])} (#{w["index"]}, {w["valve_model"]}, M = {w["load_mass"]:.3g} kg)'
+            worst = f'{fmt_value(w[r["metric"]], r["metric"])} (#{w["index"]}, {w["valve_model"]}, M = {w["load_mass"]:.3g} kg)'
             out.append(f'| {r["row"]} | {op} {fmt_value(r["limit"])} | {lin_cell} | {100 * r["yield"]:.2f} % | '
-                       f'{fmt_value(med)} | {worst} |')
+                       f'{fmt_value(med, r["metric"])} | {worst} |')
         out.append('')
     return '\n'.join(out)
 

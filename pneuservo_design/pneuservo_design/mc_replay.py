@@ -21,6 +21,7 @@ from typing import Any
 
 import numpy as np
 import yaml
+from pneuservo_sim import numfmt
 from pneuservo_sim.errors import ConfigError, MonteCarloError
 from pneuservo_sim.loop.closed_loop import ClosedLoopResult, simulate
 from pneuservo_sim.montecarlo.chunk import Job, run_params, substeps_for
@@ -197,8 +198,10 @@ def main_replay(args: Any) -> int:
     ok &= all(doc['offline_equals_kernel'].values())
     if 'sil' in doc:
         worst = max(doc['sil']['relative_differences'].values())
+        # differences of a few eps are rounding (stamps, CDR round trips): printed as a bound
         print(f'  ROS lockstep bag equals the offline run: {doc["sil"]["equal"]} (largest relative difference '
-              f'{worst:.3g}, tolerance {doc["sil"]["tolerance"]:g}); bag {doc["sil"]["bag"]}')
+              f'{numfmt.sig(worst, 2, floor=1e-12)}, tolerance {numfmt.power(doc["sil"]["tolerance"])}); '
+              f'bag {doc["sil"]["bag"]}')
         ok &= doc['sil']['equal']
     print(f'series: {doc["series"]}; plot: {doc["plot"]}')
     sys.stdout.flush()

@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from pneuservo_sim import numfmt
 from pneuservo_sim.montecarlo.chunk import Job, substeps_for
 from pneuservo_sim.montecarlo.cluster import McResult
 from pneuservo_sim.montecarlo.kernel import METRICS
@@ -20,14 +21,23 @@ HIST_METRICS = ('rise_time_s', 'settling_time_s', 'overshoot_pct', 'envelope_vio
 WORST_ROWS = 3          # replayed responses per row in worst.png
 
 
-def fmt_value(v: Any) -> str:
-    if v is None:
+#: Below this a length (a metric in m, or m s) is under what the simulation resolves: the
+#: potentiometer's quantisation and noise are 1e-6 m and more, RK4's error per period ~1e-12 m.
+LENGTH_FLOOR_M = 1e-9
+
+
+def fmt_value(v: Any, metric: str = '') -> str:
+    """A Monte Carlo figure, 4 significant digits (:func:`pneuservo_sim.numfmt.sig`); a length
+    ``metric`` (``*_m``, ``*_m_s``) below :data:`LENGTH_FLOOR_M` prints as that bound. NaN (JSON
+    null) prints ``NaN``, infinities ``inf``."""
+    if v is None or (isinstance(v, float) and math.isnan(v)):
         return 'NaN'
     if isinstance(v, str):
         return v
-    if isinstance(v, float) and (math.isnan(v) or math.isinf(v)):
+    if isinstance(v, float) and math.isinf(v):
         return str(v)
-    return f'{v:.4g}'
+    floor = LENGTH_FLOOR_M if metric.endswith(('_m', '_m_s')) else None
+    return numfmt.sig(v, 4, floor=floor)
 
 
 def yield_table(summary: dict[str, Any]) -> list[str]:
@@ -36,7 +46,7 @@ def yield_table(summary: dict[str, Any]) -> list[str]:
     for r in summary['rows']:
         w = summary['worst'][r['row']][0] if summary['worst'].get(r['row']) else None
         op = '≥' if r['at_least'] else '≤'
-        cell = f'#{w["index"]} ({fmt_value(w[r["metric"]])})' if w else ''
+        cell = f'#{w["index"]} ({fmt_value(w[r["metric"]], r["metric"])})' if w else ''
         out.append(f'| {r["row"]} | {op} {fmt_value(r["limit"])} | {100 * r["yield"]:.2f} % | {r["failed"]} | {cell} |')
     return out
 
@@ -141,7 +151,8 @@ def write_report(out: Path, res: McResult, job: Job, rows: list[SpecRow], summar
     lines += ['', '| metric | q01 | q05 | median | q95 | q99 | max | NaN | inf |', '|' + '---|' * 9]
     for m in METRICS:
         q = summary['quantiles'][m]
-        lines.append(f'| {m} | ' + ' | '.join(fmt_value(q.get(k)) for k in ('q01', 'q05', 'q50', 'q95', 'q99', 'max'))
+        cells = [fmt_value(q.get(k), m) for k in ('q01', 'q05', 'q50', 'q95', 'q99', 'max')]
+        lines.append(f'| {m} | ' + ' | '.join(cells)
                      + f' | {q["nan"]} | {q["inf"]} |')
     lines += ['', '![histograms](histograms.png)', '', '![rise time against M and P_i](scatter_rise.png)', '',
               f'![worst responses](worst.png) (samples {picked}; `pneuservo-mc replay DIR --sample I` for one)', '']

@@ -11,13 +11,11 @@ from pneuservo_sim.loop.controller_file import load_controller
 from .design_config import DesignConfig
 from .qft_design import settings_of
 from .qualify import DEFAULT_SAMPLES, TABLE3_KEYS, beats_rows, qualify
-from .tables import CASES, _mark, _num, bounds_cell
+from .tables import CASES, ROWS, _mark, bounds_cell, cell
 
 __all__ = ['compare_table']
 
-_LABELS = {'rise_time_s': ('rise time 0–90 % (s)', '{:.3f}'), 'settling_time_s': ('settling 2 % (s)', '{:.3f}'),
-           'overshoot_pct': ('overshoot (%)', '{:.2f}'), 'gm_db': ('GM (dB)', '{:.2f}'),
-           'pm_deg': ('PM (deg)', '{:.1f}'), 'order': ('order', '{:d}')}
+_LABELS = {key: (label, decimals) for key, label, decimals in ROWS}
 
 
 def compare_table(design: DesignConfig, *, samples: int = DEFAULT_SAMPLES, seed: int = 0) -> str:
@@ -45,7 +43,7 @@ def compare_table(design: DesignConfig, *, samples: int = DEFAULT_SAMPLES, seed:
             if key == 'overshoot_pct' and who == 'paper hybrid' and v == 0.0:
                 cells.append('– (≤ 0.1)')
                 continue
-            cells.append(_num(f, v) + (_mark(beats.get(key)) if beats is not None and key in beats else ''))
+            cells.append(cell(v, f) + (_mark(beats.get(key)) if beats is not None and key in beats else ''))
         lines.append('| ' + ' | '.join(cells) + ' |')
     lines.append('| tracking bounds freq / time | ' + ' | '.join(b for _, _, b in cols.values()) + ' |')
     return '\n'.join(lines) + '\n'

@@ -18,6 +18,7 @@ from pneuservo_sim.loop.controller_file import ControllerSpec
 
 from .design_config import DesignCase, DesignConfig
 from .nonlinear import NonlinearResult, box_corners, run_nonlinear
+from .timeresp import STEADY_ERROR_FLOOR_M
 from .uncertainty_weight import multiplicative_envelope, weight_from_tf
 from .verify import WORST_IS_MIN, verify
 
@@ -86,7 +87,7 @@ class Qualification:
     @property
     def load_ok(self) -> bool:
         goal = self.grid['load_step']['recovery_goal_s']
-        return self.worst['load_recovery_s'] <= goal and self.worst['load_steady_error_m'] <= 1e-9
+        return self.worst['load_recovery_s'] <= goal and self.worst['load_steady_error_m'] <= STEADY_ERROR_FLOOR_M
 
     def summary(self) -> dict[str, Any]:
         """JSON-ready summary (no per-plant lists)."""

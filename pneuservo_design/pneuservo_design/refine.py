@@ -96,11 +96,11 @@ class RootForm:
         p = np.array([1.0])
         for s in signs:
             if s != 0.0:
-                p = np.polymul(p, [1.0, -s * math.exp(x[k])])
+                p = np.convolve(p, [1.0, -s * math.exp(x[k])])   # monic: np.polymul to the bit
                 k += 1
             else:
                 w, z = math.exp(x[k]), math.tanh(x[k + 1])
-                p = np.polymul(p, [1.0, 2.0 * z * w, w * w])
+                p = np.convolve(p, [1.0, 2.0 * z * w, w * w])
                 k += 2
         return p, k
 

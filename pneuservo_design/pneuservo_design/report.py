@@ -1,18 +1,18 @@
 """Design report: PNG plots in the spirit of the paper's Figs 8-13 and a markdown page embedding them."""
 from __future__ import annotations
 
-import math
 from pathlib import Path
 from typing import Any
 
 import control
 import numpy as np
+from pneuservo_sim import numfmt
 from pneuservo_sim.loop.controller_file import ControllerSpec
 
 from .design_config import DesignCase, DesignConfig
 from .freq import tf_response
 from .qualify import controller_case
-from .timeresp import load_step_family, step_family
+from .timeresp import STEADY_ERROR_FLOOR_M, load_step_family, step_family
 from .verify import verify
 from .weights import WeightParams, control_weight, performance_weight
 
@@ -135,7 +135,8 @@ def write_report(spec: ControllerSpec, design: DesignConfig, out: Path) -> Path:
     for key in ('rise_time_s', 'rise_time_10_90_s', 'settling_time_s', 'overshoot_pct', 'gm_db', 'pm_deg',
                 'peak_s', 'peak_t', 'wm_t_inf', 'wp_s_inf', 'wu_ks_inf', 'load_peak_m', 'load_recovery_s',
                 'load_steady_error_m', 'order'):
-        md.append(f'| {key} | {_cell(t3.get(key))} | {_cell(v["nominal"][key])} | {_cell(v["worst"][key])} |')
+        md.append(f'| {key} | {_cell(key, t3.get(key))} | {_cell(key, v["nominal"][key])} | '
+                  f'{_cell(key, v["worst"][key])} |')
     b = v['bounds']
     md += ['', f'- tracking bounds, frequency domain: **{"met" if b["freq_ok"] else "not met"}** '
            f'(worst {b["freq_worst_db"]:+.2f} dB at {b["freq_worst_at_rad_s"]:.3g} rad/s)',
@@ -145,7 +146,7 @@ def write_report(spec: ControllerSpec, design: DesignConfig, out: Path) -> Path:
            f'({"certified" if v["robust_stability"]["certified"] else "not certified"})',
            f'- load step {load.force_n:g} N: worst peak {1e3 * v["worst"]["load_peak_m"]:.3f} mm, back within '
            f'{1e3 * load.band_m:g} mm after {v["worst"]["load_recovery_s"]:.3f} s (goal {load.recovery_s:g} s), '
-           f'steady-state error {v["worst"]["load_steady_error_m"]:.2g} m',
+           f'steady-state error {_cell("load_steady_error_m", v["worst"]["load_steady_error_m"])} m',
            f'- parameter set: {case.plant_config.parameter_set}',
            f'- weights: {w.as_dict()}', '']
     for name, title in (('bode', 'Nominal L, S, T'), ('sensitivity', '|S| and 1/|W_p|'),
@@ -158,9 +159,7 @@ def write_report(spec: ControllerSpec, design: DesignConfig, out: Path) -> Path:
     return path
 
 
-def _cell(v: Any) -> str:
-    if v is None:
-        return '-'
-    if isinstance(v, float):
-        return 'n/a' if math.isnan(v) else f'{v:.4g}'
-    return str(v)
+def _cell(key: str, v: Any) -> str:
+    """4 significant digits; the steady-state error under its floor (:data:`STEADY_ERROR_FLOOR_M`)."""
+    floor = STEADY_ERROR_FLOOR_M if key == 'load_steady_error_m' else None
+    return numfmt.sig(v, 4, floor=floor)

@@ -7,8 +7,16 @@ import scipy.signal
 
 from .freq import PlantSet
 
-__all__ = ['step_family', 'closed_loop_matrices', 'filter_family', 'load_closed_loop_matrices', 'load_step_family', 'expm_batch', 'recovery_times']
+__all__ = ['STEADY_ERROR_FLOOR_M', 'step_family', 'closed_loop_matrices', 'filter_family', 'load_closed_loop_matrices', 'load_step_family', 'expm_batch', 'recovery_times']
 
+
+#: The accuracy of the exact final value of a load step, m. It is :math:`-C A^{-1} B F` by an LU
+#: solve, whose error is about :math:`n \epsilon \kappa(A) |y|` (Higham, "Accuracy and Stability of
+#: Numerical Algorithms", 2nd ed., Thm 9.4 and sec. 1.6). For these loops (n <= 9, condition
+#: numbers up to ~1e8, 100 N over an air spring of ~1e5 N/m) that is below 1e-13 m, and the noise
+#: measured on two CPUs was 1e-17 to 3e-14 m; 1 nm leaves four orders for worse conditioning.
+#: A final value below it is 0 to the accuracy of the computation (a type-1 loop's exact value).
+STEADY_ERROR_FLOOR_M = 1e-9
 
 # Pade(13) coefficients and the norm bound theta_13 of Higham (2005), "The scaling and squaring
 # method for the matrix exponential revisited", SIAM J. Matrix Anal. Appl. 26(4), Table 2.1
@@ -95,8 +103,18 @@ def step_family(plants: PlantSet, k: control.StateSpace, f: control.StateSpace |
     return _zoh_steps(a, b, t_end, dt)
 
 
+_BLOCK = 64          # samples per block of _zoh_steps
+
+
 def _zoh_steps(a: np.ndarray, b: np.ndarray, t_end: float, dt: float) -> tuple[np.ndarray, np.ndarray]:
-    """Exact samples of the first state of :math:`\\dot x = A_i x + B_i` from rest (a unit step)."""
+    r"""Exact samples of the first state of :math:`\dot x = A_i x + B_i` from rest (a unit step).
+
+    With :math:`x_{k+1} = A_d x_k + b_d`, the samples of a block of :math:`m` periods follow from
+    its first state: :math:`y_{k+j} = r_j x_k + q_j`, :math:`r_j = e_1^T A_d^j`,
+    :math:`q_j = \sum_{i<j} r_i b_d` (:math:`j = 1..m`), and :math:`x_{k+m} = A_d^m x_k + s_m`.
+    That is the recursion's value to rounding, with ``nx`` times fewer operations per sample and
+    one batched product per block instead of one per sample.
+    """
     n, nx, _ = a.shape
     m = np.zeros((n, nx + 1, nx + 1))
     m[:, :nx, :nx] = a * dt
@@ -104,12 +122,25 @@ def _zoh_steps(a: np.ndarray, b: np.ndarray, t_end: float, dt: float) -> tuple[n
     e = expm_batch(m)
     ad, bd = e[:, :nx, :nx], e[:, :nx, nx]
     steps = int(round(t_end / dt))
-    x = np.zeros((n, nx))
+    blk = max(1, min(_BLOCK, steps))
+    r = np.empty((n, blk, nx))            # r[:, j-1] = e_1^T A_d^j
+    q = np.empty((n, blk))                # q[:, j-1] = first state after j periods from rest
+    pm = ad.copy()                        # A_d^j
+    sm = bd.copy()                        # x after j periods from rest: sum_{i<j} A_d^i b_d
+    for j in range(blk):
+        r[:, j] = pm[:, 0, :]
+        q[:, j] = sm[:, 0]
+        if j + 1 < blk:
+            sm = np.einsum('nij,nj->ni', ad, sm) + bd
+            pm = pm @ ad
     y = np.empty((n, steps + 1))
     y[:, 0] = 0.0
-    for i in range(1, steps + 1):
-        x = np.einsum('nij,nj->ni', ad, x) + bd
-        y[:, i] = x[:, 0]
+    x = np.zeros((n, nx))
+    for k in range(0, steps, blk):
+        c = min(blk, steps - k)
+        y[:, k + 1:k + 1 + c] = np.einsum('njx,nx->nj', r[:, :c], x) + q[:, :c]
+        if k + blk < steps:
+            x = np.einsum('nij,nj->ni', pm, x) + sm
     return np.arange(steps + 1) * dt, y
 
 
@@ -179,5 +210,5 @@ def recovery_times(t: np.ndarray, y: np.ndarray, final: np.ndarray, band: float)
     out = np.abs(y) > band
     last = np.where(out.any(axis=1), out.shape[1] - 1 - np.argmax(out[:, ::-1], axis=1), -1)
     rec = np.where(last < 0, 0.0, t[np.minimum(last + 1, t.size - 1)])
-    bad = (last == t.size - 1) | ~(np.abs(np.nan_to_num(final, nan=np.inf)) <= 1e-9)
+    bad = (last == t.size - 1) | ~(np.abs(np.nan_to_num(final, nan=np.inf)) <= STEADY_ERROR_FLOOR_M)
     return np.where(bad, np.inf, rec)

@@ -52,18 +52,21 @@ class UncertaintyWeight:
 
 
 def _build(x: np.ndarray, order: int) -> tuple[np.ndarray, np.ndarray]:
-    """Unit-DC-gain product of sections from log-parameters; gain is ``exp(x[0])``."""
+    """Unit-DC-gain product of sections from log-parameters; gain is ``exp(x[0])``.
+
+    Every leading coefficient is positive, so ``np.convolve`` is ``np.polymul`` to the bit (without
+    its poly1d round trips, which were most of a weight fit's time)."""
     num, den = np.array([math.exp(x[0])]), np.array([1.0])
     k = 1
     for _ in range(order // 2):
         wz, zz, wp, zp = np.exp(x[k:k + 4])
-        num = np.polymul(num, np.array([1.0, 2 * zz * wz, wz * wz]) * (wp * wp) / (wz * wz))
-        den = np.polymul(den, [1.0, 2 * zp * wp, wp * wp])
+        num = np.convolve(num, np.array([1.0, 2 * zz * wz, wz * wz]) * (wp * wp) / (wz * wz))
+        den = np.convolve(den, [1.0, 2 * zp * wp, wp * wp])
         k += 4
     if order % 2:
         z, p = np.exp(x[k:k + 2])
-        num = np.polymul(num, np.array([1.0, z]) * (p / z))
-        den = np.polymul(den, [1.0, p])
+        num = np.convolve(num, np.array([1.0, z]) * (p / z))
+        den = np.convolve(den, [1.0, p])
     return num, den
 
 

@@ -17,6 +17,25 @@ ENV_SH = ROOT / 'env.sh'
 NS = c.NAMESPACE
 
 
+def machine_note() -> str:
+    """How fast this machine is now, for the failure message of a test that depends on the wall
+    clock: a plant step (10 RK4 sub-steps, the work of one 1 kHz period) timed here, and the load
+    average. A loaded machine (steps far slower than usual, load above the cores) is then told
+    apart from a defect; the test's threshold does not change with it."""
+    from pneuservo_sim.plant import Plant
+    from pneuservo_sim.plant_config import load_plant_config
+    plant = Plant(load_plant_config().nominal)
+    plant.step(0.1, 0.0, 1e-3)
+    n = 2000
+    t0 = time.perf_counter()
+    for _ in range(n):
+        plant.step(0.1, 0.0, 1e-3)
+    per = (time.perf_counter() - t0) / n
+    load = os.getloadavg()
+    return (f'[machine at the failure: {1e6 * per:.1f} us per plant step ({n} steps timed; a 1 kHz period is '
+            f'1000 us), load average {load[0]:.2f}/{load[1]:.2f} (1/5 min) on {os.cpu_count()} cores]')
+
+
 def exe(name: str) -> str:
     """``<prefix>/lib/pneuservo_ros/<name>`` of the colcon install (what ``ros2 run`` starts)."""
     from ament_index_python.packages import get_package_prefix

@@ -14,11 +14,12 @@ import pytest
 import yaml
 from pneuservo_sim.loop import contract as c
 
-from .procs import NS, exe, ros_args
+from .procs import NS, exe, machine_note, ros_args
 from .procs import run_sil as _sil
 from .procs import spin_until
 
 
+@pytest.mark.realtime
 def test_controller_killed_watchdog_neutral_then_bumpless_restart(spawn, probe, tmp_path):
     from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
     from sensor_msgs.msg import JointState
@@ -63,9 +64,9 @@ def test_controller_killed_watchdog_neutral_then_bumpless_restart(spawn, probe, 
     # neutral, at most the timeout plus two control periods
     import re
     silent = float(re.search(r'no valve command for ([0-9.]+) s', msg).group(1))
-    assert timeout <= silent <= timeout + 2 / rate, msg
+    assert timeout <= silent <= timeout + 2 / rate, (msg, machine_note())
     # and on the shared clock, from the last command's stamp (its delivery adds a little)
-    assert t_trip - t_last_cmd <= timeout + 2 / rate + 0.05, (t_trip - t_last_cmd)
+    assert t_trip - t_last_cmd <= timeout + 2 / rate + 0.05, (t_trip - t_last_cmd, machine_note())
     end = time.monotonic() + 1.0
     while time.monotonic() < end:
         ex.spin_once(timeout_sec=0.02)
@@ -104,7 +105,9 @@ def test_controller_killed_watchdog_neutral_then_bumpless_restart(spawn, probe, 
     assert gap.max() > 0.5 and t_last_cmd - 1e-6 <= t_gap <= t_last_cmd + 2 / rate + 1e-6, (t_gap, t_last_cmd)
 
 
+@pytest.mark.determinism
 def test_lockstep_lost_commands_are_re_requested_never_skipped(tmp_path, domain_id):
+    """Exact equality: the ROS plant node and the offline loop run the same compiled plant and law kernels in the same binary on the same inputs, so a skipped or doubled period is the only way to differ."""
     from pneuservo_sim.analysis.signals import read_run
     from pneuservo_sim.loop.scenario import load_scenario, run_offline
     sc = tmp_path / 'lossy.yaml'
@@ -126,6 +129,7 @@ def test_lockstep_lost_commands_are_re_requested_never_skipped(tmp_path, domain_
     assert np.array_equal(y[keep][:ref.t.size], ref.measured)
 
 
+@pytest.mark.realtime
 def test_real_time_loss_and_delay_keep_the_loop_running_and_show_in_the_metrics(tmp_path, domain_id):
     rate, drop, delay = 200.0, 0.3, 5
     sc = tmp_path / 'lossy_rt.yaml'
@@ -143,7 +147,7 @@ def test_real_time_loss_and_delay_keep_the_loop_running_and_show_in_the_metrics(
     # the loss shows: about 30 % of the periods without a command (seeded draws; a late answer
     # adds a little: 0.32-0.34 measured in 3 runs, 0.426 once in a full suite), and the delay: no
     # command arrives sooner than 5 periods after its stamp
-    assert 0.22 <= m['command_missing_fraction'] <= 0.45, m['command_missing_fraction']
+    assert 0.22 <= m['command_missing_fraction'] <= 0.45, (m['command_missing_fraction'], machine_note())
     assert m['command_age_p50_s'] >= delay / rate, m['command_age_p50_s']
     assert -0.025 <= m['position_min_m'] and m['position_max_m'] <= 0.025
     assert len(m['steps']) == 1 and m['steps'][0]['to'] == pytest.approx(0.01)

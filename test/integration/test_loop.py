@@ -14,7 +14,7 @@ import pytest
 import yaml
 from pneuservo_sim.loop import contract as c
 
-from .procs import NS, call_service, exe, ros_args
+from .procs import NS, call_service, exe, machine_note, ros_args
 from .procs import run_sil as _sil
 from .procs import spin_until
 
@@ -58,7 +58,9 @@ def test_sil_scenario_runs_and_writes_bag_metrics_report(sil_run):
     assert doc['metrics']['iae'] > 0 and doc['metrics']['u_peak'] <= 10.0
 
 
+@pytest.mark.determinism
 def test_lockstep_samples_equal_the_offline_closed_loop(sil_run):
+    """Determinism of one code path: the nodes and the offline loop call the same kernels in the same binary."""
     from pneuservo_sim.analysis.offline_match import TOLERANCE, offline_differences
     from pneuservo_sim.analysis.signals import read_run
     from pneuservo_sim.loop.scenario import load_scenario, run_offline
@@ -181,6 +183,7 @@ def test_invalid_start_up_parameters_stop_the_node_with_a_message(spawn):
     assert 'outside the stroke' in p.output()
 
 
+@pytest.mark.realtime
 def test_plant_watchdog_puts_the_valve_to_neutral(spawn, probe):
     from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
     from sensor_msgs.msg import JointState
@@ -204,7 +207,7 @@ def test_plant_watchdog_puts_the_valve_to_neutral(spawn, probe):
     assert spin_until(ex, lambda: sum(s.level == DiagnosticStatus.ERROR for _, s in diags) > n_err, 5.0)
     t_err, err = next((t, s) for t, s in diags[::-1] if s.level == DiagnosticStatus.ERROR)
     assert 'valve neutral' in err.message
-    assert t_err - t_stop < 0.05 + 0.5          # timeout plus delivery slack of this test process
+    assert t_err - t_stop < 0.05 + 0.5, machine_note()   # timeout plus delivery slack of this test process
     # valve neutral: the piston slows down and stays inside the stroke
     n0 = len(states)
     assert spin_until(ex, lambda: len(states) > n0 + 200, 10.0)
@@ -212,6 +215,7 @@ def test_plant_watchdog_puts_the_valve_to_neutral(spawn, probe):
     assert proc.stop() == 0
 
 
+@pytest.mark.realtime
 def test_player_replays_with_the_original_timing(spawn, probe, tmp_path):
     from pneuservo_sim.analysis.writer import TYPESTORE, BagWriter
     from sensor_msgs.msg import JointState
@@ -233,8 +237,8 @@ def test_player_replays_with_the_original_timing(spawn, probe, tmp_path):
     assert spin_until(ex, lambda: len(got) == 40, 60.0), proc.output()
     assert [v for _, v in got] == [float(k) for k in range(40)]
     gaps = np.diff([t for t, _ in got])
-    assert abs(float(np.median(gaps)) - 0.010) < 0.003      # 20 ms / rate 2
-    assert abs((got[-1][0] - got[0][0]) - 39 * 0.010) < 0.1
+    assert abs(float(np.median(gaps)) - 0.010) < 0.003, machine_note()      # 20 ms / rate 2
+    assert abs((got[-1][0] - got[0][0]) - 39 * 0.010) < 0.1, machine_note()
     assert proc.proc.wait(30) == 0, proc.output()
 
 
@@ -266,6 +270,7 @@ def test_recorder_killed_leaves_a_bag_readable_to_its_last_chunk(spawn, probe, t
     assert plant.stop() == 0
 
 
+@pytest.mark.realtime
 def test_controller_refuses_nan_clamps_over_stroke_and_goes_neutral_on_stale_feedback(spawn, probe):
     from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
     from sensor_msgs.msg import JointState
@@ -309,6 +314,7 @@ def test_controller_refuses_nan_clamps_over_stroke_and_goes_neutral_on_stale_fee
     assert proc.stop() == 0, proc.output()
 
 
+@pytest.mark.realtime
 def test_realtime_plant_is_paced_by_the_wall_clock_and_reports_its_timing(spawn, probe):
     from diagnostic_msgs.msg import DiagnosticArray
     from sensor_msgs.msg import JointState
@@ -322,12 +328,14 @@ def test_realtime_plant_is_paced_by_the_wall_clock_and_reports_its_timing(spawn,
     proc = spawn(exe('plant'), *ros_args('mode:=realtime', 'rate:=200.0', 'watchdog_timeout:=10.0'))
     assert spin_until(ex, lambda: len(stamps) > 300 and 'period_error_p99_s' in diag, 60.0), proc.output()
     gaps = np.diff(stamps[50:])
-    assert abs(float(np.median(gaps)) - 0.005) < 5e-4           # wall-clock stamps one period apart
-    assert 'deadline_misses' in diag and float(diag['period_error_p50_s']) < 0.005
+    assert abs(float(np.median(gaps)) - 0.005) < 5e-4, machine_note()   # wall-clock stamps one period apart
+    assert 'deadline_misses' in diag and float(diag['period_error_p50_s']) < 0.005, (diag, machine_note())
     assert proc.stop() == 0, proc.output()
 
 
+@pytest.mark.determinism
 def test_recorder_bag_bulk_decoding_equals_mcap_ros2_sample_by_sample(sil_run):
+    """Exact equality: both decoders reinterpret the same CDR bytes as float64, no arithmetic."""
     from mcap.reader import make_reader
     from mcap_ros2.decoder import DecoderFactory
     from pneuservo_sim.analysis.reader import open_bag, read_topics

@@ -104,7 +104,9 @@ def _same_samples(a: Path, b: Path) -> None:
     assert (a / 'samples.csv').read_text() == (b / 'samples.csv').read_text()
 
 
+@pytest.mark.determinism
 def test_the_cluster_gives_the_local_results(cluster, local_run, scenario, tmp_path):
+    """Exact equality: the workers run the same compiled kernel on the same inputs as the local run; only the process differs."""
     address, _, _ = cluster
     p = _mc(*ARGS, '--scenario', scenario, '--scheduler', address, '--no-report', '--out', str(tmp_path / 'run'))
     stdout, stderr = p.communicate(timeout=600)
@@ -114,7 +116,9 @@ def test_the_cluster_gives_the_local_results(cluster, local_run, scenario, tmp_p
     assert s['run']['cluster'] == address and s['run']['workers'] == 2 and s['run']['chunks'] == N // 4
 
 
+@pytest.mark.determinism
 def test_a_worker_killed_mid_run_changes_nothing(cluster, local_run, scenario, tmp_path):
+    """Exact equality: a re-run task is the same kernel on the same inputs."""
     address, procs, _ = cluster
     p = _mc(*ARGS, '--scenario', scenario, '--scheduler', address, '--no-report', '--out', str(tmp_path / 'run'),
             progress=True)
@@ -138,7 +142,9 @@ def test_a_worker_killed_mid_run_changes_nothing(cluster, local_run, scenario, t
     assert f'{N} samples of small' in stdout
 
 
+@pytest.mark.determinism
 def test_replay_over_ros_equals_the_offline_run(local_run, domain_id):
+    """Determinism of one code path: the ROS nodes and the offline cores call the same kernels."""
     p = _mc('replay', str(local_run), '--sample', '5', '--sil', progress=True,
             env=dict(os.environ, ROS_DOMAIN_ID=str(domain_id), ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST'))
     stdout, stderr = p.communicate(timeout=300)

@@ -6,9 +6,12 @@ import json
 import time
 from pathlib import Path
 
+import pytest
 from pneuservo_sim.loop import contract as c
 
-from .procs import NS, call_service, exe, ros_args, spin_until, wait_until
+from .procs import NS, call_service, exe, machine_note, ros_args, spin_until, wait_until
+
+pytestmark = pytest.mark.realtime
 
 
 def _get_parameter(node, ex, fqn: str, name: str):
@@ -40,7 +43,7 @@ def test_realtime_loop_at_1khz_applies_commands_reaches_the_setpoint_and_answers
         except (OSError, ValueError):
             return False
     # a light poll (no spinning, no forks) so the test itself does not load the 2 cores
-    assert wait_until(finished, 90.0, interval=0.5), plant.output()
+    assert wait_until(finished, 90.0, interval=0.5), plant.output() + machine_note()
     doc = json.loads(status.read_text())
     t, counts = doc['timing'], doc['counts']
     assert doc['steps'] == 5000
@@ -48,10 +51,10 @@ def test_realtime_loop_at_1khz_applies_commands_reaches_the_setpoint_and_answers
     # How many is a timing figure: the goal, >= 99 %, is measured by bench/sil_bench.py (make bench),
     # not here. On this 2-core VM a loaded minute (a fresh-clone CI on 2026-12-17) took a correct
     # loop to 86-93 %, so this bound only separates a closed loop from a dead one.
-    assert t['command_fraction'] >= 0.75, (t, counts)
-    assert t['first_command_step'] < 1000, t                    # connected within 1 s (discovery)
-    assert counts['periods_with_command'] >= 0.75 * (5000 - t['first_command_step'])
-    assert abs(doc['position_m'] - 0.005) < 2e-4, doc['position_m']   # 4.5 s after the step
+    assert t['command_fraction'] >= 0.75, (t, counts, machine_note())
+    assert t['first_command_step'] < 1000, (t, machine_note())   # connected within 1 s (discovery)
+    assert counts['periods_with_command'] >= 0.75 * (5000 - t['first_command_step']), (counts, machine_note())
+    assert abs(doc['position_m'] - 0.005) < 2e-4, (doc['position_m'], machine_note())   # 4.5 s after the step
     for p in (plant, ctl, sp):
         assert p.stop() == 0, p.output()
         assert 'Traceback' not in p.output()
@@ -124,7 +127,7 @@ def test_late_recorder_and_echo_see_live_data_only(spawn, probe, tmp_path):
     live = {round(m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec, 6) for m in late}
     within = {v for v in live if js[0] <= v <= js[-1]}
     lost = within - {round(v, 6) for v in js}
-    assert len(within) > 0.5 * span * rate and not lost, (len(within), sorted(lost)[:5], span)
-    assert len(js) >= 0.8 * span * rate, (len(js), span)          # and the loop ran at about its rate
-    assert max(b - a for a, b in zip(js, js[1:])) < 20 / rate
+    assert len(within) > 0.5 * span * rate and not lost, (len(within), sorted(lost)[:5], span, machine_note())
+    assert len(js) >= 0.8 * span * rate, (len(js), span, machine_note())   # and the loop ran at about its rate
+    assert max(b - a for a, b in zip(js, js[1:])) < 20 / rate, machine_note()
     assert Path(plant.log).exists()

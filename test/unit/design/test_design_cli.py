@@ -16,6 +16,7 @@ def _schema(doc: dict) -> None:
     assert isinstance(doc['bounds']['freq_ok'], bool) and isinstance(doc['bounds']['time_ok'], bool)
 
 
+@pytest.mark.slow
 def test_verify_paper_reports_both_parameter_sets(tmp_path, capsys):
     out = tmp_path / 'v.json'
     assert main(['verify-paper', '--samples', '40', '--json', str(out)]) == 0
@@ -46,6 +47,7 @@ def test_verify_one_set_with_a_sample_of_the_given_size(tmp_path, capsys):
     assert "parameter set 'extended'" in capsys.readouterr().out
 
 
+@pytest.mark.slow
 def test_reduced_synthesis_writes_a_loadable_controller(tmp_path, capsys):
     y, j = tmp_path / 'c.yaml', tmp_path / 'c.json'
     rc = main(['synthesize', '--case', 'small', '--seed', '1', '--swarm', '4', '--iterations', '2', '--workers', '1',
@@ -112,6 +114,7 @@ def test_unknown_case_is_an_argparse_error(capsys):
     assert exc.value.code == 2 and 'medium' in capsys.readouterr().err
 
 
+@pytest.mark.slow
 def test_report_writes_plots_and_markdown(tmp_path):
     assert main(['report', '--controller', 'paper_small', '--out', str(tmp_path)]) == 0
     for name in ('bode', 'sensitivity', 'weighted', 'steps', 'load', 'nichols'):
@@ -130,6 +133,7 @@ def _tiny_refine_design(tmp_path):
     return str(p)
 
 
+@pytest.mark.slow
 def test_refine_improves_a_detuned_controller_file_and_keeps_a_better_one(tmp_path, capsys):
     import yaml
     from pneuservo_design.design_config import load_design_config

@@ -9,7 +9,7 @@ from pneuservo_design.design_config import DesignCase, load_design_config
 from pneuservo_design.freq import PlantSet
 from pneuservo_design.nonlinear import run_nonlinear
 from pneuservo_design.refine import load_recovery
-from pneuservo_design.timeresp import load_step_family
+from pneuservo_design.timeresp import STEADY_ERROR_FLOOR_M, load_step_family
 from pneuservo_sim.linear import disturbance_tf, plant_tf
 from pneuservo_sim.loop.closed_loop import simulate
 from pneuservo_sim.loop.controller_file import load_controller
@@ -27,7 +27,7 @@ def test_load_step_family_matches_the_feedback_interconnection(nominal, mass):
     cl = -disturbance_tf(p) / (1 + k * spec.sensor_gain * plant_tf(p))
     _, ref = control.step_response(control.minreal(cl, verbose=False) * 100.0, t)
     assert np.max(np.abs(y[0] - ref)) < 1e-3 * np.max(np.abs(ref))
-    assert abs(final[0]) < 1e-12          # the loop rejects a constant load
+    assert abs(final[0]) < STEADY_ERROR_FLOOR_M     # the loop rejects a constant load (0 to the solve's accuracy)
     assert np.max(np.abs(y[0])) > 1e-4    # the step did something
 
 

@@ -59,6 +59,7 @@ def run_dir(tmp_path_factory):
     return d / 'run'
 
 
+@pytest.mark.slow
 def test_a_run_writes_samples_summary_and_report(run_dir):
     head, rows = read_samples_csv(run_dir / 'samples.csv')
     assert len(rows) == 12 and rows[:, 0].tolist() == list(range(12))
@@ -75,6 +76,7 @@ def test_a_run_writes_samples_summary_and_report(run_dir):
         assert (run_dir / png).stat().st_size > 10_000
 
 
+@pytest.mark.slow
 def test_replay_gives_the_sample_again_with_its_time_series(run_dir, capsys):
     assert main(['replay', str(run_dir), '--sample', '7']) == 0
     doc = json.loads((run_dir / 'replay_7' / 'replay.json').read_text())
@@ -84,6 +86,7 @@ def test_replay_gives_the_sample_again_with_its_time_series(run_dir, capsys):
     assert 'metrics equal the run' in capsys.readouterr().out
 
 
+@pytest.mark.slow
 def test_runs_table_has_one_line_per_row(run_dir):
     from pneuservo_design.mc_cli import runs_table
     text = runs_table([run_dir], linear=False)
@@ -120,6 +123,7 @@ def test_bad_input_exits_2_naming_the_value(tmp_path, capsys, args, words):
     assert not (tmp_path / 'out' / 'samples.csv').exists()
 
 
+@pytest.mark.slow
 def test_an_unreachable_scheduler_exits_2(tmp_path, capsys):
     port = free_port()
     rc = main(['--controller', 'small', '--samples', '4', '--scheduler', f'tcp://127.0.0.1:{port}', '--no-progress',

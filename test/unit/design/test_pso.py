@@ -15,7 +15,9 @@ def bowl(x: np.ndarray) -> float:
 BOX = [(0.1, 100.0), (1e-3, 1.0), (1.0, 1000.0)]
 
 
+@pytest.mark.determinism
 def test_constricted_pso_finds_the_minimum_and_is_seeded():
+    """A seeded swarm run twice in one process is bit-for-bit the same run (one code path, one binary)."""
     a = pso_minimize(bowl, BOX, seed=3, swarm=12, iterations=60)
     b = pso_minimize(bowl, BOX, seed=3, swarm=12, iterations=60)
     assert a.cost < 1e-4 and np.allclose(a.x, TARGET, rtol=0.02)
@@ -25,7 +27,9 @@ def test_constricted_pso_finds_the_minimum_and_is_seeded():
     assert not np.array_equal(c.x, a.x)
 
 
+@pytest.mark.determinism
 def test_parallel_evaluation_gives_the_same_result():
+    """Exact equality: the worker processes evaluate the same cost function on the same particles; only the process differs."""
     a = pso_minimize(bowl, BOX, seed=1, swarm=6, iterations=8, workers=1)
     b = pso_minimize(bowl, BOX, seed=1, swarm=6, iterations=8, workers=2)
     assert np.array_equal(a.x, b.x) and a.cost == b.cost

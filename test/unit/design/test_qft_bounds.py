@@ -130,9 +130,15 @@ def test_the_tracking_bound_catches_a_spread_a_narrower_pair_set_would_miss():
     full = qb.tracking_spec(p, 1.0)
     nominal_only = qb.tracking_spec(p, 1.0, points=(np.array([0]), np.arange(p.size)))
     l0 = 10 ** (MAGS / 20) * np.exp(1j * math.radians(-150.0))
-    truth = qb.tracking_spread_db(p, l0) > 1.0
-    assert np.array_equal(~full.holds(l0), truth)
-    assert not np.array_equal(~nominal_only.holds(l0), truth)
+    spread = qb.tracking_spread_db(p, l0)
+    truth = spread > 1.0
+    # the bound (roots of quadratics) and the brute-force spread are two algorithms: they may
+    # disagree only on a grid point that lies on the boundary to rounding (1e-9 dB); the shortcut
+    # misses points well inside the forbidden region
+    wrong = (~full.holds(l0)) != truth
+    assert np.all(np.abs(spread[wrong] - 1.0) < 1e-9), spread[wrong]
+    missed = (~nominal_only.holds(l0)) != truth
+    assert np.any(np.abs(spread[missed] - 1.0) > 1e-3)
 
 
 def test_each_spec_kind_flags_a_loop_that_violates_it_and_passes_one_that_meets_it():

@@ -22,7 +22,10 @@ def small():
     return ctx, st, case_bounds(ctx, st)
 
 
+@pytest.mark.determinism
+@pytest.mark.slow
 def test_automatic_loop_shaping_meets_every_bound_and_stabilises_every_plant(small):
+    """The same seed twice in one process gives the same K bit for bit: a seeded search is deterministic."""
     ctx, st, b = small
     r = shape_loop(b, st, seed=3)
     chk = check_against_bounds(b, r.num, r.den)

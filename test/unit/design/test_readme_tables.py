@@ -1,28 +1,38 @@
-"""The README's verification tables are the output of `pneuservo-design table`, not typed in."""
+"""The README's verification tables are the output of `pneuservo-design table` and `compare`, not
+typed in. They are compared as printed figures, not as strings: words and marks must be equal,
+each figure within one unit of its last printed digit (:func:`pneuservo_sim.numfmt.printed_differences`),
+which is what rounding allows when another CPU computes the same figure to ~1e-12."""
 from __future__ import annotations
 
 from pathlib import Path
 
+import pytest
 from pneuservo_design.design_config import load_design_config
 from pneuservo_design.qualify import DEFAULT_SAMPLES
-from pneuservo_design.tables import readme_tables
+from pneuservo_sim.numfmt import printed_differences
+
+# slow; in one xdist group with test_committed_controllers, which shares its qualifications
+pytestmark = [pytest.mark.slow, pytest.mark.xdist_group('qualified')]
 
 README = Path(__file__).resolve().parents[3] / 'README.md'
-BEGIN, END = '<!-- pneuservo-design table: begin -->', '<!-- pneuservo-design table: end -->'
 
 
-def test_readme_tables_are_the_commands_output():
-    text = README.read_text()
-    assert text.count(BEGIN) == 1 and text.count(END) == 1
-    quoted = text[text.index(BEGIN) + len(BEGIN):text.index(END)].strip()
-    produced = readme_tables(load_design_config(), samples=DEFAULT_SAMPLES, seed=0, nonlinear=True).strip()
-    assert quoted == produced
-
-
-def test_readme_table3_comparison_is_the_commands_output():
-    from pneuservo_design.qft_tables import compare_table
-    begin, end = '<!-- pneuservo-design compare: begin -->', '<!-- pneuservo-design compare: end -->'
+def _quoted(name: str) -> str:
+    begin, end = f'<!-- {name}: begin -->', f'<!-- {name}: end -->'
     text = README.read_text()
     assert text.count(begin) == 1 and text.count(end) == 1
-    quoted = text[text.index(begin) + len(begin):text.index(end)].strip()
-    assert quoted == compare_table(load_design_config(), samples=DEFAULT_SAMPLES, seed=0).strip()
+    return text[text.index(begin) + len(begin):text.index(end)].strip()
+
+
+def test_readme_tables_are_the_commands_output(shared_qualify):
+    from pneuservo_design.tables import readme_tables
+    produced = readme_tables(load_design_config(), samples=DEFAULT_SAMPLES, seed=0, nonlinear=True)
+    assert not printed_differences(_quoted('pneuservo-design table'), produced), \
+        '\n'.join(printed_differences(_quoted('pneuservo-design table'), produced))
+
+
+def test_readme_table3_comparison_is_the_commands_output(shared_qualify):
+    from pneuservo_design.qft_tables import compare_table
+    produced = compare_table(load_design_config(), samples=DEFAULT_SAMPLES, seed=0)
+    diff = printed_differences(_quoted('pneuservo-design compare'), produced)
+    assert not diff, '\n'.join(diff)

@@ -128,6 +128,7 @@ def test_designs_rank_by_robustness_then_rows_then_load_then_bounds():
     assert design_score(near) > design_score(far)
 
 
+@pytest.mark.slow
 def test_synthesize_refine_adds_the_verified_refinements(tmp_path, capsys):
     import yaml
     from pneuservo_design.design_cli import main

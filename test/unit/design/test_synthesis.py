@@ -31,15 +31,34 @@ def test_generalized_plant_equals_augw(g):
         assert np.abs(a - b).max() <= 1e-7 * np.abs(b).max()
 
 
+def _charpoly_mismatch(a: np.ndarray, b: np.ndarray, shift: float) -> float:
+    r"""How far :math:`\det(sI - A)` is from :math:`\det((s + \sigma)I - B)` on the imaginary
+    axis: the largest :math:`|p_A(j\omega)/p_B(j\omega + \sigma) - 1|` over 60 frequencies."""
+    eye = np.eye(a.shape[0])
+    worst = 0.0
+    for s in 1j * np.geomspace(1e-2, 1e4, 60):
+        sa, la = np.linalg.slogdet(s * eye - a)
+        sb, lb = np.linalg.slogdet((s + shift) * eye - b)
+        worst = max(worst, abs(sa / sb * np.exp(la - lb) - 1.0))
+    return worst
+
+
 def test_shift_back_moves_every_closed_loop_pole_left_by_sigma(g):
+    """Compared as characteristic polynomials, not as sorted roots: the closed loop has a root at
+    -2 sigma next to a near cancellation, where the roots themselves are determined only to about
+    sqrt(eps) of their scale (2e-6 apart on another CPU). Its polynomial, evaluated at points of
+    the imaginary axis (0.2 or more from every root), is an LU determinant with a relative error of
+    ~n eps cond: 1e-16 measured here, and a shift wrong by 1e-6 already gives 5e-6; 1e-9 lies between."""
     sigma = 0.1
     syn = synthesize(g, T2, WM, 1e-3, sigma)
     gs = control.ss(g)
-    real = control.feedback(control.series(syn.K, gs), 1).poles()
-    shifted = control.feedback(control.series(syn.K_hat, shift_axis(gs, sigma)), 1).poles()
-    assert np.sort_complex(real) == pytest.approx(np.sort_complex(shifted - sigma), rel=1e-6, abs=1e-6)
-    assert real.real.max() < -sigma + 1e-9          # stability degree sigma on the real plant
-    assert np.sort_complex(syn.K.poles()) == pytest.approx(np.sort_complex(syn.K_hat.poles() - sigma), rel=1e-6)
+    real = control.feedback(control.series(syn.K, gs), 1)
+    shifted = control.feedback(control.series(syn.K_hat, shift_axis(gs, sigma)), 1)
+    assert real.nstates == shifted.nstates
+    assert _charpoly_mismatch(np.asarray(real.A), np.asarray(shifted.A), sigma) <= 1e-9
+    assert real.poles().real.max() < -sigma + 1e-9          # stability degree sigma on the real plant
+    assert _charpoly_mismatch(np.asarray(syn.K.A), np.asarray(syn.K_hat.A), sigma) <= 1e-9
+    assert _charpoly_mismatch(np.asarray(real.A), np.asarray(shifted.A), 1.01 * sigma) > 1e-6   # it can fail
 
 
 def test_gamma_is_the_norm_of_the_shifted_weighted_loop(g):

@@ -70,7 +70,9 @@ def test_rk4_matches_solve_ivp(nominal, valve):
     assert np.all(err < 1e-6), err
 
 
+@pytest.mark.determinism
 def test_deterministic_bit_identical(nominal):
+    """The same kernel twice on the same input in one binary."""
     rng = np.random.default_rng(3)
     u, fl = rng.normal(0, 2, 500), rng.normal(0, 50, 500)
     runs = []
@@ -85,8 +87,11 @@ def test_deterministic_bit_identical(nominal):
     ('linear', {'valve_time_constant': 2e-3}), ('orifice', {'valve_time_constant': 2e-3}),
     ('orifice', {'coulomb_friction': 20.0}),                  # friction: per-row scalar kernel
 ])
+@pytest.mark.determinism
 def test_batch_rows_equal_single_plants(plant_config, valve, extra):
-    """Every batch row equals the single plant bit for bit, through saturation and the end stops."""
+    """Every batch row equals the single plant bit for bit, through saturation and the end stops.
+
+    Exact equality: the batch rows run the single plant's operations in the same order."""
     from pneuservo_sim.uncertainty import uncertainty_set
     plants = [p.replace(valve_model=valve, **extra)
               for p in uncertainty_set(plant_config, 'small').grid[:150]]   # > 64: several chunks
@@ -104,8 +109,11 @@ def test_batch_rows_equal_single_plants(plant_config, valve, extra):
     assert hit_stop
 
 
+@pytest.mark.determinism
 def test_advance_batch_equals_advance(plant_config):
-    """The array-level entry point (used without a BatchPlant) gives the same rows as the scalar kernel."""
+    """The array-level entry point (used without a BatchPlant) gives the same rows as the scalar kernel.
+
+    Exact equality: the batch kernel runs the single kernel's operations in the same order."""
     from pneuservo_sim import model, model_lanes
     from pneuservo_sim.uncertainty import uncertainty_set
     plants = list(uncertainty_set(plant_config, 'wide').sample(100, seed=2))

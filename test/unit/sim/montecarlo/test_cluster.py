@@ -28,8 +28,11 @@ def reference(job):
     return assemble(job.sampler().names, N, run_in_process(job, [(0, N)]))
 
 
+@pytest.mark.determinism
 @pytest.mark.parametrize('workers, chunk', [(1, 20), (2, 3), (2, 7)])
+@pytest.mark.slow
 def test_local_cluster_equals_the_in_process_loop(job, reference, workers, chunk):
+    """Exact equality: the workers run the same compiled kernel on the same samples; only the process differs."""
     client, cluster = connect(None, workers)
     try:
         res = run_on_cluster(client, job, job.sampler().indices(N, chunk), progress=False)
@@ -47,6 +50,7 @@ def test_local_cluster_equals_the_in_process_loop(job, reference, workers, chunk
     assert np.isfinite(res.metric('iae_m_s')).all()
 
 
+@pytest.mark.slow
 def test_an_unreachable_scheduler_fails_within_10_s():
     address = f'tcp://127.0.0.1:{free_port()}'            # nobody listens there
     t0 = time.monotonic()

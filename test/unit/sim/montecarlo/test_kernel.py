@@ -50,7 +50,12 @@ def _offline(job: Job, p, nsub):
 
 
 @pytest.mark.parametrize('index', [0, 5, 11])
+@pytest.mark.determinism
 def test_sample_metrics_are_those_of_its_offline_lockstep_run(full_job, index):
+    """Exact (``==``) where the kernel and the offline loop compute a figure the same way from
+    samples that are bit-for-bit the same (one plant, law and sensor kernel in one binary: a peak,
+    a fraction); within 1e-12 s or 1e-15 m where the offline side uses another routine on those
+    samples (:func:`step_metrics`' interpolation, a numpy sum), i.e. rounding of a few operations."""
     job, sc = full_job, full_job.scenario
     p = job.sampler().params(index, 1)[0]
     assert p.coulomb_friction > 0 and p.sensor_noise_std > 0 and p.valve_time_constant > 0   # nonlinear
@@ -79,10 +84,13 @@ def test_sample_metrics_are_those_of_its_offline_lockstep_run(full_job, index):
     assert got['steady_error_m'] == pytest.approx(np.mean(tail - sc.step_m), abs=1e-15)
 
 
+@pytest.mark.determinism
 @pytest.mark.parametrize('friction', [False, True])
 def test_lane_path_equals_row_path_bit_for_bit(monkeypatch, friction):
     """The SIMD lane kernels (both valve models; with and without Coulomb/Stribeck friction, which
-    also brings several sub-step counts) against run_samples, the single plant's kernel per sample."""
+    also brings several sub-step counts) against run_samples, the single plant's kernel per sample.
+
+    Exact equality: the lane kernel performs the single plant's operations in the same order on each lane (no reassociation, no fastmath)."""
     ranges = {'sensor_noise_std': (0.0, 2e-3), 'sensor_quantisation': (0.0, 1e-3),
               'valve_time_constant': (5e-4, 5e-3)}
     if friction:
@@ -135,7 +143,9 @@ def test_a_diverged_sample_is_reported_not_raised(full_job, monkeypatch):
     assert math.isfinite(good['iae_m_s'])
 
 
+@pytest.mark.determinism
 def test_chunk_result_is_independent_of_the_chunking(full_job):
+    """Exact equality: a sample depends on (seed, index) alone, whatever chunk runs it."""
     whole = run_chunk(full_job, 4, 6)
     parts = [run_chunk(full_job, 4, 2), run_chunk(full_job, 6, 4)]
     assert np.array_equal(whole.metrics, np.concatenate([r.metrics for r in parts]), equal_nan=True)

@@ -1,0 +1,70 @@
+"""Compile every numba kernel of the package into numba's on-disk cache, once, at build time.
+
+The kernels are ``cache=True``: the first process that calls one compiles it (seconds to a minute
+for the parallel lane kernels) and every later process loads it from ``NUMBA_CACHE_DIR``. Run
+after an install (``make build`` does), this takes that cost out of the first node start, the
+first ``sil`` run and the test suite. It calls each kernel through its public API with the types
+the loop uses: the single plant and the batch plant (lanes and rows, both valve models, with and
+without friction), the 2-DOF law (scalar and batch), the sensor, and the Monte Carlo kernels
+(lanes and rows).
+
+Run as ``python -m pneuservo_sim.precompile``; it prints the kernels compiled and the time.
+"""
+from __future__ import annotations
+
+import time
+
+__all__ = ['precompile', 'main']
+
+
+def precompile() -> list[str]:
+    """Call every kernel once on a tiny input; returns what was run."""
+    import numpy as np
+
+    from .loop.controller_file import load_controller
+    from .loop.law import TwoDofLaw
+    from .montecarlo import chunk
+    from .montecarlo.sampling import load_montecarlo_config
+    from .plant import BatchPlant, Plant
+    from .plant_config import load_plant_config
+    from .sensor import Potentiometer
+    from .uncertainty import uncertainty_set
+
+    done = []
+    nominal = load_plant_config().nominal
+    variants = {(valve, fric): nominal.replace(valve_model=valve, coulomb_friction=5.0 * fric,
+                                               static_friction=8.0 * fric)
+                for valve in ('linear', 'orifice') for fric in (0, 1)}
+    for (valve, fric), p in variants.items():
+        Plant(p).step(0.1, 0.0, 1e-3)
+        BatchPlant([p, p.replace(load_mass=2.0)]).step(np.array([0.1, 0.1]), np.zeros(2), 1e-3)
+        done.append(f'plant and batch plant ({valve} valve, friction {"on" if fric else "off"})')
+    Potentiometer(nominal.sensor_gain, 1e-3, 1e-4, seed=0).measure(0.001)
+    spec = load_controller('small')
+    law = TwoDofLaw(spec, 1000.0)
+    law.step(0.01, 0.0)
+    law.step_batch(law.batch(2), np.array([0.01, 0.01]), np.zeros(2))
+    done += ['sensor', '2-DOF law (scalar, batch)']
+    us = uncertainty_set(load_plant_config(), spec.case)
+    sc = chunk.McScenario(step_m=0.01, force_n=100.0, load_time_s=0.01, duration_s=0.02, band_m=2e-4)
+    job = chunk.Job(spec, us.nominal, dict(us.bounds), load_montecarlo_config(), 0, sc, case=spec.case)
+    plist = [p.replace(sensor_noise_std=1e-3, sensor_seed=1) for p in variants.values()]
+    lanes = chunk.LANES
+    try:
+        for chunk.LANES in (True, False):
+            chunk.run_params(job, plist)
+    finally:
+        chunk.LANES = lanes
+    done.append('Monte Carlo kernels (lanes and rows)')
+    return done
+
+
+def main() -> None:
+    t0 = time.perf_counter()
+    done = precompile()
+    print(f'pneuservo_sim.precompile: {len(done)} groups of numba kernels compiled or loaded from the cache '
+          f'in {time.perf_counter() - t0:.1f} s: ' + '; '.join(done))
+
+
+if __name__ == '__main__':
+    main()
