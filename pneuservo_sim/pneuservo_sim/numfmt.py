@@ -51,6 +51,17 @@ def below(floor: float) -> str:
     return f'< {power(floor)}'
 
 
+def _figure(v: Any, spec: str, floor: float | None, nan: str) -> str:
+    s = _special(v, nan)
+    if s is not None:
+        return s
+    if isinstance(v, int) and not isinstance(v, bool):
+        return str(v)
+    if floor is not None and abs(v) < floor:
+        return below(floor)
+    return format(v, spec)
+
+
 def fixed(v: Any, decimals: int, *, floor: float | None = None, nan: str = NAN) -> str:
     r"""``v`` with ``decimals`` digits after the point (``'{:.Nf}'``), for a quantity whose
     absolute accuracy is known (a time sampled at 1 ms: 3 decimals).
@@ -58,27 +69,13 @@ def fixed(v: Any, decimals: int, *, floor: float | None = None, nan: str = NAN) 
     ``|v| < floor`` prints :func:`below`; None, NaN and infinities print their spellings (module
     notes). Integers print as integers.
     """
-    s = _special(v, nan)
-    if s is not None:
-        return s
-    if isinstance(v, int) and not isinstance(v, bool):
-        return str(v)
-    if floor is not None and abs(v) < floor:
-        return below(floor)
-    return f'{v:.{decimals}f}'
+    return _figure(v, f'.{decimals}f', floor, nan)
 
 
 def sig(v: Any, digits: int = 3, *, floor: float | None = None, nan: str = NAN) -> str:
     r"""``v`` with ``digits`` significant digits (``'{:.Ng}'``), for a quantity whose relative
     accuracy is known. ``floor`` and the special values as in :func:`fixed`."""
-    s = _special(v, nan)
-    if s is not None:
-        return s
-    if isinstance(v, int) and not isinstance(v, bool):
-        return str(v)
-    if floor is not None and abs(v) < floor:
-        return below(floor)
-    return f'{v:.{digits}g}'
+    return _figure(v, f'.{digits}g', floor, nan)
 
 
 def parse_figures(text: str) -> tuple[str, list[tuple[float, float]]]:

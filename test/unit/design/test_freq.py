@@ -20,6 +20,8 @@ def test_plant_response_matches_python_control(loops):
     ps, _ = loops
     w = np.geomspace(0.1, 1e3, 50)
     for i in (0, 3):
+        # two evaluations of one rational function (ours and python-control's polyval): the relative
+        # error is ~eps times the conditioning of the denominator near the resonance, 1/(2 zeta) < 1e3
         assert ps.response(w)[i] == pytest.approx(tf_response(ps.tf(i), w), rel=1e-12)
         assert np.asarray(ps.tf(i)(1j * w)).ravel() == pytest.approx(ps.response(w)[i], rel=1e-10)
 
@@ -41,6 +43,8 @@ def test_closed_loop_poles_match_feedback(loops):
     mine = ps.max_closed_loop_real(k.num[0][0], k.den[0][0])
     for i in range(len(ps)):
         ref = control.feedback(k * ps.tf(i), 1).poles().real.max()
+        # polynomial roots against state-space eigenvalues: simple dominant roots here, agreeing to
+        # ~1e-13 (measured: at most 1e-7 of this tolerance), which leaves room for a cluster's sqrt(eps)
         assert mine[i] == pytest.approx(ref, rel=1e-6, abs=1e-9)
 
 

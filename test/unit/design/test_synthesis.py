@@ -28,6 +28,8 @@ def test_generalized_plant_equals_augw(g):
         return p.C @ np.linalg.solve(s * np.eye(p.nstates) - p.A, p.B) + p.D
     for s in 1j * np.geomspace(0.1, 1e3, 40):
         a, b = resp(mine, s), resp(ref, s)
+        # two realisations of one transfer matrix (ours and control.augw), compared by response: the
+        # solve at each s costs ~eps cond(sI - A), below 1e-9 on this grid
         assert np.abs(a - b).max() <= 1e-7 * np.abs(b).max()
 
 
@@ -92,5 +94,7 @@ def test_reduction_keeps_dc_gain_and_order(g):
     syn = synthesize(g, T2, WM, 1e-3)
     kr = reduce_controller(syn.K, 3)
     assert kr.nstates == 3
+    # DC-matched reduction keeps the gain exactly in exact arithmetic; slycot's balancing costs
+    # ~eps times the Hankel conditioning (1e4-1e8 for these controllers)
     assert float(control.dcgain(kr)) == pytest.approx(float(control.dcgain(syn.K)), rel=1e-6)
     assert reduce_controller(syn.K, 50) is syn.K

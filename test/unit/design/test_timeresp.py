@@ -17,6 +17,8 @@ def test_step_family_equals_python_control_step_response(plant_config):
     t, y = step_family(ps, control.ss(k), control.ss(f), 1.0, 1e-3)
     for i in range(len(ps)):
         ref = control.step_response(f * control.feedback(k * ps.tf(i), 1), t)
+        # exact ZOH samples against python-control's own (scipy's expm, another order of operations) on
+        # a unit step: both exact to rounding, 1e-6 of the step is far above it
         assert y[i] == pytest.approx(np.asarray(ref.outputs).ravel(), abs=1e-6)
 
 

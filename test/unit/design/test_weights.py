@@ -42,4 +42,6 @@ def test_printed_wm_is_unstable_and_its_reflection_keeps_the_magnitude(case):
     from pneuservo_design.weights import PRINTED_WM
     w = np.geomspace(0.1, 1e4, 200)
     printed = control.tf(PRINTED_WM[case]['num'], PRINTED_WM[case]['den'])
+    # |W| from the printed coefficients and from roots computed and mirrored: the roots are simple
+    # (errors ~1e-15 relative; a close pair would give ~sqrt(eps) = 1.5e-8), far below 1e-6
     assert np.abs(tf_response(refl, w)) == pytest.approx(np.abs(tf_response(printed, w)), rel=1e-6)
