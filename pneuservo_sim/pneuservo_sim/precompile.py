@@ -39,12 +39,15 @@ def precompile() -> list[str]:
         Plant(p).step(0.1, 0.0, 1e-3)
         BatchPlant([p, p.replace(load_mass=2.0)]).step(np.array([0.1, 0.1]), np.zeros(2), 1e-3)
         done.append(f'plant and batch plant ({valve} valve, friction {"on" if fric else "off"})')
+    from . import model
+    x = np.array([0.0, 0.0, nominal.chamber_pressure, nominal.chamber_pressure, 0.0])
+    model.derivative(x, 0.0, 0.0, model.pack_params(nominal))          # the linearisation's Jacobian
     Potentiometer(nominal.sensor_gain, 1e-3, 1e-4, seed=0).measure(0.001)
     spec = load_controller('small')
     law = TwoDofLaw(spec, 1000.0)
     law.step(0.01, 0.0)
     law.step_batch(law.batch(2), np.array([0.01, 0.01]), np.zeros(2))
-    done += ['sensor', '2-DOF law (scalar, batch)']
+    done += ['plant right-hand side', 'sensor', '2-DOF law (scalar, batch)']
     us = uncertainty_set(load_plant_config(), spec.case)
     sc = chunk.McScenario(step_m=0.01, force_n=100.0, load_time_s=0.01, duration_s=0.02, band_m=2e-4)
     job = chunk.Job(spec, us.nominal, dict(us.bounds), load_montecarlo_config(), 0, sc, case=spec.case)
@@ -52,7 +55,8 @@ def precompile() -> list[str]:
     lanes = chunk.LANES
     try:
         for chunk.LANES in (True, False):
-            chunk.run_params(job, plist)
+            for p in plist:                  # one plant a call: each (valve, friction) kernel is run
+                chunk.run_params(job, [p])
     finally:
         chunk.LANES = lanes
     done.append('Monte Carlo kernels (lanes and rows)')
