@@ -31,7 +31,7 @@ build: install/.stamp
 # Everything, what .ci/run calls: the unit tests on every core (pytest-xdist; the tests that share
 # the README's qualifications stay on one worker), then the integration tests one at a time, since
 # their nodes run at 1 kHz on the wall clock. Markers: pytest.ini.
-XDIST := -n auto --dist loadgroup
+XDIST := -n auto --maxprocesses 4 --dist loadgroup
 test: build
 	@rc=0; $(ENV) python -m pytest test/unit $(XDIST) || rc=$$?; \
 	$(ENV) python -m pytest test/integration || rc=$$?; exit $$rc
