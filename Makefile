@@ -6,7 +6,7 @@ ENV := ./env.sh
 PKGS := pneuservo_sim pneuservo_design pneuservo_ros
 SRC := $(shell find $(PKGS) config -type f -not -path '*/__pycache__/*' 2>/dev/null)
 
-.PHONY: all demo test test-fast test-portable bench faults design tables params frontier mc build clean
+.PHONY: all demo lint test test-fast test-portable bench faults design tables params frontier mc build clean
 
 all: build
 
@@ -28,11 +28,15 @@ install/.stamp: $(VENV)/.stamp $(SRC)
 
 build: install/.stamp
 
-# Everything, what .ci/run calls: the unit tests on every core (pytest-xdist; the tests that share
+# Ruff with the repo's own configuration (ruff.toml).
+lint: $(VENV)/.stamp
+	$(VENV)/bin/ruff check .
+
+# Everything, what .ci/run calls: lint, then the unit tests on every core (pytest-xdist; the tests that share
 # the README's qualifications stay on one worker), then the integration tests one at a time, since
 # their nodes run at 1 kHz on the wall clock. Markers: pytest.ini.
 XDIST := -n auto --maxprocesses 4 --dist loadgroup
-test: build
+test: build lint
 	@rc=0; $(ENV) python -m pytest test/unit $(XDIST) || rc=$$?; \
 	$(ENV) python -m pytest test/integration || rc=$$?; exit $$rc
 
@@ -89,7 +93,7 @@ tables: build
 	$(ENV) pneuservo-design table
 	$(ENV) pneuservo-design compare
 
-# Which of issue 3's goal sets a global fixed-order search can meet together (10 + 17 min).
+# Which of the design goal sets a global fixed-order search can meet together (10 + 17 min).
 frontier: build
 	$(ENV) python bench/design_frontier.py --case small
 	$(ENV) python bench/design_frontier.py --case wide

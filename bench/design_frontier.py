@@ -1,4 +1,4 @@
-"""Which of issue 3's goals can be met together? A global fixed-order search per goal set, one run.
+"""Which of the design goals (design.yaml constraints) can be met together? A global fixed-order search per goal set, one run.
 
 The H-infinity pipeline only explores controllers that some weight choice produces. This bench
 searches fixed-order controllers directly, by differential evolution (scipy, seeded) over a

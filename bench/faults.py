@@ -26,8 +26,9 @@ import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 import yaml
@@ -257,7 +258,7 @@ def files_campaign(tmp: Path) -> None:
     cases = {'plant_config missing': [_exe('plant'), '--ros-args', '-p', f'plant_config:={tmp / "nope.yaml"}'],
              'plant overrides malformed': [_exe('plant'), '--ros-args', '-p', 'plant:="{load_mass: [1"'],
              'plant override out of range': [_exe('plant'), '--ros-args', '-p', 'plant:="{load_mass: -3.0}"']}
-    for label, argv in cases.items():
+    for _label, argv in cases.items():
         ok, _ = _exit_and_message(argv, 'cannot start: parameter plant_config/plant')
         good += ok
     row('plant configuration missing/malformed/out of range (plant node)', len(cases),
@@ -353,7 +354,7 @@ def bags_campaign(tmp: Path) -> None:
     (wrong / 'metadata.yaml').write_text(meta)
     cases['serialisation format ros1 instead of cdr'] = wrong
     good = 0
-    for label, path in cases.items():
+    for _label, path in cases.items():
         rc, text = _metrics(path)
         good += rc == 2 and 'Traceback' not in text and 'error' in text
     row('empty bags, a wrong serialisation format (pneuservo-metrics)', len(cases),

@@ -1,4 +1,4 @@
-"""pneuservo-mc speed, as ratios measured in one run (issue 17).
+"""pneuservo-mc speed, as ratios measured in one run.
 
 * Throughput, closed-loop plant-seconds per wall-second at 1 kHz (small case, the committed
   ``small`` controller, 10 mm step then 100 N for 3 s + 3 s), on a LocalCluster of 2 workers:

@@ -181,7 +181,8 @@ def main(rt_rate: float = 1000.0) -> None:
           f'{c["periods_with_command"]} periods, {c["commands_received"]} commands received)')
     print(f'    period error p50 {1e6 * t["period_error_p50_s"]:6.1f} us, p99 {1e6 * t["period_error_p99_s"]:6.1f} us, '
           f'max {1e6 * t["period_error_max_s"]:7.1f} us, missed deadlines {c["deadline_misses"]}')
-    print(f'    controller latency at {rt_rate:g} Hz, callback entry -> command published: p50 {1e6 * lat["compute_latency_p50_s"]:5.0f} us, '
+    print(f'    controller latency at {rt_rate:g} Hz, callback entry -> command published: '
+          f'p50 {1e6 * lat["compute_latency_p50_s"]:5.0f} us, '
           f'p99 {1e6 * lat["compute_latency_p99_s"]:5.0f} us; feedback stamp -> command published: p50 '
           f'{1e6 * lat["feedback_latency_p50_s"]:5.0f} us, p99 {1e6 * lat["feedback_latency_p99_s"]:5.0f} us '
           f'(goal p99 <= 200 us; {lat["compute_latency_n"]} commands)')

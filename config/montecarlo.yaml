@@ -1,4 +1,4 @@
-# Monte Carlo qualification (pneuservo-mc, issue 17): what is sampled besides the case's
+# Monte Carlo qualification (pneuservo-mc): what is sampled besides the case's
 # uncertainty box (plant.yaml's ranges, load mass log-uniform). Ranges are [min, max] in SI units;
 # a parameter left out keeps plant.yaml's nominal value. Names are PlantParams fields
 # (pneuservo_sim/params.py), except supply_pressure_rel (relative to the nominal supply pressure).

@@ -17,8 +17,9 @@ bound check apply where :math:`|T_L| \\ge` ``floor`` (default -20 dB).
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any, Mapping
+from typing import Any
 
 import control
 import numpy as np

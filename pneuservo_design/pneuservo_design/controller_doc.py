@@ -5,9 +5,10 @@ from __future__ import annotations
 import datetime
 import math
 import platform
+from collections.abc import Mapping, Sequence
 from importlib import metadata
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Mapping, Sequence
+from typing import TYPE_CHECKING, Any
 
 import control
 import numpy as np
@@ -29,7 +30,8 @@ def design_score(row: Mapping[str, Any]) -> tuple[int, int, int, int, float]:
     ver = row.get('verification') or {}
     worst = row['worst']
     goal = (ver.get('load_step') or {}).get('recovery_goal_s', math.inf)
-    load_ok = int(worst.get('load_recovery_s', math.inf) <= goal and worst.get('load_steady_error_m', 1.0) <= STEADY_ERROR_FLOOR_M)
+    load_ok = int(worst.get('load_recovery_s', math.inf) <= goal
+                  and worst.get('load_steady_error_m', 1.0) <= STEADY_ERROR_FLOOR_M)
     b = row['bounds']
     outside = max(b.get('freq_worst_db', 0.0), 0.0) / 20.0 + 10.0 * max(b.get('time_worst', 0.0), 0.0)
     return (int(bool(row.get('robust_stability', {}).get('certified', False))), sum(bool(v) for v in row['beats'].values()),

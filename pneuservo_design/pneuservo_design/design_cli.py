@@ -22,8 +22,9 @@ import argparse
 import dataclasses
 import json
 import sys
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any
 
 from pneuservo_sim.errors import ConfigError, ParameterError
 from pneuservo_sim.loop.controller_file import load_controller

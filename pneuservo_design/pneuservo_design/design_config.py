@@ -3,10 +3,11 @@ from __future__ import annotations
 
 import math
 import os
+from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
 import numpy as np
 from pneuservo_sim.document import Document
@@ -207,7 +208,7 @@ class DesignCase:
                 f'{self.design.source}: cases.{self.case.name}.load.force_n = {force!r} N: expected a load the '
                 f'cylinder can hold, below A_P (P_s - P_atm) = {hold:.6g} N')
 
-    def on_sample(self, n: int, seed: int = 0) -> 'DesignCase':
+    def on_sample(self, n: int, seed: int = 0) -> DesignCase:
         """The same case on ``n`` plants drawn from the set's continuous box (seeded,
         :meth:`pneuservo_sim.uncertainty.UncertaintySet.sample`) instead of the grid. W_m stays
         the grid's, so its certificate on the sample says whether it also bounds these plants.
@@ -224,7 +225,7 @@ class DesignCase:
         other.__dict__['wm'] = self.wm
         return other
 
-    def with_weight(self, wm: UncertaintyWeight) -> 'DesignCase':
+    def with_weight(self, wm: UncertaintyWeight) -> DesignCase:
         """The same case certified with another W_m (e.g. the one a controller file carries, or
         :func:`pneuservo_design.uncertainty_weight.weight_for_controller`); plants and grids are shared."""
         other = DesignCase(self.design, self.case, self.plant_config)

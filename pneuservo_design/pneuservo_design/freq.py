@@ -6,8 +6,8 @@ The design loop is :math:`L = K\\,K_P G_p` (see ``config/controllers/paper_small
 """
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 import control
 import numpy as np
@@ -57,15 +57,6 @@ class PlantSet:
     def resonances(self) -> np.ndarray:
         """Undamped natural frequencies :math:`\\sqrt{a_0}` of all plants (rad/s)."""
         return np.sqrt(self.a0)
-
-    def closed_loop_poles(self, k_num: np.ndarray, k_den: np.ndarray) -> list[np.ndarray]:
-        """Roots of :math:`d_K d_G + n_K n_G` for every plant (poles of the loop with unit feedback)."""
-        out = []
-        for i in range(len(self)):
-            dg = np.array([1.0, self.a1[i], self.a0[i], 0.0])
-            ng = np.array([self.sensor_gain * self.b0[i]])
-            out.append(np.roots(np.polyadd(np.polymul(k_den, dg), np.polymul(k_num, ng))))
-        return out
 
     def max_closed_loop_real(self, k_num: np.ndarray, k_den: np.ndarray) -> np.ndarray:
         """Largest real part of the closed-loop poles per plant (< 0: stable), all plants at once

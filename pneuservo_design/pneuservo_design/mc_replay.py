@@ -21,13 +21,14 @@ from typing import Any
 
 import numpy as np
 import yaml
-from pneuservo_sim import numfmt
 from pneuservo_sim.errors import ConfigError, MonteCarloError
 from pneuservo_sim.loop.closed_loop import ClosedLoopResult, simulate
 from pneuservo_sim.montecarlo.chunk import Job, run_params, substeps_for
 from pneuservo_sim.montecarlo.kernel import METRICS
 from pneuservo_sim.params import PlantParams
 from pneuservo_sim.profiles import Steps
+
+from pneuservo_sim import numfmt
 
 from .mc_job import job_from_document
 from .mc_summary import read_samples_csv
@@ -118,7 +119,7 @@ def _sil_executable() -> Path:
     from ament_index_python.packages import get_package_prefix
     try:
         exe = Path(get_package_prefix('pneuservo_ros')) / 'lib' / 'pneuservo_ros' / 'sil'
-    except Exception as exc:                       # PackageNotFoundError (a KeyError) and friends
+    except Exception as exc:  # noqa: BLE001 - PackageNotFoundError (a KeyError) and friends
         raise MonteCarloError(f'--sil: pneuservo_ros is not installed in this environment ({exc})') from None
     if not os.access(exe, os.X_OK):
         raise MonteCarloError(f'--sil: {exe} is not an executable; build the workspace with colcon first')

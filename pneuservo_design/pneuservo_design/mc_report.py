@@ -7,10 +7,11 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from pneuservo_sim import numfmt
 from pneuservo_sim.montecarlo.chunk import Job, substeps_for
 from pneuservo_sim.montecarlo.cluster import McResult
 from pneuservo_sim.montecarlo.kernel import METRICS
+
+from pneuservo_sim import numfmt
 
 from .mc_summary import SpecRow
 

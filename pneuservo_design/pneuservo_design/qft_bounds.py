@@ -1,4 +1,4 @@
-r"""Standard QFT: templates and the bounds they put on the nominal open loop (the start of issue 16).
+r"""Standard QFT: templates and the bounds they put on the nominal open loop.
 
 A *template* at frequency :math:`\omega` is the set :math:`\{P_i(j\omega)\}` of the uncertainty
 set, row 0 the nominal :math:`P_0`. With :math:`L_0 = K P_0` and :math:`g_i = P_i / P_0`, plant
@@ -27,8 +27,8 @@ of :math:`L_0` against every template point directly, the independent check.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 import numpy as np
 

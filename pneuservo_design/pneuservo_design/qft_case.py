@@ -21,7 +21,8 @@ from .errors import DesignConfigError
 from .freq import PlantSet
 from .qft_config import QftSettings
 
-__all__ = ['Templates', 'case_templates', 'design_frequencies', 'RESONANCES', 'FrequencyBounds', 'QftBounds', 'case_bounds', 'depth_db']
+__all__ = ['Templates', 'case_templates', 'design_frequencies', 'RESONANCES', 'FrequencyBounds', 'QftBounds',
+           'case_bounds', 'depth_db']
 
 
 @dataclass(frozen=True)
@@ -179,7 +180,8 @@ def case_bounds(ctx: DesignCase, st: QftSettings, seed: int = 0, progress: bool 
         it = tqdm(it, desc=f'QFT bounds ({ctx.case.name})', unit='freq')
     freqs = []
     for k in it:
-        specs = {name: (val, spec, qb.forbidden(spec, phases)) for name, (val, spec) in _specs(ctx, st, t, k, bool(tracked[k])).items()}
+        specs = {name: (val, spec, qb.forbidden(spec, phases))
+                 for name, (val, spec) in _specs(ctx, st, t, k, bool(tracked[k])).items()}
         combined = qb.combine(*(b for _, _, b in specs.values())) if specs else [[] for _ in phases]
         freqs.append(FrequencyBounds(float(t.omega[k]), specs, combined))
     return QftBounds(ctx.case.name, phases, t, freqs)

@@ -10,8 +10,9 @@ gain :math:`\gtrsim \omega_c/\omega` from every plant, i.e. a disturbance-reject
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any, Mapping
+from typing import Any
 
 from pneuservo_sim.document import Document
 
@@ -20,9 +21,9 @@ from .qft_bounds import margin_ms
 
 __all__ = ['QftSettings', 'parse_qft']
 
-_KEYS = {'frequencies', 'stability_points', 'phase_step_deg', 'samples', 'stability', 'stability_below', 'tracking', 'tracking_fraction',
-         'output_disturbance',
-         'input_disturbance_m_per_n', 'control_effort_db', 'controller', 'prefilter', 'pso', 'paper', 'constraints'}
+_KEYS = {'frequencies', 'stability_points', 'phase_step_deg', 'samples', 'stability', 'stability_below', 'tracking',
+         'tracking_fraction', 'output_disturbance', 'input_disturbance_m_per_n', 'control_effort_db', 'controller',
+         'prefilter', 'pso', 'paper', 'constraints'}
 _CONTROLLER = {'real_zeros', 'real_poles', 'complex_zeros', 'complex_poles', 'gain', 'corners_rad_s', 'damping'}
 
 

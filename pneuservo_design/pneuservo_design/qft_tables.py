@@ -38,7 +38,7 @@ def compare_table(design: DesignConfig, *, samples: int = DEFAULT_SAMPLES, seed:
     for key in TABLE3_KEYS:
         label, f = _LABELS[key]
         cells = [label]
-        for (case, who), (vals, beats, _) in cols.items():
+        for (_case, who), (vals, beats, _) in cols.items():
             v = vals.get(key)
             if key == 'overshoot_pct' and who == 'paper hybrid' and v == 0.0:
                 cells.append('– (≤ 0.1)')

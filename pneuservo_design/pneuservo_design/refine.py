@@ -19,8 +19,8 @@ pairs stay pairs), so Table 3's order row is kept by construction.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Mapping, Sequence
 
 import control
 import numpy as np

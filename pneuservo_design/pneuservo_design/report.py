@@ -6,8 +6,9 @@ from typing import Any
 
 import control
 import numpy as np
-from pneuservo_sim import numfmt
 from pneuservo_sim.loop.controller_file import ControllerSpec
+
+from pneuservo_sim import numfmt
 
 from .design_config import DesignCase, DesignConfig
 from .freq import tf_response

@@ -10,9 +10,10 @@ import dataclasses
 import math
 from typing import Any
 
-from pneuservo_sim import numfmt
 from pneuservo_sim.loop.controller_file import load_controller
 from pneuservo_sim.plant_config import load_plant_config
+
+from pneuservo_sim import numfmt
 
 from .design_config import DesignConfig
 from .qualify import DEFAULT_SAMPLES, Qualification, qualify

@@ -7,7 +7,8 @@ import scipy.signal
 
 from .freq import PlantSet
 
-__all__ = ['STEADY_ERROR_FLOOR_M', 'step_family', 'closed_loop_matrices', 'filter_family', 'load_closed_loop_matrices', 'load_step_family', 'expm_batch', 'recovery_times']
+__all__ = ['STEADY_ERROR_FLOOR_M', 'step_family', 'closed_loop_matrices', 'filter_family', 'load_closed_loop_matrices',
+           'load_step_family', 'expm_batch', 'recovery_times']
 
 
 #: The accuracy of the exact final value of a load step, m. It is :math:`-C A^{-1} B F` by an LU

@@ -75,12 +75,14 @@ def verify(case: DesignCase, k: control.TransferFunction, f: control.TransferFun
     Keys: ``nominal`` and ``worst`` (rise_time_s [0-90 %, the paper's], rise_time_10_90_s,
     settling_time_s [2 %], overshoot_pct [of F T], gm_db, pm_deg, peak_s, peak_t, wm_t_inf,
     wp_s_inf, wu_ks_inf, load_peak_m, load_recovery_s, load_steady_error_m [after the case's load
-    step, linear, see :func:`pneuservo_design.timeresp.load_step_family`], order), ``plants`` (grid size), ``stable`` (all plants),
+    step, linear, see :func:`pneuservo_design.timeresp.load_step_family`], order), ``plants``
+    (grid size), ``stable`` (all plants),
     ``robust_stability`` (:math:`\\|W_m T_0\\|_\\infty` on the grid, < 1 certifies robust stability
     against the fitted multiplicative set when W_m also bounds these plants: ``wm_bounds_plants``,
-    ``wm_margin_here`` = :math:`\\min_\\omega(|W_m| - \\ell_m)` over this case's plants), ``bounds`` (frequency and time checks with the worst
-    violation and where), ``qft_constraint`` and ``per_plant`` lists. ``weights`` (default Table 2 of
-    the case) give W_p, W_u for the weighted norms.
+    ``wm_margin_here`` = :math:`\\min_\\omega(|W_m| - \\ell_m)` over this case's plants), ``bounds``
+    (frequency and time checks with the worst violation and where), ``qft_constraint`` and
+    ``per_plant`` lists. ``weights`` (default Table 2 of the case) give W_p, W_u for the weighted
+    norms.
     """
     w = weights or case.case.table2
     fc = frequency_checks(case, k)

@@ -19,8 +19,9 @@ Eq (17): :math:`W_u(s) = (s^2 + 2 w_{bc} s/\\sqrt{M_u} + w_{bc}^2/M_u)/(\\vareps
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import asdict, dataclass
-from typing import Any, Mapping
+from typing import Any
 
 import control
 import numpy as np

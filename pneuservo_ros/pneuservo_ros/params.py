@@ -13,9 +13,10 @@ integer given for a double is that double (``-p rate:=200``), at start-up and in
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from importlib import resources
-from typing import Any, Callable, Mapping
+from typing import Any
 
 __all__ = ['ParamSpec', 'NODES', 'load_schema', 'declare_params', 'help_text', 'mapping_param', 'StartupError',
            'node_file_text', 'readme_table']

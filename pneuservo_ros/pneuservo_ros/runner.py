@@ -2,7 +2,8 @@
 the executor, stop signals, real-time scheduling and the JSON status file."""
 from __future__ import annotations
 
-from typing import Any, Callable, Mapping
+from collections.abc import Callable, Mapping
+from typing import Any
 
 import rclpy
 from rclpy.executors import Executor, ExternalShutdownException, SingleThreadedExecutor
@@ -82,7 +83,7 @@ def run_node(factory: Callable[[], Node], args: list[str] | None = None,
         return 0
     try:
         extra = _user_args(argv)
-    except Exception as exc:            # rclpy's UnknownROSArgsError: a traceback otherwise
+    except Exception as exc:  # noqa: BLE001 - rclpy's UnknownROSArgsError: a traceback otherwise
         print(f'[ERROR] [{name}]: unknown ROS argument(s) {exc}: after --ros-args, use -r FROM:=TO, '
               '-p NAME:=VALUE, --params-file FILE, --log-level LEVEL (see --help)', file=sys.stderr, flush=True)
         return 2

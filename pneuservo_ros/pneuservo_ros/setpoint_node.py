@@ -27,7 +27,9 @@ def _in_range(node: SignalNode, prof: Profile) -> str | None:
     horizon = node.p['duration'] or 60.0
     lo, hi = profile_range(prof, horizon, max(1e-3, horizon / 1e5))
     lim = node.p['setpoint_limit']
-    return f'profile: spans [{lo:g}, {hi:g}] m, outside the stroke +/-{lim:g} m (setpoint_limit)' if lo < -lim or hi > lim else None
+    if lo < -lim or hi > lim:
+        return f'profile: spans [{lo:g}, {hi:g}] m, outside the stroke +/-{lim:g} m (setpoint_limit)'
+    return None
 
 
 class SetpointNode(SignalNode):

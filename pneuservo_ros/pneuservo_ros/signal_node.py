@@ -10,7 +10,8 @@ the plant's first state (``start_on``).
 from __future__ import annotations
 
 import math
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 from pneuservo_sim.errors import ParameterError
 from pneuservo_sim.loop import contract as c
@@ -35,7 +36,7 @@ class SignalNode(Node):
     """
 
     def __init__(self, kind: str, topic: str, msgtype: type, fill: Callable[[Any, float, Any], None],
-                 check: Callable[['SignalNode', Profile], str | None] | None = None) -> None:
+                 check: Callable[[SignalNode, Profile], str | None] | None = None) -> None:
         super().__init__(kind)
         self.kind = kind
         self._check_extra = check

@@ -8,7 +8,8 @@ process groups (recorder, controller, setpoint, disturbance, then the plant, all
 ``/pneuservo``), waits until the plant has finished and the recorder holds every state the plant
 published, stops the nodes with SIGINT (SIGKILL after a grace period) and checks their exit
 codes, then runs the metrics step of ``pneuservo-metrics`` on the recorded bag: ``DIR/<run>/bag``,
-``metrics.json``, ``report.md``, ``plots/``, ``logs/``. ``DIR/summary.json`` and ``DIR/report.md`` cover all runs; a table is printed.
+``metrics.json``, ``report.md``, ``plots/``, ``logs/``. ``DIR/summary.json`` and ``DIR/report.md``
+cover all runs; a table is printed.
 
 Every child gets ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST`` whatever the caller's environment.
 """
@@ -23,8 +24,9 @@ import signal
 import subprocess
 import sys
 import time
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any
 
 import yaml
 from pneuservo_sim.analysis.result import disturbance_table, fmt, step_table

@@ -10,7 +10,8 @@ from __future__ import annotations
 
 import math
 import os
-from typing import Any, Iterable, Mapping
+from collections.abc import Iterable, Mapping
+from typing import Any
 
 from .errors import ConfigError
 from .yamlio import load_yaml
@@ -70,7 +71,7 @@ class Document:
         self.error = error
 
     @classmethod
-    def load(cls, path: str | os.PathLike[str], error: type[ValueError] = ConfigError) -> 'Document':
+    def load(cls, path: str | os.PathLike[str], error: type[ValueError] = ConfigError) -> Document:
         """Read ``path`` (YAML 1.2 numbers) as a mapping; ``error`` if missing, malformed or not a mapping."""
         try:
             doc = load_yaml(path)
@@ -120,6 +121,6 @@ class Document:
             raise self.error(f'{self.name(key)}: {v!r} is not one of {", ".join(map(str, choices))}')
         return v
 
-    def mapping(self, key: str, default: Any = None) -> 'Document':
+    def mapping(self, key: str, default: Any = None) -> Document:
         """A nested mapping (absent or ``null``: empty) as a :class:`Document`."""
         return Document(self.get(key, default), self.name(key), self.error)

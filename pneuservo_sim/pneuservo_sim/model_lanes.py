@@ -13,8 +13,33 @@ import math
 import numba
 import numpy as np
 
-from .model import (I_A, I_B, I_CRHO, I_F, I_FC, I_FS, I_HALF, I_INV_M, I_INV_TAU, I_K, I_LEAK, I_N, I_PATM, I_PS,
-                    I_RLAM, I_RT, I_UMAX, I_V0, I_VALVE, I_VREG, I_VS, N_PARAMS, _inline, _jit, advance)
+from .model import (
+    I_A,
+    I_B,
+    I_CRHO,
+    I_F,
+    I_FC,
+    I_FS,
+    I_HALF,
+    I_INV_M,
+    I_INV_TAU,
+    I_K,
+    I_LEAK,
+    I_N,
+    I_PATM,
+    I_PS,
+    I_RLAM,
+    I_RT,
+    I_UMAX,
+    I_V0,
+    I_VALVE,
+    I_VREG,
+    I_VS,
+    N_PARAMS,
+    _inline,
+    _jit,
+    advance,
+)
 
 __all__ = ['lanes_supported', 'lane_chunks', 'to_lanes', 'from_lanes', 'lane_table', 'advance_chunks', 'advance_lanes',
            'advance_batch']
@@ -114,7 +139,8 @@ def _lanes_body(ys: np.ndarray, vs: np.ndarray, pas: np.ndarray, pbs: np.ndarray
             u, fl = us[i], fls[i]
             y, v, pa, pb, uv = ys[i], vs[i], pas[i], pbs[i], uvs[i]
             a, half, v0, ps, pe, k, n, rt = ca[i], chalf[i], cv0[i], cps[i], cpe[i], ck[i], cn[i], crt[i]
-            f, inv_tau, inv_m, inv_umax, leak, g, b, rl = cf[i], cinv_tau[i], cinv_m[i], cinv_umax[i], cleak[i], cg[i], cb[i], crl[i]
+            f, inv_tau, inv_m, inv_umax = cf[i], cinv_tau[i], cinv_m[i], cinv_umax[i]
+            leak, g, b, rl = cleak[i], cg[i], cb[i], crl[i]
             inv, slope = cinv[i], cslope[i]
             fc, fs, vst, vreg = cfc[i], cfs[i], cvst[i], cvreg[i]
             ff = _friction_lanes(v, f, fc, fs, vst, vreg, friction)

@@ -117,11 +117,6 @@ class PlantParams:
                                  f'coulomb_friction = {self.coulomb_friction!r} N')
 
     @property
-    def dead_volume(self) -> float:
-        """Volume left in a chamber at its end stop, ``V_o - A_P*stroke/2`` (m^3)."""
-        return self.volume_mid - self.piston_area * self.stroke / 2.0
-
-    @property
     def half_stroke(self) -> float:
         """Distance from mid-stroke to either end stop (m)."""
         return self.stroke / 2.0
@@ -132,7 +127,7 @@ class PlantParams:
         supply, the other exhausted to atmosphere."""
         return self.piston_area * (self.supply_pressure - self.atmospheric_pressure)
 
-    def replace(self, **changes: Any) -> 'PlantParams':
+    def replace(self, **changes: Any) -> PlantParams:
         """Return a copy with ``changes`` applied (validated like the original).
 
         Raises

@@ -6,9 +6,10 @@ from __future__ import annotations
 
 import dataclasses
 import os
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
 from .document import Document
 from .errors import ConfigError, ParameterError
@@ -50,7 +51,7 @@ class PlantConfig:
         except KeyError:
             raise ParameterError(f'uncertainty set {name!r} is not defined; known: {sorted(self.sets)}') from None
 
-    def with_set(self, name: str | None) -> 'PlantConfig':
+    def with_set(self, name: str | None) -> PlantConfig:
         """The same configuration with the ranges of parameter set ``name`` (``None``: unchanged).
 
         Raises

@@ -7,8 +7,9 @@ lockstep ROS mode relies on); :func:`profile_from_dict` builds one from YAML-lik
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import Any, Callable, Mapping
+from typing import Any
 
 import numpy as np
 

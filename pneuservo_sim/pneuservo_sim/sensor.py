@@ -36,7 +36,7 @@ class Potentiometer:
         self._rng = np.random.default_rng(seed)
 
     @classmethod
-    def from_params(cls, params: PlantParams) -> 'Potentiometer':
+    def from_params(cls, params: PlantParams) -> Potentiometer:
         return cls(params.sensor_gain, params.sensor_noise_std, params.sensor_quantisation, params.sensor_seed)
 
     def measure(self, position: float) -> float:

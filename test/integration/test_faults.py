@@ -14,9 +14,8 @@ import pytest
 import yaml
 from pneuservo_sim.loop import contract as c
 
-from .procs import NS, exe, machine_note, ros_args
+from .procs import NS, exe, machine_note, ros_args, spin_until
 from .procs import run_sil as _sil
-from .procs import spin_until
 
 
 @pytest.mark.realtime
@@ -107,7 +106,9 @@ def test_controller_killed_watchdog_neutral_then_bumpless_restart(spawn, probe, 
 
 @pytest.mark.determinism
 def test_lockstep_lost_commands_are_re_requested_never_skipped(tmp_path, domain_id):
-    """Exact equality: the ROS plant node and the offline loop run the same compiled plant and law kernels in the same binary on the same inputs, so a skipped or doubled period is the only way to differ."""
+    """Exact equality: the ROS plant node and the offline loop run the same compiled plant and law
+    kernels in the same binary on the same inputs, so a skipped or doubled period is the only way
+    to differ."""
     from pneuservo_sim.analysis.signals import read_run
     from pneuservo_sim.loop.scenario import load_scenario, run_offline
     sc = tmp_path / 'lossy.yaml'

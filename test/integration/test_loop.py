@@ -14,9 +14,8 @@ import pytest
 import yaml
 from pneuservo_sim.loop import contract as c
 
-from .procs import NS, call_service, exe, machine_note, ros_args
+from .procs import NS, call_service, exe, machine_note, ros_args, spin_until
 from .procs import run_sil as _sil
-from .procs import spin_until
 
 
 def _scenario(tmp_path: Path, **over) -> Path:

@@ -15,7 +15,7 @@ byte after the 4-byte encapsulation header (little endian: ``00 01``).
 from __future__ import annotations
 
 import math
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 

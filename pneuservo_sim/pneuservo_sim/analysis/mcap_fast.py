@@ -5,8 +5,9 @@ array decoded with numpy (:mod:`.cdr`), with no Python object per message.
 from __future__ import annotations
 
 import zlib
+from collections.abc import Iterator
 from pathlib import Path
-from typing import Any, Iterator
+from typing import Any
 
 import numpy as np
 

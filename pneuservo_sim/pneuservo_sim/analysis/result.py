@@ -9,8 +9,9 @@ of a scenario); :func:`report_markdown` the report of one bag.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Any, Sequence, TypedDict
+from typing import Any, TypedDict
 
 __all__ = ['EnvelopeCheck', 'Step', 'Disturbance', 'RunMetrics', 'MetricsDocument', 'fmt', 'step_table', 'disturbance_table',
            'envelope_cell', 'report_markdown']

@@ -4,9 +4,9 @@ topic's type and serialization, and never decodes any other topic.
 """
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Mapping
 
 import numpy as np
 

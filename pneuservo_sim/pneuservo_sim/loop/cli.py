@@ -11,10 +11,12 @@ import argparse
 import json
 import math
 import sys
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
+
 from pneuservo_sim.plant_config import load_plant_config
 from pneuservo_sim.profiles import Steps
 

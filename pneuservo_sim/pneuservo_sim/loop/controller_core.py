@@ -19,7 +19,8 @@ from __future__ import annotations
 
 import math
 import time
-from typing import Callable, NamedTuple
+from collections.abc import Callable
+from typing import NamedTuple
 
 from .law import TwoDofLaw
 from .lockstep import HeldStream, period_index

@@ -218,11 +218,11 @@ class TwoDofLaw:
         self.last_unsaturated = u_unsat
         return u
 
-    def batch(self, n: int) -> 'BatchState':
+    def batch(self, n: int) -> BatchState:
         """State of ``n`` independent copies of this law, at rest (for :meth:`step_batch`)."""
         return BatchState(np.zeros((n, self.f.order)), np.zeros((n, self.k.order)))
 
-    def step_batch(self, state: 'BatchState', setpoint: np.ndarray, position: np.ndarray) -> np.ndarray:
+    def step_batch(self, state: BatchState, setpoint: np.ndarray, position: np.ndarray) -> np.ndarray:
         """:meth:`step` for ``n`` loops at once (one row of ``state`` each), the same kernel row by
         row, so row ``i`` follows the scalar law fed with row ``i``'s signals bit for bit."""
         f, k = self.f, self.k

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 from collections import deque
-from typing import Callable, Iterator
+from collections.abc import Callable, Iterator
 
 __all__ = ['period_index', 'HeldStream', 'HeldSource', 'run_counts']
 

@@ -8,7 +8,7 @@ the all-time count and maximum, and computes quantiles of the window on demand.
 from __future__ import annotations
 
 import time
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 

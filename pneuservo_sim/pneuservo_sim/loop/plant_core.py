@@ -18,7 +18,8 @@ from __future__ import annotations
 
 import math
 import time
-from typing import Callable, NamedTuple
+from collections.abc import Callable
+from typing import NamedTuple
 
 from ..params import PlantParams
 from ..plant import Plant, PlantState

@@ -23,9 +23,10 @@ more runs, each with its own plant overrides (for example a load-mass change bet
 from __future__ import annotations
 
 import os
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
 from pneuservo_sim.errors import ConfigError, ParameterError
 from pneuservo_sim.params import PlantParams

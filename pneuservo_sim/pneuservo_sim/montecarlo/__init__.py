@@ -1,4 +1,4 @@
-"""Monte Carlo qualification of a controller on the nonlinear plant (issue 17): the engine.
+"""Monte Carlo qualification of a controller on the nonlinear plant: the engine.
 
 :mod:`.sampling` draws the samples (a case's box and the nonlinearity ranges of
 ``config/montecarlo.yaml``; sample ``i`` a function of the seed and ``i`` alone), :mod:`.kernel`

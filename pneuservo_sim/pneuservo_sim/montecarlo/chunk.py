@@ -23,11 +23,11 @@ from typing import Any
 
 import numpy as np
 
+from .. import model_lanes
 from ..document import Document
 from ..errors import ConfigError
 from ..loop.controller_file import ControllerSpec
 from ..loop.law import TwoDofLaw
-from .. import model_lanes
 from ..model import I_FC, I_FS, I_VALVE, pack_params
 from ..params import PlantParams
 from ..plant import equilibrium_state

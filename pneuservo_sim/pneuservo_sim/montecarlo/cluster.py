@@ -13,8 +13,9 @@ import os
 import re
 import time
 import uuid
+from collections.abc import Iterable
 from dataclasses import dataclass
-from typing import Any, Iterable
+from typing import Any
 
 import numpy as np
 
@@ -113,7 +114,7 @@ def run_on_cluster(client: Any, job: Job, chunks: list[tuple[int, int]], progres
         for fut in as_completed(futures, loop=client.loop):
             try:
                 r = fut.result()
-            except Exception as exc:         # a task raised, or was lost too often (KilledWorker)
+            except Exception as exc:  # noqa: BLE001 - a task raised, or was lost too often (KilledWorker)
                 raise MonteCarloError(f'chunk {fut.key}: {type(exc).__name__}: {exc}') from None
             done.append(r)
             if bar is not None:

@@ -7,15 +7,17 @@ controllers on the same seeded sample; :func:`qualified` computes each once and 
 """
 from __future__ import annotations
 
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 import pytest
 
 
 @pytest.fixture(scope='session')
 def qualified() -> Callable[..., Any]:
-    from pneuservo_design import qualify as q_mod
     from pneuservo_sim.plant_config import load_plant_config
+
+    from pneuservo_design import qualify as q_mod
     cache: dict[tuple, Any] = {}
     real = q_mod.qualify
     default_set = load_plant_config().parameter_set

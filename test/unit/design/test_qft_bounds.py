@@ -1,4 +1,4 @@
-"""Standard QFT bounds (issue 16, first part): the quadratic-inequality bounds of each spec kind
+"""Standard QFT bounds: the quadratic-inequality bounds of each spec kind
 agree with a brute-force evaluation of every template point, on a textbook set and on the
 pneumatic set."""
 from __future__ import annotations
@@ -7,8 +7,9 @@ import math
 
 import numpy as np
 import pytest
-from pneuservo_design import qft_bounds as qb
 from pneuservo_design.errors import DesignConfigError
+
+from pneuservo_design import qft_bounds as qb
 
 PHASES = np.arange(-360.0, 0.1, 10.0)
 MAGS = np.arange(-40.0, 40.0, 0.02)

@@ -11,7 +11,6 @@ from pneuservo_sim.loop import contract as c
 from ..sim.analysis.test_run_metrics import NS, SHARED_BAGS, first_order, write_bag
 
 
-
 @pytest.mark.parametrize('name', ['mcap_cdr_test_v7', 'db3_cdr_test_v7', 'mcap_wbag_split5_v4',
                                   'db3_zstd_message_split4_v4', 'bare_mcap/evo_nav2_turtlebot.mcap'])
 def test_real_rosbag2_bags_open_list_and_report_no_pneuservo_topics(name, capsys):

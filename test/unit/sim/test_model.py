@@ -4,13 +4,15 @@ import itertools
 
 import numpy as np
 import pytest
-from pneuservo_sim import model
 from pneuservo_sim.errors import SimulationError
 from pneuservo_sim.linear import disturbance_tf, eq13_coefficients, linearize, plant_tf
 from pneuservo_sim.plant import BatchPlant, Plant
-from pneuservo_sim.reference import simulate_reference
 from pneuservo_sim.sensor import Potentiometer
 from pneuservo_sim.uncertainty import CORNER_PARAMETERS
+
+from pneuservo_sim import model
+
+from .reference import simulate_reference
 
 
 def _corners(plant_config):
@@ -114,8 +116,9 @@ def test_advance_batch_equals_advance(plant_config):
     """The array-level entry point (used without a BatchPlant) gives the same rows as the scalar kernel.
 
     Exact equality: the batch kernel runs the single kernel's operations in the same order."""
-    from pneuservo_sim import model, model_lanes
     from pneuservo_sim.uncertainty import uncertainty_set
+
+    from pneuservo_sim import model, model_lanes
     plants = list(uncertainty_set(plant_config, 'wide').sample(100, seed=2))
     ps = np.stack([model.pack_params(p) for p in plants])
     xs = np.stack([[0.0, 0.0, p.chamber_pressure, p.chamber_pressure, 0.0] for p in plants])

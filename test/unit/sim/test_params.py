@@ -60,7 +60,8 @@ def test_scientific_notation_without_sign_is_a_float(tmp_path):
      ['parameter_sets.wide.valve_gain', 'min 0.0036 > max 0.0034']),
     ('parameters: {}\nparameter_sets:\n  x: {sensor_gain: {min: 1.0}}\n', ['parameter_sets.x.sensor_gain', 'ranges']),
     ('parameters: {}\nparameter_sets:\n  x: {valve_gain: {lo: 1.0}}\n', ['parameter_sets.x.valve_gain', 'min']),
-    ('parameters: {}\nparameter_sets:\n  x: {valve_gain: {min: 1.0e-3, max: 2.0e-3}}\n', ['parameter_sets.x.valve_gain', 'nominal']),
+    ('parameters: {}\nparameter_sets:\n  x: {valve_gain: {min: 1.0e-3, max: 2.0e-3}}\n',
+     ['parameter_sets.x.valve_gain', 'nominal']),
     ('parameters: {}\nparameter_set: wider\n', ['wider', 'printed']),
 ])
 def test_bad_values_name_key_value_and_expectation(tmp_path, body, words):

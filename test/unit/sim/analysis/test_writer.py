@@ -99,8 +99,8 @@ def test_fast_write_path_writes_the_same_bytes_as_rosbags(tmp_path):
 
 def test_chunks_carry_crcs_an_independent_reader_verifies_and_ours_skips_a_damaged_chunk(tmp_path):
     """The recorder's chunks carry the CRC32 of their records and the DataEnd record that of the
-    data section (rosbags' writer writes 0): mcap's own readers with validate_crcs accept them; a flipped byte inside one chunk's records is
-    caught by the CRC and that chunk is skipped with a WARNING, the others decoded."""
+    data section (rosbags' writer writes 0): mcap's own readers with validate_crcs accept them; a
+    flipped byte inside one chunk's records is caught by the CRC and that chunk is skipped with a WARNING, the others decoded."""
     from mcap.reader import make_reader
     from pneuservo_sim.analysis.signals import read_run
     from pneuservo_sim.analysis.writer import BagWriter

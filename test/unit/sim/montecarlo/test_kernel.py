@@ -90,7 +90,8 @@ def test_lane_path_equals_row_path_bit_for_bit(monkeypatch, friction):
     """The SIMD lane kernels (both valve models; with and without Coulomb/Stribeck friction, which
     also brings several sub-step counts) against run_samples, the single plant's kernel per sample.
 
-    Exact equality: the lane kernel performs the single plant's operations in the same order on each lane (no reassociation, no fastmath)."""
+    Exact equality: the lane kernel performs the single plant's operations in the same order on
+    each lane (no reassociation, no fastmath)."""
     ranges = {'sensor_noise_std': (0.0, 2e-3), 'sensor_quantisation': (0.0, 1e-3),
               'valve_time_constant': (5e-4, 5e-3)}
     if friction:

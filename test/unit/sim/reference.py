@@ -1,14 +1,14 @@
-"""Reference integration with scipy's adaptive ``solve_ivp``, for checking the fixed-step RK4."""
+"""A test oracle: the plant integrated by scipy's adaptive ``solve_ivp``, to check the fixed-step RK4."""
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
+from pneuservo_sim.params import PlantParams
+from pneuservo_sim.plant import equilibrium_state
 from scipy.integrate import solve_ivp
 
-from . import model
-from .params import PlantParams
-from .plant import equilibrium_state
+from pneuservo_sim import model
 
 __all__ = ['simulate_reference']
 
