@@ -13,7 +13,8 @@
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-tqdm</exec_depend>
-  <!-- python-control and slycot (H-infinity synthesis) have no rosdep keys: pip, see requirements.txt -->
+  <!-- pip only (no rosdep keys; requirements.txt pins them): control and slycot (H-infinity synthesis),
+       dask and distributed (pneuservo-mc on a cluster, through pneuservo_sim.montecarlo) -->
 
   <test_depend>python3-pytest</test_depend>
 

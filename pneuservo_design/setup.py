@@ -19,9 +19,6 @@ setup(
     license='Apache-2.0',
     entry_points={
         'console_scripts': [
-            # The closed loop joins plant (pneuservo_sim) and control law (this package), so the
-            # CLI that runs it is installed here: pneuservo_sim stays free of controller code.
-            'pneuservo-sim = pneuservo_sim.loop.cli:main',
             'pneuservo-design = pneuservo_design.design_cli:main',
             'pneuservo-mc = pneuservo_design.mc_cli:main',
         ],

@@ -8,7 +8,12 @@
   <license>Apache-2.0</license>
 
   <exec_depend>pneuservo_sim</exec_depend>
-  <exec_depend>pneuservo_design</exec_depend>  <!-- pneuservo-metrics: the QFT envelope of a case; no node -->
+  <exec_depend>pneuservo_design</exec_depend>  <!-- sil --mc-run: a Monte Carlo sample over ROS 2; no node -->
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>  <!-- pneuservo-metrics and sil plots; no node -->
+  <!-- pip only (no rosdep keys; requirements.txt pins them): rosbags and mcap (the recorder, player and
+       pneuservo-metrics, through pneuservo_sim.analysis) -->
   <exec_depend>rclpy</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>

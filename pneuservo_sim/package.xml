@@ -13,8 +13,9 @@
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>ament_index_python</exec_depend>
   <exec_depend>python3-tqdm</exec_depend>
-  <!-- python-control (the linearisation, loaded only when asked for), rosbags, mcap and dask/distributed
-       (pneuservo_sim.montecarlo.cluster, pneuservo-mc) are taken from pip: see requirements.txt -->
+  <!-- pip only (no rosdep keys; requirements.txt pins them): control (pneuservo_sim.linear, loaded only
+       when asked for), rosbags, mcap, mcap-ros2-support, zstandard, lz4 (bags: pneuservo_sim.analysis),
+       dask and distributed (pneuservo_sim.montecarlo.cluster) -->
 
   <test_depend>python3-pytest</test_depend>
 

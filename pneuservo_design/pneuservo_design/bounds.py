@@ -23,7 +23,8 @@ from typing import Any
 
 import control
 import numpy as np
-from pneuservo_sim.analysis.envelope import Envelope, violation
+from pneuservo_sim.analysis.envelope import Envelope, bound_polynomial, step_samples, violation
+from pneuservo_sim.errors import ConfigError
 
 from .errors import DesignConfigError
 from .freq import tf_response
@@ -33,20 +34,12 @@ __all__ = ['poly', 'TrackingBounds', 'bound_dc_report', 'qft_constraint', 'Bound
 
 
 def poly(value: Any, where: str) -> np.ndarray:
-    """Coefficients from a list of numbers, or the product of a list of such lists (factors)."""
-    if not isinstance(value, list) or not value:
-        raise DesignConfigError(f'{where}: expected a list of numbers or of factors, got {value!r}')
-    factors = value if all(isinstance(v, list) for v in value) else [value]
-    out = np.array([1.0])
-    for f in factors:
-        try:
-            c = np.array([float(x) for x in f])
-        except (TypeError, ValueError):
-            raise DesignConfigError(f'{where}: coefficients must be numbers, got {f!r}') from None
-        if c.size == 0 or not np.all(np.isfinite(c)) or c[0] == 0:
-            raise DesignConfigError(f'{where}: factor {f!r} must be finite with a non-zero leading term')
-        out = np.polymul(out, c)
-    return out
+    """Coefficients from a list of numbers, or the product of a list of such lists (factors)
+    (:func:`pneuservo_sim.analysis.envelope.bound_polynomial`, with a design error)."""
+    try:
+        return bound_polynomial(value, where)
+    except ConfigError as exc:
+        raise DesignConfigError(str(exc)) from None
 
 
 def _tf(d: Any, where: str) -> control.TransferFunction:
@@ -87,9 +80,10 @@ class TrackingBounds:
         return self.magnitudes(omega)[0] >= self.floor
 
     def steps(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Unit-step responses of T_L and T_U on ``t``."""
-        return (np.asarray(control.step_response(self.lower, t).outputs).reshape(-1),
-                np.asarray(control.step_response(self.upper, t).outputs).reshape(-1))
+        """Unit-step responses of T_L and T_U on ``t`` (:func:`~pneuservo_sim.analysis.envelope.step_samples`,
+        the computation ``pneuservo-metrics`` uses too)."""
+        lo, up = (step_samples(np.real(b.num[0][0]), np.real(b.den[0][0]), t) for b in (self.lower, self.upper))
+        return lo, up
 
     def envelope(self, case: str, horizon: float = 30.0, dt: float = 1e-3) -> Envelope:
         """The tracking envelope the run metrics check recorded steps against."""

@@ -8,8 +8,9 @@ machine or on a Dask cluster.
     cluster of K processes by default, or the scheduler given) and write ``DIR/samples.csv``,
     ``DIR/summary.json`` (yield per spec row, quantiles, the 10 worst samples per row, the job)
     and ``DIR/report.md`` with PNGs.
-``pneuservo-mc replay DIR --sample I [--sil] [--out DIR2]``
-    Sample I alone again with its time series (:mod:`.mc_replay`); ``--sil`` also over ROS 2.
+``pneuservo-mc replay DIR --sample I [--out DIR2]``
+    Sample I alone again with its time series (:mod:`.mc_replay`); over ROS 2 it is
+    ``sil --mc-run DIR --sample I`` (pneuservo_ros).
 ``pneuservo-mc table DIR [DIR ...]``
     The README's table of runs: per spec row the linear grid's worst case next to the Monte
     Carlo yield and worst sample.
@@ -117,7 +118,7 @@ def runs_table(dirs: Sequence[str | Path], linear: bool = True) -> str:
 def _run_parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog='pneuservo-mc', description='Monte Carlo qualification of a controller on '
                                  'the nonlinear plant, on this machine or on a Dask cluster.',
-                                 epilog='Also: pneuservo-mc replay DIR --sample I [--sil]; pneuservo-mc table DIR...')
+                                 epilog='Also: pneuservo-mc replay DIR --sample I; pneuservo-mc table DIR...')
     ap.add_argument('--controller', required=True, help='controller file or name in config/controllers')
     ap.add_argument('--samples', required=True, type=_at_least('--samples', 1), help='number of samples N')
     ap.add_argument('--seed', type=_at_least('--seed', 0), default=0, help='sampler seed (default 0)')
@@ -141,7 +142,6 @@ def main(argv: Sequence[str] | None = None) -> int:
             ap = argparse.ArgumentParser(prog='pneuservo-mc replay', description='Replay one sample of a run.')
             ap.add_argument('run_dir', help='the --out folder of a run')
             ap.add_argument('--sample', required=True, type=int, help='sample index')
-            ap.add_argument('--sil', action='store_true', help='also over ROS 2 (lockstep sil) and compare the bag')
             ap.add_argument('--out', help='output folder (default RUN_DIR/replay_I)')
             from .mc_replay import main_replay
             return main_replay(ap.parse_args(argv[1:]))

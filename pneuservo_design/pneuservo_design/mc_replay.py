@@ -4,36 +4,31 @@ The sample's plant comes from the run's job (``DIR/summary.json``) and its index
 twice: through the Monte Carlo kernel (its metrics must equal line ``I`` of ``DIR/samples.csv``),
 and through the offline lockstep cores (:func:`pneuservo_sim.loop.closed_loop.simulate`), whose
 time series is written (``series.csv``, ``response.png``) and checked against the kernel where
-the two compute the same sums (overshoot, load peak, IAE: bit for bit). ``--sil`` runs the same
-plant, law and scenario over ROS 2 topics (``sil``, lockstep) and checks that the recorded bag
-equals the offline run (:func:`pneuservo_sim.analysis.offline_match.offline_differences`).
+the two compute the same sums (overshoot, load peak, IAE: bit for bit). Over ROS 2 the same
+sample is ``sil --mc-run DIR --sample I`` (:mod:`pneuservo_ros.mc_sample`, which uses
+:func:`sil_scenario` and :func:`offline_run` from here).
 """
 from __future__ import annotations
 
 import dataclasses
 import json
 import math
-import os
-import subprocess
 import sys
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
-from pneuservo_sim.errors import ConfigError, MonteCarloError
+from pneuservo_sim.errors import ConfigError
 from pneuservo_sim.loop.closed_loop import ClosedLoopResult, simulate
 from pneuservo_sim.montecarlo.chunk import Job, run_params, substeps_for
 from pneuservo_sim.montecarlo.kernel import METRICS
 from pneuservo_sim.params import PlantParams
 from pneuservo_sim.profiles import Steps
 
-from pneuservo_sim import numfmt
-
 from .mc_job import job_from_document
 from .mc_summary import read_samples_csv
 
-__all__ = ['replay', 'offline_run', 'load_run', 'sil_scenario']
+__all__ = ['replay', 'offline_run', 'load_run', 'sample_plant', 'sil_scenario']
 
 
 def load_run(run_dir: Path) -> tuple[dict[str, Any], Job]:
@@ -115,47 +110,21 @@ def _series_checks(res: ClosedLoopResult, job: Job, kernel: dict[str, float]) ->
     return {k: bool(mine[k] == kernel[k]) for k in mine}
 
 
-def _sil_executable() -> Path:
-    from ament_index_python.packages import get_package_prefix
-    try:
-        exe = Path(get_package_prefix('pneuservo_ros')) / 'lib' / 'pneuservo_ros' / 'sil'
-    except Exception as exc:  # noqa: BLE001 - PackageNotFoundError (a KeyError) and friends
-        raise MonteCarloError(f'--sil: pneuservo_ros is not installed in this environment ({exc})') from None
-    if not os.access(exe, os.X_OK):
-        raise MonteCarloError(f'--sil: {exe} is not an executable; build the workspace with colcon first')
-    return exe
-
-
-def run_sil(job: Job, p: PlantParams, substeps: int, res: ClosedLoopResult, out: Path, name: str,
-            timeout: float) -> dict[str, Any]:
-    """The sample over ROS (lockstep ``sil``) and the bag against the offline run ``res``."""
-    from pneuservo_sim.analysis.offline_match import TOLERANCE, offline_differences
-    from pneuservo_sim.analysis.signals import read_run
-    from pneuservo_sim.loop import contract as c
-    out.mkdir(parents=True, exist_ok=True)
-    scen = out / 'scenario.yaml'
-    scen.write_text(yaml.safe_dump(sil_scenario(job, p, substeps, name), sort_keys=False))
-    env = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
-    proc = subprocess.run([str(_sil_executable()), '--scenario', str(scen), '--out', str(out),
-                           '--timeout', str(timeout)], env=env, capture_output=True, text=True)
-    (out / 'sil.log').write_text(proc.stdout + proc.stderr)
-    if proc.returncode != 0:
-        raise MonteCarloError(f'--sil: sil exited with {proc.returncode}; see {out / "sil.log"}')
-    diffs = offline_differences(read_run(out / 'sample' / 'bag', c.NAMESPACE), res)
-    return {'bag': str(out / 'sample' / 'bag'), 'relative_differences': diffs, 'tolerance': TOLERANCE,
-            'equal': bool(all(d <= TOLERANCE for d in diffs.values()))}
-
-
-def replay(run_dir: str | Path, index: int, *, sil: bool = False, out: str | Path | None = None,
-           sil_timeout: float = 600.0) -> dict[str, Any]:
-    """Replay sample ``index`` of the run in ``run_dir`` (module notes); returns what was found."""
-    run_dir = Path(run_dir)
-    summary, job = load_run(run_dir)
+def sample_plant(run_dir: str | Path, index: int) -> tuple[dict[str, Any], Job, PlantParams, int]:
+    """Sample ``index`` of the run in ``run_dir``: the run's summary, its job, the sample's plant and
+    its RK4 sub-steps (a :class:`~pneuservo_sim.errors.ConfigError` names a bad folder or index)."""
+    summary, job = load_run(Path(run_dir))
     n = int(summary.get('samples', 0))
     if isinstance(index, bool) or not isinstance(index, int) or not 0 <= index < n:
         raise ConfigError(f'--sample {index!r}: expected an index in 0..{n - 1} (the run has {n} samples)')
     p = job.sampler().params(index, 1)[0]
-    nsub = substeps_for(p, job.scenario.dt, job.scenario.substeps)
+    return summary, job, p, substeps_for(p, job.scenario.dt, job.scenario.substeps)
+
+
+def replay(run_dir: str | Path, index: int, *, out: str | Path | None = None) -> dict[str, Any]:
+    """Replay sample ``index`` of the run in ``run_dir`` (module notes); returns what was found."""
+    run_dir = Path(run_dir)
+    _, job, p, nsub = sample_plant(run_dir, index)
     _, m = run_params(job, [p])
     kernel = dict(zip(METRICS, (float(v) for v in m[0])))
     doc: dict[str, Any] = {'run': str(run_dir), 'sample': index, 'substeps': nsub, 'plant': dataclasses.asdict(p),
@@ -177,15 +146,13 @@ def replay(run_dir: str | Path, index: int, *, sil: bool = False, out: str | Pat
     doc['offline_equals_kernel'] = _series_checks(res, job, kernel)
     doc['series'] = str(dest / 'series.csv')
     doc['plot'] = str(dest / 'response.png')
-    if sil:
-        doc['sil'] = run_sil(job, p, nsub, res, dest / 'sil', f'mc_sample_{index}', sil_timeout)
     (dest / 'replay.json').write_text(json.dumps(doc, indent=2, default=str))
     return doc
 
 
 def main_replay(args: Any) -> int:
     """The ``replay`` subcommand (see :mod:`.mc_cli`)."""
-    doc = replay(args.run_dir, args.sample, sil=args.sil, out=args.out)
+    doc = replay(args.run_dir, args.sample, out=args.out)
     print(f'sample {doc["sample"]}: {doc["plant"]["valve_model"]} valve, M = {doc["plant"]["load_mass"]:.4g} kg, '
           f'{doc["substeps"]} sub-steps')
     for k, v in doc['metrics'].items():
@@ -197,13 +164,6 @@ def main_replay(args: Any) -> int:
     print(f'  offline lockstep loop equals the kernel (overshoot, load peak, IAE): '
           f'{all(doc["offline_equals_kernel"].values())}')
     ok &= all(doc['offline_equals_kernel'].values())
-    if 'sil' in doc:
-        worst = max(doc['sil']['relative_differences'].values())
-        # differences of a few eps are rounding (stamps, CDR round trips): printed as a bound
-        print(f'  ROS lockstep bag equals the offline run: {doc["sil"]["equal"]} (largest relative difference '
-              f'{numfmt.sig(worst, 2, floor=1e-12)}, tolerance {numfmt.power(doc["sil"]["tolerance"])}); '
-              f'bag {doc["sil"]["bag"]}')
-        ok &= doc['sil']['equal']
     print(f'series: {doc["series"]}; plot: {doc["plot"]}')
     sys.stdout.flush()
     return 0 if ok else 1

@@ -18,20 +18,15 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from pneuservo_sim.analysis.envelope import Envelope
+from pneuservo_sim.analysis.envelope import Envelope, case_envelope
 from pneuservo_sim.analysis.errors import BagError
 from pneuservo_sim.analysis.result import MetricsDocument, report_markdown
 from pneuservo_sim.analysis.run_metrics import run_metrics
 from pneuservo_sim.analysis.signals import RunSignals, read_run
 from pneuservo_sim.loop import contract as c
 
-__all__ = ['main', 'analyse', 'write_plots', 'case_envelope']
+__all__ = ['main', 'analyse', 'write_plots']
 
-
-def case_envelope(case: str) -> Envelope:
-    """The tracking envelope of ``case`` (``small``/``wide``) from config/design.yaml's bounds."""
-    from pneuservo_design.design_config import load_design_config
-    return load_design_config().case(case).bounds.envelope(case)
 
 
 def analyse(bag: str | Path, *, scenario: str | None = None, case: str | None = None, namespace: str = c.NAMESPACE,

@@ -1,6 +1,6 @@
 """pneuservo-mc on a real Dask cluster: ``dask scheduler`` and two ``dask worker`` processes on
 127.0.0.1, the same samples as the local cluster, a worker killed mid-run, and one sample
-replayed over ROS 2 (``--sil``) with the bag equal to the offline run."""
+replayed over ROS 2 (``sil --mc-run``) with the bag equal to the offline run."""
 from __future__ import annotations
 
 import json
@@ -18,7 +18,7 @@ import pytest
 import yaml
 
 from ..conftest import free_port
-from .procs import ENV_SH, wait_until
+from .procs import ENV_SH, exe, wait_until
 
 DASK = str(Path(sys.executable).parent / 'dask')
 N = 160
@@ -145,13 +145,17 @@ def test_a_worker_killed_mid_run_changes_nothing(cluster, local_run, scenario, t
 @pytest.mark.determinism
 def test_replay_over_ros_equals_the_offline_run(local_run, domain_id):
     """Determinism of one code path: the ROS nodes and the offline cores call the same kernels."""
-    p = _mc('replay', str(local_run), '--sample', '5', '--sil', progress=True,
-            env=dict(os.environ, ROS_DOMAIN_ID=str(domain_id), ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST'))
+    p = _mc('replay', str(local_run), '--sample', '5', progress=True)
     stdout, stderr = p.communicate(timeout=300)
     assert p.returncode == 0, stdout + stderr
     doc = json.loads((local_run / 'replay_5' / 'replay.json').read_text())
-    assert doc['equals_run'] and doc['sil']['equal']
-    assert max(doc['sil']['relative_differences'].values()) <= doc['sil']['tolerance']
+    assert doc['equals_run']
     series = np.genfromtxt(local_run / 'replay_5' / 'series.csv', delimiter=',', names=True)
     assert np.ptp(series['measured'] - series['position']) > 0            # the sensor noise was in it
-    assert 'ROS lockstep bag equals the offline run: True' in stdout
+    env = dict(os.environ, ROS_DOMAIN_ID=str(domain_id), ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
+    sil = subprocess.run([str(ENV_SH), exe('sil'), '--mc-run', str(local_run), '--sample', '5', '--timeout', '240'],
+                         env=env, capture_output=True, text=True, timeout=300)
+    assert sil.returncode == 0, sil.stdout + sil.stderr
+    ros = json.loads((local_run / 'sil_5' / 'sil.json').read_text())
+    assert ros['equal'] and max(ros['relative_differences'].values()) <= ros['tolerance']
+    assert 'ROS lockstep bag equals the offline run: True' in sil.stdout
