@@ -11,6 +11,10 @@
 * Cluster overhead: one worker against the plain in-process loop on the same chunks. Goal: <= 10 %.
 * Peak RSS per worker after N = 1e3 and N = 1e5 samples (0.2 s each, so the large run is short):
   flat.
+* Default options, as a user runs it (``run_mc``: cluster start, job, run, files; no report):
+  600 samples on 1 and 2 workers with the chunk the old default fixed (256) and with the default
+  (:func:`~pneuservo_sim.montecarlo.cluster.default_chunk`), in this one run. Goal: 2 workers
+  >= 1.6x one. And the fixed cost of a run: N = 8 samples, one worker (goal <= 3 s).
 
 Every figure is printed with the work it stands for: samples completed with finite metrics.
 """
@@ -60,7 +64,28 @@ def _batch_alone(job, n: int) -> float:
     return n * steps * 1e-3 / (time.perf_counter() - t0)
 
 
+def _default_options() -> None:
+    import tempfile
+    from pathlib import Path
+
+    from pneuservo_design.mc_cli import run_mc
+    with tempfile.TemporaryDirectory() as tmp:
+        def wall(n: int, workers: int, chunk: int | None) -> tuple[float, int, int]:
+            out = Path(tmp) / f'{n}_{workers}_{chunk}'
+            t0 = time.perf_counter()
+            s = run_mc('small', n, 0, out, workers=workers, chunk=chunk, progress=False, report=False)
+            written = sum(1 for _ in open(out / 'samples.csv')) - 1
+            return time.perf_counter() - t0, s['run']['chunks'], written
+        for label, chunk in (('chunk 256 (the old default)', 256), ('default chunk', None)):
+            (t1, c1, n1), (t2, c2, n2) = wall(600, 1, chunk), wall(600, 2, chunk)
+            print(f'Default options, 600 samples, {label}: 1 worker {t1:.1f} s ({c1} tasks, {n1} samples written), '
+                  f'2 workers {t2:.1f} s ({c2} tasks, {n2} written): {t1 / t2:.2f}x (goal >= 1.6x)')
+        t, c, n = wall(8, 1, None)
+        print(f'Fixed cost of a local run: {n} samples, 1 worker, no report: {t:.2f} s (goal <= 3 s)')
+
+
 def main() -> None:
+    _default_options()
     n, chunk = 4096, 256
     rows = []
     box = {m: _job(MonteCarloConfig(valve_models=(m,))) for m in ('linear', 'orifice')}

@@ -41,25 +41,31 @@ def _at_least(name: str, lo: int):  # noqa: ANN202 - an argparse type
     return parse
 
 
+def _close(client: Any, cluster: Any) -> None:
+    client.close()
+    if cluster is not None:
+        cluster.close()
+
+
 def run_mc(controller: str, samples: int, seed: int, out: Path, *, parameter_set: str = 'default',
            config: str | None = None, scenario: str | None = None, scheduler: str | None = None,
-           workers: int | None = None, chunk: int = 256, progress: bool = True, report: bool = True) -> dict[str, Any]:
-    """One run (module notes); returns the summary written to ``out/summary.json``."""
-    from pneuservo_sim.montecarlo.cluster import connect, run_on_cluster
+           workers: int | None = None, chunk: int | None = None, progress: bool = True,
+           report: bool = True) -> dict[str, Any]:
+    """One run (module notes); returns the summary written to ``out/summary.json``. Without a
+    ``chunk``, :func:`~pneuservo_sim.montecarlo.cluster.default_chunk` for the cluster's workers."""
+    from pneuservo_sim.montecarlo.cluster import connect, default_chunk, run_on_cluster, worker_count
 
     from .mc_job import build_job, case_rows, job_document
     from .mc_summary import summarise, write_samples_csv
     job, design = build_job(controller, parameter_set=parameter_set, seed=seed, config=config, scenario=scenario)
     rows = case_rows(design, job)
-    chunks = job.sampler().indices(samples, chunk)
     out.mkdir(parents=True, exist_ok=True)
     client, cluster = connect(scheduler, workers)
     try:
-        res = run_on_cluster(client, job, chunks, progress=progress)
+        chunk = chunk or default_chunk(samples, worker_count(client))
+        res = run_on_cluster(client, job, job.sampler().indices(samples, chunk), progress=progress)
     finally:
-        client.close()
-        if cluster is not None:
-            cluster.close()
+        _close(client, cluster)
     write_samples_csv(res, out / 'samples.csv')
     summary = summarise(res, rows)
     plant_s = samples * job.scenario.duration_s
@@ -127,7 +133,8 @@ def _run_parser() -> argparse.ArgumentParser:
     ap.add_argument('--scenario', help='a YAML with the keys of montecarlo.yaml scenario: (overrides them)')
     ap.add_argument('--scheduler', help='Dask scheduler address tcp://HOST:PORT (default: a local cluster)')
     ap.add_argument('--workers', type=_at_least('--workers', 1), help='local cluster workers (default: one per core)')
-    ap.add_argument('--chunk', type=_at_least('--chunk', 1), default=256, help='samples per task (default 256)')
+    ap.add_argument('--chunk', type=_at_least('--chunk', 1),
+                    help='samples per task (default: ceil(N / (4 x workers)), at most 256)')
     ap.add_argument('--no-progress', action='store_true', help='no progress bar')
     ap.add_argument('--no-report', action='store_true', help='no report.md and PNGs')
     ap.add_argument('--out', required=True, help='output folder')

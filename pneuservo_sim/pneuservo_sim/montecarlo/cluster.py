@@ -23,9 +23,12 @@ from ..errors import MonteCarloError, SchedulerError
 from .chunk import ChunkResult, Job, run_chunk
 from .kernel import METRICS
 
-__all__ = ['McResult', 'connect', 'run_on_cluster', 'assemble', 'CONNECT_TIMEOUT_S', 'check_address']
+__all__ = ['McResult', 'connect', 'run_on_cluster', 'assemble', 'CONNECT_TIMEOUT_S', 'check_address', 'default_chunk',
+           'worker_count', 'TASKS_PER_WORKER', 'MAX_CHUNK']
 
 CONNECT_TIMEOUT_S = 5.0
+TASKS_PER_WORKER = 4     # default chunking: at least this many tasks per worker ...
+MAX_CHUNK = 256          # ... of at most this many samples (one kernel block)
 _ADDRESS = re.compile(r'^(tcp|tls)://[A-Za-z0-9_.\-\[\]:]+:\d{1,5}$')
 
 
@@ -75,6 +78,19 @@ def connect(scheduler: str | None = None, workers: int | None = None,
     cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host='127.0.0.1',
                            dashboard_address=None, silence_logs=logging.ERROR)
     return Client(cluster, set_as_default=False), cluster
+
+
+def worker_count(client: Any) -> int:
+    """The number of workers the scheduler of ``client`` has now."""
+    return len(client.scheduler_info().get('workers', {}))
+
+
+def default_chunk(samples: int, workers: int) -> int:
+    r"""Samples per task when none is asked for: :math:`\lceil N / (4 w) \rceil`, at most
+    :data:`MAX_CHUNK`. Every worker gets work, and the last tasks are small enough that no worker
+    waits long for another (600 samples on 2 workers: 8 tasks of 75, where a fixed 256 gave 3 and
+    left one worker 256 samples behind the other)."""
+    return max(1, min(MAX_CHUNK, -(-samples // (TASKS_PER_WORKER * max(1, workers)))))
 
 
 def assemble(names: tuple[str, ...], n: int, results: Iterable[ChunkResult]) -> tuple[np.ndarray, list[str],
@@ -128,5 +144,5 @@ def run_on_cluster(client: Any, job: Job, chunks: list[tuple[int, int]], progres
             f.release()
     wall = time.perf_counter() - t0
     values, models, substeps, metrics, task = assemble(names, n, done)
-    workers = len(client.scheduler_info().get('workers', {}))
+    workers = worker_count(client)
     return McResult(names, values, models, substeps, metrics, wall, task, len(chunks), workers)

@@ -63,3 +63,12 @@ def test_an_unreachable_scheduler_fails_within_10_s():
 def test_a_malformed_scheduler_address_is_named(address):
     with pytest.raises(SchedulerError, match='expected tcp://HOST:PORT'):
         check_address(address)
+
+
+@pytest.mark.parametrize('n, workers, chunk, tasks', [(600, 2, 75, 8), (600, 1, 150, 4), (10_000, 2, 256, 40),
+                                                      (3, 2, 1, 3), (1, 8, 1, 1), (600, 0, 150, 4)])
+def test_default_chunking_gives_every_worker_work(n, workers, chunk, tasks):
+    from pneuservo_sim.montecarlo.cluster import MAX_CHUNK, TASKS_PER_WORKER, default_chunk
+    c = default_chunk(n, workers)
+    assert (c, -(-n // c)) == (chunk, tasks)
+    assert c <= MAX_CHUNK and (c == MAX_CHUNK or tasks >= min(n, TASKS_PER_WORKER * max(1, workers)))
