@@ -10,9 +10,9 @@ from __future__ import annotations
 import time
 
 from pneuservo_design.design_config import DesignCase, load_design_config
-from pneuservo_design.pipeline import design_case, evaluate_weights, tradeoff
+from pneuservo_design.hinf.pipeline import design_case, evaluate_weights, tradeoff
 from pneuservo_design.pso import default_workers
-from pneuservo_design.qft_design import design_qft
+from pneuservo_design.qft.design import design_qft
 
 
 def _full(design, case: str, workers: int) -> tuple[float, float, int]:

@@ -4,7 +4,7 @@ The H-infinity pipeline only explores controllers that some weight choice produc
 searches fixed-order controllers directly, by differential evolution (scipy, seeded) over a
 generic structure of the case's order (a real zero/pole pair plus complex zero/pole pairs,
 dampings free, so pairs may also be two real roots or right-half-plane zeros) and the prefilter
-F = (t_z s + 1)/((t_1 s + 1)(t_2 s + 1)), with the goals of :mod:`pneuservo_design.refine`
+F = (t_z s + 1)/((t_1 s + 1)(t_2 s + 1)), with the goals of :mod:`pneuservo_design.hinf.refine`
 (worst case over the grid; hard goals weigh 100x). Goal sets:
 
 1. Table 3 rows (the case's ``constraints``: Table 3 plus small margins) only,
@@ -26,11 +26,11 @@ import control
 import numpy as np
 import scipy.optimize
 from pneuservo_design.design_config import DesignCase, load_design_config
-from pneuservo_design.pipeline import beats_table3
+from pneuservo_design.hinf.pipeline import beats_table3
+from pneuservo_design.hinf.refine import GoalEvaluator, Goals, objective
+from pneuservo_design.judge.verify import verify
 from pneuservo_design.pso import default_workers, process_pool
-from pneuservo_design.qft import prefilter_tf
-from pneuservo_design.refine import GoalEvaluator, Goals, objective
-from pneuservo_design.verify import verify
+from pneuservo_design.tracking.prefilter import prefilter_tf
 
 _W: dict = {}
 

@@ -24,7 +24,7 @@ import resource
 import time
 
 import numpy as np
-from pneuservo_design.mc_job import build_job
+from pneuservo_design.montecarlo.job import build_job
 from pneuservo_sim.montecarlo.chunk import McScenario, run_in_process
 from pneuservo_sim.montecarlo.cluster import connect, run_on_cluster
 from pneuservo_sim.montecarlo.sampling import MonteCarloConfig, load_montecarlo_config
@@ -68,7 +68,7 @@ def _default_options() -> None:
     import tempfile
     from pathlib import Path
 
-    from pneuservo_design.mc_cli import run_mc
+    from pneuservo_design.cli.mc import run_mc
     with tempfile.TemporaryDirectory() as tmp:
         def wall(n: int, workers: int, chunk: int | None) -> tuple[float, int, int]:
             out = Path(tmp) / f'{n}_{workers}_{chunk}'

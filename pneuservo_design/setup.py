@@ -19,8 +19,8 @@ setup(
     license='Apache-2.0',
     entry_points={
         'console_scripts': [
-            'pneuservo-design = pneuservo_design.design_cli:main',
-            'pneuservo-mc = pneuservo_design.mc_cli:main',
+            'pneuservo-design = pneuservo_design.cli.design:main',
+            'pneuservo-mc = pneuservo_design.cli.mc:main',
         ],
     },
 )

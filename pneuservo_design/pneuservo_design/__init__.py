@@ -13,8 +13,8 @@ from pneuservo_sim.lazy import lazy_getattr
 _LAZY = {
     'DesignCase': 'design_config', 'DesignConfig': 'design_config', 'load_design_config': 'design_config',
     'DesignConfigError': 'errors', 'FitError': 'errors', 'SynthesisError': 'errors',
-    'design_case': 'pipeline', 'evaluate_weights': 'pipeline', 'synthesize': 'synthesis', 'verify': 'verify',
-    'WeightParams': 'weights', 'control_weight': 'weights', 'performance_weight': 'weights',
+    'design_case': 'hinf.pipeline', 'evaluate_weights': 'hinf.pipeline', 'synthesize': 'hinf.synthesis', 'verify': 'judge.verify',
+    'WeightParams': 'hinf.weights', 'control_weight': 'hinf.weights', 'performance_weight': 'hinf.weights',
 }
 __all__ = sorted(_LAZY)
 __getattr__ = lazy_getattr(__name__, _LAZY)

@@ -17,7 +17,7 @@ import yaml
 from .timeresp import STEADY_ERROR_FLOOR_M
 
 if TYPE_CHECKING:
-    from .pipeline import DesignResult
+    from .hinf.pipeline import DesignResult
 
 __all__ = ['design_score', 'tf_coeffs', 'controller_document', 'monic', 'certificate_doc', 'verification_doc',
            'write_controller']

@@ -15,12 +15,12 @@ from pneuservo_sim.files import find_config
 from pneuservo_sim.plant_config import PlantConfig, load_plant_config
 from pneuservo_sim.uncertainty import UncertaintySet, uncertainty_set
 
-from .bounds import TrackingBounds
 from .errors import DesignConfigError
 from .freq import PlantSet, design_grid
-from .qft_config import QftSettings, parse_qft
+from .hinf.weights import WEIGHT_NAMES, WeightParams
+from .qft.config import QftSettings, parse_qft
+from .tracking.bounds import TrackingBounds
 from .uncertainty_weight import UncertaintyWeight, fit_uncertainty_weight, multiplicative_envelope
-from .weights import WEIGHT_NAMES, WeightParams
 
 __all__ = ['DesignConfig', 'CaseConfig', 'DesignCase', 'LoadStep', 'load_design_config', 'parse_design_config',
            'default_design_path']

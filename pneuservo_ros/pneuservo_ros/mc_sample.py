@@ -2,8 +2,8 @@
 the offline run.
 
 The sample's plant, law and scenario come from the run folder (``pneuservo-mc``'s ``summary.json``,
-:func:`pneuservo_design.mc_replay.sample_plant`) and become a ``sil`` scenario with every plant
-parameter an override (:func:`~pneuservo_design.mc_replay.sil_scenario`); the recorded bag is
+:func:`pneuservo_design.montecarlo.replay.sample_plant`) and become a ``sil`` scenario with every plant
+parameter an override (:func:`~pneuservo_design.montecarlo.replay.sil_scenario`); the recorded bag is
 then compared, signal by signal, with the offline lockstep cores
 (:func:`pneuservo_sim.analysis.offline_match.offline_differences`): a lockstep ROS run is the
 offline run with topics in between, so the two agree to rounding.
@@ -28,7 +28,7 @@ def run_sample(run_dir: str | Path, index: int, out: str | Path | None = None,
                timeout: float = 600.0) -> dict[str, Any]:
     """Sample ``index`` of ``run_dir`` over ROS 2 (module notes); writes ``OUT/sil.json`` and
     returns it: the bag, the largest relative difference per signal, the tolerance, ``equal``."""
-    from pneuservo_design.mc_replay import offline_run, sample_plant, sil_scenario
+    from pneuservo_design.montecarlo.replay import offline_run, sample_plant, sil_scenario
 
     from .sil import run_scenario
     _, job, p, nsub = sample_plant(run_dir, index)

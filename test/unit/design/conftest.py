@@ -2,7 +2,7 @@
 
 The README tables (``table``, ``compare``) and the committed-controller claims judge the same
 controllers on the same seeded sample; :func:`qualified` computes each once and hands the same
-:class:`~pneuservo_design.qualify.Qualification` to every test (and to the table functions, whose
+:class:`~pneuservo_design.judge.qualify.Qualification` to every test (and to the table functions, whose
 ``qualify`` it stands in for). A request without the nonlinear check is served by one with it.
 """
 from __future__ import annotations
@@ -15,9 +15,8 @@ import pytest
 
 @pytest.fixture(scope='session')
 def qualified() -> Callable[..., Any]:
+    from pneuservo_design.judge import qualify as q_mod
     from pneuservo_sim.plant_config import load_plant_config
-
-    from pneuservo_design import qualify as q_mod
     cache: dict[tuple, Any] = {}
     real = q_mod.qualify
     default_set = load_plant_config().parameter_set
@@ -35,7 +34,8 @@ def qualified() -> Callable[..., Any]:
 @pytest.fixture
 def shared_qualify(qualified, monkeypatch) -> Callable[..., Any]:
     """:func:`qualified` put in place of ``qualify`` in the modules that build the README tables."""
-    from pneuservo_design import qft_tables, tables
+    from pneuservo_design.judge import compare as qft_tables
+    from pneuservo_design.judge import tables
     monkeypatch.setattr(tables, 'qualify', qualified)
     monkeypatch.setattr(qft_tables, 'qualify', qualified)
     return qualified

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 from pneuservo_design.design_config import load_design_config
-from pneuservo_design.qualify import DEFAULT_SAMPLES
+from pneuservo_design.judge.qualify import DEFAULT_SAMPLES
 from pneuservo_sim.loop.controller_file import load_controller
 
 pytestmark = [pytest.mark.slow, pytest.mark.xdist_group('qualified')]

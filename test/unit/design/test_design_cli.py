@@ -3,7 +3,7 @@ from __future__ import annotations
 import json
 
 import pytest
-from pneuservo_design.design_cli import main
+from pneuservo_design.cli.design import main
 from pneuservo_sim.loop.controller_file import load_controller
 
 KEYS = {'rise_time_s', 'rise_time_10_90_s', 'settling_time_s', 'overshoot_pct', 'gm_db', 'pm_deg', 'order'}
@@ -137,7 +137,7 @@ def _tiny_refine_design(tmp_path):
 def test_refine_improves_a_detuned_controller_file_and_keeps_a_better_one(tmp_path, capsys):
     import yaml
     from pneuservo_design.design_config import load_design_config
-    from pneuservo_design.qualify import qualify
+    from pneuservo_design.judge.qualify import qualify
     from pneuservo_sim.files import find_config
     dy = _tiny_refine_design(tmp_path)
     doc = yaml.safe_load(find_config('controllers/small.yaml').read_text())

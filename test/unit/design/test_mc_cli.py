@@ -9,8 +9,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-from pneuservo_design.mc_cli import main
-from pneuservo_design.mc_summary import SpecRow, read_samples_csv, spec_rows, summarise
+from pneuservo_design.cli.mc import main
+from pneuservo_design.montecarlo.summary import SpecRow, read_samples_csv, spec_rows, summarise
 from pneuservo_sim.montecarlo.cluster import McResult
 from pneuservo_sim.montecarlo.kernel import METRICS
 
@@ -88,7 +88,7 @@ def test_replay_gives_the_sample_again_with_its_time_series(run_dir, capsys):
 
 @pytest.mark.slow
 def test_runs_table_has_one_line_per_row(run_dir):
-    from pneuservo_design.mc_cli import runs_table
+    from pneuservo_design.cli.mc import runs_table
     text = runs_table([run_dir], linear=False)
     s = json.loads((run_dir / 'summary.json').read_text())
     assert text.count('\n| ') == len(s['rows']) + 1 and '**paper_small** (small): 12 samples' in text
@@ -133,7 +133,7 @@ def test_an_unreachable_scheduler_exits_2(tmp_path, capsys):
 
 
 def test_a_standard_qft_design_answers_to_table_3s_qft_column():
-    from pneuservo_design.mc_job import build_job, case_rows
+    from pneuservo_design.montecarlo.job import build_job, case_rows
     job, design = build_job('qft_small')
     rows = {r.name: r.limit for r in case_rows(design, job)}
     qft = design.case('small').qft

@@ -3,10 +3,10 @@ from __future__ import annotations
 import control
 import numpy as np
 import pytest
-from pneuservo_design.bounds import TrackingBounds, bound_dc_report, check_time_bounds, qft_constraint
 from pneuservo_design.design_config import load_design_config
 from pneuservo_design.errors import DesignConfigError
-from pneuservo_design.qft import TrackingProblem, fit_prefilter
+from pneuservo_design.tracking.bounds import TrackingBounds, bound_dc_report, check_time_bounds, qft_constraint
+from pneuservo_design.tracking.prefilter import TrackingProblem, fit_prefilter
 from pneuservo_sim.analysis.metrics import step_metrics
 
 
@@ -79,7 +79,7 @@ def test_prefilter_fit_puts_a_family_inside_the_bounds(design):
 def test_tustin_and_frequency_response_of_the_time_constants_equal_the_transfer_function_forms():
     import scipy.signal
     from pneuservo_design.freq import tf_response
-    from pneuservo_design.qft import prefilter_response, prefilter_tf, prefilter_tustin
+    from pneuservo_design.tracking.prefilter import prefilter_response, prefilter_tf, prefilter_tustin
     rng = np.random.default_rng(3)
     for zeros, poles in ((0, 1), (1, 2), (2, 3), (3, 3)):
         tz, tp = np.exp(rng.uniform(-6, 1, zeros)), np.exp(rng.uniform(-6, 1, poles))
@@ -122,7 +122,7 @@ def test_prefilter_fit_on_its_active_set_ends_at_a_local_minimum_of_the_full_obj
     b, prob = _family(design, np.geomspace(6.0, 80.0, 40))
     tg = {'rise_time_s': 1.0, 'settling_time_s': 1.0}
     pf = fit_prefilter(prob, b, 1, 2, targets=tg)
-    from pneuservo_design.qft import tracking_penalty
+    from pneuservo_design.tracking.prefilter import tracking_penalty
 
     def full(x):
         tau = np.exp(x)

@@ -8,8 +8,7 @@ import math
 import numpy as np
 import pytest
 from pneuservo_design.errors import DesignConfigError
-
-from pneuservo_design import qft_bounds as qb
+from pneuservo_design.qft import bounds as qb
 
 PHASES = np.arange(-360.0, 0.1, 10.0)
 MAGS = np.arange(-40.0, 40.0, 0.02)

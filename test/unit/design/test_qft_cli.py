@@ -8,7 +8,7 @@ import json
 import numpy as np
 import pytest
 import yaml
-from pneuservo_design.design_cli import main
+from pneuservo_design.cli.design import main
 from pneuservo_design.design_config import default_design_path
 from pneuservo_sim.loop.controller_file import load_controller
 from pneuservo_sim.loop.law import TwoDofLaw

@@ -7,7 +7,7 @@ import re
 import pytest
 from pneuservo_design.design_config import load_design_config
 from pneuservo_design.errors import DesignConfigError
-from pneuservo_design.qft_config import parse_qft
+from pneuservo_design.qft.config import parse_qft
 
 W = 'cases.small.qft'
 
@@ -46,7 +46,7 @@ def test_bad_settings_name_the_value(doc, names):
 
 def test_the_output_disturbance_bound_is_a_function_of_frequency():
     from pneuservo_design.design_config import DesignCase
-    from pneuservo_design.qft_case import case_bounds
+    from pneuservo_design.qft.case import case_bounds
     st = parse_qft({'frequencies': [0.5, 2.0, 50.0], 'samples': 0, 'stability_points': 0,
                     'output_disturbance': {'db': 6.0, 'corner_rad_s': 2.0}}, W)
     d = load_design_config()
@@ -59,7 +59,7 @@ def test_the_output_disturbance_bound_is_a_function_of_frequency():
 def test_a_frequency_where_the_tracking_bounds_cross_is_refused_by_name():
     """The wide case's T_U dips 2e-5 dB below T_L at 0.01 rad/s: no loop can track there."""
     from pneuservo_design.design_config import DesignCase
-    from pneuservo_design.qft_case import case_bounds
+    from pneuservo_design.qft.case import case_bounds
     d = load_design_config()
     st = parse_qft({'frequencies': [0.01, 1.0], 'samples': 0, 'stability_points': 0}, 'cases.wide.qft')
     with pytest.raises(DesignConfigError, match=re.escape('at 0.01 rad/s T_U lies')):

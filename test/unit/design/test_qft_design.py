@@ -9,9 +9,9 @@ import math
 import numpy as np
 import pytest
 from pneuservo_design.design_config import DesignCase, load_design_config
-from pneuservo_design.qft_case import case_bounds
-from pneuservo_design.qft_design import check_against_bounds
-from pneuservo_design.qft_shaping import shape_loop
+from pneuservo_design.qft.case import case_bounds
+from pneuservo_design.qft.design import check_against_bounds
+from pneuservo_design.qft.shaping import shape_loop
 
 
 @pytest.fixture(scope='module')

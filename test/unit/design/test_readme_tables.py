@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 from pneuservo_design.design_config import load_design_config
-from pneuservo_design.qualify import DEFAULT_SAMPLES
+from pneuservo_design.judge.qualify import DEFAULT_SAMPLES
 from pneuservo_sim.numfmt import printed_differences
 
 # slow; in one xdist group with test_committed_controllers, which shares its qualifications
@@ -25,14 +25,14 @@ def _quoted(name: str) -> str:
 
 
 def test_readme_tables_are_the_commands_output(shared_qualify):
-    from pneuservo_design.tables import readme_tables
+    from pneuservo_design.judge.tables import readme_tables
     produced = readme_tables(load_design_config(), samples=DEFAULT_SAMPLES, seed=0, nonlinear=True)
     assert not printed_differences(_quoted('pneuservo-design table'), produced), \
         '\n'.join(printed_differences(_quoted('pneuservo-design table'), produced))
 
 
 def test_readme_table3_comparison_is_the_commands_output(shared_qualify):
-    from pneuservo_design.qft_tables import compare_table
+    from pneuservo_design.judge.compare import compare_table
     produced = compare_table(load_design_config(), samples=DEFAULT_SAMPLES, seed=0)
     diff = printed_differences(_quoted('pneuservo-design compare'), produced)
     assert not diff, '\n'.join(diff)

@@ -8,9 +8,9 @@ import pytest
 from pneuservo_design.controller_doc import design_score
 from pneuservo_design.design_config import DesignCase, load_design_config
 from pneuservo_design.errors import DesignConfigError, FitError
-from pneuservo_design.refine import GoalEvaluator, Goals, RootForm, objective, refine
-from pneuservo_design.refine_passes import refine_settings
-from pneuservo_design.verify import verify
+from pneuservo_design.hinf.refine import GoalEvaluator, Goals, RootForm, objective, refine
+from pneuservo_design.hinf.refine_passes import refine_settings
+from pneuservo_design.judge.verify import verify
 from pneuservo_sim.loop.controller_file import load_controller
 
 
@@ -55,8 +55,8 @@ def test_goal_figures_equal_the_verification(small):
 
 
 def test_robust_goal_on_the_envelope_is_the_least_any_weight_asks(small):
-    from pneuservo_design.refine import ENVELOPE_SLACK
-    from pneuservo_design.verify import frequency_checks
+    from pneuservo_design.hinf.refine import ENVELOPE_SLACK
+    from pneuservo_design.judge.verify import frequency_checks
     ctx, k, f, _ = small
     tg = dict(ctx.case.constraints)
     _, on_w = GoalEvaluator(ctx, Goals(tg))(k, f)
@@ -131,7 +131,7 @@ def test_designs_rank_by_robustness_then_rows_then_load_then_bounds():
 @pytest.mark.slow
 def test_synthesize_refine_adds_the_verified_refinements(tmp_path, capsys):
     import yaml
-    from pneuservo_design.design_cli import main
+    from pneuservo_design.cli.design import main
     from pneuservo_design.design_config import default_design_path
     doc = yaml.safe_load(default_design_path().read_text())
     doc['pso']['refine'] = {'swarm': 3, 'iterations': 1, 'window': 0.3, 'polish': 10}

@@ -1,0 +1,313 @@
+"""``pneuservo-design``: verify the paper, synthesise controllers, write reports.
+
+``pneuservo-design verify-paper [--set NAME] [--samples N] [--json OUT]``
+``pneuservo-design verify --controller FILE [--set NAME] [--samples N] [--nonlinear] [--json OUT]``
+``pneuservo-design table [--samples N] [--no-nonlinear]``  (the README's tables, markdown)
+``pneuservo-design synthesize --case small|wide [--set NAME] [--seed N] [--out FILE] [--json OUT] [--refine] ...``
+``pneuservo-design refine --controller FILE [--out FILE] [--seed N] [--set NAME]``  (once more)
+``pneuservo-design report --controller FILE --out DIR [--set NAME]``
+``pneuservo-design limits [--set NAME] [--json OUT]``  (what robust stability leaves the load step)
+``pneuservo-design qft --case small|wide [--seed N] [--out FILE] [--bounds-json FILE] [--report DIR]``
+``pneuservo-design qft --check CONTROLLER [--bounds-json FILE]``  (standard QFT, see qft_cli.py)
+``pneuservo-design compare [--samples N]``  (Table 3's four columns, markdown)
+
+``--set`` names a parameter set of plant.yaml (``printed``, the default, or ``extended``);
+``--samples`` is the size of the seeded random sample verified besides the grid.
+
+Exit codes: 0 success, 2 bad input (config, controller file, arguments), 3 synthesis failed.
+"""
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from pneuservo_sim.errors import ConfigError, ParameterError
+from pneuservo_sim.loop.controller_file import load_controller
+from pneuservo_sim.loop.errors import ControllerConfigError
+from pneuservo_sim.plant_config import load_plant_config
+
+from ..controller_doc import controller_document, design_score, write_controller
+from ..design_config import DesignCase, load_design_config
+from ..errors import DesignConfigError, FitError, SynthesisError
+from ..hinf.pipeline import design_case, tradeoff
+from ..hinf.refine_passes import refined_candidates
+from ..hinf.weights import printed_wm_check
+from ..judge.qualify import DEFAULT_SAMPLES, qualify
+from ..tracking.bounds import bound_dc_report
+from .output import ROWS, compare_rows, dump_json, fmt, print_qualification, summary_json, text_table
+from .qft import COMMANDS as QFT_COMMANDS
+from .qft import add_parsers as add_qft_parsers
+
+__all__ = ['main']
+
+
+def _with_set(design: Any, name: str | None) -> Any:
+    return design if name is None else dataclasses.replace(design, parameter_set=name)
+
+
+def _set_names(args: argparse.Namespace) -> list[str]:
+    """The sets a command reports: ``--set``, else every set plant.yaml defines (default first)."""
+    if args.set:
+        return [args.set]
+    cfg = load_plant_config()
+    return [cfg.parameter_set] + sorted(n for n in cfg.parameter_sets if n != cfg.parameter_set)
+
+
+def cmd_verify_paper(args: argparse.Namespace) -> int:
+    base = load_design_config(args.design)
+    out: dict[str, Any] = {}
+    for set_name in _set_names(args):
+        design = _with_set(base, set_name)
+        out[set_name] = {}
+        for case in ('small', 'wide'):
+            spec = load_controller(f'paper_{case}')
+            q = qualify(design, spec, samples=args.samples, seed=args.sample_seed)
+            ctx = DesignCase(design, design.case(case))
+            print_qualification(q, dict(ctx.case.table3), f'paper controller {spec.path}')
+            wm = printed_wm_check(case)
+            out[set_name][case] = {**summary_json(q.grid), **q.summary(), 'rows': compare_rows(dict(ctx.case.table3), q.grid),
+                                   'bound_dc_gains': bound_dc_report(ctx.case.bounds_raw),
+                                   'printed_wm': {k: wm[k] for k in ('eq', 'poles', 'zeros', 'stable', 'minimum_phase')}}
+    print('\nprinted W_m (eqs 20-21): right-half-plane poles and zeros, not used (see uncertainty_weight.py); '
+          'bound DC gains (used / as printed): ' + ', '.join(
+              f'{k} (eq {d["eq"]}) {d["used"]:.4f} / {d["printed"]:.4f}'
+              for case in ('small', 'wide') for k, d in bound_dc_report(base.case(case).bounds_raw).items()))
+    if args.json:
+        dump_json(args.json, out)
+    return 0
+
+
+def cmd_verify(args: argparse.Namespace) -> int:
+    design = _with_set(load_design_config(args.design), args.set)
+    out: dict[str, Any] = {}
+    for name in args.controller:
+        spec = load_controller(name)
+        q = qualify(design, spec, samples=args.samples, seed=args.sample_seed, nonlinear=args.nonlinear)
+        print_qualification(q, dict(design.case(spec.case).table3), f'controller {spec.path}')
+        out[spec.name] = q.summary()
+    if args.json:
+        dump_json(args.json, out)
+    return 0
+
+
+def cmd_table(args: argparse.Namespace) -> int:
+    from ..judge.tables import readme_tables
+    print(readme_tables(load_design_config(args.design), samples=args.samples, seed=args.sample_seed,
+                        nonlinear=not args.no_nonlinear))
+    return 0
+
+
+def cmd_synthesize(args: argparse.Namespace) -> int:
+    design = _with_set(load_design_config(args.design), args.set)
+    ctx_case = design.case(args.case)
+    res = design_case(design, args.case, seed=args.seed, swarm=args.swarm, iterations=args.iterations,
+                      method=args.method, workers=args.workers, progress=not args.no_progress)
+    plant_cfg = DesignCase(design, ctx_case).plant_config
+    cands = tradeoff(design, args.case, res, limit=args.tradeoff)
+    adopted = None
+    if args.refine:
+        refined = refined_candidates(design, args.case, res, workers=args.workers, progress=not args.no_progress)
+        cands[1:1] = refined
+        chosen = {**cands[0], 'robust_stability': res.verification['robust_stability'],
+                  'verification': res.verification}
+        best = max(refined, key=design_score)
+        if design_score(best) > design_score(chosen):
+            adopted = best
+    doc = controller_document(res, plant_cfg.nominal.sensor_gain, adopted)
+    if adopted is not None:
+        cands[0]['label'] = 'H-infinity design (refined below)'
+        adopted['label'] += ' (chosen)'
+    doc['design']['tradeoff'] = [{'label': c['label'], 'worst': c['worst'], 'beats': c['beats'],
+                                  'bounds': {'freq_ok': c['bounds']['freq_ok'], 'time_ok': c['bounds']['time_ok']},
+                                  'weights': c['weights'], 'K': c['K'], 'F': c['F'],
+                                  **({'hard_goals': c['hard_goals']} if 'hard_goals' in c else {})} for c in cands]
+    out = args.out or f'config/controllers/{args.case}.yaml'
+    write_controller(out, doc)
+    v = res.verification if adopted is None else adopted['verification']
+    rows = compare_rows(dict(ctx_case.table3), v)
+    print(f'\n{args.case}: gamma = {res.candidate.gamma:.4f}, K order {res.candidate.k_full.nstates} -> '
+          f'{v["nominal"]["order"]}, {res.pso.evaluations} evaluations; written {out}')
+    table = [['row', 'Table 3', 'nominal', 'worst case', 'beats']]
+    table += [[r['label'], fmt(r['paper']), fmt(r['nominal']), fmt(r['worst']), fmt(r['beats'])] for r in rows]
+    print(text_table(table))
+    b = v['bounds']
+    print(f'bounds: frequency {"met" if b["freq_ok"] else "NOT met"} ({b["freq_worst_db"]:+.3f} dB), time '
+          f'{"met" if b["time_ok"] else "NOT met"} ({100 * b["time_worst"]:+.2f} %); robust stability '
+          f'||W_m T|| = {v["robust_stability"]["wm_t_inf"]:.3f}')
+    print('\ntrade-off between candidate designs (worst case over the grid):')
+    tt = [['candidate'] + [lab for _, lab, _ in ROWS] + ['bounds f/t', 'rows beaten']]
+    for c in cands:
+        tt.append([c['label']] + [fmt(c['worst'].get(k)) for k, _, _ in ROWS]
+                  + [f'{fmt(c["bounds"]["freq_ok"])}/{fmt(c["bounds"]["time_ok"])}',
+                     f'{sum(1 for r in c["beats"].values() if r)}/{len(ROWS)}'])
+    print(text_table(tt))
+    if args.json:
+        dump_json(args.json, {args.case: {**summary_json(v), 'rows': rows, 'tradeoff': doc['design']['tradeoff']}})
+    return 0
+
+
+def cmd_limits(args: argparse.Namespace) -> int:
+    from ..judge.limits import recovery_bound, recovery_bound_any_nominal
+    design = _with_set(load_design_config(args.design), args.set)
+    out: dict[str, Any] = {}
+    for case in ('small', 'wide'):
+        ctx = DesignCase(design, design.case(case))
+        load, plants = ctx.case.load, ctx.plants
+        b = recovery_bound(plants, load.force_n, load.band_m)
+        any_s, any_i = recovery_bound_any_nominal(plants, load.force_n, load.band_m)
+        mass = [p.load_mass for p in plants.params]
+        rows = [['M (kg)', 'resonance (rad/s)', 'natural decay (1/s)', 'max extra decay (1/s)', 'ringing (mm)',
+                 'recovery >= (s)']]
+        for m in sorted(set(mass)):
+            i = [j for j, mj in enumerate(mass) if mj == m]
+            extra = float(b.max_extra_rate[i].max())
+            rows.append([f'{m:.4g}', f'{b.resonance_rad_s[i].min():.1f}-{b.resonance_rad_s[i].max():.1f}',
+                         f'{b.natural_rate[i].min():.3g}', f'{extra:.3g}' if extra < 1e4 else 'no cap',
+                         f'{1e3 * b.amplitude_m[i].max():.2f}', f'{b.recovery_s[i].max():.3f}'])
+        ok = b.worst_s <= load.recovery_s
+        p0 = plants.params[any_i]
+        print(f'\n== {case} case, parameter set {ctx.uncertainty.parameter_set!r}: {load.force_n:g} N load step, '
+              f'band {1e3 * load.band_m:g} mm, goal {load.recovery_s:g} s; any controller with ||W_m T0|| <= 1 '
+              '(first-order estimate, pneuservo_design/limits.py)')
+        print(text_table(rows))
+        print(f'worst: recovery >= {b.worst_s:.3f} s about the design nominal; >= {any_s:.3f} s with the best nominal of '
+              f'the grid (M {p0.load_mass:.4g} kg, V_o {p0.volume_mid:.3g} m^3, P_i {p0.chamber_pressure:.3g} Pa): '
+              f'the goal is {"within reach" if ok else "OUT OF REACH for any certified LTI controller"}')
+        out[case] = {'goal_s': load.recovery_s, 'worst_s': b.worst_s, 'best_nominal_worst_s': any_s,
+                     'reachable': bool(ok), 'per_plant_s': b.recovery_s.tolist()}
+    if args.json:
+        Path(args.json).write_text(json.dumps(out, indent=1))
+    return 0
+
+
+def cmd_refine(args: argparse.Namespace) -> int:
+    from pneuservo_sim.yamlio import load_yaml
+
+    from ..hinf.refine_passes import refine_controller_file
+    design = _with_set(load_design_config(args.design), args.set)
+    spec = load_controller(args.controller)
+    doc = load_yaml(Path(spec.path))
+    new, row, adopted = refine_controller_file(design, spec, doc, seed=args.seed, workers=args.workers,
+                                               progress=not args.no_progress)
+    w, rs = row['worst'], row['robust_stability']
+    print(f'{spec.path}: {row["label"]}: rise {w["rise_time_s"]:.3f} s, settling {w["settling_time_s"]:.3f} s, '
+          f'overshoot {w["overshoot_pct"]:.2f} %, GM {w["gm_db"]:.2f} dB, PM {w["pm_deg"]:.1f} deg, '
+          f'{sum(bool(v) for v in row["beats"].values())}/{len(row["beats"])} rows; ||W_m T0|| = {rs["wm_t_inf"]:.3f} '
+          f'({"certified" if rs["certified"] else "NOT certified"})')
+    if not adopted:
+        print('kept the file as it is: the refined design does not rank above it (controller_doc.design_score)')
+        return 0
+    out = args.out or spec.path
+    write_controller(out, new)
+    print(f'adopted, written {out}')
+    return 0
+
+
+def cmd_report(args: argparse.Namespace) -> int:
+    from ..judge.report import write_report
+    spec = load_controller(args.controller)
+    design = _with_set(load_design_config(args.design), args.set)
+    path = write_report(spec, design, Path(args.out))
+    print(f'report written: {path}')
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog='pneuservo-design', description=__doc__.split('\n')[0])
+    p.add_argument('--design', default=None, help='design settings (default config/design.yaml)')
+    sub = p.add_subparsers(dest='cmd', required=True)
+    v = sub.add_parser('verify-paper', help="verify the paper's controllers (eqs 36-39) on every parameter set")
+    _add_set(v, 'the parameter set (default: every set of plant.yaml)')
+    _add_samples(v)
+    v.add_argument('--json', help='write the results as JSON here')
+    q = sub.add_parser('verify', help='verify controller files on the grid, a random sample and the nonlinear plant')
+    q.add_argument('--controller', required=True, action='append', help='a path or a name in config/controllers '
+                   '(repeat for more)')
+    _add_set(q)
+    _add_samples(q)
+    q.add_argument('--nonlinear', action='store_true', help='also run the nonlinear plant with both valve models')
+    q.add_argument('--json', help='write the results as JSON here')
+    t = sub.add_parser('table', help="print the README's verification tables (markdown)")
+    _add_samples(t)
+    t.add_argument('--no-nonlinear', action='store_true', help='leave out the nonlinear confirmation')
+    s = sub.add_parser('synthesize', help='PSO-tuned H-infinity/QFT design of one case')
+    s.add_argument('--case', required=True, choices=('small', 'wide'))
+    _add_set(s)
+    s.add_argument('--seed', type=int, default=None)
+    s.add_argument('--out', help='controller YAML (default config/controllers/<case>.yaml)')
+    s.add_argument('--json', help='write the verification JSON here')
+    s.add_argument('--iterations', type=int, default=None, help='PSO iterations (default: design.yaml)')
+    s.add_argument('--swarm', type=int, default=None, help='PSO swarm size (default: design.yaml)')
+    s.add_argument('--method', choices=('constricted', 'paper'), default=None)
+    s.add_argument('--workers', type=int, default=None, help='parallel processes (default: all cores)')
+    s.add_argument('--tradeoff', type=int, default=3, help='extra candidate designs in the trade-off table')
+    s.add_argument('--refine', action='store_true',
+                   help='add three fixed-order refinements to the trade-off and adopt the best (robust stability, '
+                        'then Table 3 rows met, then the load step, then the bounds: controller_doc.design_score) if it '
+                        'ranks above the H-infinity design (pso.refine settings)')
+    s.add_argument('--no-progress', action='store_true', help='no progress bar')
+    r = sub.add_parser('report', help='plots and a markdown report for a controller file')
+    r.add_argument('--controller', required=True)
+    r.add_argument('--out', required=True)
+    _add_set(r)
+    rf = sub.add_parser('refine', help='refine a controller file once more (rows first, certified by a W_m fitted '
+                        'to it) and keep the result if it ranks above the file')
+    rf.add_argument('--controller', required=True)
+    rf.add_argument('--out', help='where to write (default: the controller file itself)')
+    rf.add_argument('--seed', type=int, default=1, help='seed of the refinement (default 1)')
+    rf.add_argument('--workers', type=int, default=None, help='parallel processes (default: all cores)')
+    rf.add_argument('--no-progress', action='store_true', help='no progress bar')
+    _add_set(rf)
+    lim = sub.add_parser('limits', help='the least load-step recovery time robust stability leaves any controller')
+    _add_set(lim)
+    lim.add_argument('--json', help='write the results as JSON here')
+    add_qft_parsers(sub, _add_samples)
+    return p
+
+
+def _add_set(p: argparse.ArgumentParser, help: str = "the parameter set of plant.yaml (default: the file's "
+             "parameter_set, 'printed')") -> None:
+    p.add_argument('--set', default=None, metavar='NAME', help=help)
+
+
+def _add_samples(p: argparse.ArgumentParser) -> None:
+    p.add_argument('--samples', type=int, default=DEFAULT_SAMPLES,
+                   help=f'random plants verified besides the grid (default {DEFAULT_SAMPLES})')
+    p.add_argument('--sample-seed', type=int, default=0, help='seed of the random sample (default 0)')
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    for name in ('iterations', 'swarm', 'workers', 'samples'):
+        val = getattr(args, name, None)
+        if val is not None and val < 1:
+            print(f'pneuservo-design: error: --{name} {val}: expected an integer >= 1', file=sys.stderr)
+            return 2
+    for name in ('seed', 'sample_seed'):
+        val = getattr(args, name, None)
+        if val is not None and val < 0:
+            flag = '--' + name.replace('_', '-')
+            print(f'pneuservo-design: error: {flag} {val}: expected an integer >= 0', file=sys.stderr)
+            return 2
+    commands = {'verify-paper': cmd_verify_paper, 'verify': cmd_verify, 'table': cmd_table,
+                'synthesize': cmd_synthesize, 'report': cmd_report,
+                'limits': cmd_limits, 'refine': cmd_refine, **QFT_COMMANDS}
+    try:
+        if getattr(args, 'set', None) is not None:
+            load_plant_config().with_set(args.set)
+        return commands[args.cmd](args)
+    except (DesignConfigError, ControllerConfigError, ParameterError, ConfigError) as exc:
+        print(f'pneuservo-design: error: {exc}', file=sys.stderr)
+        return 2
+    except (SynthesisError, FitError) as exc:
+        print(f'pneuservo-design: {exc}', file=sys.stderr)
+        return 3
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,186 @@
+"""``pneuservo-mc``: Monte Carlo qualification of a controller on the nonlinear plant, on this
+machine or on a Dask cluster.
+
+``pneuservo-mc --controller C --samples N --seed S [--set default|extended] [--config FILE]
+[--scenario FILE] [--scheduler tcp://HOST:8786] [--workers K] [--chunk M] --out DIR``
+    Sample the case's uncertainty box and the nonlinearity ranges of ``config/montecarlo.yaml``,
+    run every sample's closed loop (:mod:`pneuservo_sim.montecarlo`) as chunks on Dask (a local
+    cluster of K processes by default, or the scheduler given) and write ``DIR/samples.csv``,
+    ``DIR/summary.json`` (yield per spec row, quantiles, the 10 worst samples per row, the job)
+    and ``DIR/report.md`` with PNGs.
+``pneuservo-mc replay DIR --sample I [--out DIR2]``
+    Sample I alone again with its time series (:mod:`pneuservo_design.montecarlo.replay`); over ROS 2 it is
+    ``sil --mc-run DIR --sample I`` (pneuservo_ros).
+``pneuservo-mc table DIR [DIR ...]``
+    The README's table of runs: per spec row the linear grid's worst case next to the Monte
+    Carlo yield and worst sample.
+
+Exit 0 on success, 1 if a run or a replay check fails, 2 on bad input (named in the message).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+__all__ = ['main', 'run_mc', 'runs_table']
+
+
+def _at_least(name: str, lo: int):  # noqa: ANN202 - an argparse type
+    def parse(text: str) -> int:
+        try:
+            v = int(text)
+        except ValueError:
+            v = lo - 1
+        if v < lo:
+            raise argparse.ArgumentTypeError(f'{name} {text!r}: expected an integer >= {lo}')
+        return v
+    return parse
+
+
+def _close(client: Any, cluster: Any) -> None:
+    client.close()
+    if cluster is not None:
+        cluster.close()
+
+
+def run_mc(controller: str, samples: int, seed: int, out: Path, *, parameter_set: str = 'default',
+           config: str | None = None, scenario: str | None = None, scheduler: str | None = None,
+           workers: int | None = None, chunk: int | None = None, progress: bool = True,
+           report: bool = True) -> dict[str, Any]:
+    """One run (module notes); returns the summary written to ``out/summary.json``. Without a
+    ``chunk``, :func:`~pneuservo_sim.montecarlo.cluster.default_chunk` for the cluster's workers."""
+    from pneuservo_sim.montecarlo.cluster import connect, default_chunk, run_on_cluster, worker_count
+
+    from ..montecarlo.job import build_job, case_rows, job_document
+    from ..montecarlo.summary import summarise, write_samples_csv
+    job, design = build_job(controller, parameter_set=parameter_set, seed=seed, config=config, scenario=scenario)
+    rows = case_rows(design, job)
+    out.mkdir(parents=True, exist_ok=True)
+    client, cluster = connect(scheduler, workers)
+    try:
+        chunk = chunk or default_chunk(samples, worker_count(client))
+        res = run_on_cluster(client, job, job.sampler().indices(samples, chunk), progress=progress)
+    finally:
+        _close(client, cluster)
+    write_samples_csv(res, out / 'samples.csv')
+    summary = summarise(res, rows)
+    plant_s = samples * job.scenario.duration_s
+    summary = {'run': {'controller': job.spec.path, 'case': job.case, 'samples': samples, 'seed': seed,
+                       'chunk': chunk, 'chunks': res.chunks, 'workers': res.workers,
+                       'cluster': scheduler or 'local', 'wall_s': res.wall_s, 'task_s': res.task_s,
+                       'samples_per_s': samples / res.wall_s, 'plant_s_per_s': plant_s / res.wall_s,
+                       'mean_substeps': float(res.substeps.mean())},
+               'samples': samples, **summary, 'job': job_document(job, parameter_set, None)}
+    (out / 'summary.json').write_text(json.dumps(summary, indent=2))
+    if report:
+        from ..montecarlo.report import write_report
+        write_report(out, res, job, rows, summary)
+    return summary
+
+
+def runs_table(dirs: Sequence[str | Path], linear: bool = True) -> str:
+    """Markdown: per run, each spec row's linear-grid worst case (``pneuservo-design``'s qualify on
+    the case's grid and 2000 random plants), Monte Carlo yield, median (of the finite values) and
+    worst sample."""
+    from pneuservo_sim.loop.controller_file import load_controller
+
+    from ..design_config import load_design_config
+    from ..montecarlo.replay import load_run
+    from ..montecarlo.report import fmt_value
+    design = load_design_config()
+    out = []
+    for d in dirs:
+        summary, job = load_run(Path(d))
+        grid: dict[str, Any] = {}
+        if linear:
+            from ..judge.qualify import qualify
+            q = qualify(design, load_controller(job.spec.path))
+            grid = dict(q.worst)
+            grid['envelope_violation_m'] = 0.0 if q.bounds_ok else None
+        run = summary['run']
+        out.append(f'**{Path(job.spec.path).stem}** ({job.case}): {run["samples"]} samples, seed {run["seed"]}, '
+                   f'{run["workers"]} workers, {run["wall_s"]:.0f} s; all rows met by '
+                   f'{100 * summary["yield_all_rows"]:.2f} %.\n')
+        out.append('| row | limit | linear grid, worst | Monte Carlo yield | median | Monte Carlo worst (sample) |')
+        out.append('|---|---|---|---|---|---|')
+        for r in summary['rows']:
+            w = summary['worst'][r['row']][0]
+            lin = grid.get(r['metric'], '')
+            lin_cell = ('inside' if lin == 0.0 else 'outside') if r['metric'] == 'envelope_violation_m' and linear \
+                else fmt_value(lin, r['metric']) if lin != '' else '–'
+            op = '≥' if r['at_least'] else '≤'
+            med = summary['quantiles'][r['metric']].get('q50')
+            worst = f'{fmt_value(w[r["metric"]], r["metric"])} (#{w["index"]}, {w["valve_model"]}, M = {w["load_mass"]:.3g} kg)'
+            out.append(f'| {r["row"]} | {op} {fmt_value(r["limit"])} | {lin_cell} | {100 * r["yield"]:.2f} % | '
+                       f'{fmt_value(med, r["metric"])} | {worst} |')
+        out.append('')
+    return '\n'.join(out)
+
+
+def _run_parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(prog='pneuservo-mc', description='Monte Carlo qualification of a controller on '
+                                 'the nonlinear plant, on this machine or on a Dask cluster.',
+                                 epilog='Also: pneuservo-mc replay DIR --sample I; pneuservo-mc table DIR...')
+    ap.add_argument('--controller', required=True, help='controller file or name in config/controllers')
+    ap.add_argument('--samples', required=True, type=_at_least('--samples', 1), help='number of samples N')
+    ap.add_argument('--seed', type=_at_least('--seed', 0), default=0, help='sampler seed (default 0)')
+    ap.add_argument('--set', default='default', help="plant.yaml's parameter set: default (printed) or extended")
+    ap.add_argument('--config', help='Monte Carlo config (default config/montecarlo.yaml)')
+    ap.add_argument('--scenario', help='a YAML with the keys of montecarlo.yaml scenario: (overrides them)')
+    ap.add_argument('--scheduler', help='Dask scheduler address tcp://HOST:PORT (default: a local cluster)')
+    ap.add_argument('--workers', type=_at_least('--workers', 1), help='local cluster workers (default: one per core)')
+    ap.add_argument('--chunk', type=_at_least('--chunk', 1),
+                    help='samples per task (default: ceil(N / (4 x workers)), at most 256)')
+    ap.add_argument('--no-progress', action='store_true', help='no progress bar')
+    ap.add_argument('--no-report', action='store_true', help='no report.md and PNGs')
+    ap.add_argument('--out', required=True, help='output folder')
+    return ap
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    from pneuservo_sim.errors import MonteCarloError, SchedulerError
+    try:
+        if argv[:1] == ['replay']:
+            ap = argparse.ArgumentParser(prog='pneuservo-mc replay', description='Replay one sample of a run.')
+            ap.add_argument('run_dir', help='the --out folder of a run')
+            ap.add_argument('--sample', required=True, type=int, help='sample index')
+            ap.add_argument('--out', help='output folder (default RUN_DIR/replay_I)')
+            from ..montecarlo.replay import main_replay
+            return main_replay(ap.parse_args(argv[1:]))
+        if argv[:1] == ['table']:
+            ap = argparse.ArgumentParser(prog='pneuservo-mc table', description='The README table of runs.')
+            ap.add_argument('run_dirs', nargs='+')
+            ap.add_argument('--no-linear', action='store_true', help='without the linear-grid column')
+            a = ap.parse_args(argv[1:])
+            print(runs_table(a.run_dirs, linear=not a.no_linear))
+            return 0
+        a = _run_parser().parse_args(argv)
+        summary = run_mc(a.controller, a.samples, a.seed, Path(a.out), parameter_set=a.set, config=a.config,
+                         scenario=a.scenario, scheduler=a.scheduler, workers=a.workers, chunk=a.chunk,
+                         progress=not a.no_progress, report=not a.no_report)
+    except SchedulerError as exc:
+        print(f'pneuservo-mc: error: {exc}', file=sys.stderr)
+        return 2
+    except MonteCarloError as exc:
+        print(f'pneuservo-mc: run failed: {exc}', file=sys.stderr)
+        return 1
+    except (ValueError, OSError) as exc:          # ConfigError, ControllerConfigError, ... name the value
+        print(f'pneuservo-mc: error: {exc}', file=sys.stderr)
+        return 2
+    from ..montecarlo.report import yield_table
+    r = summary['run']
+    print(f'{r["samples"]} samples of {Path(r["controller"]).stem} in {r["wall_s"]:.1f} s on {r["workers"]} workers '
+          f'({r["samples_per_s"]:.1f} samples/s, {r["plant_s_per_s"]:.0f} plant-s/s); all rows met by '
+          f'{100 * summary["yield_all_rows"]:.2f} %')
+    print('\n'.join(yield_table(summary)))
+    print(f'wrote {a.out}/samples.csv, summary.json' + ('' if a.no_report else ', report.md'))
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

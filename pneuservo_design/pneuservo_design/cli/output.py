@@ -1,0 +1,130 @@
+"""What ``pneuservo-design`` prints and writes: Table 3 compared row by row, text tables, a
+controller's qualification as text, JSON with non-finite values made explicit."""
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+from pneuservo_sim import numfmt
+
+from ..judge.qualify import Qualification
+from ..judge.qualify import beats_rows as beats_table3
+from ..timeresp import STEADY_ERROR_FLOOR_M
+
+__all__ = ['ROWS', 'compare_rows', 'fmt', 'text_table', 'summary_json', 'dump_json', 'print_qualification']
+
+
+# Table 3 rows: key, label, better-is ('min' = smaller is better)
+ROWS = (('rise_time_s', 'Rise time 0-90 % (s)', 'min'), ('settling_time_s', 'Settling time 2 % (s)', 'min'),
+        ('overshoot_pct', 'Overshoot (%)', 'min'), ('gm_db', 'GM (dB)', 'max'), ('pm_deg', 'PM (deg)', 'max'),
+        ('order', 'Controller order', 'min'))
+
+
+def compare_rows(table3: dict[str, float], result: dict[str, Any]) -> list[dict[str, Any]]:
+    """Row-by-row Table 3 vs computed nominal and worst case; ``beats`` judges the worst case."""
+    out = []
+    beats = beats_table3(table3, result['worst'])
+    for key, label, _ in ROWS:
+        out.append({'row': key, 'label': label, 'paper': table3.get(key), 'nominal': result['nominal'].get(key),
+                    'worst': result['worst'].get(key), 'beats': beats.get(key)})
+    return out
+
+
+def fmt(v: Any) -> str:
+    """A value for a text table: 3 decimals, yes/no, 'not reached' for NaN."""
+    if v is None:
+        return '-'
+    if isinstance(v, bool):
+        return 'yes' if v else 'no'
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        if math.isnan(v):
+            return 'not reached'
+        if math.isinf(v):
+            return 'inf' if v > 0 else '-inf'
+        return f'{v:.3f}' if abs(v) < 100 else f'{v:.1f}'
+    return str(v)
+
+
+def text_table(rows: list[list[str]]) -> str:
+    widths = [max(len(r[i]) for r in rows) for i in range(len(rows[0]))]
+    lines = ['  '.join(c.ljust(w) for c, w in zip(r, widths)).rstrip() for r in rows]
+    lines.insert(1, '  '.join('-' * w for w in widths))
+    return '\n'.join(lines)
+
+
+def summary_json(v: dict[str, Any]) -> dict[str, Any]:
+    return {k: v[k] for k in ('nominal', 'worst', 'plants', 'stable', 'unstable_plants', 'robust_stability', 'bounds',
+                              'qft_constraint')}
+
+
+def _json_default(o: Any) -> Any:
+    if hasattr(o, 'tolist'):                    # numpy scalars and arrays
+        return o.tolist()
+    raise TypeError(f'not JSON serialisable: {type(o).__name__}')
+
+
+def dump_json(path: str, doc: Any) -> None:
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    Path(path).write_text(json.dumps(_finite(doc), indent=2, default=_json_default) + '\n')
+
+
+def _finite(o: Any) -> Any:
+    if isinstance(o, dict):
+        return {k: _finite(v) for k, v in o.items()}
+    if isinstance(o, (list, tuple)):
+        return [_finite(v) for v in o]
+    if isinstance(o, float) and not math.isfinite(o):
+        return None if math.isnan(o) else (1e308 if o > 0 else -1e308)
+    return o
+
+
+def _row_value(key: str, v: Any) -> str:
+    if key == 'load_steady_error_m' and v is not None and math.isfinite(v):
+        return numfmt.fixed(1e3 * v, 4, floor=1e3 * STEADY_ERROR_FLOOR_M)
+    if key == 'load_peak_m':
+        return '-' if v is None else (f'{1e3 * v:.3f}' if math.isfinite(v) else fmt(v))
+    return fmt(v)
+
+
+def print_qualification(q: Qualification, table3: dict[str, float], title: str) -> None:
+    """The verification of one controller as text: Table 3's rows, bounds, robust stability, load."""
+    g, smp = q.grid, q.sample
+    print(f'\n== {title}: {q.case} case, parameter set {q.parameter_set!r}: grid of {g["plants"]} plants'
+          + (f' + random sample of {smp["plants"]} (seed {q.seed})' if smp else ''))
+    head = ['row', 'Table 3', 'nominal', 'worst: grid'] + (['worst: sample'] if smp else []) + ['beats/meets']
+    rows = [head]
+    for key, label, _ in ROWS:
+        rows.append([label, fmt(table3.get(key)), fmt(g['nominal'].get(key)), fmt(g['worst'].get(key))]
+                    + ([fmt(smp['worst'].get(key))] if smp else []) + [fmt(q.beats.get(key))])
+    print(text_table(rows))
+    for name, v in (('grid', g), ('sample', smp)):
+        if v is None:
+            continue
+        b, rs = v['bounds'], v['robust_stability']
+        print(f'{name:6s}: bounds frequency {"met" if b["freq_ok"] else "NOT met"} ({b["freq_worst_db"]:+.3f} dB, '
+              f'{b["freq_failing_plants"]} plants outside), time {"met" if b["time_ok"] else "NOT met"} '
+              f'({100 * b["time_worst"]:+.2f} % of the step, {b["time_failing_plants"]} plants outside); '
+              f'W_m bounds the plants: {fmt(rs["wm_bounds_plants"])} (margin {rs["wm_margin_here"]:+.3g}), '
+              f'||W_m T0|| = {rs["wm_t_inf"]:.3f}: robust stability {"certified" if rs["certified"] else "NOT certified"}')
+    ls = g['load_step']
+    w = q.worst
+    print(f'load step {ls["force_n"]:g} N: peak {1e3 * w["load_peak_m"]:.3f} mm, back within {1e3 * ls["band_m"]:g} mm '
+          f'after {fmt(w["load_recovery_s"])} s (goal {ls["recovery_goal_s"]:g} s), steady-state error '
+          f'{numfmt.sig(w["load_steady_error_m"], 2, floor=STEADY_ERROR_FLOOR_M)} m: '
+          f'{"met" if q.load_ok else "NOT met"}')
+    for model, r in q.nonlinear.items():
+        nw = r.worst
+        lin = {k: w.get(k) for k in nw}
+        print(f'nonlinear, {model} valve, {len(r.params)} plants (box corners + worst linear plants):')
+        tt = [['row', 'linear worst', 'nonlinear worst', 'differ by']]
+        for key in nw:
+            a_, b_ = lin.get(key), nw[key]
+            diff = '-'
+            if isinstance(a_, float) and math.isfinite(a_) and math.isfinite(b_) and abs(a_) > 1e-12:
+                diff = f'{100 * (b_ - a_) / abs(a_):+.0f} %'
+            tt.append([key, _row_value(key, a_), _row_value(key, b_), diff])
+        print(text_table(tt))

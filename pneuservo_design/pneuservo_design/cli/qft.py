@@ -1,0 +1,115 @@
+"""The standard QFT commands of ``pneuservo-design``.
+
+``pneuservo-design qft --case small|wide [--seed N] [--out FILE] [--bounds-json FILE] [--report DIR]``
+designs (bounds, loop shaping, prefilter, verification) and writes a controller file;
+``pneuservo-design qft --check CONTROLLER [--bounds-json FILE]`` checks any controller file against
+its case's bounds instead; ``pneuservo-design compare [--samples N]`` prints Table 3's four columns
+(paper standard QFT, ours, paper hybrid, ours) as markdown.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+from pneuservo_sim.loop.controller_file import load_controller
+
+from .output import fmt, text_table
+
+__all__ = ['add_parsers', 'cmd_qft', 'cmd_compare', 'COMMANDS']
+
+
+def _json(path: str, data: Any) -> None:
+    p = Path(path)
+    p.parent.mkdir(parents=True, exist_ok=True)
+    tmp = p.with_suffix(p.suffix + '.tmp')
+    tmp.write_text(json.dumps(data, indent=None, separators=(',', ':'), allow_nan=False))
+    tmp.replace(p)
+
+
+def _coeffs(c: Any) -> list[float]:
+    return [float(f'{v:.6g}') for v in c[0][0]]
+
+
+def _print_check(name: str, chk: dict[str, Any]) -> None:
+    met = ', '.join(f'{k} {"met" if v else "NOT met"}' for k, v in chk['met'].items())
+    print(f'{name}: bounds at {len(chk["omega"])} design frequencies: {met}; deepest {max(chk["depth_db"]):.2f} dB '
+          f'inside on the phase grid; closed loop {"stable" if chk["robust_stable"] else "UNSTABLE"} for '
+          f'{chk["plants"] - chk["unstable_plants"]}/{chk["plants"]} plants')
+
+
+def cmd_qft(args: argparse.Namespace) -> int:
+    from ..controller_doc import write_controller
+    from ..design_config import DesignCase, load_design_config
+    from ..pso import default_workers
+    from ..qft.case import case_bounds
+    from ..qft.design import check_against_bounds, design_qft, qft_document, settings_of
+    design = load_design_config(args.design)
+    if args.check:
+        spec = load_controller(args.check)
+        ctx = DesignCase(design, design.case(spec.case))
+        bounds = case_bounds(ctx, settings_of(design, spec.case), progress=not args.no_progress)
+        chk = check_against_bounds(bounds, spec.K.num, spec.K.den)
+        _print_check(str(spec.path), chk)
+        if args.bounds_json:
+            _json(args.bounds_json, bounds.to_json())
+        return 0 if chk['all_met'] and chk['robust_stable'] else 1
+    if not args.case:
+        print('pneuservo-design qft: error: give --case small|wide (design) or --check CONTROLLER', file=sys.stderr)
+        return 2
+    res = design_qft(design, args.case, seed=args.seed, workers=args.workers or default_workers(),
+                     progress=not args.no_progress)
+    if args.bounds_json:
+        _json(args.bounds_json, res.bounds.to_json())
+        print(f'bounds written: {args.bounds_json}')
+    ctx = DesignCase(design, design.case(args.case))
+    out = args.out or f'config/controllers/qft_{args.case}.yaml'
+    write_controller(out, qft_document(res, ctx.plant_config.nominal.sensor_gain),
+                     header=f'# Standard QFT design by pneuservo-design. Loop convention as in paper_small.yaml: '
+                            f'L = K_P K G_p, y/r = F T.\n# Re-run: pneuservo-design qft --case {args.case} --seed '
+                            f'{args.seed} --out {out}\n')
+    _print_check(out, res.check)
+    v = res.verification
+    paper = res.settings.paper or {}
+    rows = [['row', 'Table 3 (standard QFT)', 'nominal', 'worst case']]
+    for key in ('rise_time_s', 'settling_time_s', 'overshoot_pct', 'gm_db', 'pm_deg', 'order'):
+        rows.append([key, fmt(paper.get(key)), fmt(v['nominal'][key]), fmt(v['worst'][key])])
+    print(text_table(rows))
+    b = v['bounds']
+    print(f'tracking bounds: frequency {"met" if b["freq_ok"] else "NOT met"} ({b["freq_worst_db"]:+.3f} dB), time '
+          f'{"met" if b["time_ok"] else "NOT met"} ({100 * b["time_worst"]:+.3f} % of the step); '
+          f'K = {_coeffs(res.k.num)} / {_coeffs(res.k.den)}, high-frequency gain {res.shaping.info["k_hf"]:.4g}; '
+          f'written {out}')
+    if args.report:
+        from ..qft.report import write_qft_report
+        print(f'report written: {write_qft_report(res, design, Path(args.report))}')
+    return 0
+
+
+def cmd_compare(args: argparse.Namespace) -> int:
+    from ..design_config import load_design_config
+    from ..judge.compare import compare_table
+    print(compare_table(load_design_config(args.design), samples=args.samples, seed=args.sample_seed))
+    return 0
+
+
+def add_parsers(sub: Any, add_samples: Any) -> None:
+    """The ``qft`` and ``compare`` subcommands."""
+    q = sub.add_parser('qft', help='standard QFT design of one case (or --check a controller against its bounds)')
+    q.add_argument('--case', choices=('small', 'wide'))
+    q.add_argument('--check', metavar='CONTROLLER', help='check this controller file against its case\'s bounds '
+                   '(exit 1 if a bound is not met or a plant is unstable)')
+    q.add_argument('--seed', type=int, default=0, help='seed of the loop-shaping search (default 0)')
+    q.add_argument('--out', help='controller YAML (default config/controllers/qft_<case>.yaml)')
+    q.add_argument('--bounds-json', metavar='FILE', help='write the templates and bounds here (schema: README)')
+    q.add_argument('--report', metavar='DIR', help='also write the QFT report (PNGs and markdown) here')
+    q.add_argument('--workers', type=int, default=None, help='parallel processes (default: all cores)')
+    q.add_argument('--no-progress', action='store_true', help='no progress bar')
+    c = sub.add_parser('compare', help="Table 3's four columns: paper and our standard QFT, paper and our hybrid "
+                       '(markdown)')
+    add_samples(c)
+
+
+COMMANDS = {'qft': cmd_qft, 'compare': cmd_compare}

@@ -1,0 +1,50 @@
+"""Table 3's four columns side by side, produced by ``pneuservo-design compare`` (never typed in).
+
+Per case: the paper's standard-QFT column and its hybrid column as printed, and our standard QFT
+(``config/controllers/qft_<case>.yaml``) and our hybrid (``config/controllers/<case>.yaml``) as
+verified, worst case over the case's grid and the same seeded random sample of its box.
+"""
+from __future__ import annotations
+
+from pneuservo_sim.loop.controller_file import load_controller
+
+from ..design_config import DesignConfig
+from ..qft.design import settings_of
+from .qualify import DEFAULT_SAMPLES, TABLE3_KEYS, beats_rows, qualify
+from .tables import CASES, ROWS, _mark, bounds_cell, cell
+
+__all__ = ['compare_table']
+
+_LABELS = {key: (label, decimals) for key, label, decimals in ROWS}
+
+
+def compare_table(design: DesignConfig, *, samples: int = DEFAULT_SAMPLES, seed: int = 0) -> str:
+    """Markdown: one row per Table 3 row, four columns per case; ✓/✗ mark ours against the paper's
+    column of the same method (times, overshoot and order no higher, margins no lower)."""
+    cols: dict[tuple[str, str], tuple[dict, dict | None, str]] = {}
+    for case in CASES:
+        paper_qft = dict(settings_of(design, case).paper or {})
+        paper_hyb = dict(design.case(case).table3)
+        q_qft = qualify(design, load_controller(f'qft_{case}'), samples=samples, seed=seed)
+        q_hyb = qualify(design, load_controller(case), samples=samples, seed=seed)
+        cols[(case, 'paper QFT')] = (paper_qft, None, '')
+        cols[(case, 'our QFT')] = (q_qft.worst, beats_rows(paper_qft, q_qft.worst), bounds_cell(q_qft))
+        cols[(case, 'paper hybrid')] = (paper_hyb, None, '')
+        cols[(case, 'our hybrid')] = (q_hyb.worst, beats_rows(paper_hyb, q_hyb.worst), bounds_cell(q_hyb))
+    head = ['row'] + [f'{case}: {who}' for case, who in cols]
+    lines = [f'Worst case over the grid and {samples} random plants (seed {seed}); paper columns as printed in '
+             'Table 3 (its standard-QFT column has no overshoot row). ✓/✗: ours meets or beats the paper\'s column '
+             'of the same method.\n', '| ' + ' | '.join(head) + ' |', '|' + '---|' * len(head)]
+    for key in TABLE3_KEYS:
+        label, f = _LABELS[key]
+        cells = [label]
+        for (_case, who), (vals, beats, _) in cols.items():
+            v = vals.get(key)
+            if key == 'overshoot_pct' and who == 'paper hybrid' and v == 0.0:
+                cells.append('– (≤ 0.1)')
+                continue
+            cells.append(cell(v, f) + (_mark(beats.get(key)) if beats is not None and key in beats else ''))
+        lines.append('| ' + ' | '.join(cells) + ' |')
+    lines.append('| tracking bounds freq / time | ' + ' | '.join(b for _, _, b in cols.values()) + ' |')
+    return '\n'.join(lines) + '\n'
+

@@ -1,0 +1,166 @@
+"""One controller file judged on a whole uncertainty set: the grid, a seeded random sample of the
+continuous box, and (optionally) the nonlinear plant with both valve models.
+
+The rows are Table 3's (rise time 0-90 %, 2 % settling, overshoot, GM, PM, order), judged on the
+worst case over the grid *and* the sample; then the tracking bounds in both domains, robust
+stability (W_m bounds the plants and :math:`\\|W_m T_0\\|_\\infty < 1`), and the load step
+(peak deviation, recovery into the band, steady-state error).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import control
+import numpy as np
+from pneuservo_sim.loop.controller_file import ControllerSpec
+
+from ..design_config import DesignCase, DesignConfig
+from ..timeresp import STEADY_ERROR_FLOOR_M
+from ..uncertainty_weight import multiplicative_envelope, weight_from_tf
+from .nonlinear import NonlinearResult, box_corners, run_nonlinear
+from .verify import WORST_IS_MIN, verify
+
+__all__ = ['Qualification', 'qualify', 'controller_case', 'beats_rows', 'TABLE3_KEYS', 'DEFAULT_SAMPLES', 'nonlinear_plants']
+
+TABLE3_KEYS = ('rise_time_s', 'settling_time_s', 'overshoot_pct', 'gm_db', 'pm_deg', 'order')
+DEFAULT_SAMPLES = 2000
+# Table 3's '-' (no overshoot) read as at most this much (%)
+OVERSHOOT_NONE_PCT = 0.1
+
+
+def _combined(a: dict[str, float], b: dict[str, float]) -> dict[str, float]:
+    """Worst case of two worst-case dicts (margins: the smaller; the rest: the larger, NaN wins)."""
+    out = {}
+    for key, x in a.items():
+        y = b.get(key, x)
+        if key in WORST_IS_MIN:
+            out[key] = min(x, y)
+        else:
+            out[key] = math.nan if math.isnan(x) or math.isnan(y) else max(x, y)
+    return out
+
+
+def beats_rows(table3: dict[str, float], worst: dict[str, float]) -> dict[str, bool]:
+    """Per Table 3 row: does ``worst`` meet or beat it? Times, overshoot and order no higher
+    (overshoot '–' = 0 read as at most :data:`OVERSHOOT_NONE_PCT` %), margins no lower; a time
+    never reached (NaN) does not."""
+    out = {}
+    for key in TABLE3_KEYS:
+        if key not in table3 or key not in worst:
+            continue
+        w, goal = worst[key], table3[key]
+        if key == 'overshoot_pct' and goal == 0.0:
+            goal = OVERSHOOT_NONE_PCT
+        if isinstance(w, float) and math.isnan(w):
+            out[key] = False
+        else:
+            out[key] = bool(w >= goal) if key in WORST_IS_MIN else bool(w <= goal)
+    return out
+
+
+@dataclass
+class Qualification:
+    """Verification of one controller on one case and parameter set."""
+
+    case: str
+    parameter_set: str
+    grid: dict[str, Any]
+    sample: dict[str, Any] | None
+    samples: int
+    seed: int
+    worst: dict[str, float]
+    beats: dict[str, bool]
+    nonlinear: dict[str, NonlinearResult] = field(default_factory=dict)
+
+    @property
+    def bounds_ok(self) -> bool:
+        checks = [self.grid] + ([self.sample] if self.sample else [])
+        return all(c['bounds']['freq_ok'] and c['bounds']['time_ok'] for c in checks)
+
+    @property
+    def robust(self) -> bool:
+        checks = [self.grid] + ([self.sample] if self.sample else [])
+        return all(c['robust_stability']['certified'] for c in checks)
+
+    @property
+    def load_ok(self) -> bool:
+        goal = self.grid['load_step']['recovery_goal_s']
+        return self.worst['load_recovery_s'] <= goal and self.worst['load_steady_error_m'] <= STEADY_ERROR_FLOOR_M
+
+    def summary(self) -> dict[str, Any]:
+        """JSON-ready summary (no per-plant lists)."""
+        def part(v: dict[str, Any] | None) -> dict[str, Any] | None:
+            if v is None:
+                return None
+            return {k: v[k] for k in ('plants', 'nominal', 'worst', 'stable', 'robust_stability', 'bounds',
+                                      'load_step')}
+        out = {'case': self.case, 'parameter_set': self.parameter_set, 'samples': self.samples,
+               'sample_seed': self.seed, 'worst': self.worst, 'beats': self.beats, 'bounds_ok': self.bounds_ok,
+               'robust_stability_certified': self.robust, 'load_ok': self.load_ok, 'grid': part(self.grid),
+               'sample': part(self.sample)}
+        if self.nonlinear:
+            out['nonlinear'] = {m: {'plants': len(r.params), 'worst': r.worst} for m, r in self.nonlinear.items()}
+        return out
+
+
+def nonlinear_plants(ctx: DesignCase, per_plant: list[dict[str, Any]], plants: list[tuple]) -> list:
+    """The box's corners plus, per row, the worst linear plant of each verification."""
+    chosen = list(box_corners(ctx.uncertainty))
+    for per, params in zip(per_plant, plants):
+        for key in ('rise_time_s', 'settling_time_s', 'overshoot_pct', 'gm_db', 'pm_deg', 'load_recovery_s'):
+            v = np.asarray(per[key], float)[1:]
+            if v.size == 0:
+                continue
+            if key in WORST_IS_MIN:
+                i = int(np.nanargmin(v))
+            else:
+                i = int(np.argmax(np.nan_to_num(v, nan=np.inf)))
+            chosen.append(params[i + 1])
+    unique = []
+    for p in chosen:
+        if p not in unique:
+            unique.append(p)
+    return unique
+
+
+def controller_case(design: DesignConfig, spec: ControllerSpec) -> DesignCase:
+    """The design case of ``spec``, certified with the W_m the file carries (``design.wm``: a
+    controller ships with its robustness certificate) and otherwise with the case's fitted W_m.
+    Whether that W_m bounds this set is recomputed here, not taken from the file."""
+    ctx = DesignCase(design, design.case(spec.case))
+    wm = (spec.extra.get('design') or {}).get('wm') if isinstance(spec.extra.get('design'), dict) else None
+    if isinstance(wm, dict) and 'num' in wm and 'den' in wm:
+        tf = control.tf([float(v) for v in wm['num']], [float(v) for v in wm['den']])
+        ctx = ctx.with_weight(weight_from_tf(tf, ctx.omega, multiplicative_envelope(ctx.plants, ctx.omega)))
+    return ctx
+
+
+def qualify(design: DesignConfig, spec: ControllerSpec, *, samples: int = DEFAULT_SAMPLES, seed: int = 0,
+            nonlinear: bool = False, valve_models: tuple[str, ...] = ('linear', 'orifice')) -> Qualification:
+    """Verify ``spec`` on its case of ``design`` (whose ``parameter_set`` selects the ranges): on
+    the grid, on ``samples`` random plants (0: none) and, with ``nonlinear``, on the nonlinear
+    plant (:func:`nonlinear_plants`, each valve model of ``valve_models``)."""
+    ctx = controller_case(design, spec)
+    k = control.tf(list(spec.K.num), list(spec.K.den))
+    f = control.tf(list(spec.F.num), list(spec.F.den))
+    grid = verify(ctx, k, f)
+    sample = None
+    worst = dict(grid['worst'])
+    sctx = None
+    if samples:
+        sctx = ctx.on_sample(samples, seed)
+        sample = verify(sctx, k, f)
+        worst = _combined(worst, sample['worst'])
+    q = Qualification(spec.case, ctx.plant_config.parameter_set, grid, sample, samples, seed, worst,
+                      beats_rows(dict(ctx.case.table3), worst))
+    if nonlinear:
+        pers = [grid['per_plant']] + ([sample['per_plant']] if sample else [])
+        params = [ctx.plants.params] + ([sctx.plants.params] if sctx else [])
+        plist = nonlinear_plants(ctx, pers, params)
+        load = ctx.case.load
+        for model in valve_models:
+            q.nonlinear[model] = run_nonlinear(spec, plist, horizon=ctx.case.horizon, force_n=load.force_n,
+                                               band_m=load.band_m, valve_model=model)
+    return q

@@ -1,0 +1,155 @@
+"""The README's verification tables, produced by ``pneuservo-design table`` (never typed in).
+
+Worst case over the grid and the random sample together, the paper's controllers against the
+committed ones, on every parameter set of plant.yaml; then the committed controllers on the
+nonlinear plant with both valve models, next to their linear worst case.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Any
+
+from pneuservo_sim.loop.controller_file import load_controller
+from pneuservo_sim.plant_config import load_plant_config
+
+from pneuservo_sim import numfmt
+
+from ..design_config import DesignConfig
+from ..timeresp import STEADY_ERROR_FLOOR_M
+from .qualify import DEFAULT_SAMPLES, Qualification, qualify
+
+__all__ = ['readme_tables', 'bounds_cell', 'cell', 'CASES', 'ROWS']
+
+CASES = ('small', 'wide')
+
+#: Table 3's rows: key, label, decimals. Times are exact samples of the step response at 1 ms,
+#: interpolated (ms resolution: 3 decimals); overshoot in % to 0.01; margins to 0.01 dB and 0.1 deg,
+#: as the paper prints them.
+ROWS = (('rise_time_s', 'rise time 0–90 % (s)', 3), ('settling_time_s', 'settling 2 % (s)', 3),
+        ('overshoot_pct', 'overshoot (%)', 2), ('gm_db', 'GM (dB)', 2), ('pm_deg', 'PM (deg)', 1),
+        ('order', 'order', 0))
+#: The load-step rows: key, label, scale to the printed unit, decimals, floor (printed unit). The
+#: steady-state error is 0 to the accuracy of the final-value solve (STEADY_ERROR_FLOOR_M).
+_LOAD = (('load_peak_m', 'load step: peak (mm)', 1e3, 2, None),
+         ('load_recovery_s', 'load step: back within 0.2 mm (s)', 1.0, 3, None),
+         ('load_steady_error_m', 'load step: steady-state error (mm)', 1e3, 4, 1e3 * STEADY_ERROR_FLOOR_M))
+
+
+_FLOOR_NOTE = (f'A steady-state error below {numfmt.power(STEADY_ERROR_FLOOR_M)} m, the accuracy of the exact '
+               f'final-value solve, prints as {numfmt.below(1e3 * STEADY_ERROR_FLOOR_M)} mm: zero to the accuracy of '
+               'the computation.')
+
+
+def cell(v: Any, decimals: int, floor: float | None = None) -> str:
+    """One figure of a table (:func:`pneuservo_sim.numfmt.fixed`; NaN: a time never reached)."""
+    return numfmt.fixed(v, decimals, floor=floor)
+
+
+def _mark(ok: bool | None) -> str:
+    return '' if ok is None else (' ✓' if ok else ' ✗')
+
+
+def _t3(key: str, table3: dict[str, float]) -> str:
+    v = table3.get(key)
+    if key == 'overshoot_pct' and v == 0.0:
+        return '– (≤ 0.1)'
+    return cell(v, dict((k, d) for k, _, d in ROWS)[key])
+
+
+def bounds_cell(q: Qualification) -> str:
+    """The tracking-bound check of a qualification over grid and sample: ``freq / time``, each
+    ``met`` or how far outside (dB, % of the step)."""
+    parts = [q.grid] + ([q.sample] if q.sample else [])
+    fb = max(p['bounds']['freq_worst_db'] for p in parts)
+    tb = max(p['bounds']['time_worst'] for p in parts)
+    freq = 'met' if fb <= 1e-9 else (f'+{fb:.2f} dB' if fb >= 0.01 else f'+{numfmt.sig(fb, 1)} dB')
+    time = 'met' if all(p['bounds']['time_ok'] for p in parts) else f'+{100 * tb:.2f} %'
+    return f'{freq} / {time}'
+
+
+def _checks(q: Qualification) -> dict[str, str]:
+    rs = q.grid['robust_stability']
+    return {'bounds': bounds_cell(q) + _mark(q.bounds_ok),
+            'robust': f'{rs["wm_t_inf"]:.3f}' + _mark(q.robust)}
+
+
+def _set_table(quals: dict[tuple[str, str], Qualification], design: DesignConfig) -> list[str]:
+    head = ['row']
+    for case in CASES:
+        head += [f'{case}: Table 3', 'paper', '**ours**']
+    lines = ['| ' + ' | '.join(head) + ' |', '|' + '---|' * len(head)]
+    for key, label, decimals in ROWS:
+        cells = [label]
+        for case in CASES:
+            t3 = dict(design.case(case).table3)
+            cells.append(_t3(key, t3))
+            for who in ('paper', 'ours'):
+                q = quals[(case, who)]
+                cells.append(cell(q.worst.get(key), decimals) + _mark(q.beats.get(key)))
+        lines.append('| ' + ' | '.join(cells) + ' |')
+    for label, part in (('tracking bounds freq / time', 'bounds'), ('‖W_m T₀‖∞ (robust stability)', 'robust')):
+        cells = [label]
+        for case in CASES:
+            cells.append('')
+            cells += [_checks(quals[(case, who)])[part] for who in ('paper', 'ours')]
+        lines.append('| ' + ' | '.join(cells) + ' |')
+    for key, label, scale, decimals, floor in _LOAD:
+        cells = [label]
+        for case in CASES:
+            goal = design.case(case).load
+            cells.append(f'≤ {goal.recovery_s:g}' if key == 'load_recovery_s' else ('0' if 'steady' in key else ''))
+            for who in ('paper', 'ours'):
+                q = quals[(case, who)]
+                v = q.worst[key]
+                ok = None
+                if key == 'load_recovery_s':
+                    ok = v <= goal.recovery_s
+                elif key == 'load_steady_error_m':
+                    ok = v <= STEADY_ERROR_FLOOR_M
+                cells.append(cell(v * scale if math.isfinite(v) else v, decimals, floor) + _mark(ok))
+        lines.append('| ' + ' | '.join(cells) + ' |')
+    return lines
+
+
+def readme_tables(design: DesignConfig, *, samples: int = DEFAULT_SAMPLES, seed: int = 0,
+                  nonlinear: bool = True) -> str:
+    """Markdown: one table per parameter set (default first), then the nonlinear confirmation."""
+    cfg = load_plant_config()
+    sets = [cfg.parameter_set] + sorted(n for n in cfg.parameter_sets if n != cfg.parameter_set)
+    out = []
+    ours_default: dict[str, Qualification] = {}
+    for set_name in sets:
+        d = dataclasses.replace(design, parameter_set=set_name)
+        quals = {}
+        for case in CASES:
+            for who, name in (('paper', f'paper_{case}'), ('ours', case)):
+                quals[(case, who)] = qualify(d, load_controller(name), samples=samples, seed=seed,
+                                             nonlinear=nonlinear and who == 'ours' and set_name == sets[0])
+        n = {case: (quals[(case, 'ours')].grid['plants'], samples) for case in CASES}
+        out.append(f'Parameter set `{set_name}`{" (default)" if set_name == sets[0] else ""}: worst case over the '
+                   f'grid and {samples} random plants (seed {seed}); grid {n["small"][0]} (small) / {n["wide"][0]} '
+                   f'(wide) plants. ✓/✗: meets or beats Table 3 (and the goal). {_FLOOR_NOTE}\n')
+        out += _set_table(quals, d)
+        out.append('')
+        if set_name == sets[0]:
+            ours_default = {case: quals[(case, 'ours')] for case in CASES}
+    if nonlinear:
+        out.append('Committed controllers on the nonlinear plant (10 mm step, then the 100 N load step for the '
+                   "case's horizon, 3 s / 6 s), box corners plus the worst linear plants of each row, against their "
+                   'linear worst case (whose last column is the exact final value; the nonlinear one is the mean '
+                   f'error over the last 5 % of the run). {_FLOOR_NOTE}\n')
+        head = ['case', 'valve', 'plants', 'rise (s)', 'settling (s)', 'overshoot (%)', 'load peak (mm)',
+                'load back within 0.2 mm (s)', 'error at the end (mm)']
+        out += ['| ' + ' | '.join(head) + ' |', '|' + '---|' * len(head)]
+        for case in CASES:
+            q = ours_default[case]
+            rows = [('linear model', len(q.grid['per_plant']['rise_time_s']) + q.samples - 1, q.worst)]
+            rows += [(f'nonlinear, {m}', len(r.params), r.worst) for m, r in q.nonlinear.items()]
+            for label, count, w in rows:
+                cells = [case, label, str(count), cell(w['rise_time_s'], 3), cell(w['settling_time_s'], 3),
+                         cell(w['overshoot_pct'], 2), cell(1e3 * w['load_peak_m'], 2), cell(w['load_recovery_s'], 3),
+                         numfmt.sig(1e3 * abs(w['load_steady_error_m']), 2, floor=1e3 * STEADY_ERROR_FLOOR_M)]
+                out.append('| ' + ' | '.join(cells) + ' |')
+        out.append('')
+    return '\n'.join(out)

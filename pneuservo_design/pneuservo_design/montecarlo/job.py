@@ -1,0 +1,105 @@
+"""A Monte Carlo job from what a user names (controller, parameter set, config, scenario, seed), and
+back from the ``job`` section of a run's ``summary.json`` (for ``pneuservo-mc replay``).
+
+The scenario is the case's: a ``step_m`` step at t = 0 and the case's load step (``load`` in
+``config/design.yaml``) at its ``horizon``, for twice the horizon; then ``scenario:`` of
+``config/montecarlo.yaml``, then ``--scenario FILE``, each overriding what it sets. The step
+envelope comes from the case's T_L/T_U (eqs 27-30).
+"""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from pneuservo_sim.document import Document
+from pneuservo_sim.errors import ConfigError
+from pneuservo_sim.loop.controller_file import controller_path, load_controller
+from pneuservo_sim.montecarlo.chunk import Job, McScenario, parse_scenario
+from pneuservo_sim.montecarlo.sampling import load_montecarlo_config, parse_montecarlo_config
+from pneuservo_sim.plant_config import load_plant_config
+from pneuservo_sim.uncertainty import uncertainty_set
+
+from ..design_config import DesignConfig, load_design_config
+from .summary import SpecRow, spec_rows
+
+__all__ = ['build_job', 'job_document', 'job_from_document', 'case_rows']
+
+
+def _envelope(design: DesignConfig, case: str, sc: McScenario) -> tuple[np.ndarray, np.ndarray]:
+    env = design.case(case).bounds.envelope(case, horizon=sc.load_time_s + sc.dt, dt=sc.dt)
+    t = np.arange(sc.n_load) * sc.dt
+    return env.around(t, 0.0, 0.0, sc.step_m)
+
+
+def build_job(controller: str, *, parameter_set: str | None = None, seed: int = 0, config: str | None = None,
+              scenario: str | None = None, plant_config: str | None = None,
+              design: DesignConfig | None = None) -> tuple[Job, DesignConfig]:
+    """The job of a run (module notes). Errors (ConfigError, ValueError subclasses) name the value."""
+    spec = load_controller(controller_path(controller))
+    design = design or load_design_config()
+    if spec.case not in design.cases:
+        raise ConfigError(f'controller {controller!r}: case {spec.case!r} is not a case of {design.source} '
+                          f'({sorted(design.cases)})')
+    case = design.case(spec.case)
+    pset = None if parameter_set in (None, 'default') else parameter_set
+    cfg = load_plant_config(plant_config, parameter_set=pset)
+    uset = uncertainty_set(cfg, spec.case)
+    mc = load_montecarlo_config(config)
+    half = uset.nominal.half_stroke
+    sc = McScenario(force_n=case.load.force_n, load_time_s=case.horizon, duration_s=2.0 * case.horizon,
+                    band_m=case.load.band_m)
+    sc = parse_scenario(mc.scenario, f'{mc.source}: scenario', sc, half)
+    if scenario is not None:
+        d = Document.load(Path(scenario), ConfigError)
+        body = d.data.get('scenario', d.data) if isinstance(d.data.get('scenario'), dict) else d.data
+        sc = parse_scenario(dict(body), str(scenario), sc, half)
+    job = Job(spec, uset.nominal, dict(uset.bounds), mc, seed, sc, _envelope(design, spec.case, sc), spec.case)
+    return job, design
+
+
+def case_rows(design: DesignConfig, job: Job) -> list[SpecRow]:
+    """The spec rows of the job's case (:func:`pneuservo_design.montecarlo.summary.spec_rows`): Table 3's H-infinity/QFT
+    column and the case's ``constraints``, or for a standard QFT design (``design.method`` of its
+    file) Table 3's standard-QFT column and ``qft.constraints``, the rows that design answers to."""
+    c = design.case(job.case)
+    if job.spec.extra.get('design', {}).get('method') == 'standard QFT':
+        return spec_rows(dict(c.qft.paper), dict(c.qft.constraints), c.load.recovery_s,
+                         design.time_tolerance * abs(job.scenario.step_m), table='Table 3 QFT')
+    return spec_rows(dict(c.table3), dict(c.constraints), c.load.recovery_s,
+                     design.time_tolerance * abs(job.scenario.step_m))
+
+
+def job_document(job: Job, parameter_set: str, plant_config: str | None) -> dict[str, Any]:
+    """What ``replay`` needs to rebuild the job, as JSON."""
+    cfg = job.config
+    return {'controller': job.spec.path, 'case': job.case, 'parameter_set': parameter_set,
+            'plant_config': plant_config, 'seed': job.seed, 'scenario': job.scenario.as_dict(),
+            'montecarlo': {'sampler': cfg.sampler, 'valve_models': list(cfg.valve_models),
+                           'ranges': {k: list(v) for k, v in cfg.ranges.items()}, 'source': cfg.source},
+            'controller_K': {'num': list(job.spec.K.num), 'den': list(job.spec.K.den)},
+            'controller_F': {'num': list(job.spec.F.num), 'den': list(job.spec.F.den)}}
+
+
+def job_from_document(doc: dict[str, Any], where: str) -> tuple[Job, DesignConfig]:
+    """The job of a run folder's ``summary.json``; refuses a controller file changed since."""
+    try:
+        mc = parse_montecarlo_config({k: doc['montecarlo'][k] for k in ('sampler', 'valve_models', 'ranges')},
+                                     f'{where}: montecarlo')
+        spec = load_controller(doc['controller'])
+        design = load_design_config()
+        pset = doc.get('parameter_set')
+        uset = uncertainty_set(load_plant_config(doc.get('plant_config'),
+                                                 parameter_set=None if pset in (None, 'default') else pset),
+                               doc['case'])
+        sc = McScenario(**doc['scenario'])
+    except (KeyError, TypeError) as exc:
+        raise ConfigError(f'{where}: not a pneuservo-mc run summary (job section: {exc})') from None
+    if [list(spec.K.num), list(spec.K.den), list(spec.F.num), list(spec.F.den)] != [
+            doc['controller_K']['num'], doc['controller_K']['den'], doc['controller_F']['num'],
+            doc['controller_F']['den']]:
+        raise ConfigError(f'{where}: controller {doc["controller"]} has changed since the run; replay needs the '
+                          'controller the run used')
+    job = Job(spec, uset.nominal, dict(uset.bounds), mc, int(doc['seed']), sc, _envelope(design, doc['case'], sc),
+              doc['case'])
+    return job, design
