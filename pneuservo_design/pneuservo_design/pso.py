@@ -47,15 +47,15 @@ class PsoResult:
 def pso_minimize(fn: Callable[[np.ndarray], float], bounds: Sequence[tuple[float, float]], *, seed: int = 0,
                  swarm: int = 10, iterations: int = 40, method: str = 'constricted',
                  settings: dict[str, Any] | None = None, workers: int = 1,
-                 initializer: Callable[..., None] | None = None, initargs: tuple = (),
                  progress: bool = False, x0: Sequence[np.ndarray] = ()) -> PsoResult:
-    """Minimise ``fn`` (a picklable top-level function of the parameter vector) over ``bounds``.
+    """Minimise ``fn`` (a picklable callable of the parameter vector) over ``bounds``.
 
     ``fn`` returns a cost, or ``(cost, info)``; every evaluation's ``(x, cost, info)`` is kept in
     :attr:`PsoResult.archive` (e.g. to show trade-offs between candidates). The search runs in
     :math:`\\log x`; all bounds must be positive. ``x0`` seeds the first
-    particles (e.g. the paper's Table 2 weights). ``workers > 1`` evaluates each generation on a
-    process pool whose workers run ``initializer(*initargs)`` once.
+    particles (e.g. the paper's Table 2 weights). ``workers > 1`` evaluates each generation on
+    :func:`process_pool`, ``fn`` sent to each worker once (a function, a ``functools.partial`` or
+    an object with ``__call__``, whose state the workers then keep).
 
     Raises
     ------
@@ -84,15 +84,13 @@ def pso_minimize(fn: Callable[[np.ndarray], float], bounds: Sequence[tuple[float
     else:
         chi, c1, c2 = cfg.get('chi', 0.7298), cfg.get('c1', 2.05), cfg.get('c2', 2.05)
 
-    pool = process_pool(workers, initializer, initargs) if workers > 1 else None
-    if pool is None and initializer is not None:
-        initializer(*initargs)
+    pool = process_pool(workers, fn) if workers > 1 else None
 
     archive: list[tuple[np.ndarray, float, Any]] = []
 
     def evaluate(pos: np.ndarray) -> np.ndarray:
         pts = [np.exp(p) for p in pos]
-        vals = list(pool.map(fn, pts)) if pool else [fn(p) for p in pts]
+        vals = list(pool.map(_call, pts)) if pool else [fn(p) for p in pts]
         costs = []
         for p, v in zip(pts, vals):
             c, info = v if isinstance(v, tuple) else (v, None)
@@ -139,14 +137,27 @@ def pso_minimize(fn: Callable[[np.ndarray], float], bounds: Sequence[tuple[float
 _THREAD_VARS = ('OPENBLAS_NUM_THREADS', 'OMP_NUM_THREADS', 'MKL_NUM_THREADS')
 
 
-def process_pool(workers: int, initializer: Callable[..., None] | None, initargs: tuple) -> ProcessPoolExecutor:
-    """Spawned workers with single-threaded BLAS. Forked workers inherit a multi-threaded OpenBLAS
-    and oversubscribe the cores: 2 forked workers ran a PSO 4x *slower* than one process."""
+_FN: dict[str, Callable[[np.ndarray], Any]] = {}     # a pool worker's objective (the one pool state)
+
+
+def _install(fn: Callable[[np.ndarray], Any]) -> None:
+    _FN['fn'] = fn
+
+
+def _call(x: np.ndarray) -> Any:
+    return _FN['fn'](x)
+
+
+def process_pool(workers: int, fn: Callable[[np.ndarray], Any]) -> ProcessPoolExecutor:
+    """The one worker pool of the searches: ``workers`` spawned processes, each holding ``fn``
+    (sent once, so a problem's precomputed state crosses once per worker, not per evaluation),
+    with single-threaded BLAS. Forked workers inherit a multi-threaded OpenBLAS and oversubscribe
+    the cores: 2 forked workers ran a PSO 4x *slower* than one process."""
     saved = {k: os.environ.get(k) for k in _THREAD_VARS}
     os.environ.update({k: '1' for k in _THREAD_VARS})
     try:
         pool = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context('spawn'),
-                                   initializer=initializer, initargs=initargs)
+                                   initializer=_install, initargs=(fn,))
         pool.submit(int, 0).result()           # start the workers while the variables are set
     finally:
         for k, v in saved.items():

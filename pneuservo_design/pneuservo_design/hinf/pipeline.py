@@ -93,20 +93,28 @@ def evaluate_weights(case: DesignCase, weights: WeightParams, taus: np.ndarray |
                      wm_t, syn.gamma + pen, tuple(float(v) for v in (taus if taus is not None else ())), score)
 
 
-_CTX: dict[str, DesignCase] = {}
+class WeightSearch:
+    """The PSO objective of :func:`design_case`: the case is built where it is first evaluated (in
+    each pool worker, from the design and the case name, which are all that is pickled)."""
+
+    def __init__(self, design: DesignConfig, case: str) -> None:
+        self.design, self.case = design, case
+        self._ctx: DesignCase | None = None
+
+    def __getstate__(self) -> dict[str, Any]:
+        return {'design': self.design, 'case': self.case, '_ctx': None}
+
+    def __call__(self, x: np.ndarray) -> tuple[float, dict[str, float] | None]:
+        if self._ctx is None:
+            self._ctx = DesignCase(self.design, self.design.case(self.case))
+        return candidate_cost(self._ctx, x)
 
 
-def _init_worker(design: DesignConfig, case: str) -> None:
-    ctx = DesignCase(design, design.case(case))
-    ctx.wm, ctx.plant_response          # noqa: B018 - build the cached parts once per worker
-    _CTX['case'] = ctx
-
-
-def candidate_cost(x: np.ndarray) -> tuple[float, dict[str, float] | None]:
-    """PSO objective in a worker: cost of ``x`` = the seven weights (order of :data:`WEIGHT_NAMES`)
-    followed by the prefilter time constants, and the worst-case rows it reached (for trade-offs)."""
+def candidate_cost(ctx: DesignCase, x: np.ndarray) -> tuple[float, dict[str, float] | None]:
+    """PSO objective: cost of ``x`` = the seven weights (order of :data:`WEIGHT_NAMES`) followed by
+    the prefilter time constants, and the worst-case rows it reached (for trade-offs)."""
     try:
-        c = evaluate_weights(_CTX['case'], WeightParams.from_vector(x[:7]), x[7:])
+        c = evaluate_weights(ctx, WeightParams.from_vector(x[:7]), x[7:])
     except (SynthesisError, np.linalg.LinAlgError, ValueError, ArithmeticError):
         return 1e6, None
     info = {'gamma': c.gamma, 'gm_db': c.gm_db, 'pm_deg': c.pm_deg, 'stable': c.stable, 'qft_worst': c.qft_worst,
@@ -150,9 +158,8 @@ def design_case(design: DesignConfig, case: str, *, seed: int | None = None, swa
     nf = ctx.case.prefilter_zeros + ctx.case.prefilter_poles
     box = [ctx.case.search[k] for k in WEIGHT_NAMES] + [ctx.case.tau_range] * nf
     x0 = np.concatenate([ctx.case.table2.vector(), np.geomspace(0.02, 0.1, nf)])
-    res = pso_minimize(candidate_cost, box, seed=seed, swarm=swarm, iterations=iterations, method=method,
-                       settings=settings, workers=workers, initializer=_init_worker, initargs=(design, case),
-                       progress=progress, x0=[x0])
+    res = pso_minimize(WeightSearch(design, case), box, seed=seed, swarm=swarm, iterations=iterations,
+                       method=method, settings=settings, workers=workers, progress=progress, x0=[x0])
     cand, pf, ver = finish_candidate(ctx, res.x)
     return DesignResult(case, cand, pf, ver, res, seed, method, swarm, iterations)
 

@@ -263,18 +263,9 @@ class _Problem:
             return 1e6
         return c if math.isfinite(c) else 1e6
 
-
-_WORKER: dict[str, _Problem] = {}
-
-
-def _init_worker(problem: _Problem) -> None:
-    _WORKER['p'] = problem
-
-
-def _swarm_cost(r: np.ndarray) -> float:
-    """PSO objective: ``r`` is exp(offset from the start) per parameter (the PSO searches in log)."""
-    p = _WORKER['p']
-    return p.cost(p.x0 + np.log(r))
+    def swarm_cost(self, r: np.ndarray) -> float:
+        """PSO objective: ``r`` is exp(offset from the start) per parameter (the PSO searches in log)."""
+        return self.cost(self.x0 + np.log(r))
 
 
 def refine(ctx: DesignCase, k: control.TransferFunction, taus: Sequence[float] | np.ndarray, goals: Goals, *,
@@ -305,9 +296,8 @@ def refine(ctx: DesignCase, k: control.TransferFunction, taus: Sequence[float] |
     best_x, best, evals = prob.x0, start, 1
     if swarm and iterations:
         dim = prob.x0.size
-        res = pso_minimize(_swarm_cost, [(math.exp(-window), math.exp(window))] * dim, seed=seed, swarm=swarm,
-                           iterations=iterations, workers=workers, initializer=_init_worker, initargs=(prob,),
-                           progress=progress, x0=[np.ones(dim)])
+        res = pso_minimize(prob.swarm_cost, [(math.exp(-window), math.exp(window))] * dim, seed=seed, swarm=swarm,
+                           iterations=iterations, workers=workers, progress=progress, x0=[np.ones(dim)])
         evals += res.evaluations
         if res.cost < best:
             best_x, best = prob.x0 + np.log(res.x), res.cost

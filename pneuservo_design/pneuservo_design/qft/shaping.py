@@ -18,6 +18,7 @@ with :math:`d(\omega)` how deep (dB) :math:`L_0(j\omega)` lies inside the combin
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -117,17 +118,6 @@ def shaping_cost(problem: ShapingProblem, x: np.ndarray) -> tuple[float, dict[st
     return cost, {'k_hf': k_hf, 'depth_db': float(np.max(depth)), 'max_pole_real': worst}
 
 
-_PROBLEM: dict[str, ShapingProblem] = {}
-
-
-def _init_worker(problem: ShapingProblem) -> None:
-    _PROBLEM['p'] = problem
-
-
-def _worker_cost(x: np.ndarray) -> tuple[float, dict[str, float]]:
-    return shaping_cost(_PROBLEM['p'], x)
-
-
 @dataclass(frozen=True)
 class ShapingResult:
     """The shaped K, its parameters and cost parts, and the search that found it."""
@@ -146,8 +136,8 @@ def shape_loop(bounds: QftBounds, st: QftSettings, *, seed: int = 0, workers: in
     :math:`\\log x`; the same seed gives the same K with any number of workers."""
     problem = ShapingProblem.of(bounds, st)
     box = problem.structure.box(st)
-    res = pso_minimize(_worker_cost, box, seed=seed, swarm=st.swarm, iterations=st.iterations, workers=workers,
-                       initializer=_init_worker, initargs=(problem,), progress=progress, x0=x0)
+    res = pso_minimize(functools.partial(shaping_cost, problem), box, seed=seed, swarm=st.swarm,
+                       iterations=st.iterations, workers=workers, progress=progress, x0=x0)
     lo, hi = np.log([b[0] for b in box]), np.log([b[1] for b in box])
 
     def f(z: np.ndarray) -> float:

@@ -49,3 +49,25 @@ def test_bad_settings_are_refused(kw, word):
     bounds = kw.pop('bounds', BOX)
     with pytest.raises(DesignConfigError, match=word):
         pso_minimize(bowl, bounds, **kw)
+
+
+class _Shifted:
+    """A stateful objective, as the searches pass them: its state crosses to each worker once."""
+
+    def __init__(self, target: np.ndarray) -> None:
+        self.target = target
+
+    def __call__(self, x: np.ndarray) -> float:
+        return float(np.sum(np.log(x / self.target) ** 2))
+
+
+@pytest.mark.determinism
+def test_a_stateful_objective_runs_the_same_on_the_pool():
+    """Exact equality: the pool's workers hold a copy of the same object and evaluate the same
+    particles (one code path); the state is what it was when the pool started."""
+    import functools
+    obj = _Shifted(TARGET * 2)
+    a = pso_minimize(obj, BOX, seed=5, swarm=6, iterations=6, workers=1)
+    b = pso_minimize(obj, BOX, seed=5, swarm=6, iterations=6, workers=2)
+    c = pso_minimize(functools.partial(_Shifted.__call__, obj), BOX, seed=5, swarm=6, iterations=6, workers=2)
+    assert np.array_equal(a.x, b.x) and np.array_equal(a.x, c.x) and a.cost == b.cost == c.cost
