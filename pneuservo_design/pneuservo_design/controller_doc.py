@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING, Any
 import control
 import numpy as np
 import yaml
+from pneuservo_sim.files import write_atomic
 
 from .timeresp import STEADY_ERROR_FLOOR_M
 
@@ -103,15 +104,11 @@ def verification_doc(v: Mapping[str, Any]) -> dict[str, Any]:
 def write_controller(path: str | Path, doc: dict[str, Any], header: str | None = None) -> Path:
     """Write a controller YAML atomically (temp file + rename: a failed write keeps the old file),
     under ``header`` (comment lines; default the H-infinity design's)."""
-    p = Path(path)
-    p.parent.mkdir(parents=True, exist_ok=True)
-    tmp = p.with_suffix(p.suffix + '.tmp')
     header = header or ('# Synthesised by pneuservo-design (H-infinity/QFT). Loop convention as in paper_small.yaml:\n'
               '# L = K_P K G_p, y/r = F T. Re-run: make design (pneuservo-design synthesize --case ' + doc['case']
               + ' --refine ..., then pneuservo-design refine; the exact steps: source below)\n')
-    tmp.write_text(header + yaml.safe_dump(_plain(doc), sort_keys=False, default_flow_style=None, width=110))
-    tmp.replace(p)
-    return p
+    return write_atomic(path, header + yaml.safe_dump(_plain(doc), sort_keys=False, default_flow_style=None,
+                                                      width=110))
 
 
 def _plain(o: Any) -> Any:

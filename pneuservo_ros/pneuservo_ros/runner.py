@@ -152,11 +152,9 @@ def write_status(path: str, doc: Mapping[str, Any]) -> None:
     if not path:
         return
     import json
-    import os
-    tmp = f'{path}.tmp'
-    with open(tmp, 'w') as fh:
-        json.dump(doc, fh)
-    os.replace(tmp, path)
+
+    from pneuservo_sim.files import write_atomic
+    write_atomic(path, json.dumps(doc))
 
 
 def log_events(node: Node, events: list[tuple[str, str]], throttle: float = 2.0) -> None:

@@ -1,4 +1,5 @@
-"""Where the project's configuration is found: one lookup for every file under ``config/``.
+"""Where the project's configuration is found (one lookup for every file under ``config/``), and
+the one way a file is written so that a failed write keeps the old one (:func:`write_atomic`).
 
 ``find_config('controllers/wide.yaml')`` tries, in order:
 
@@ -15,7 +16,7 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-__all__ = ['OWNER', 'share_directory', 'find_config', 'named_config']
+__all__ = ['OWNER', 'share_directory', 'find_config', 'named_config', 'write_atomic']
 
 # which package installs what under config/ (each package's setup.py)
 OWNER = {'plant.yaml': 'pneuservo_sim', 'controllers': 'pneuservo_sim', 'scenarios': 'pneuservo_sim',
@@ -56,3 +57,18 @@ def named_config(name_or_path: str, folder: str) -> Path | None:
     if p.suffix in ('.yaml', '.yml') or p.exists():
         return p
     return find_config(f'{folder}/{name_or_path}.yaml')
+
+
+def write_atomic(path: str | Path, text: str) -> Path:
+    """Write ``text`` to ``path`` through ``PATH.tmp`` and a rename, creating the folder: a reader
+    sees the old file or the new one, never half of one, and a failed write leaves the old file."""
+    p = Path(path)
+    p.parent.mkdir(parents=True, exist_ok=True)
+    tmp = p.with_name(p.name + '.tmp')
+    try:
+        tmp.write_text(text)
+        os.replace(tmp, p)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+    return p

@@ -14,6 +14,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from pneuservo_sim.files import write_atomic
 from pneuservo_sim.loop.controller_file import load_controller
 
 from .output import fmt, text_table
@@ -22,11 +23,7 @@ __all__ = ['add_parsers', 'cmd_qft', 'cmd_compare', 'COMMANDS']
 
 
 def _json(path: str, data: Any) -> None:
-    p = Path(path)
-    p.parent.mkdir(parents=True, exist_ok=True)
-    tmp = p.with_suffix(p.suffix + '.tmp')
-    tmp.write_text(json.dumps(data, indent=None, separators=(',', ':'), allow_nan=False))
-    tmp.replace(p)
+    write_atomic(path, json.dumps(data, indent=None, separators=(',', ':'), allow_nan=False))
 
 
 def _coeffs(c: Any) -> list[float]:
