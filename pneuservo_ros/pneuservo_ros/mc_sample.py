@@ -41,7 +41,7 @@ def run_sample(run_dir: str | Path, index: int, out: str | Path | None = None,
     doc = {'run': str(run_dir), 'sample': index, 'bag': str(dest / 'sample' / 'bag'),
            'relative_differences': diffs, 'tolerance': TOLERANCE,
            'equal': bool(all(d <= TOLERANCE for d in diffs.values()))}
-    (dest / 'sil.json').write_text(json.dumps(doc, indent=2))
+    (dest / 'sil.json').write_text(json.dumps(numfmt.json_safe(doc), indent=2))
     worst = max(diffs.values())
     # differences of a few eps are rounding (stamps, CDR round trips): printed as a bound
     print(f'ROS lockstep bag equals the offline run: {doc["equal"]} (largest relative difference '

@@ -25,6 +25,8 @@ from pneuservo_sim.analysis.run_metrics import run_metrics
 from pneuservo_sim.analysis.signals import RunSignals, read_run
 from pneuservo_sim.loop import contract as c
 
+from pneuservo_sim import numfmt
+
 __all__ = ['main', 'analyse', 'write_plots']
 
 
@@ -154,7 +156,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         text = str(exc)                    # every message names the bag it is about
         print(f'pneuservo-metrics: error: {text if args.bag in text else f"{args.bag}: {text}"}', file=sys.stderr)
         return 2
-    text = json.dumps(doc, indent=2, default=_json_default)
+    text = json.dumps(numfmt.json_safe(doc), indent=2, default=_json_default)
     if args.json:
         Path(args.json).write_text(text)
     for n in doc['metrics']['notes']:

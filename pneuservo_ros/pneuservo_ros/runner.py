@@ -154,7 +154,9 @@ def write_status(path: str, doc: Mapping[str, Any]) -> None:
     import json
 
     from pneuservo_sim.files import write_atomic
-    write_atomic(path, json.dumps(doc))
+
+    from pneuservo_sim import numfmt
+    write_atomic(path, json.dumps(numfmt.json_safe(doc)))
 
 
 def log_events(node: Node, events: list[tuple[str, str]], throttle: float = 2.0) -> None:

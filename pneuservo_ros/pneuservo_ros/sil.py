@@ -34,6 +34,8 @@ from pneuservo_sim.loop import contract as c
 from pneuservo_sim.loop.lockstep import run_counts
 from pneuservo_sim.loop.scenario import RunSpec, Scenario, load_scenario
 
+from pneuservo_sim import numfmt
+
 from .metrics_cli import analyse
 
 __all__ = ['main', 'run_scenario', 'executable', 'stop_group', 'child_env', 'NAMESPACE']
@@ -231,7 +233,7 @@ def run_scenario_run(sc: Scenario, run: RunSpec, out: Path, timeout: float) -> d
            'loop_wall_s': plant.get('run_wall_s'), 'recorded_wall_s': recorded_after,
            'timing': plant.get('timing'), 'bag': str(run_dir / 'bag'), 'report': analysed['report'],
            'plots': analysed['plots'], 'metrics': metrics}
-    (run_dir / 'metrics.json').write_text(json.dumps(doc, indent=2))
+    (run_dir / 'metrics.json').write_text(json.dumps(numfmt.json_safe(doc), indent=2))
     return doc
 
 
@@ -272,7 +274,7 @@ def run_scenario(path: str, out: Path, run_name: str | None = None, timeout: flo
     limit = timeout if timeout is not None else 60.0 + 30.0 * sc.duration
     out.mkdir(parents=True, exist_ok=True)
     docs = [run_scenario_run(sc, r, out, limit) for r in runs]
-    (out / 'summary.json').write_text(json.dumps(docs, indent=2))
+    (out / 'summary.json').write_text(json.dumps(numfmt.json_safe(docs), indent=2))
     table = summary_table(docs)
     report = [f'# {sc.name}: {sc.description or "SIL run"}', '',
               f'Controller `{sc.controller}`, {sc.mode}, {sc.rate:g} Hz, {sc.duration:g} s per run. '

@@ -10,7 +10,10 @@ here, so that one rule holds everywhere:
   value is 0);
 * the non-finite values have one spelling each: :data:`NONE` for no value, :data:`NAN` for a
   figure that was never reached (a settling time of a response that never settles), ``∞``/``−∞``
-  for infinities.
+  for infinities;
+* in JSON (:func:`json_safe`, which every JSON file of the project goes through): NaN is ``null``
+  and an infinity the string ``"inf"`` or ``"-inf"`` (JSON has neither; ``float()`` reads the
+  strings back, and no finite stand-in such as 1e308 can be taken for a real figure).
 
 Only the standard library is used, so a ROS node may import it.
 """
@@ -20,7 +23,7 @@ import math
 import re
 from typing import Any
 
-__all__ = ['NONE', 'NAN', 'INF', 'fixed', 'sig', 'below', 'power', 'parse_figures', 'printed_differences', 'NUMBER']
+__all__ = ['NONE', 'NAN', 'INF', 'fixed', 'sig', 'below', 'power', 'json_safe', 'parse_figures', 'printed_differences', 'NUMBER']
 
 NONE = '–'
 NAN = 'never'
@@ -76,6 +79,18 @@ def sig(v: Any, digits: int = 3, *, floor: float | None = None, nan: str = NAN) 
     r"""``v`` with ``digits`` significant digits (``'{:.Ng}'``), for a quantity whose relative
     accuracy is known. ``floor`` and the special values as in :func:`fixed`."""
     return _figure(v, f'.{digits}g', floor, nan)
+
+
+def json_safe(o: Any) -> Any:
+    """``o`` with every non-finite float spelt for JSON (module notes), through dicts, lists and
+    tuples (numpy floats included); everything else as it is."""
+    if isinstance(o, dict):
+        return {k: json_safe(v) for k, v in o.items()}
+    if isinstance(o, (list, tuple)):
+        return [json_safe(v) for v in o]
+    if isinstance(o, float) and not math.isfinite(o):
+        return None if math.isnan(o) else ('inf' if o > 0 else '-inf')
+    return o
 
 
 def parse_figures(text: str) -> tuple[str, list[tuple[float, float]]]:

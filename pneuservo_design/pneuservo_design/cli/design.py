@@ -31,6 +31,8 @@ from pneuservo_sim.loop.controller_file import load_controller
 from pneuservo_sim.loop.errors import ControllerConfigError
 from pneuservo_sim.plant_config import load_plant_config
 
+from pneuservo_sim import numfmt
+
 from ..controller_doc import controller_document, design_score, write_controller
 from ..design_config import DesignCase, load_design_config
 from ..errors import DesignConfigError, FitError, SynthesisError
@@ -181,7 +183,7 @@ def cmd_limits(args: argparse.Namespace) -> int:
         out[case] = {'goal_s': load.recovery_s, 'worst_s': b.worst_s, 'best_nominal_worst_s': any_s,
                      'reachable': bool(ok), 'per_plant_s': b.recovery_s.tolist()}
     if args.json:
-        Path(args.json).write_text(json.dumps(out, indent=1))
+        Path(args.json).write_text(json.dumps(numfmt.json_safe(out), indent=1))
     return 0
 
 

@@ -26,6 +26,8 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from pneuservo_sim import numfmt
+
 __all__ = ['main', 'run_mc', 'runs_table']
 
 
@@ -75,7 +77,7 @@ def run_mc(controller: str, samples: int, seed: int, out: Path, *, parameter_set
                        'samples_per_s': samples / res.wall_s, 'plant_s_per_s': plant_s / res.wall_s,
                        'mean_substeps': float(res.substeps.mean())},
                'samples': samples, **summary, 'job': job_document(job, parameter_set, None)}
-    (out / 'summary.json').write_text(json.dumps(summary, indent=2))
+    (out / 'summary.json').write_text(json.dumps(numfmt.json_safe(summary), indent=2))
     if report:
         from ..montecarlo.report import write_report
         write_report(out, res, job, rows, summary)

@@ -69,17 +69,7 @@ def _json_default(o: Any) -> Any:
 
 def dump_json(path: str, doc: Any) -> None:
     Path(path).parent.mkdir(parents=True, exist_ok=True)
-    Path(path).write_text(json.dumps(_finite(doc), indent=2, default=_json_default) + '\n')
-
-
-def _finite(o: Any) -> Any:
-    if isinstance(o, dict):
-        return {k: _finite(v) for k, v in o.items()}
-    if isinstance(o, (list, tuple)):
-        return [_finite(v) for v in o]
-    if isinstance(o, float) and not math.isfinite(o):
-        return None if math.isnan(o) else (1e308 if o > 0 else -1e308)
-    return o
+    Path(path).write_text(json.dumps(numfmt.json_safe(doc), indent=2, default=_json_default) + '\n')
 
 
 def _row_value(key: str, v: Any) -> str:

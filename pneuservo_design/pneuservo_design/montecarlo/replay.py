@@ -25,6 +25,8 @@ from pneuservo_sim.montecarlo.kernel import METRICS
 from pneuservo_sim.params import PlantParams
 from pneuservo_sim.profiles import Steps
 
+from pneuservo_sim import numfmt
+
 from .job import job_from_document
 from .summary import read_samples_csv
 
@@ -146,7 +148,7 @@ def replay(run_dir: str | Path, index: int, *, out: str | Path | None = None) ->
     doc['offline_equals_kernel'] = _series_checks(res, job, kernel)
     doc['series'] = str(dest / 'series.csv')
     doc['plot'] = str(dest / 'response.png')
-    (dest / 'replay.json').write_text(json.dumps(doc, indent=2, default=str))
+    (dest / 'replay.json').write_text(json.dumps(numfmt.json_safe(doc), indent=2, default=str))
     return doc
 
 

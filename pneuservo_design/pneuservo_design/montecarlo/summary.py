@@ -20,6 +20,8 @@ import numpy as np
 from pneuservo_sim.montecarlo.cluster import McResult
 from pneuservo_sim.montecarlo.kernel import METRICS
 
+from pneuservo_sim import numfmt
+
 from ..judge.qualify import OVERSHOOT_NONE_PCT
 
 __all__ = ['SpecRow', 'spec_rows', 'summarise', 'write_samples_csv', 'read_samples_csv', 'QUANTILES', 'WORST_N']
@@ -70,20 +72,11 @@ def spec_rows(table3: dict[str, float], constraints: dict[str, float], recovery_
     return rows
 
 
-def _finite(x: float) -> float | str | None:
-    """JSON-safe: NaN -> None, inf -> 'inf'."""
-    if isinstance(x, float) and math.isnan(x):
-        return None
-    if isinstance(x, float) and math.isinf(x):
-        return 'inf' if x > 0 else '-inf'
-    return x
-
-
 def sample_record(res: McResult, i: int) -> dict[str, Any]:
     """Sample ``i``: its index, valve model, sub-steps, sampled values and metrics."""
     rec: dict[str, Any] = {'index': int(i), 'valve_model': res.models[i], 'substeps': int(res.substeps[i])}
     rec.update({n: float(v) for n, v in zip(res.names, res.values[i])})
-    rec.update({m: _finite(float(v)) for m, v in zip(METRICS, res.metrics[i])})
+    rec.update({m: numfmt.json_safe(float(v)) for m, v in zip(METRICS, res.metrics[i])})
     return rec
 
 

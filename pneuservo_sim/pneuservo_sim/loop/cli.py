@@ -17,6 +17,7 @@ from typing import Any
 
 import numpy as np
 
+from pneuservo_sim import numfmt
 from pneuservo_sim.plant_config import load_plant_config
 from pneuservo_sim.profiles import Steps
 
@@ -97,7 +98,7 @@ def _demo(out: Path) -> list[dict[str, Any]]:
                 r['name'] = name
                 rows.append(r)
     out.mkdir(parents=True, exist_ok=True)
-    (out / 'closed_loop.json').write_text(json.dumps(rows, indent=2))
+    (out / 'closed_loop.json').write_text(json.dumps(numfmt.json_safe(rows), indent=2))
     print('Offline closed loop, nonlinear plant, 10 mm step from mid-stroke, 1 kHz Tustin law')
     print(f'{"controller":<12} {"valve":<8} {"M kg":>6} {"t_r0-90 s":>10} {"t_r10-90 s":>10} {"t_s2% s":>8} '
           f'{"OS %":>6} {"e_ss mm":>8} {"|u|max V":>9} {"sat %":>6}')
@@ -135,7 +136,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         if args.cmd == 'closed-loop' and args.scenario:
             r = run_scenario_offline(args.scenario, args.run, args.csv)
-            text = json.dumps(r, indent=2)
+            text = json.dumps(numfmt.json_safe(r), indent=2)
             if args.json:
                 Path(args.json).write_text(text)
             print(text)
@@ -143,7 +144,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             r = run_closed_loop(args.controller, plant_config=args.plant_config, load_mass=args.load_mass,
                                 step=args.step, duration=args.duration, rate=args.rate, substeps=args.substeps,
                                 valve_model=args.valve_model, csv_path=args.csv)
-            text = json.dumps(r, indent=2)
+            text = json.dumps(numfmt.json_safe(r), indent=2)
             if args.json:
                 Path(args.json).write_text(text)
             print(text)

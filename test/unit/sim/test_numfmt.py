@@ -38,3 +38,12 @@ def test_printed_tables_differ_only_beyond_a_unit_of_the_last_digit():
     assert numfmt.printed_differences(a, '| rise | 0.285 ✗ | 11.99 ✓ |\n| order | 3 |')      # a mark is text
     assert numfmt.printed_differences(a, '| rise | 0.285 ✓ | 11.99 ✓ |')                     # a row lost
     assert numfmt.printed_differences(a, '| rise | 0.285 ✓ | 11.99 ✓ |\n| order | 4 |')
+
+
+def test_json_has_one_spelling_of_the_non_finite_values():
+    import json
+    doc = {'a': [math.nan, math.inf, -math.inf, 1.5], 'b': (2, {'c': float('inf')}), 'd': 'text'}
+    safe = numfmt.json_safe(doc)
+    assert safe == {'a': [None, 'inf', '-inf', 1.5], 'b': [2, {'c': 'inf'}], 'd': 'text'}
+    text = json.dumps(safe, allow_nan=False)            # valid JSON: no NaN or Infinity tokens
+    assert float(json.loads(text)['a'][1]) == math.inf  # and the strings read back
