@@ -55,6 +55,11 @@ test-portable: build
 	@rc=0; $(ENV) env $(PORTABLE_ENV) python -m pytest test/unit $(XDIST) || rc=$$?; \
 	$(ENV) python -m pytest test/unit $(XDIST) || rc=$$?; exit $$rc
 
+# The demo: config/scenarios/demo.yaml over ROS 2 topics in lockstep (plant, controller, setpoint,
+# disturbance and recorder as processes), bags + metrics + report in out/demo.
+demo: build
+	$(ENV) sil --scenario config/scenarios/demo.yaml --out out/demo
+
 bench: build
 	$(ENV) python bench/plant_bench.py
 	$(ENV) python bench/design_bench.py
