@@ -25,8 +25,9 @@ import time
 
 import numpy as np
 from pneuservo_design.montecarlo.job import build_job
-from pneuservo_sim.montecarlo.chunk import McScenario, run_in_process
+from pneuservo_sim.montecarlo.chunk import run_in_process
 from pneuservo_sim.montecarlo.cluster import connect, run_on_cluster
+from pneuservo_sim.montecarlo.job import McScenario
 from pneuservo_sim.montecarlo.sampling import MonteCarloConfig, load_montecarlo_config
 from pneuservo_sim.plant import BatchPlant
 

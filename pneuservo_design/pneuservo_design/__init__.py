@@ -5,6 +5,12 @@ Weights (eqs 16-21), shifted H-infinity synthesis (15, 22), PSO (34-35) under th
 (python-control, slycot, scipy); imports neither rclpy nor any ROS message. What runs in the loop
 (the discretised law, controller files, scenarios) is :mod:`pneuservo_sim.loop`, so a node never
 loads this package. Names are imported lazily (PEP 562).
+
+Reading the configuration (:mod:`.design_config`, :mod:`.freq`, :mod:`.uncertainty_weight`,
+:mod:`.hinf.weights`, :mod:`.tracking.bounds`) loads neither python-control nor scipy.optimize:
+the functions that build or fit a system import them on first use. A Monte Carlo run's driver
+reads design.yaml for its rows and envelope only, and would otherwise pay for the imports
+(``test/unit/design/test_import_cost.py`` holds it).
 """
 from __future__ import annotations
 

@@ -8,17 +8,21 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-import control
 import numpy as np
 from pneuservo_sim.linear import eq13_coefficients
 from pneuservo_sim.params import PlantParams
+
+if TYPE_CHECKING:         # python-control is loaded by the functions that build or read its systems
+    import control
 
 __all__ = ['tf_response', 'PlantSet', 'design_grid', 'margins', 'Margins']
 
 
 def tf_response(sys: control.TransferFunction | control.StateSpace, omega: np.ndarray) -> np.ndarray:
     """:math:`H(j\\omega)` of a SISO system on ``omega`` (rad/s)."""
+    import control
     if isinstance(sys, control.TransferFunction):
         num, den = sys.num[0][0], sys.den[0][0]
         s = 1j * np.asarray(omega, dtype=float)
@@ -47,6 +51,7 @@ class PlantSet:
 
     def tf(self, i: int = 0) -> control.TransferFunction:
         """Plant ``i`` (0 = nominal) as a transfer function, K_P included."""
+        import control
         return control.tf([self.sensor_gain * self.b0[i]], [1.0, self.a1[i], self.a0[i], 0.0])
 
     def response(self, omega: np.ndarray) -> np.ndarray:

@@ -9,13 +9,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-import control
 import numpy as np
-import scipy.optimize
 
 from .errors import FitError
 from .freq import PlantSet, tf_response
+
+if TYPE_CHECKING:         # python-control is loaded by the functions that build or read its systems
+    import control
 
 __all__ = ['multiplicative_envelope', 'UncertaintyWeight', 'fit_uncertainty_weight', 'weight_for_controller',
            'weight_from_tf']
@@ -81,6 +83,7 @@ def _checked(omega: np.ndarray, envelope: np.ndarray, order: int) -> np.ndarray:
 
 def _ls_fit(omega: np.ndarray, env: np.ndarray, order: int) -> np.ndarray:
     """Parameters of :func:`_build` from the weighted least-squares log-magnitude fit."""
+    import scipy.optimize  # on first use (package notes)
     lw, le = np.log(omega), np.log(env)
     s = 1j * np.asarray(omega)
 
@@ -132,6 +135,7 @@ def fit_uncertainty_weight(omega: np.ndarray, envelope: np.ndarray, order: int =
     num, den = _build(best_x, order)
     mag = np.abs(np.polyval(num, s) / np.polyval(den, s))
     num = num * margin * float(np.max(env / mag))
+    import control
     w = control.tf(num, den)
     mag = np.abs(tf_response(w, omega))
     cert = float(np.min(mag - env))
@@ -170,6 +174,7 @@ def weight_for_controller(omega: np.ndarray, envelope: np.ndarray, t0_mag: np.nd
     FitError
         As :func:`fit_uncertainty_weight`.
     """
+    import scipy.optimize
     env = _checked(omega, envelope, order)
     t0 = np.asarray(t0_mag, dtype=float)
     s = 1j * np.asarray(omega)
@@ -208,6 +213,7 @@ def weight_for_controller(omega: np.ndarray, envelope: np.ndarray, t0_mag: np.nd
         if r.fun < best:
             best_x, best = r.x, float(r.fun)
     num, den, _ = scaled(best_x)      # the least-squares start is one of them: never worse than it
+    import control
     w = control.tf(num, den)
     cert = weight_from_tf(w, omega, env)
     if cert.certificate < 0:

@@ -14,12 +14,14 @@ the derived form; ``printed=True`` gives eq (14) as printed.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-import control
 import numpy as np
 
-from . import model
 from .params import PlantParams
+
+if TYPE_CHECKING:         # python-control is loaded by the functions that build its systems
+    import control
 
 __all__ = ['eq13_coefficients', 'plant_tf', 'disturbance_tf', 'LinearModel', 'linearize', 'markov_tf']
 
@@ -36,12 +38,14 @@ def eq13_coefficients(params: PlantParams) -> tuple[float, float, float]:
 
 def plant_tf(params: PlantParams) -> control.TransferFunction:
     """G_p(s), valve command (V) to piston position (m), eq (13)."""
+    import control
     b0, a1, a0 = eq13_coefficients(params)
     return control.tf([b0], [1.0, a1, a0, 0.0])
 
 
 def disturbance_tf(params: PlantParams, *, printed: bool = False) -> control.TransferFunction:
     """G_d(s), load force (N) to position (m) with ``y = G_p u - G_d F_L`` (see module notes)."""
+    import control
     _, a1, a0 = eq13_coefficients(params)
     den = [1.0, a1, a0, 0.0] if printed else [1.0, a1, a0]
     return control.tf([1.0 / params.load_mass], den)
@@ -88,11 +92,13 @@ class LinearModel:
 
     def plant_tf(self, order: int = 3) -> control.TransferFunction:
         """u -> y transfer function (minimal order 3 with a static valve)."""
+        import control
         num, den = markov_tf(self.a, self.b, self.c, order)
         return control.tf(num, den)
 
     def disturbance_tf(self, order: int = 2) -> control.TransferFunction:
         """F_L -> y transfer function, sign as in ``y = ... - G_d F_L`` (so returns ``G_d``)."""
+        import control
         num, den = markov_tf(self.a, -self.e, self.c, order)
         return control.tf(num, den)
 
@@ -103,6 +109,7 @@ def linearize(params: PlantParams, position: float = 0.0, rel_step: float = 1e-6
     The valve state is kept only when the valve has a lag (``valve_time_constant > 0``); states
     are then ``[y, v, P_a, P_b, u_v]``, else ``[y, v, P_a, P_b]``.
     """
+    from . import model  # numba: loaded by the linearisation, not by eq (13)'s coefficients
     p = model.pack_params(params)
     x0 = np.array([position, 0.0, params.chamber_pressure, params.chamber_pressure, 0.0])
     lag = params.valve_time_constant > 0.0

@@ -68,6 +68,7 @@ def montecarlo_kernels(spec: ControllerSpec | None = None, plants: Iterable[Plan
     the committed small controller)."""
     from .loop.controller_file import load_controller
     from .montecarlo import chunk
+    from .montecarlo.job import Job, McScenario
     from .montecarlo.sampling import load_montecarlo_config
     from .plant_config import load_plant_config
     from .uncertainty import uncertainty_set
@@ -78,8 +79,8 @@ def montecarlo_kernels(spec: ControllerSpec | None = None, plants: Iterable[Plan
         plants = [cfg.nominal.replace(valve_model=v, coulomb_friction=5.0 * f, static_friction=8.0 * f)
                   for v in ('linear', 'orifice') for f in (0, 1)]
     us = uncertainty_set(cfg, spec.case)
-    sc = chunk.McScenario(step_m=0.01, force_n=100.0, load_time_s=0.001, duration_s=0.002, band_m=2e-4)
-    job = chunk.Job(spec, us.nominal, dict(us.bounds), load_montecarlo_config(), 0, sc, case=spec.case)
+    sc = McScenario(step_m=0.01, force_n=100.0, load_time_s=0.001, duration_s=0.002, band_m=2e-4)
+    job = Job(spec, us.nominal, dict(us.bounds), load_montecarlo_config(), 0, sc, case=spec.case)
     plist = [p.replace(sensor_noise_std=1e-3, sensor_seed=1) for p in plants]
     lanes = chunk.LANES
     try:

@@ -46,7 +46,7 @@ def test_every_relative_link_resolves(page):
 
 def test_the_formats_page_names_every_key_the_loaders_accept():
     from pneuservo_sim.loop import scenario
-    from pneuservo_sim.montecarlo.chunk import SCENARIO_KEYS
+    from pneuservo_sim.montecarlo.job import SCENARIO_KEYS
 
     from pneuservo_sim import profiles
     text = (ROOT / 'docs' / 'formats.md').read_text()

@@ -23,6 +23,7 @@ from __future__ import annotations
 import argparse
 import sys
 from collections.abc import Sequence
+from concurrent.futures import Future, ThreadPoolExecutor
 from pathlib import Path
 from typing import Any
 
@@ -48,21 +49,43 @@ def run_mc(controller: str, samples: int, seed: int, out: Path, *, parameter_set
     from pneuservo_sim.montecarlo.cluster import connect_in_background, default_chunk, run_on_cluster, worker_count
     pending = connect_in_background(scheduler, workers)       # the workers start while the job is built
     try:
-        from ..montecarlo.job import build_job, case_rows, job_document
-        from ..montecarlo.summary import summarise, write_samples_csv
+        from ..montecarlo.job import build_job, case_rows
         job, design = build_job(controller, parameter_set=parameter_set, seed=seed, config=config, scenario=scenario)
         rows = case_rows(design, job)
+        unit = job.sampler().unit(0, samples)       # drawn here, once, while the workers start
     except BaseException:
         if pending.exception() is None:          # bad input: the cluster started for nothing
             _close(*pending.result())
         raise
     client, cluster = pending.result()
+    closing = None
     try:
         out.mkdir(parents=True, exist_ok=True)
         chunk = chunk or default_chunk(samples, worker_count(client))
-        res = run_on_cluster(client, job, job.sampler().indices(samples, chunk), progress=progress)
+        res = run_on_cluster(client, job, job.sampler().indices(samples, chunk), progress=progress, unit=unit)
+        closing = _close_in_background(client, cluster)      # while the files are written (~0.5 s)
     finally:
-        _close(client, cluster)
+        if closing is None:
+            _close(client, cluster)
+    try:
+        return _write(out, res, job, rows, samples, seed, chunk, scheduler, parameter_set, report)
+    finally:
+        closing.result()
+
+
+def _close_in_background(client: Any, cluster: Any) -> Future:
+    pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix='pneuservo-mc-close')
+    try:
+        return pool.submit(_close, client, cluster)
+    finally:
+        pool.shutdown(wait=False)
+
+
+def _write(out: Path, res: Any, job: Any, rows: Any, samples: int, seed: int, chunk: int, scheduler: str | None,
+           parameter_set: str, report: bool) -> dict[str, Any]:
+    """samples.csv, summary.json and (with ``report``) the report of a finished run; the summary."""
+    from ..montecarlo.job import job_document
+    from ..montecarlo.summary import summarise, write_samples_csv
     write_samples_csv(res, out / 'samples.csv')
     summary = summarise(res, rows)
     plant_s = samples * job.scenario.duration_s

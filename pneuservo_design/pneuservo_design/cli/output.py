@@ -8,7 +8,7 @@ from typing import Any
 from pneuservo_sim import cli_support, numfmt
 
 from ..judge.qualify import Qualification
-from ..judge.qualify import beats_rows as beats_table3
+from ..judge.rows import beats_rows as beats_table3
 from ..timeresp import STEADY_ERROR_FLOOR_M
 
 __all__ = ['ROWS', 'compare_rows', 'fmt', 'text_table', 'summary_json', 'dump_json', 'print_qualification']

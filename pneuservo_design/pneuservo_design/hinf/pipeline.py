@@ -11,7 +11,7 @@ from ..controller_doc import tf_coeffs
 from ..design_config import DesignCase, DesignConfig
 from ..errors import SynthesisError
 from ..freq import tf_response
-from ..judge.qualify import beats_rows as beats_table3
+from ..judge.rows import beats_rows as beats_table3
 from ..judge.verify import BoundsSummary, frequency_checks, verify
 from ..pso import PsoResult, default_workers, pso_minimize
 from ..timeresp import step_family

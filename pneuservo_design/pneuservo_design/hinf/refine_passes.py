@@ -16,7 +16,7 @@ from pneuservo_sim.loop.errors import ControllerConfigError
 from ..controller_doc import certificate_doc, design_score, monic, tf_coeffs, verification_doc
 from ..design_config import DesignCase, DesignConfig
 from ..errors import DesignConfigError
-from ..judge.qualify import beats_rows as beats_table3
+from ..judge.rows import beats_rows as beats_table3
 from ..judge.verify import frequency_checks, verify
 from ..pso import default_workers
 from ..uncertainty_weight import weight_for_controller

@@ -21,12 +21,14 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import control
 import numpy as np
 
 from ..errors import DesignConfigError
+
+if TYPE_CHECKING:         # python-control is loaded by the functions that build or read its systems
+    import control
 
 __all__ = ['WeightParams', 'WEIGHT_NAMES', 'performance_weight', 'control_weight', 'PRINTED_WM',
            'printed_wm_check']
@@ -73,6 +75,7 @@ class WeightParams:
 
 def performance_weight(beta: float, a: float, wc: float, zeta1: float, zeta2: float) -> control.TransferFunction:
     """W_p(s) of eq (16) as read in the module notes: DC gain β, high-frequency gain a."""
+    import control
     num = beta * np.array([a, 2.0 * zeta1 * wc * math.sqrt(a), wc * wc])
     den = np.array([beta, 2.0 * zeta2 * wc * math.sqrt(beta), wc * wc])
     return control.tf(num, den)
@@ -80,6 +83,7 @@ def performance_weight(beta: float, a: float, wc: float, zeta1: float, zeta2: fl
 
 def control_weight(wbc: float, Mu: float, eps: float) -> control.TransferFunction:
     """W_u(s) of eq (17): DC gain 1/M_u, high-frequency gain 1/ε, corner near w_bc."""
+    import control
     if not (math.isfinite(eps) and eps > 0):
         raise DesignConfigError(f'epsilon = {eps!r}: expected a finite number > 0')
     num = [1.0, 2.0 * wbc / math.sqrt(Mu), wbc * wbc / Mu]
@@ -106,6 +110,7 @@ def printed_wm_check(case: str) -> dict[str, Any]:
     all-pass factor), which is the only use a magnitude bound can make of the printed formula.
     The design never uses the printed weights; it fits its own.
     """
+    import control
     d = PRINTED_WM[case]
     poles, zeros = np.roots(d['den']), np.roots(d['num'])
     mirror = lambda r: np.where(r.real > 0, -r.conj(), r)  # noqa: E731

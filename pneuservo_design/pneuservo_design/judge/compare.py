@@ -10,7 +10,8 @@ from pneuservo_sim.loop.controller_file import load_controller
 
 from ..design_config import DesignConfig
 from ..qft.design import settings_of
-from .qualify import DEFAULT_SAMPLES, TABLE3_KEYS, beats_rows, qualify
+from .qualify import DEFAULT_SAMPLES, qualify
+from .rows import TABLE3_KEYS, beats_rows
 from .tables import CASES, ROWS, _mark, bounds_cell, cell
 
 __all__ = ['compare_table']

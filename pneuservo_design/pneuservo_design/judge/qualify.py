@@ -20,14 +20,12 @@ from ..design_config import DesignCase, DesignConfig
 from ..timeresp import STEADY_ERROR_FLOOR_M
 from ..uncertainty_weight import multiplicative_envelope, weight_from_tf
 from .nonlinear import NonlinearResult, box_corners, run_nonlinear
-from .verify import WORST_IS_MIN, Verification, verify
+from .rows import TABLE3_KEYS, WORST_IS_MIN, beats_rows
+from .verify import Verification, verify
 
 __all__ = ['Qualification', 'qualify', 'controller_case', 'beats_rows', 'TABLE3_KEYS', 'DEFAULT_SAMPLES', 'nonlinear_plants']
 
-TABLE3_KEYS = ('rise_time_s', 'settling_time_s', 'overshoot_pct', 'gm_db', 'pm_deg', 'order')
 DEFAULT_SAMPLES = 2000
-# Table 3's '-' (no overshoot) read as at most this much (%)
-OVERSHOOT_NONE_PCT = 0.1
 
 
 def _combined(a: dict[str, float], b: dict[str, float]) -> dict[str, float]:
@@ -39,24 +37,6 @@ def _combined(a: dict[str, float], b: dict[str, float]) -> dict[str, float]:
             out[key] = min(x, y)
         else:
             out[key] = math.nan if math.isnan(x) or math.isnan(y) else max(x, y)
-    return out
-
-
-def beats_rows(table3: dict[str, float], worst: dict[str, float]) -> dict[str, bool]:
-    """Per Table 3 row: does ``worst`` meet or beat it? Times, overshoot and order no higher
-    (overshoot '–' = 0 read as at most :data:`OVERSHOOT_NONE_PCT` %), margins no lower; a time
-    never reached (NaN) does not."""
-    out = {}
-    for key in TABLE3_KEYS:
-        if key not in table3 or key not in worst:
-            continue
-        w, goal = worst[key], table3[key]
-        if key == 'overshoot_pct' and goal == 0.0:
-            goal = OVERSHOOT_NONE_PCT
-        if isinstance(w, float) and math.isnan(w):
-            out[key] = False
-        else:
-            out[key] = bool(w >= goal) if key in WORST_IS_MIN else bool(w <= goal)
     return out
 
 

@@ -21,13 +21,11 @@ from ..hinf.weights import WeightParams, control_weight, performance_weight
 from ..timeresp import load_step_family, recovery_times, step_family
 from ..tracking.bounds import check_frequency_bounds, check_time_bounds, qft_constraint
 from ..uncertainty_weight import multiplicative_envelope
+from .rows import WORST_IS_MAX, WORST_IS_MIN
 
 __all__ = ['FrequencyChecks', 'frequency_checks', 'verify', 'WORST_IS_MAX', 'WORST_IS_MIN', 'Verification',
            'RobustStability', 'BoundsSummary', 'LoadStepGoal', 'QftConstraint']
 
-WORST_IS_MAX = ('rise_time_s', 'rise_time_10_90_s', 'settling_time_s', 'overshoot_pct', 'peak_s', 'peak_t',
-                'wm_t_inf', 'wp_s_inf', 'wu_ks_inf', 'load_peak_m', 'load_recovery_s', 'load_steady_error_m')
-WORST_IS_MIN = ('gm_db', 'pm_deg')
 
 
 @dataclass(frozen=True)

@@ -15,7 +15,7 @@ import numpy as np
 from pneuservo_sim.document import Document
 from pneuservo_sim.errors import ConfigError
 from pneuservo_sim.loop.controller_file import controller_path, load_controller
-from pneuservo_sim.montecarlo.chunk import Job, McScenario, parse_scenario
+from pneuservo_sim.montecarlo.job import Job, McScenario, parse_scenario
 from pneuservo_sim.montecarlo.sampling import load_montecarlo_config, parse_montecarlo_config
 from pneuservo_sim.plant_config import load_plant_config
 from pneuservo_sim.uncertainty import uncertainty_set

@@ -20,8 +20,8 @@ from typing import Any
 import numpy as np
 from pneuservo_sim.errors import ConfigError
 from pneuservo_sim.loop.closed_loop import ClosedLoopResult, simulate
-from pneuservo_sim.montecarlo.chunk import Job, run_params, substeps_for
-from pneuservo_sim.montecarlo.kernel import METRICS
+from pneuservo_sim.montecarlo.chunk import run_params, substeps_for
+from pneuservo_sim.montecarlo.job import METRICS, Job
 from pneuservo_sim.params import PlantParams
 from pneuservo_sim.profiles import Steps
 

@@ -6,9 +6,9 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from pneuservo_sim.montecarlo.chunk import Job, substeps_for
+from pneuservo_sim.montecarlo.chunk import substeps_for
 from pneuservo_sim.montecarlo.cluster import McResult
-from pneuservo_sim.montecarlo.kernel import METRICS
+from pneuservo_sim.montecarlo.job import METRICS, Job
 
 from pneuservo_sim import numfmt
 

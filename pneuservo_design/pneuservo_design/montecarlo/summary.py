@@ -2,8 +2,8 @@
 
 A *row* is one spec a sample meets or not (:func:`spec_rows`): Table 3's rise time, settling time
 and overshoot (the standard-QFT column for a standard QFT design) (Table 3's '-' read as at
-most :data:`pneuservo_design.judge.qualify.OVERSHOOT_NONE_PCT` %, as in
-:func:`pneuservo_design.judge.qualify.beats_rows`), the same rows against the case's own ``constraints``, the T_L/T_U
+most :data:`pneuservo_design.judge.rows.OVERSHOOT_NONE_PCT` %, as in
+:func:`pneuservo_design.judge.rows.beats_rows`), the same rows against the case's own ``constraints``, the T_L/T_U
 step envelope (``time_tolerance`` of the step), the load recovery of the case's ``load`` block,
 no end-stop contact, and stable. A metric that is NaN (never reached, or a diverged sample)
 fails its row.
@@ -18,11 +18,11 @@ from typing import Any, TypedDict
 
 import numpy as np
 from pneuservo_sim.montecarlo.cluster import McResult
-from pneuservo_sim.montecarlo.kernel import METRICS
+from pneuservo_sim.montecarlo.job import METRICS
 
 from pneuservo_sim import numfmt
 
-from ..judge.qualify import OVERSHOOT_NONE_PCT
+from ..judge.rows import row_goal
 
 __all__ = ['RowYield', 'McSummary', 'SpecRow', 'spec_rows', 'summarise', 'write_samples_csv', 'read_samples_csv',
            'QUANTILES', 'WORST_N']
@@ -60,9 +60,7 @@ def spec_rows(table3: dict[str, float], constraints: dict[str, float], recovery_
     for source, goals in ((table, table3), ('constraints', constraints)):
         for metric in ('rise_time_s', 'settling_time_s', 'overshoot_pct'):
             if metric in goals:
-                limit = float(goals[metric])
-                if metric == 'overshoot_pct' and limit == 0.0:
-                    limit = OVERSHOOT_NONE_PCT
+                limit = row_goal(metric, float(goals[metric]))
                 rows.append(SpecRow(f'{metric} ({source})', metric, limit, source))
     if envelope_tolerance_m is not None:
         rows.append(SpecRow('inside T_L/T_U', 'envelope_violation_m', envelope_tolerance_m, 'bounds (eqs 27-30)'))

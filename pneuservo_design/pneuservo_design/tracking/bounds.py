@@ -19,15 +19,17 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
+from functools import cached_property
+from typing import TYPE_CHECKING, Any
 
-import control
 import numpy as np
 from pneuservo_sim.analysis.envelope import Envelope, bound_polynomial, step_samples, violation
 from pneuservo_sim.errors import ConfigError
 
 from ..errors import DesignConfigError
-from ..freq import tf_response
+
+if TYPE_CHECKING:         # python-control is loaded by the properties that build its systems
+    import control
 
 __all__ = ['poly', 'TrackingBounds', 'bound_dc_report', 'qft_constraint', 'BoundCheck', 'check_frequency_bounds',
            'check_time_bounds']
@@ -42,28 +44,47 @@ def poly(value: Any, where: str) -> np.ndarray:
         raise DesignConfigError(str(exc)) from None
 
 
-def _tf(d: Any, where: str) -> control.TransferFunction:
+Poly = tuple[np.ndarray, np.ndarray]       # (numerator, denominator), descending powers of s
+
+
+def _tf(d: Any, where: str) -> Poly:
     if not isinstance(d, Mapping) or 'num' not in d or 'den' not in d:
         raise DesignConfigError(f'{where}: expected {{num: [...], den: [...]}}, got {d!r}')
     num, den = poly(d['num'], f'{where}.num'), poly(d['den'], f'{where}.den')
     if np.any(np.roots(den).real >= 0):
         raise DesignConfigError(f'{where}: a tracking bound must be stable, poles {np.roots(den)}')
-    return control.tf(num, den)
+    return num, den
+
+
+def _response(b: Poly, omega: np.ndarray) -> np.ndarray:
+    s = 1j * np.asarray(omega, dtype=float)
+    return np.polyval(b[0], s) / np.polyval(b[1], s)
 
 
 @dataclass(frozen=True)
 class TrackingBounds:
-    """Lower and upper tracking bounds of one case, and the magnitude floor of the lower bound."""
+    """Lower and upper tracking bounds of one case as ``(num, den)`` polynomials, and the magnitude
+    floor of the lower bound; :attr:`lower` and :attr:`upper` are the python-control systems."""
 
-    lower: control.TransferFunction
-    upper: control.TransferFunction
+    lower_poly: Poly
+    upper_poly: Poly
     floor: float = 0.1
+
+    @cached_property
+    def lower(self) -> control.TransferFunction:
+        import control
+        return control.tf(*self.lower_poly)
+
+    @cached_property
+    def upper(self) -> control.TransferFunction:
+        import control
+        return control.tf(*self.upper_poly)
 
     @classmethod
     def from_mapping(cls, d: Mapping[str, Any], where: str = 'bounds') -> TrackingBounds:
         lo, up = _tf(d.get('T_L'), f'{where}.T_L'), _tf(d.get('T_U'), f'{where}.T_U')
         for name, b in (('T_L', lo), ('T_U', up)):
-            dc = float(control.dcgain(b))
+            dc = float(b[0][-1] / b[1][-1])
             if abs(dc - 1.0) > 1e-3:
                 raise DesignConfigError(f'{where}.{name}: DC gain {dc:.6g}, expected 1 (a step must settle at '
                                         'its setpoint; eq 29 as printed has 0.1)')
@@ -73,7 +94,7 @@ class TrackingBounds:
         return cls(lo, up, floor)
 
     def magnitudes(self, omega: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        return np.abs(tf_response(self.lower, omega)), np.abs(tf_response(self.upper, omega))
+        return np.abs(_response(self.lower_poly, omega)), np.abs(_response(self.upper_poly, omega))
 
     def band(self, omega: np.ndarray) -> np.ndarray:
         """Mask of the frequencies where the lower bound applies (:math:`|T_L| \\ge` floor)."""
@@ -82,8 +103,7 @@ class TrackingBounds:
     def steps(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Unit-step responses of T_L and T_U on ``t`` (:func:`~pneuservo_sim.analysis.envelope.step_samples`,
         the computation ``pneuservo-metrics`` uses too)."""
-        lo, up = (step_samples(np.real(b.num[0][0]), np.real(b.den[0][0]), t) for b in (self.lower, self.upper))
-        return lo, up
+        return step_samples(*self.lower_poly, t), step_samples(*self.upper_poly, t)
 
     def envelope(self, case: str, horizon: float = 30.0, dt: float = 1e-3) -> Envelope:
         """The tracking envelope the run metrics check recorded steps against."""

@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import ConfigError
+from ..lti import controller_canonical, zoh
 
 __all__ = ['violation', 'Envelope', 'check_step', 'bound_polynomial', 'step_samples', 'case_envelope']
 
@@ -85,16 +86,19 @@ def bound_polynomial(value: Any, where: str) -> np.ndarray:
 def step_samples(num: Sequence[float], den: Sequence[float], t: np.ndarray) -> np.ndarray:
     r"""Unit-step response of :math:`n(s)/d(s)` at the instants ``t`` (uniform, from 0), exact:
     with the input constant between samples the zero-order-hold discretisation
-    :math:`x_{k+1} = A_d x_k + B_d` holds to rounding (scipy's ``cont2discrete`` and ``dlsim``)."""
-    import scipy.signal
+    :math:`x_{k+1} = A_d x_k + B_d` (:func:`pneuservo_sim.lti.zoh`) holds to rounding; the same
+    sums as scipy.signal's ``dlsim``."""
     t = np.asarray(t, dtype=float)
     if t.size < 2:
         return np.full(t.shape, float(num[-1]) / float(den[-1]) if t.size and t[0] > 0 else 0.0)
-    dt = float(t[1] - t[0])
-    a, b, c, d = scipy.signal.tf2ss(np.asarray(num, float), np.asarray(den, float))
-    ad, bd, cd, dd, _ = scipy.signal.cont2discrete((a, b, c, d), dt, method='zoh')
-    _, y, _ = scipy.signal.dlsim((ad, bd, cd, dd, dt), np.ones(t.size))
-    return np.asarray(y).reshape(-1)
+    a, b, c, d = controller_canonical(num, den)
+    ad, bd = zoh(a, b, float(t[1] - t[0]))
+    x = np.zeros(a.shape[0])
+    y = np.empty(t.size)
+    for k in range(t.size):
+        y[k] = c[0] @ x + d[0, 0]
+        x = ad @ x + bd[:, 0]
+    return y
 
 
 def case_envelope(case: str, design: str | Path | None = None, horizon: float = 30.0,

@@ -18,9 +18,8 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg
-import scipy.signal
 
+from ..lti import bilinear, controller_canonical
 from .controller_file import ControllerSpec, TransferFunctionSpec
 from .errors import DiscretisationError
 from .law_kernel import law_step, law_step_batch, pack_law, work_size
@@ -128,7 +127,8 @@ def tustin(tf: TransferFunctionSpec, dt: float, *, prewarp: float | None = None,
         return DiscreteSS(np.zeros((0, 0)), np.zeros(0), np.zeros(0), float(tf.num[-1] / tf.den[0]), dt)
     # (scipy's controller canonical form, balanced below: the discrete law equals the one python-
     # control's realisation gives to 1e-9 for every committed controller, without loading it)
-    a, b, c, d = (np.atleast_2d(np.asarray(m, dtype=float)) for m in scipy.signal.tf2ss(list(tf.num), list(tf.den)))
+    import scipy.linalg
+    a, b, c, d = controller_canonical(tf.num, tf.den)
     if a.size == 0:
         return DiscreteSS(np.zeros((0, 0)), np.zeros(0), np.zeros(0), float(d[0, 0]), dt)
     _, (scale, _perm) = scipy.linalg.matrix_balance(a, permute=False, separate=True)
@@ -137,7 +137,7 @@ def tustin(tf: TransferFunctionSpec, dt: float, *, prewarp: float | None = None,
     c = c * scale[None, :]
     # s = (2/T')(z-1)/(z+1) with T' = T (plain) or 2 tan(w T/2)/w (prewarped at w)
     t_eff = dt if prewarp is None else 2.0 * math.tan(prewarp * dt / 2.0) / prewarp
-    ad, bd, cd, dd, _ = scipy.signal.cont2discrete((a, b, c, d), t_eff, method='bilinear')
+    ad, bd, cd, dd = bilinear(a, b, c, d, t_eff)
     return DiscreteSS(np.ascontiguousarray(ad, dtype=float), np.asarray(bd)[:, 0].copy(), np.asarray(cd)[0].copy(),
                       float(np.asarray(dd)[0, 0]), dt)
 
@@ -166,11 +166,14 @@ class TwoDofLaw:
         -0.19 rad/s) against a 300 N load and a 0.1 V limit, which without the clamp settles.
     stiff_factor
         See :func:`tustin`.
+    load_kernel
+        Load the compiled :meth:`step` now (default), not in the first control period. The Monte
+        Carlo kernel runs :attr:`packed` through its own lanes and skips it (~0.4 s per worker).
     """
 
     def __init__(self, spec: ControllerSpec, rate: float = 1000.0, valve_limit: float = 10.0, *,
                  prewarp: float | None = None, anti_windup: str = 'auto',
-                 stiff_factor: float | None = 1.0) -> None:
+                 stiff_factor: float | None = 1.0, load_kernel: bool = True) -> None:
         if not (rate > 0 and math.isfinite(rate)):
             raise DiscretisationError(f'rate: expected a finite rate > 0 Hz, got {rate!r}')
         if not (valve_limit > 0 and math.isfinite(valve_limit)):
@@ -194,6 +197,8 @@ class TwoDofLaw:
         self.saturated = False
         self.last_unsaturated = 0.0
         self.reset()
+        if not load_kernel:
+            return
         # one period on copies loads the compiled kernel now, not in the first control period
         # (numba's cache load took a real-time controller's first callback past its feedback timeout)
         law_step(self._xf.copy(), self._xk.copy(), self.packed, 0.0, 0.0, self.valve_limit, self._work)

@@ -1,9 +1,7 @@
-r"""One chunk of a Monte Carlo run: samples ``start .. start + count - 1`` through :mod:`.kernel`.
-
-A :class:`Job` is everything the samples of a run share, small and picklable (one copy per
-worker): the controller, the sampler's inputs, the :class:`McScenario` and the T_L/T_U envelope
-of the step. :func:`run_chunk` is the Dask task; it returns the chunk's parameters and metrics
-(no time series), a function of the job and the sample indices alone.
+r"""One chunk of a Monte Carlo run: samples ``start .. start + count - 1`` of a
+:class:`~.job.Job` through :mod:`.kernel`. :func:`run_chunk` is the Dask task; it returns the
+chunk's parameters and metrics (no time series), a function of the job and the sample indices
+alone.
 
 **Sub-steps.** RK4 with step :math:`h` is stable for :math:`h |\lambda| \lesssim 2.8`. A light
 piston with Coulomb/Stribeck friction is stiff: the smoothed friction :math:`F_s \tanh(v/v_r)`
@@ -18,106 +16,23 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
-from typing import Any
+from dataclasses import dataclass
 
 import numpy as np
 
 from .. import model_lanes
-from ..document import Document
-from ..errors import ConfigError
-from ..loop.controller_file import ControllerSpec
-from ..loop.law import TwoDofLaw
 from ..model import I_FC, I_FS, I_VALVE, pack_params
 from ..params import PlantParams
 from ..plant import equilibrium_state
 from ..sensor import measure_volts
-from ..uncertainty import UncertaintySet
-from .kernel import METRICS, RunSpec, SampleInputs, run_lanes, run_samples
-from .sampling import MonteCarloConfig, Sampler
+from .job import MAX_SUBSTEPS, METRICS, Job
+from .kernel import RunSpec, SampleInputs, run_lanes, run_samples
 
-__all__ = ['McScenario', 'parse_scenario', 'SCENARIO_KEYS', 'Job', 'ChunkResult', 'substeps_for', 'run_chunk',
-           'run_in_process', 'MAX_SUBSTEPS',
-           'RK4_REACH']
+__all__ = ['ChunkResult', 'substeps_for', 'run_chunk', 'run_in_process', 'run_params', 'RK4_REACH']
 
-MAX_SUBSTEPS = 1000
 RK4_REACH = 2.0         # h |lambda| allowed, below RK4's real-axis limit 2.785
 BLOCK = 256             # samples per kernel call (bounds the noise draws held: BLOCK x steps floats)
 LANES = True            # the lane kernel (False: kernel.run_samples, the reference it equals bit for bit)
-
-
-@dataclass(frozen=True)
-class McScenario:
-    """What every sample runs: a step of ``step_m`` at t = 0, a load of ``force_n`` from
-    ``load_time_s`` on, until ``duration_s``; ``band_m`` for the load recovery and for rest."""
-
-    step_m: float = 0.01
-    force_n: float = 100.0
-    load_time_s: float = 3.0
-    duration_s: float = 6.0
-    band_m: float = 2e-4
-    rate_hz: float = 1000.0
-    substeps: int = 10
-
-    @property
-    def dt(self) -> float:
-        return 1.0 / self.rate_hz
-
-    @property
-    def steps(self) -> int:
-        return int(round(self.duration_s * self.rate_hz))
-
-    @property
-    def n_load(self) -> int:
-        """The first period with the load force on."""
-        return int(round(self.load_time_s * self.rate_hz))
-
-    def as_dict(self) -> dict[str, Any]:
-        return {k: getattr(self, k) for k in self.__dataclass_fields__}
-
-
-SCENARIO_KEYS = tuple(McScenario.__dataclass_fields__)
-
-
-def parse_scenario(doc: Any, source: str, defaults: McScenario, half_stroke: float) -> McScenario:
-    """A scenario mapping (keys of :class:`McScenario`; absent or ``null``: ``defaults``), validated
-    against the stroke; errors name the key and the value."""
-    d = Document(doc, source, ConfigError)
-    d.check_keys(SCENARIO_KEYS)
-    v = {k: (d.data[k] if d.data.get(k) is not None else getattr(defaults, k)) for k in SCENARIO_KEYS}
-    d = Document(v, source, ConfigError)
-    sc = McScenario(step_m=d.number('step_m', -half_stroke, half_stroke), force_n=d.number('force_n'),
-                    load_time_s=d.number('load_time_s', 0.0, 3600.0, lo_open=True),
-                    duration_s=d.number('duration_s', 0.0, 3600.0, lo_open=True),
-                    band_m=d.number('band_m', 0.0, half_stroke, lo_open=True),
-                    rate_hz=d.number('rate_hz', 1.0, 10000.0), substeps=d.integer('substeps', 1, MAX_SUBSTEPS))
-    if sc.step_m == 0.0:
-        raise ConfigError(f'{d.name("step_m")} = 0: expected a non-zero step within +/-{half_stroke:g} m')
-    if not 0 < sc.n_load < sc.steps:
-        raise ConfigError(f'{d.name("load_time_s")} = {sc.load_time_s!r}: expected a time after the first period '
-                          f'and before duration_s = {sc.duration_s!r}')
-    return sc
-
-
-@dataclass(frozen=True)
-class Job:
-    """The shared inputs of a run (module notes); :attr:`envelope` is ``(lower, upper)`` in metres at
-    periods ``0 .. n_load - 1``, or empty arrays (then the envelope metric is NaN)."""
-
-    spec: ControllerSpec
-    nominal: PlantParams
-    bounds: dict[str, tuple[float, float]]
-    config: MonteCarloConfig
-    seed: int
-    scenario: McScenario
-    envelope: tuple[np.ndarray, np.ndarray] = field(default=(np.empty(0), np.empty(0)))
-    case: str = ''
-
-    def sampler(self) -> Sampler:
-        return Sampler(UncertaintySet(self.case, self.nominal, (), dict(self.bounds)), self.config, self.seed)
-
-    def law(self, valve_limit: float) -> TwoDofLaw:
-        return TwoDofLaw(self.spec, self.scenario.rate_hz, valve_limit=valve_limit)
 
 
 @dataclass
@@ -215,10 +130,12 @@ def run_params(job: Job, plist: list[PlantParams]) -> tuple[np.ndarray, np.ndarr
     return nsub, out
 
 
-def run_chunk(job: Job, start: int, count: int) -> ChunkResult:
-    """The Dask task: samples ``start .. start + count - 1`` of ``job`` (module notes)."""
+def run_chunk(job: Job, start: int, count: int, unit: np.ndarray | None = None) -> ChunkResult:
+    """The Dask task: samples ``start .. start + count - 1`` of ``job`` (module notes), from their
+    unit coordinates ``unit`` if the driver drew them (:meth:`~.sampling.Sampler.unit`, the same
+    numbers the task would draw)."""
     t0 = time.perf_counter()
-    values, models, plist = job.sampler().draw(start, count)
+    values, models, plist = job.sampler().draw(start, count, unit)
     nsub, metrics = run_params(job, plist)
     return ChunkResult(start, values, models, nsub, metrics, time.perf_counter() - t0)
 

@@ -23,7 +23,8 @@ import numpy as np
 from ..errors import MonteCarloError, SchedulerError
 
 if TYPE_CHECKING:
-    from .chunk import ChunkResult, Job
+    from .chunk import ChunkResult
+    from .job import Job
 
 __all__ = ['McResult', 'connect', 'connect_in_background', 'run_on_cluster', 'WORKER_PRELOAD', 'assemble',
            'CONNECT_TIMEOUT_S', 'check_address', 'default_chunk',
@@ -33,8 +34,8 @@ CONNECT_TIMEOUT_S = 5.0
 TASKS_PER_WORKER = 4     # default chunking: at least this many tasks per worker ...
 MAX_CHUNK = 256          # ... of at most this many samples (one kernel block)
 # imported by every local worker as it starts, while this process builds the job: the kernel
-# modules' imports (scipy.stats, numba; about 1 s) then overlap with ours. Loading the cached
-# kernels there too was measured slower (the worker became the longer path): 3.65 against 3.28 s.
+# modules (numba, ~0.5 s) then overlap with the driver's work. Loading the cached kernels there
+# too was measured slower (the worker became the longer path): 3.65 against 3.28 s.
 WORKER_PRELOAD = ('pneuservo_sim.montecarlo.chunk',)
 _ADDRESS = re.compile(r'^(tcp|tls)://[A-Za-z0-9_.\-\[\]:]+:\d{1,5}$')
 
@@ -56,7 +57,7 @@ class McResult:
     workers: int
 
     def metric(self, name: str) -> np.ndarray:
-        from .kernel import METRICS
+        from .job import METRICS
         return self.metrics[:, METRICS.index(name)]
 
 
@@ -117,7 +118,7 @@ def assemble(names: tuple[str, ...], n: int, results: Iterable[ChunkResult]) -> 
                                                                                      np.ndarray, np.ndarray, float]:
     """Put chunk results in sample order: values, models, substeps, metrics and the summed task time."""
     values = np.full((n, len(names)), np.nan)
-    from .kernel import METRICS
+    from .job import METRICS
     metrics = np.full((n, len(METRICS)), np.nan)
     substeps = np.zeros(n, dtype=np.int64)
     models = [''] * n
@@ -130,9 +131,12 @@ def assemble(names: tuple[str, ...], n: int, results: Iterable[ChunkResult]) -> 
     return values, models, substeps, metrics, task
 
 
-def run_on_cluster(client: Any, job: Job, chunks: list[tuple[int, int]], progress: bool = True) -> McResult:
+def run_on_cluster(client: Any, job: Job, chunks: list[tuple[int, int]], progress: bool = True,
+                   unit: np.ndarray | None = None) -> McResult:
     """Run ``chunks`` of ``job`` as tasks on ``client``'s cluster and wait for all of them, with a
-    progress bar (samples, samples/s and closed-loop plant-s/s)."""
+    progress bar (samples, samples/s and closed-loop plant-s/s). ``unit``, if given, holds the
+    unit coordinates of samples ``0 ..`` (:meth:`~.sampling.Sampler.unit`): each task gets its
+    rows, and the workers need not load the sampler (scipy.stats: ~0.7 s each)."""
     from distributed import as_completed
     n = sum(c for _, c in chunks)
     names = job.sampler().names
@@ -141,8 +145,8 @@ def run_on_cluster(client: Any, job: Job, chunks: list[tuple[int, int]], progres
     # the job goes with every task (tens of kB), not scattered: a task that is run again after
     # its worker died needs nothing that died with it
     from .chunk import run_chunk
-    futures = [client.submit(run_chunk, job, s, c, key=f'pneuservo-mc-{token}-{s}', pure=False)
-               for s, c in chunks]
+    futures = [client.submit(run_chunk, job, s, c, None if unit is None else unit[s:s + c],
+                             key=f'pneuservo-mc-{token}-{s}', pure=False) for s, c in chunks]
     bar = None
     if progress:
         from tqdm import tqdm

@@ -57,11 +57,10 @@ from ..loop.law_kernel import LawWork, law_lanes, law_matrices, law_step, law_wo
 from ..model import I_HALF, _inline, advance
 from ..model_lanes import _lanes_body
 from ..sensor import measure_inline
+from .job import METRICS
 
 __all__ = ['METRICS', 'RunSpec', 'SampleInputs', 'run_samples', 'run_lanes']
 
-METRICS = ('rise_time_s', 'settling_time_s', 'overshoot_pct', 'envelope_violation_m', 'load_peak_m',
-           'load_recovery_s', 'steady_error_m', 'iae_m_s', 'saturation_fraction', 'end_stop_fraction', 'stable')
 (_RISE, _SETTLE, _OVER, _ENV, _PEAK, _REC, _STEADY, _IAE, _SAT, _STOP, _STABLE) = range(len(METRICS))
 BAND = 0.02         # the settling band, fraction of the step
 # rows of the running figures: the step fold (11), the load fold (3), the tail fold (3), then these

@@ -22,7 +22,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from scipy.stats import qmc
 
 from ..document import Document
 from ..errors import ConfigError
@@ -47,7 +46,7 @@ class MonteCarloConfig:
     valve_models: tuple[str, ...] = VALVE_MODELS
     ranges: Mapping[str, tuple[float, float]] = field(default_factory=dict)
     source: str = '<memory>'
-    scenario: Mapping[str, Any] = field(default_factory=dict)    # raw; checked by chunk.parse_scenario
+    scenario: Mapping[str, Any] = field(default_factory=dict)    # raw; checked by job.parse_scenario
 
 
 def parse_montecarlo_config(doc: Any, source: str = '<memory>') -> MonteCarloConfig:
@@ -60,7 +59,8 @@ def parse_montecarlo_config(doc: Any, source: str = '<memory>') -> MonteCarloCon
         raise ConfigError(f'{source}: unknown key(s) {unknown}; expected sampler, valve_models, ranges, scenario')
     scenario = doc.get('scenario') or {}
     if not isinstance(scenario, Mapping):
-        raise ConfigError(f'{d.name("scenario")} = {scenario!r}: expected a mapping (see chunk.McScenario)')
+        raise ConfigError(f'{d.name("scenario")} = {scenario!r}: expected a mapping of the scenario keys '
+                          '(docs/montecarlo.md)')
     sampler = d.choice('sampler', ('sobol', 'lhs'), 'sobol')
     models = doc.get('valve_models', list(VALVE_MODELS))
     if (not isinstance(models, list) or not models or len(set(models)) != len(models)
@@ -114,6 +114,7 @@ class Sampler:
             raise ConfigError(f'samples {start}..{start + count}: expected start >= 0 and count >= 0')
         if count == 0:
             return np.empty((0, self.dims))
+        from scipy.stats import qmc  # here: the driver imports this module, the workers draw
         if self.config.sampler == 'sobol':
             s = qmc.Sobol(self.dims, scramble=True, seed=np.random.default_rng([self.seed, 0]))
             if start:
@@ -128,9 +129,10 @@ class Sampler:
             out.append(block[lo:hi])
         return np.concatenate(out)
 
-    def values(self, start: int, count: int) -> tuple[np.ndarray, list[str]]:
-        """The physical values ``(count, len(names))`` and the valve model of each sample."""
-        u = self.unit(start, count)
+    def values(self, start: int, count: int, unit: np.ndarray | None = None) -> tuple[np.ndarray, list[str]]:
+        """The physical values ``(count, len(names))`` and the valve model of each sample, from
+        ``unit`` if given (what :meth:`unit` returns for these samples, drawn elsewhere)."""
+        u = self.unit(start, count) if unit is None else self._checked_unit(unit, count)
         x = u[:, :len(self.names)]
         lo_t, hi_t = self.lo.copy(), self.hi.copy()
         lo_t[self.log], hi_t[self.log] = np.log(self.lo[self.log]), np.log(self.hi[self.log])
@@ -143,13 +145,21 @@ class Sampler:
             return v, [models[k] for k in pick]
         return v, models * count
 
+    def _checked_unit(self, unit: np.ndarray, count: int) -> np.ndarray:
+        u = np.asarray(unit, dtype=float)
+        if u.shape != (count, self.dims):
+            raise ConfigError(f'unit coordinates of shape {u.shape}: expected ({count}, {self.dims})')
+        return u
+
     def params(self, start: int, count: int) -> list[PlantParams]:
         """The plants of samples ``start .. start + count - 1``."""
         return self.draw(start, count)[2]
 
-    def draw(self, start: int, count: int) -> tuple[np.ndarray, list[str], list[PlantParams]]:
-        """:meth:`values` and :meth:`params` of samples ``start .. start + count - 1`` at once."""
-        v, models = self.values(start, count)
+    def draw(self, start: int, count: int,
+             unit: np.ndarray | None = None) -> tuple[np.ndarray, list[str], list[PlantParams]]:
+        """:meth:`values` and :meth:`params` of samples ``start .. start + count - 1`` at once
+        (``unit``: as for :meth:`values`)."""
+        v, models = self.values(start, count, unit)
         nominal = self.uset.nominal
         out = []
         for j, (row, model) in enumerate(zip(v, models)):

@@ -12,7 +12,7 @@ import yaml
 from pneuservo_design.cli.mc import main
 from pneuservo_design.montecarlo.summary import SpecRow, read_samples_csv, spec_rows, summarise
 from pneuservo_sim.montecarlo.cluster import McResult
-from pneuservo_sim.montecarlo.kernel import METRICS
+from pneuservo_sim.montecarlo.job import METRICS
 
 from ...conftest import free_port
 

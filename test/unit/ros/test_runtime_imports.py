@@ -37,10 +37,14 @@ def test_the_loop_and_analysis_libraries_load_neither_rclpy_nor_the_design_stack
     assert not loaded & (DESIGN_STACK | {'rclpy'}), sorted(loaded & (DESIGN_STACK | {'rclpy'}))
 
 
-def test_the_linearisation_still_loads_python_control_when_asked_for():
+def test_the_linearisation_loads_python_control_when_a_system_is_built():
     import pneuservo_sim
     assert pneuservo_sim.plant_tf.__module__ == 'pneuservo_sim.linear'
-    assert 'control' in _loaded('pneuservo_sim.linear')
+    assert 'control' not in _loaded('pneuservo_sim.linear')
+    code = ('import json, sys; from pneuservo_sim.linear import plant_tf; from pneuservo_sim.params import PlantParams; '
+            'plant_tf(PlantParams()); print(json.dumps(sorted({m.split(".")[0] for m in sys.modules})))')
+    out = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True, timeout=120, check=True)
+    assert 'control' in json.loads(out.stdout.strip().splitlines()[-1])
 
 
 def test_package_names_load_only_their_own_module():

@@ -8,8 +8,9 @@ import time
 import numpy as np
 import pytest
 from pneuservo_sim.errors import SchedulerError
-from pneuservo_sim.montecarlo.chunk import McScenario, run_in_process
+from pneuservo_sim.montecarlo.chunk import run_in_process
 from pneuservo_sim.montecarlo.cluster import assemble, check_address, connect, run_on_cluster
+from pneuservo_sim.montecarlo.job import McScenario
 from pneuservo_sim.montecarlo.sampling import load_montecarlo_config
 
 from ....conftest import free_port
@@ -29,13 +30,15 @@ def reference(job):
 
 
 @pytest.mark.determinism
-@pytest.mark.parametrize('workers, chunk', [(1, 20), (2, 3), (2, 7)])
+@pytest.mark.parametrize('workers, chunk, drawn_here', [(1, 20, False), (2, 3, True), (2, 7, False)])
 @pytest.mark.slow
-def test_local_cluster_equals_the_in_process_loop(job, reference, workers, chunk):
-    """Exact equality: the workers run the same compiled kernel on the same samples; only the process differs."""
+def test_local_cluster_equals_the_in_process_loop(job, reference, workers, chunk, drawn_here):
+    """Exact equality: the workers run the same compiled kernel on the same samples; only the
+    process differs, and whether the driver drew the samples' coordinates (as pneuservo-mc does)."""
     client, cluster = connect(None, workers)
     try:
-        res = run_on_cluster(client, job, job.sampler().indices(N, chunk), progress=False)
+        res = run_on_cluster(client, job, job.sampler().indices(N, chunk), progress=False,
+                             unit=job.sampler().unit(0, N) if drawn_here else None)
         heavy = client.run(lambda: sorted(m for m in ('control', 'slycot', 'matplotlib', 'pneuservo_design')
                                           if m in __import__('sys').modules))
     finally:

@@ -13,8 +13,8 @@ from pneuservo_sim.errors import ConfigError, SimulationError
 from pneuservo_sim.loop.closed_loop import simulate
 from pneuservo_sim.loop.controller_file import controller_path, load_controller
 from pneuservo_sim.montecarlo import chunk as chunk_mod
-from pneuservo_sim.montecarlo.chunk import Job, McScenario, parse_scenario, run_chunk, run_params, substeps_for
-from pneuservo_sim.montecarlo.kernel import METRICS
+from pneuservo_sim.montecarlo.chunk import run_chunk, run_params, substeps_for
+from pneuservo_sim.montecarlo.job import METRICS, Job, McScenario, parse_scenario
 from pneuservo_sim.montecarlo.sampling import MonteCarloConfig, load_montecarlo_config
 from pneuservo_sim.plant import Plant
 from pneuservo_sim.plant_config import load_plant_config

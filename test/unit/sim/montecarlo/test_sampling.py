@@ -32,6 +32,20 @@ def test_sample_i_is_the_same_whatever_the_chunking(uset, sampler):
     assert other != whole
 
 
+@pytest.mark.parametrize('sampler', ['sobol', 'lhs'])
+def test_coordinates_drawn_once_for_a_run_are_each_chunks_own(uset, sampler):
+    """The driver draws samples 0 .. N - 1 at once and hands each task its rows: the same numbers,
+    bit for bit, as the task's own draw."""
+    s = Sampler(uset, parse_montecarlo_config({**_doc(), 'sampler': sampler}), seed=3)
+    n = LHS_BLOCK + 77
+    whole = s.unit(0, n)
+    for start, count in ((0, 5), (LHS_BLOCK - 3, 9), (n - 11, 11)):
+        assert np.array_equal(whole[start:start + count], s.unit(start, count))
+        assert s.draw(start, count, whole[start:start + count])[2] == s.params(start, count)
+    with pytest.raises(ConfigError, match=r'shape \(4, .*expected \(5, '):
+        s.draw(0, 5, whole[:4])
+
+
 def test_samples_lie_in_their_ranges_mass_log_uniform_models_mixed(uset):
     cfg = load_montecarlo_config()
     s = Sampler(uset, cfg, seed=0)
