@@ -124,6 +124,26 @@ def main() -> None:
         res, rss = _cluster_run(short, nn, 2048 if nn > 1000 else 256, 2)
         print(f'Peak RSS per worker after N = {nn:>6}: {rss:6.0f} MiB ({_done(res)} samples finite, '
               f'{res.wall_s:.1f} s)')
+    _command_cost()
+
+
+def _command_cost(runs: int = 3) -> None:
+    """The fixed cost as a user meets it: the command in a new process (its imports included), 8
+    samples on the default local cluster, no report; the samples it wrote are counted."""
+    import subprocess
+    import tempfile
+    from pathlib import Path
+    walls, written = [], []
+    with tempfile.TemporaryDirectory() as tmp:
+        for i in range(runs):
+            out = Path(tmp) / str(i)
+            t0 = time.perf_counter()
+            subprocess.run(['pneuservo-mc', 'run', '--controller', 'small', '--samples', '8', '--out', str(out),
+                            '--no-progress', '--no-report'], check=True, capture_output=True)
+            walls.append(time.perf_counter() - t0)
+            written.append(sum(1 for _ in open(out / 'samples.csv')) - 1)
+    print(f'Fixed cost, the command in a new process (pneuservo-mc run --samples 8 --no-report, default workers): '
+          f'{min(walls):.2f}-{max(walls):.2f} s over {runs} runs (goal <= 3 s); samples written {written}')
 
 
 if __name__ == '__main__':

@@ -103,82 +103,75 @@ def _tail(run: RunSpec) -> int:
 
 
 @_inline
-def _rows(acc: np.ndarray):  # noqa: ANN202 - a numba tuple of N_ACC rows
-    return (acc[0], acc[1], acc[2], acc[3], acc[4], acc[5], acc[6], acc[7], acc[8], acc[9], acc[10], acc[11],
-            acc[12], acc[13], acc[14], acc[15], acc[16], acc[17], acc[18], acc[19], acc[20], acc[21])
+def _get3(acc: np.ndarray, j: int, i: int) -> tuple[float, float, float]:
+    return acc[j, i], acc[j + 1, i], acc[j + 2, i]
 
 
 @_inline
-def _get3(r, j: int, i: int) -> tuple[float, float, float]:  # noqa: ANN001 - r: _rows' tuple
-    return r[j][i], r[j + 1][i], r[j + 2][i]
+def _put3(acc: np.ndarray, j: int, i: int, s: tuple) -> None:
+    acc[j, i], acc[j + 1, i], acc[j + 2, i] = s
 
 
 @_inline
-def _put3(r, j: int, i: int, s: tuple) -> None:  # noqa: ANN001
-    r[j][i], r[j + 1][i], r[j + 2][i] = s
+def _get_step(acc: np.ndarray, i: int) -> tuple:
+    return (acc[0, i], acc[1, i], acc[2, i], acc[3, i], acc[4, i], acc[5, i], acc[6, i], acc[7, i], acc[8, i],
+            acc[9, i], acc[10, i])
 
 
 @_inline
-def _get_step(r, i: int) -> tuple:  # noqa: ANN001
-    return (r[0][i], r[1][i], r[2][i], r[3][i], r[4][i], r[5][i], r[6][i], r[7][i], r[8][i], r[9][i], r[10][i])
-
-
-@_inline
-def _put_step(r, i: int, s: tuple) -> None:  # noqa: ANN001
-    r[0][i], r[1][i], r[2][i], r[3][i], r[4][i], r[5][i], r[6][i], r[7][i], r[8][i], r[9][i], r[10][i] = s
+def _put_step(acc: np.ndarray, i: int, s: tuple) -> None:
+    (acc[0, i], acc[1, i], acc[2, i], acc[3, i], acc[4, i], acc[5, i], acc[6, i], acc[7, i], acc[8, i], acc[9, i],
+     acc[10, i]) = s
 
 
 @_inline
 def _start(acc: np.ndarray) -> None:
-    r = _rows(acc)
     for i in range(acc.shape[1]):
-        _put_step(r, i, STEP_START)
-        _put3(r, _L0, i, LOAD_START)
-        _put3(r, _T0, i, TAIL_START)
-        r[A_ENV][i] = -math.inf
-        r[A_IAE][i] = 0.0
-        r[A_SAT][i] = 0.0
-        r[A_STOP][i] = 0.0
-        r[A_DIV][i] = 0.0
+        _put_step(acc, i, STEP_START)
+        _put3(acc, _L0, i, LOAD_START)
+        _put3(acc, _T0, i, TAIL_START)
+        acc[A_ENV, i] = -math.inf
+        acc[A_IAE, i] = 0.0
+        acc[A_SAT, i] = 0.0
+        acc[A_STOP, i] = 0.0
+        acc[A_DIV, i] = 0.0
 
 
 @_inline
 def _observe(acc: np.ndarray, k: int, ys: np.ndarray, half: np.ndarray, run: RunSpec) -> None:
     """Fold the true positions ``ys`` of period ``k`` into the running figures (module notes)."""
-    r = _rows(acc)
     n = acc.shape[1]
     if k < run.n_load:
         t, lo, hi = k * run.dt, run.env_lo[k], run.env_hi[k]
         for i in range(n):
-            _put_step(r, i, fold_step(_get_step(r, i), t, ys[i] / run.step_m, BAND))
-            r[A_ENV][i] = max(r[A_ENV][i], max(ys[i] - hi, lo - ys[i]))
+            _put_step(acc, i, fold_step(_get_step(acc, i), t, ys[i] / run.step_m, BAND))
+            acc[A_ENV, i] = max(acc[A_ENV, i], max(ys[i] - hi, lo - ys[i]))
     else:
         t = (k - run.n_load) * run.dt
         for i in range(n):
-            _put3(r, _L0, i, fold_load(_get3(r, _L0, i), t, ys[i] - run.step_m, run.band_m))
+            _put3(acc, _L0, i, fold_load(_get3(acc, _L0, i), t, ys[i] - run.step_m, run.band_m))
     for i in range(n):
-        r[A_IAE][i] += abs(ys[i] - run.step_m) * run.dt
-        r[A_STOP][i] += 1.0 if abs(ys[i]) >= half[i] else 0.0
+        acc[A_IAE, i] += abs(ys[i] - run.step_m) * run.dt
+        acc[A_STOP, i] += 1.0 if abs(ys[i]) >= half[i] else 0.0
     if k >= run.steps - _tail(run):
         for i in range(n):
-            _put3(r, _T0, i, fold_tail(_get3(r, _T0, i), ys[i] - run.step_m, ys[i]))
+            _put3(acc, _T0, i, fold_tail(_get3(acc, _T0, i), ys[i] - run.step_m, ys[i]))
 
 
 @_inline
 def _finish(acc: np.ndarray, i: int, run: RunSpec, o: np.ndarray) -> None:
     """The metrics of lane ``i`` (module notes) from the running figures, into ``o``."""
-    r = _rows(acc)
-    if r[A_DIV][i] != 0.0:
+    if acc[A_DIV, i] != 0.0:
         o[:] = math.nan
         o[_STABLE] = 0.0
         return
-    o[_RISE], _, o[_SETTLE], o[_OVER] = finish_step(_get_step(r, i), BAND)
-    o[_ENV] = r[A_ENV][i]
-    o[_PEAK], o[_REC], _ = _get3(r, _L0, i)
-    o[_STEADY], span = finish_tail(_get3(r, _T0, i), _tail(run))
-    o[_IAE] = r[A_IAE][i]
-    o[_SAT] = r[A_SAT][i] / run.steps
-    o[_STOP] = r[A_STOP][i] / run.steps
+    o[_RISE], _, o[_SETTLE], o[_OVER] = finish_step(_get_step(acc, i), BAND)
+    o[_ENV] = acc[A_ENV, i]
+    o[_PEAK], o[_REC], _ = _get3(acc, _L0, i)
+    o[_STEADY], span = finish_tail(_get3(acc, _T0, i), _tail(run))
+    o[_IAE] = acc[A_IAE, i]
+    o[_SAT] = acc[A_SAT, i] / run.steps
+    o[_STOP] = acc[A_STOP, i] / run.steps
     o[_STABLE] = 1.0 if span <= run.band_m else 0.0
 
 
@@ -193,10 +186,9 @@ def _measure(ys: np.ndarray, k: int, smp: SampleInputs, w: LawWork) -> None:
 @_inline
 def _diverged(acc: np.ndarray, xs) -> None:  # noqa: ANN001 - xs: the plant's state rows
     """Mark the lanes whose integration left the finite numbers."""
-    r = _rows(acc)
     for i in range(acc.shape[1]):
         ok = math.isfinite(xs[0][i]) and math.isfinite(xs[1][i]) and math.isfinite(xs[2][i]) and math.isfinite(xs[3][i])
-        r[A_DIV][i] = r[A_DIV][i] if ok else 1.0
+        acc[A_DIV, i] = acc[A_DIV, i] if ok else 1.0
 
 
 @numba.njit(cache=True, nogil=True, error_model='numpy')
