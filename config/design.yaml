@@ -61,8 +61,8 @@ cases:
                    gain: [1.0e-3, 1.0e+2], corners_rad_s: [0.1, 3.0e+3], damping: [0.3, 2.0]}
       prefilter: {zeros: 2, poles: 3, tau_range: [2.0e-3, 3.0]}
       pso: {swarm: 24, iterations: 60}
-      # Table 3's standard-QFT column, the rows to beat
-      paper: {rise_time_s: 0.661, settling_time_s: 1.06, gm_db: 5.16, pm_deg: 30.8, order: 4}
+      # Table 3's standard-QFT column, the rows to beat ('–' overshoot as 0.0: read as <= 0.1 %)
+      paper: {rise_time_s: 0.661, settling_time_s: 1.06, overshoot_pct: 0.0, gm_db: 5.16, pm_deg: 30.8, order: 4}
       constraints: {rise_time_s: 0.6, settling_time_s: 1.0, overshoot_pct: 0.0}   # prefilter targets
   wide:
     horizon: 6.0
@@ -100,7 +100,8 @@ cases:
                    gain: [1.0e-3, 1.0e+2], corners_rad_s: [0.1, 3.0e+3], damping: [0.3, 2.0]}
       prefilter: {zeros: 2, poles: 3, tau_range: [2.0e-3, 3.0]}
       pso: {swarm: 40, iterations: 80}
-      paper: {rise_time_s: 1.49, settling_time_s: 2.0, gm_db: 3.2, pm_deg: 57.0, order: 5}
+      # Table 3's standard-QFT column ('–' overshoot as 0.0: read as <= 0.1 %)
+      paper: {rise_time_s: 1.49, settling_time_s: 2.0, overshoot_pct: 0.0, gm_db: 3.2, pm_deg: 57.0, order: 5}
       constraints: {rise_time_s: 1.4, settling_time_s: 1.9, overshoot_pct: 2.0}
 
 pso:

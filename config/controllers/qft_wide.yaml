@@ -1,5 +1,5 @@
 # Standard QFT design by pneuservo-design. Loop convention as in paper_small.yaml: L = K_P K G_p, y/r = F T.
-# Re-run: pneuservo-design qft --case wide --seed 0 --out config/controllers/qft_wide.yaml
+# Re-run: pneuservo-design qft --case wide --seed 0 --out config/controllers --force
 case: wide
 sensor_gain: 400.0
 K:

@@ -19,6 +19,7 @@ from pneuservo_sim.loop.controller_file import load_controller
 
 from pneuservo_sim import cli_support
 
+from ..judge.rows import row_goal
 from .output import fmt, text_table
 
 __all__ = ['add_parsers', 'cmd_qft', 'cmd_compare', 'COMMANDS']
@@ -68,13 +69,15 @@ def cmd_qft(args: argparse.Namespace) -> int:
     write_controller(out, qft_document(res, ctx.plant_config.nominal.sensor_gain),
                      header=f'# Standard QFT design by pneuservo-design. Loop convention as in paper_small.yaml: '
                             f'L = K_P K G_p, y/r = F T.\n# Re-run: pneuservo-design qft --case {args.case} --seed '
-                            f'{args.seed} --out {out}\n')
+                            f'{args.seed} --out {out.parent} --force\n')
     _print_check(out, res.check)
     v = res.verification
     paper = res.settings.paper or {}
     rows = [['row', 'Table 3 (standard QFT)', 'nominal', 'worst case']]
     for key in ('rise_time_s', 'settling_time_s', 'overshoot_pct', 'gm_db', 'pm_deg', 'order'):
-        rows.append([key, fmt(paper.get(key)), fmt(v['nominal'][key]), fmt(v['worst'][key])])
+        printed = paper.get(key)
+        goal = f'– (<= {row_goal(key, printed):g})' if key == 'overshoot_pct' and printed == 0.0 else fmt(printed)
+        rows.append([key, goal, fmt(v['nominal'][key]), fmt(v['worst'][key])])
     print(text_table(rows))
     b = v['bounds']
     print(f'tracking bounds: frequency {"met" if b["freq_ok"] else "NOT met"} ({b["freq_worst_db"]:+.3f} dB), time '

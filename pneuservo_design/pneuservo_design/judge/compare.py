@@ -11,7 +11,7 @@ from pneuservo_sim.loop.controller_file import load_controller
 from ..design_config import DesignConfig
 from ..qft.design import settings_of
 from .qualify import DEFAULT_SAMPLES, qualify
-from .rows import TABLE3_KEYS, beats_rows
+from .rows import OVERSHOOT_NONE_PCT, TABLE3_KEYS, beats_rows, row_goal
 from .tables import CASES, ROWS, _mark, bounds_cell, cell
 
 __all__ = ['compare_table']
@@ -34,15 +34,16 @@ def compare_table(design: DesignConfig, *, samples: int = DEFAULT_SAMPLES, seed:
         cols[(case, 'our hybrid')] = (q_hyb.worst, beats_rows(paper_hyb, q_hyb.worst), bounds_cell(q_hyb))
     head = ['row'] + [f'{case}: {who}' for case, who in cols]
     lines = [f'Worst case over the grid and {samples} random plants (seed {seed}); paper columns as printed in '
-             'Table 3 (its standard-QFT column has no overshoot row). ✓/✗: ours meets or beats the paper\'s column '
-             'of the same method.\n', '| ' + ' | '.join(head) + ' |', '|' + '---|' * len(head)]
+             f'Table 3, whose "–" overshoot is read as at most {OVERSHOOT_NONE_PCT:g} % in every column. ✓/✗: ours '
+             'meets or beats the paper\'s column of the same method.\n', '| ' + ' | '.join(head) + ' |',
+             '|' + '---|' * len(head)]
     for key in TABLE3_KEYS:
         label, f = _LABELS[key]
         cells = [label]
-        for (_case, who), (vals, beats, _) in cols.items():
+        for vals, beats, _ in cols.values():
             v = vals.get(key)
-            if key == 'overshoot_pct' and who == 'paper hybrid' and v == 0.0:
-                cells.append('– (≤ 0.1)')
+            if key == 'overshoot_pct' and beats is None and v == 0.0:
+                cells.append(f'– (≤ {row_goal(key, v):g})')
                 continue
             cells.append(cell(v, f) + (_mark(beats.get(key)) if beats is not None and key in beats else ''))
         lines.append('| ' + ' | '.join(cells) + ' |')

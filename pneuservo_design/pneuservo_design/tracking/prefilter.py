@@ -166,15 +166,22 @@ class TrackingProblem:
 
 def tracking_penalty(score: tuple[float, float, float, float, float], targets: Mapping[str, float]) -> float:
     """Penalty of a :meth:`TrackingProblem.score`: 1000 x (dB/20 + step fraction) of bound violation,
-    plus 10 x the relative excess of the worst rise/settling time and 1 x the overshoot excess (%)."""
+    plus 10 x the relative excess of the worst rise/settling time and :data:`OVERSHOOT_WEIGHT` x the
+    overshoot excess (percentage points)."""
     vf, vt, tr, ts, os_ = score
     pen = 1000.0 * (max(vf / 20.0, 0.0) + max(vt, 0.0))
     for key, val in (('rise_time_s', tr), ('settling_time_s', ts)):
         if key in targets:
             pen += 10.0 * max(0.0, min(val, 100.0) / targets[key] - 1.0)
     if 'overshoot_pct' in targets:
-        pen += max(0.0, os_ - targets['overshoot_pct'])
+        pen += OVERSHOOT_WEIGHT * max(0.0, os_ - targets['overshoot_pct'])
     return pen
+
+
+# a point of overshoot over its target weighs as a rise or settling time 10 % over its own: with a
+# weight of 1 the fit of the standard QFT small prefilter bought 0.03 s of rise time with 0.88 %
+# worst-case overshoot, where Table 3's column prints none (measured: 0.00 % at weight 10)
+OVERSHOOT_WEIGHT = 10.0
 
 
 ACTIVE_ROWS = 3          # worst plants per figure added to the active set of the prefilter fit

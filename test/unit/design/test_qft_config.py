@@ -7,6 +7,7 @@ import re
 import pytest
 from pneuservo_design.design_config import load_design_config
 from pneuservo_design.errors import DesignConfigError
+from pneuservo_design.judge.rows import TABLE3_KEYS, row_goal
 from pneuservo_design.qft.config import parse_qft
 
 W = 'cases.small.qft'
@@ -17,7 +18,9 @@ def test_the_committed_cases_have_qft_settings_with_the_papers_column():
     for case in ('small', 'wide'):
         st = d.case(case).qft
         assert st is not None and st.frequencies == tuple(sorted(st.frequencies))
-        assert set(st.paper) == {'rise_time_s', 'settling_time_s', 'gm_db', 'pm_deg', 'order'}
+        # every row Table 3 prints, in both columns: its '–' overshoot is 0.0 (read as <= 0.1 %)
+        assert set(st.paper) == set(TABLE3_KEYS) == set(d.case(case).table3)
+        assert st.paper['overshoot_pct'] == 0.0 and row_goal('overshoot_pct', st.paper['overshoot_pct']) == 0.1
 
 
 def test_margins_give_ms_and_the_structure_its_order():
