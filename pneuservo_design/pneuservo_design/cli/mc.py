@@ -127,16 +127,18 @@ def runs_table(dirs: Sequence[str | Path], linear: bool = True) -> str:
                    f'{100 * summary["yield_all_rows"]:.2f} %.\n')
         out.append('| row | limit | linear grid, worst | Monte Carlo yield | median | Monte Carlo worst (sample) |')
         out.append('|---|---|---|---|---|---|')
+        step = float((summary.get('job') or {}).get('scenario', {}).get('step_m', 0.01))
         for r in summary['rows']:
             w = summary['worst'][r['row']][0]
             lin = grid.get(r['metric'], '')
             lin_cell = ('inside' if lin == 0.0 else 'outside') if r['metric'] == 'envelope_violation_m' and linear \
-                else fmt_value(lin, r['metric']) if lin != '' else '–'
+                else fmt_value(lin, r['metric'], step) if lin != '' else '–'
             op = '≥' if r['at_least'] else '≤'
             med = summary['quantiles'][r['metric']].get('q50')
-            worst = f'{fmt_value(w[r["metric"]], r["metric"])} (#{w["index"]}, {w["valve_model"]}, M = {w["load_mass"]:.3g} kg)'
+            worst = (f'{fmt_value(w[r["metric"]], r["metric"], step)} (#{w["index"]}, {w["valve_model"]}, '
+                     f'M = {w["load_mass"]:.3g} kg)')
             out.append(f'| {r["row"]} | {op} {fmt_value(r["limit"])} | {lin_cell} | {100 * r["yield"]:.2f} % | '
-                       f'{fmt_value(med, r["metric"])} | {worst} |')
+                       f'{fmt_value(med, r["metric"], step)} | {worst} |')
         out.append('')
     return '\n'.join(out)
 

@@ -26,15 +26,18 @@ WORST_ROWS = 3          # replayed responses per row in worst.png
 LENGTH_FLOOR_M = 1e-9
 
 
-def fmt_value(v: Any, metric: str = '') -> str:
+def fmt_value(v: Any, metric: str = '', step_m: float = 0.01) -> str:
     """A Monte Carlo figure, 4 significant digits (:func:`pneuservo_sim.numfmt.sig`); a length
-    ``metric`` (``*_m``, ``*_m_s``) below :data:`LENGTH_FLOOR_M` prints as that bound. NaN (JSON
-    null) and infinities (JSON ``"inf"``) print numfmt's spellings."""
+    ``metric`` (``*_m``, ``*_m_s``) below :data:`LENGTH_FLOOR_M` prints as that bound, and so does
+    an overshoot below it as a share of the step ``step_m`` (10 mm: 1e-5 %). NaN (JSON null) and
+    infinities (JSON ``"inf"``) print numfmt's spellings."""
     if isinstance(v, str):
         v = float(v) if v in ('inf', '-inf') else v
         if isinstance(v, str):
             return v
     floor = LENGTH_FLOOR_M if metric.endswith(('_m', '_m_s')) else None
+    if metric == 'overshoot_pct':
+        floor = 100.0 * LENGTH_FLOOR_M / abs(step_m)
     return numfmt.sig(v, 4, floor=floor)
 
 
