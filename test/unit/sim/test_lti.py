@@ -1,5 +1,8 @@
 """pneuservo_sim.lti against scipy.signal, which it replaces at run time: the same numbers bit for
-bit (the same operations in the same order), for the committed controllers and the bounds."""
+bit, for the committed controllers. Exact equality is what the module claims and what holds on
+any CPU: both sides make the same numpy and LAPACK calls (scipy.linalg's expm and gesv) in the
+same order on the same machine, with the pinned scipy (requirements.txt); a tolerance would let
+a reordered sum through, which would change the law's matrices and every recorded run after."""
 from __future__ import annotations
 
 import numpy as np
