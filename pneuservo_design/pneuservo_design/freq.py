@@ -17,16 +17,20 @@ from pneuservo_sim.params import PlantParams
 if TYPE_CHECKING:         # python-control is loaded by the functions that build or read its systems
     import control
 
-__all__ = ['tf_response', 'PlantSet', 'design_grid', 'margins', 'Margins']
+__all__ = ['poly_response', 'tf_response', 'PlantSet', 'design_grid', 'margins', 'Margins']
+
+
+def poly_response(num: np.ndarray, den: np.ndarray, omega: np.ndarray) -> np.ndarray:
+    """:math:`n(j\\omega)/d(j\\omega)` on ``omega`` (rad/s), coefficients in descending powers of s."""
+    s = 1j * np.asarray(omega, dtype=float)
+    return np.polyval(num, s) / np.polyval(den, s)
 
 
 def tf_response(sys: control.TransferFunction | control.StateSpace, omega: np.ndarray) -> np.ndarray:
     """:math:`H(j\\omega)` of a SISO system on ``omega`` (rad/s)."""
     import control
     if isinstance(sys, control.TransferFunction):
-        num, den = sys.num[0][0], sys.den[0][0]
-        s = 1j * np.asarray(omega, dtype=float)
-        return np.polyval(num, s) / np.polyval(den, s)
+        return poly_response(sys.num[0][0], sys.den[0][0], omega)
     return np.asarray(sys(1j * np.asarray(omega, dtype=float))).reshape(-1)
 
 

@@ -27,6 +27,7 @@ from pneuservo_sim.analysis.envelope import Envelope, bound_polynomial, step_sam
 from pneuservo_sim.errors import ConfigError
 
 from ..errors import DesignConfigError
+from ..freq import poly_response
 
 if TYPE_CHECKING:         # python-control is loaded by the properties that build its systems
     import control
@@ -54,11 +55,6 @@ def _tf(d: Any, where: str) -> Poly:
     if np.any(np.roots(den).real >= 0):
         raise DesignConfigError(f'{where}: a tracking bound must be stable, poles {np.roots(den)}')
     return num, den
-
-
-def _response(b: Poly, omega: np.ndarray) -> np.ndarray:
-    s = 1j * np.asarray(omega, dtype=float)
-    return np.polyval(b[0], s) / np.polyval(b[1], s)
 
 
 @dataclass(frozen=True)
@@ -94,7 +90,7 @@ class TrackingBounds:
         return cls(lo, up, floor)
 
     def magnitudes(self, omega: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        return np.abs(_response(self.lower_poly, omega)), np.abs(_response(self.upper_poly, omega))
+        return np.abs(poly_response(*self.lower_poly, omega)), np.abs(poly_response(*self.upper_poly, omega))
 
     def band(self, omega: np.ndarray) -> np.ndarray:
         """Mask of the frequencies where the lower bound applies (:math:`|T_L| \\ge` floor)."""
