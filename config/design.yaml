@@ -78,6 +78,22 @@ cases:
     prefilter: {zeros: 2, poles: 3, tau_range: [2.0e-3, 3.0]}   # as for small
     search: {beta: [0.5, 100.0], a: [1.0e-3, 0.5], wc: [0.5, 30.0], zeta1: [0.2, 10.0],
              zeta2: [0.2, 40.0], wbc: [1.0, 100.0], Mu: [1.0, 60.0]}
+    # chamber-pressure feedback (pneuservo-design pressure, pressure/): the base position law with a
+    # dynamic pressure feedback H = g s/(s + w_h) on P_L = P_a - P_b closed inside it; g and w_h are
+    # searched on a log grid, judged worst case over the grid, then certified on the sample too
+    pressure:
+      base: wide                          # the position law kept (its K and F)
+      gain_v_per_pa: [1.0e-6, 2.0e-5]     # g, V/Pa (0.1 to 2 V/bar)
+      corner_rad_s: [1.0, 50.0]           # w_h, rad/s
+      points: 12                          # log-spaced values of each
+      # what a candidate must meet, worst case: Table 3's wide rows, margins at both loop-breaking
+      # points (position: Table 3's; pressure: the classical 6 dB / 45 deg) and the load goal
+      margins: {position_gm_db: 9.4, position_pm_deg: 55.7, pressure_gm_db: 6.0, pressure_pm_deg: 45.0}
+      load: {force_n: 100.0, band_m: 2.0e-4, recovery_s: 1.3}
+      transducer_bandwidth_hz: 1000.0     # plant.yaml's pressure_bandwidth: the lag in the loop
+      # gain error of the measured P_L (the mean of the two transducers' gains, montecarlo.yaml's
+      # pressure_ranges): the certificate holds at both ends and at 1
+      gain_errors: [0.99, 1.01]
     constraints: {gm_db: 9.5, pm_deg: 56.0, rise_time_s: 1.0, settling_time_s: 1.27, overshoot_pct: 2.9}
     load: {force_n: 100.0, band_m: 2.0e-4, recovery_s: 1.3}
     # standard QFT design, as for small

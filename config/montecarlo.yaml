@@ -11,6 +11,14 @@ ranges:
   supply_pressure_rel: [-0.1, 0.1]     # +-10 % of the nominal supply pressure
   sensor_noise_std: [0.0, 2.0e-3]      # V
   sensor_quantisation: [0.0, 1.0e-3]   # V per count
+# The chamber pressure transducers' errors, sampled only for a controller that reads the pressures
+# (a position-only run keeps its samples): gain +-1 % and offset +-0.5 % of the 10 bar full scale
+# per transducer, so the load pressure P_a - P_b carries up to 10 kPa of offset and 2 % of gain error.
+pressure_ranges:
+  pressure_gain_a: [0.99, 1.01]
+  pressure_gain_b: [0.99, 1.01]
+  pressure_offset_a: [-5.0e3, 5.0e3]   # Pa
+  pressure_offset_b: [-5.0e3, 5.0e3]   # Pa
 # What every sample runs (pneuservo-mc --scenario FILE takes a file with these keys). null: the
 # controller's case in config/design.yaml decides (load_time_s: the case's horizon, 3 s / 6 s;
 # duration_s: twice that; force_n and band_m: the case's load step).

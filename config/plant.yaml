@@ -49,6 +49,17 @@ parameters:
   sensor_noise_std: 0.0         # V, white Gaussian, seeded
   sensor_quantisation: 0.0      # V per count; 0 = none
   sensor_seed: 0
+  # Chamber pressure transducers (P_a, P_b): a typical 0-10 bar absolute transducer, about 0.1 % of
+  # full scale (noise std), a 12-bit read-out (10 bar / 4096 counts) and a 1 kHz first-order
+  # bandwidth, sampled at the plant rate. Their noise is seeded from sensor_seed (its own stream).
+  pressure_full_scale: 1.0e6    # Pa absolute; readings clip to [0, full scale]
+  pressure_noise_std: 1.0e3     # Pa (0.1 % of full scale)
+  pressure_quantisation: 244.140625   # Pa per count (1e6 / 4096)
+  pressure_bandwidth: 1000.0    # Hz, first-order lag; 0 = none
+  pressure_gain_a: 1.0          # gain error of each transducer (1 = none); montecarlo.yaml samples them
+  pressure_gain_b: 1.0
+  pressure_offset_a: 0.0        # Pa, offset of each transducer
+  pressure_offset_b: 0.0
 
 # Parameter sets: named readings of Table 1's ranges. `printed` is the ranges above (only the values
 # the table prints) and the default; `extended` closes the blank cells symmetrically about the nominal

@@ -87,6 +87,7 @@ class CaseConfig:
     constraints: Mapping[str, float]
     load: LoadStep = LoadStep()
     qft: QftSettings | None = None
+    pressure: Mapping[str, Any] | None = None      # raw; parsed by pressure.config.parse_pressure
 
 
 @dataclass(frozen=True)
@@ -117,7 +118,7 @@ def _case(name: str, d: Any, where: str) -> CaseConfig:
     if not isinstance(d, Mapping):
         raise DesignConfigError(f'{where}: expected a mapping, got {d!r}')
     known = {'horizon', 'bounds', 'table2', 'table3', 'controller_order', 'prefilter', 'search', 'constraints',
-             'load', 'qft'}
+             'load', 'qft', 'pressure'}
     unknown = sorted(set(d) - known)
     if unknown:
         raise DesignConfigError(f'{where}: unknown key(s) {unknown}; expected {sorted(known)}')
@@ -150,7 +151,7 @@ def _case(name: str, d: Any, where: str) -> CaseConfig:
         prefilter_poles=_int(pre, 'poles', f'{where}.prefilter', 1, 4),
         tau_range=(float(tr[0]), float(tr[1])), search=box,
         constraints={k: float(v) for k, v in cons.items()}, load=_load(d.get('load'), where),
-        qft=parse_qft(d['qft'], f'{where}.qft') if 'qft' in d else None)
+        qft=parse_qft(d['qft'], f'{where}.qft') if 'qft' in d else None, pressure=d.get('pressure'))
 
 
 def parse_design_config(doc: Any, source: str = '<memory>') -> DesignConfig:

@@ -1,7 +1,9 @@
 """``controller`` node: the discrete 2-DOF law in the loop (:class:`pneuservo_sim.loop.controller_core.ControllerCore`).
 
 Subscribes ``setpoint`` (sensor_msgs/JointState, position[0] = piston setpoint m) and
-``joint_state`` (the plant's; position[0] = measured position m). Publishes ``valve_command``
+``joint_state`` (the plant's; position[0] = measured position m) and, only when the controller
+file has a pressure feedback (version 2, ``pressure:``), ``chamber_a/pressure`` and
+``chamber_b/pressure`` (sensor_msgs/FluidPressure, Pa; paired with the state by stamp). Publishes ``valve_command``
 (sensor_msgs/JointState, name ``valve``, effort[0] = valve voltage V) and ``/diagnostics``. The
 law comes from a controller YAML written by ``pneuservo-design``, discretised at the node's
 ``rate``. Pairing, the setpoint guard, stale feedback and the bumpless resets are the core's; in
@@ -21,7 +23,7 @@ from pneuservo_sim.loop.pacing import WindowStats
 from rclpy.clock import Clock, ClockType
 from rclpy.executors import Executor
 from rclpy.node import Node
-from sensor_msgs.msg import JointState
+from sensor_msgs.msg import FluidPressure, JointState
 
 from .diagnostics import Diagnostics
 from .messages import ns_of, qos, stamp_of
@@ -51,6 +53,10 @@ class ControllerNode(Node):
         self._pub = self.create_publisher(JointState, c.VALVE_COMMAND, qos(c.signal_qos(self.mode)))
         # feedback: newest sample also for a late (re)start, so a restarted controller resumes
         self.create_subscription(JointState, c.JOINT_STATE, self._on_feedback, qos(c.input_qos(self.mode, 1)))
+        if self.core.uses_pressure:              # the state's pressures: the same QoS as the state
+            for chamber, topic in enumerate((c.PRESSURE_A, c.PRESSURE_B)):
+                self.create_subscription(FluidPressure, topic, self._pressure_callback(chamber),
+                                         qos(c.input_qos(self.mode, 1)))
         if self.core.use_setpoints:
             # latest: a volatile reader, which matches every reliable writer (ros2 topic pub, rqt,
             # Foxglove, and the setpoint node); topic in lockstep: transient local, for the lead
@@ -68,7 +74,9 @@ class ControllerNode(Node):
         self.diag.show(self.core.status)
         self.get_logger().info(
             f'{self.mode} at {law.rate:g} Hz in {self.get_namespace()}: controller {spec.name} ({spec.path}, case '
-            f'{spec.case}, K order {spec.K.order}, F order {spec.F.order}, anti-windup {law.anti_windup}), valve '
+            f'{spec.case}, K order {spec.K.order}, F order {spec.F.order}'
+            + (f', pressure feedback H order {spec.H.order} on {c.PRESSURE_A} - {c.PRESSURE_B}' if spec.H else '')
+            + f', anti-windup {law.anti_windup}), valve '
             f'limit {self.p["valve_limit"]:g} V, setpoint limit {self.p["setpoint_limit"]:g} m, setpoints from '
             f'{self.p["setpoint_source"]}' + (f', feedback timeout {self.p["feedback_timeout"]:g} s, law stepped on '
                                               'each feedback sample' if self.mode == 'realtime' else ''))
@@ -81,6 +89,11 @@ class ControllerNode(Node):
     def _on_setpoint(self, msg: JointState) -> None:
         self._send(self.core.setpoint(msg.position[0] if len(msg.position) >= 1 else float('nan'),
                                       ns_of(msg.header.stamp)))
+
+    def _pressure_callback(self, chamber: int):  # noqa: ANN202 - a subscription callback
+        def on_pressure(msg: FluidPressure) -> None:
+            self._send(self.core.pressure(chamber, msg.fluid_pressure, ns_of(msg.header.stamp)))
+        return on_pressure
 
     def _on_feedback(self, msg: JointState) -> None:
         t_in = time.perf_counter()

@@ -56,6 +56,7 @@ class PlantNode(Node):
         self._js = JointState(name=[self.p['joint_name']], position=[0.0], velocity=[0.0], effort=[0.0])
         self._pa, self._pb, self._clock_msg = FluidPressure(), FluidPressure(), Clock()
         self._pa.header.frame_id, self._pb.header.frame_id = 'chamber_a', 'chamber_b'
+        self._pa.variance = self._pb.variance = params.pressure_noise_std ** 2     # Pa^2, the transducers' noise
         sq = qos(c.signal_qos(self.mode))
         self._pubs = [self.create_publisher(JointState, c.JOINT_STATE, sq),
                       self.create_publisher(FluidPressure, c.PRESSURE_A, sq),

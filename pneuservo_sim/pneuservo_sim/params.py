@@ -87,6 +87,14 @@ class PlantParams:
     sensor_noise_std: float = _p(0.0, lo_incl=True)
     sensor_quantisation: float = _p(0.0, lo_incl=True)
     sensor_seed: int = _p(0, 0.0, 2.0 ** 63, lo_incl=True, integer=True)
+    pressure_full_scale: float = _p(1.0e6)
+    pressure_noise_std: float = _p(0.0, lo_incl=True)
+    pressure_quantisation: float = _p(0.0, lo_incl=True)
+    pressure_bandwidth: float = _p(0.0, lo_incl=True)
+    pressure_gain_a: float = _p(1.0)
+    pressure_gain_b: float = _p(1.0)
+    pressure_offset_a: float = _p(0.0, -math.inf)
+    pressure_offset_b: float = _p(0.0, -math.inf)
 
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):

@@ -1,12 +1,16 @@
-"""The position potentiometer: ``y_m = K_P * y`` plus optional seeded noise and quantisation."""
+"""The sensors: the position potentiometer (``y_m = K_P * y`` plus optional seeded noise and
+quantisation) and the two chamber pressure transducers (lag, gain, offset, noise, quantisation)."""
 from __future__ import annotations
+
+import math
 
 import numba
 import numpy as np
 
 from .params import PlantParams
 
-__all__ = ['Potentiometer', 'measure_volts', 'measure_inline']
+__all__ = ['Potentiometer', 'measure_volts', 'measure_inline', 'PressureSensors', 'pressure_reading',
+           'pressure_inline', 'lag_factor', 'pressure_seed']
 
 
 def _measure(position: float, gain: float, noise_std: float, quantisation: float, z: float) -> float:
@@ -48,3 +52,66 @@ class Potentiometer:
     def measure_position(self, position: float) -> float:
         """The measured position in metres: :meth:`measure` divided by ``K_P`` (noise and counts kept)."""
         return self.measure(position) / self.gain
+
+
+def _pressure(p: float, gain: float, offset: float, noise_std: float, quantisation: float, full_scale: float,
+              z: float) -> float:
+    """A transducer's reading (Pa) of the pressure ``p`` (Pa, after its lag) with the standard
+    normal draw ``z``: the one formula of :class:`PressureSensors` and the Monte Carlo kernel."""
+    v = gain * p + offset
+    v = v + noise_std * z if noise_std > 0.0 else v
+    v = quantisation * np.rint(v / quantisation) if quantisation > 0.0 else v
+    return min(max(v, 0.0), full_scale)
+
+
+pressure_reading = numba.njit(cache=True, nogil=True, error_model='numpy')(_pressure)
+pressure_inline = numba.njit(inline='always', error_model='numpy')(_pressure)
+
+
+def lag_factor(bandwidth_hz: float, rate_hz: float) -> float:
+    r"""The transducer's first-order lag sampled at ``rate_hz``: :math:`q_k = q_{k-1} + \alpha(p_k - q_{k-1})`
+    with :math:`\alpha = 1 - e^{-2\pi f_c T}` (the lag's exact response to a pressure held over each
+    period); ``bandwidth_hz`` 0 means no lag (:math:`\alpha = 1`)."""
+    return 1.0 if bandwidth_hz <= 0.0 else 1.0 - math.exp(-2.0 * math.pi * bandwidth_hz / rate_hz)
+
+
+def pressure_seed(seed: int) -> tuple[int, int]:
+    """The seed of the pressure transducers' noise: a stream apart from the potentiometer's."""
+    return (int(seed), 1)
+
+
+class PressureSensors:
+    r"""The two chamber transducers (0 to ``pressure_full_scale`` Pa absolute), read once per period.
+
+    .. math:: q_k = q_{k-1} + \alpha (P_k - q_{k-1}), \quad
+              p_{m,k} = \mathrm{clip}_{[0, P_{FS}]}\big(\delta\,\mathrm{round}((g q_k + o + \sigma\xi_k)/\delta)\big)
+
+    per chamber (``pressure_gain_a``, ``pressure_offset_a``, ...; lag :func:`lag_factor`, step
+    ``pressure_quantisation`` :math:`\delta`, noise ``pressure_noise_std`` :math:`\sigma`, seeded by
+    :func:`pressure_seed`: chamber a's draw, then b's, each period). The lag starts at rest.
+    """
+
+    def __init__(self, params: PlantParams, rate: float) -> None:
+        self.rate = float(rate)
+        self.set_params(params)
+        self._rng = np.random.default_rng(pressure_seed(params.sensor_seed))
+        self._q: tuple[float, float] | None = None
+
+    def set_params(self, params: PlantParams) -> None:
+        """New transducer parameters from the next reading on (lag state and noise stream kept)."""
+        self.params = params
+        self.alpha = lag_factor(params.pressure_bandwidth, self.rate)
+
+    def measure(self, pa: float, pb: float) -> tuple[float, float]:
+        """The readings (Pa) of this period's chamber pressures ``pa``, ``pb`` (Pa)."""
+        p = self.params
+        if self._q is None:
+            qa, qb = pa, pb
+        else:
+            qa = self._q[0] + self.alpha * (pa - self._q[0])
+            qb = self._q[1] + self.alpha * (pb - self._q[1])
+        self._q = (qa, qb)
+        za, zb = (float(v) for v in self._rng.standard_normal(2)) if p.pressure_noise_std > 0.0 else (0.0, 0.0)
+        fs, sd, dq = p.pressure_full_scale, p.pressure_noise_std, p.pressure_quantisation
+        return (pressure_reading(qa, p.pressure_gain_a, p.pressure_offset_a, sd, dq, fs, za),
+                pressure_reading(qb, p.pressure_gain_b, p.pressure_offset_b, sd, dq, fs, zb))

@@ -11,6 +11,8 @@ Table 3 row not met or robust stability not certified)
 ``pneuservo-design qft --case small|wide [--seed N] [--out FILE] [--bounds-json FILE] [--report DIR]``
 ``pneuservo-design qft --check CONTROLLER [--bounds-json FILE]``  (standard QFT, see qft_cli.py)
 ``pneuservo-design compare [--samples N]``  (Table 3's four columns, markdown)
+``pneuservo-design pressure --case wide [--out DIR]`` / ``--check CONTROLLER``  (chamber-pressure feedback,
+see cli/pressure.py)
 
 ``--set`` names a parameter set of plant.yaml (``printed``, the default, or ``extended``);
 ``--samples`` is the size of the seeded random sample verified besides the grid.
@@ -40,6 +42,8 @@ from ..hinf.weights import printed_wm_check
 from ..judge.qualify import DEFAULT_SAMPLES, qualify
 from ..tracking.bounds import bound_dc_report
 from .output import ROWS, compare_rows, dump_json, fmt, print_qualification, summary_json, text_table
+from .pressure import COMMANDS as PRESSURE_COMMANDS
+from .pressure import add_parsers as add_pressure_parsers
 from .qft import COMMANDS as QFT_COMMANDS
 from .qft import add_parsers as add_qft_parsers
 
@@ -279,6 +283,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_set(lim)
     lim.add_argument('--json', help='write the results as JSON here')
     add_qft_parsers(sub, _add_samples)
+    add_pressure_parsers(sub, _add_samples)
     return p
 
 
@@ -297,7 +302,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     commands = {'verify-paper': cmd_verify_paper, 'verify': cmd_verify, 'table': cmd_table,
                 'synthesize': cmd_synthesize, 'report': cmd_report,
-                'limits': cmd_limits, 'refine': cmd_refine, **QFT_COMMANDS}
+                'limits': cmd_limits, 'refine': cmd_refine, **QFT_COMMANDS, **PRESSURE_COMMANDS}
 
     def command() -> int | None:
         if getattr(args, 'set', None) is not None:

@@ -2,7 +2,8 @@
 
 :func:`simulate` runs :class:`~.plant_core.PlantCore` and :class:`~.controller_core.ControllerCore`
 period by period, handing each the messages the ROS lockstep loop would carry: period ``k``
-(:math:`t_k = k T`) starts with the state stamped :math:`t_k` (measured :math:`y_k`), the setpoint
+(:math:`t_k = k T`) starts with the state stamped :math:`t_k` (measured :math:`y_k`, and the chamber
+pressure readings stamped :math:`t_k`), the setpoint
 :math:`r_k = r(t_k)` goes to the controller, its command :math:`u_k` and the load force
 :math:`F_k = F_L(t_k)` go to the plant, which advances over :math:`[t_k, t_k + T)`. The ROS run
 is this loop with topics in between, so the two agree by construction; an integration test
@@ -77,7 +78,8 @@ def simulate(params: PlantParams, law: TwoDofLaw, setpoint: Profile, load_force:
         r = setpoint(k * dt)
         fl = load_force(k * dt)
         ctrl.setpoint(r, s.stamp_ns)
-        (cmd,) = ctrl.feedback(s.measured, s.stamp_ns)
+        cmds = ctrl.pressure(0, s.pressure_a, s.stamp_ns) + ctrl.pressure(1, s.pressure_b, s.stamp_ns)
+        (cmd,) = cmds + ctrl.feedback(s.measured, s.stamp_ns)
         out[k] = (k * dt, r, s.position, s.measured, s.velocity, s.pressure_a, s.pressure_b, cmd.u, fl)
         plant.force(fl, s.stamp_ns)
         s = plant.command(cmd.u, s.stamp_ns)

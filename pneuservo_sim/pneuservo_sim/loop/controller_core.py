@@ -18,6 +18,13 @@ volatile) needs, at the price of exact pairing (such a run depends on arrival ti
 
 Setpoints: NaN/inf is refused (the previous one holds), one beyond ``+/- setpoint_limit`` is clamped
 to it; both are counted and reported as events.
+
+Pressures (a law with pressure feedback, :attr:`~.law.TwoDofLaw.uses_pressure`): the plant stamps
+both chamber readings with its state's stamp. In lockstep a state is answered only once both
+readings of its period are in, so state and pressures are one sample whatever the arrival order
+(and the ROS run still equals the offline run); in real time the law takes the latest readings.
+A non-finite reading is refused (the previous one holds). The bumpless reset puts the pressure
+feedback at rest at the first reading it steps with.
 """
 from __future__ import annotations
 
@@ -100,6 +107,12 @@ class ControllerCore:
         self._last_cmd: float | None = None
         self._stale = False
         self._rate_warned = False
+        self.uses_pressure = law.uses_pressure
+        self.counts['pressures_refused'] = 0
+        self._press: dict[int, list[float | None]] = {}   # lockstep: period -> [p_a, p_b] readings (Pa)
+        self._p_latest: list[float | None] = [None, None]  # the latest valid readings (Pa)
+        self._p_wall = -math.inf
+        self._h_rest_due = True                  # put H at rest at the next pressure it steps with
 
     # -- setpoints -------------------------------------------------------------------------------
     def _guard(self, r: float) -> float | None:
@@ -131,6 +144,45 @@ class ControllerCore:
         self._setpoints.add(period_index(stamp_ns, self.period_ns), r_ok)
         return self._drain()
 
+    # -- pressures -------------------------------------------------------------------------------
+    def pressure(self, chamber: int, value: float, stamp_ns: int) -> list[Command]:
+        """The reading (Pa absolute) of chamber ``chamber`` (0: a, 1: b) stamped ``stamp_ns``;
+        lockstep: the commands it lets through. Ignored by a position-only law."""
+        if not self.uses_pressure:
+            return []
+        if not math.isfinite(value):
+            self.counts['pressures_refused'] += 1
+            keep = self._p_latest[chamber]
+            self.events.append((WARN, f'refused chamber {"ab"[chamber]} pressure {value!r}: expected a finite '
+                                      f'pressure (Pa); keeping {keep!r} ({self.counts["pressures_refused"]} refused)'))
+            value = keep
+        if value is not None:
+            self._p_latest[chamber] = value
+        self._p_wall = self.clock()
+        if self.mode == 'realtime':
+            return []
+        k = period_index(stamp_ns, self.period_ns)
+        if k > self._last_k:
+            self._press.setdefault(k, [None, None])[chamber] = value if value is not None else math.nan
+        return self._drain()
+
+    def _pressure_of(self, k: int) -> float | None:
+        """Lockstep: the load pressure :math:`p_a - p_b` of period ``k`` (Pa), ``None`` while a
+        reading is missing."""
+        pair = self._press.get(k)
+        if pair is None or pair[0] is None or pair[1] is None:
+            return None
+        del self._press[k]
+        for j in [j for j in self._press if j < k]:
+            del self._press[j]                   # readings of periods no state will ask for
+        return pair[0] - pair[1]
+
+    def _step(self, r: float, y: float, p: float) -> float:
+        if self.uses_pressure and self._h_rest_due:
+            self._h_rest_due = False
+            self.law.rest_pressure(p)
+        return self.law.step(r, y, p)
+
     # -- feedback --------------------------------------------------------------------------------
     def feedback(self, y: float, stamp_ns: int) -> list[Command]:
         """A measured position (m) stamped ``stamp_ns``: the commands to publish."""
@@ -138,6 +190,7 @@ class ControllerCore:
             return []
         if self._y is None:
             self.law.reset(y)                    # bumpless start at the current position
+            self._h_rest_due = True
             if self._setpoints.current is None:
                 self._setpoints.current = y      # hold the position until a setpoint says otherwise
             if self._setpoint is None:
@@ -169,9 +222,15 @@ class ControllerCore:
                 break                            # the setpoint of period k is not known yet
             else:
                 r = self._setpoints.value(k)
+            p = 0.0
+            if self.uses_pressure:
+                got = self._pressure_of(k) if k in self._press else None
+                if got is None:
+                    break                        # a reading of period k is not in yet
+                p = got
             self._pending.pop(0)
             self._last_k = k
-            self._last_cmd = self.law.step(r, y)
+            self._last_cmd = self._step(r, y, p)
             out.append(Command(self._last_cmd, stamp))
         return self._out(*out)
 
@@ -179,6 +238,7 @@ class ControllerCore:
         if self._stale:
             self._stale = False
             self.law.reset(y)                    # resume from 0 V without a jump
+            self._h_rest_due = True
             self.status = (OK, 'realtime: feedback back')
             self.events.append((OK, f'feedback back at {y:.6f} m: law reset there (bumpless)'))
         if self._y_stamp_ns is not None and stamp_ns > self._y_stamp_ns:
@@ -187,7 +247,12 @@ class ControllerCore:
         self._y_stamp_ns = stamp_ns
         if self._first_stamp_ns is None:
             self._first_stamp_ns = stamp_ns
-        return self._out(Command(self.law.step(self._setpoint, y), None))
+        p = 0.0
+        if self.uses_pressure:
+            if self._p_latest[0] is None or self._p_latest[1] is None:
+                return []                        # no reading of each chamber yet
+            p = self._p_latest[0] - self._p_latest[1]
+        return self._out(Command(self._step(self._setpoint, y, p), None))
 
     def _check_rate(self) -> None:
         n = self.feedback_interval.count
@@ -202,7 +267,8 @@ class ControllerCore:
 
     def check_stale(self) -> Command | None:
         """Real time: 0 V (valve neutral) while the feedback is older than ``feedback_timeout``."""
-        if self._y is None or self.clock() - self._y_wall <= self.feedback_timeout:
+        wall = min(self._y_wall, self._p_wall) if self.uses_pressure else self._y_wall
+        if self._y is None or self.clock() - wall <= self.feedback_timeout:
             return None
         if not self._stale and self._run_ended():
             self._stale = True

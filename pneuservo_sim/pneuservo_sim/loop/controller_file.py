@@ -1,4 +1,15 @@
-"""Controller files: ``K`` and ``F`` as transfer functions plus the case and the sensor gain."""
+"""Controller files: ``K`` and ``F`` as transfer functions plus the case and the sensor gain, and
+(format version 2) an optional pressure feedback ``H``.
+
+Version 1 (no ``version`` key) is the paper's position-only loop. Version 2 may add::
+
+    version: 2
+    pressure:
+      signal: load_pressure        # p = P_a - P_b (Pa), the two chamber sensors' difference
+      H: {num: [...], den: [...]}  # V/Pa: u = K e - H p
+
+Every version-1 file loads unchanged as a version-2 law without ``H``.
+"""
 from __future__ import annotations
 
 import math
@@ -14,9 +25,12 @@ from ..document import Document, check_number
 from ..files import named_config
 from .errors import ControllerConfigError
 
-__all__ = ['TransferFunctionSpec', 'ControllerSpec', 'load_controller', 'controller_path']
+__all__ = ['TransferFunctionSpec', 'ControllerSpec', 'load_controller', 'controller_path', 'FORMAT_VERSIONS',
+           'PRESSURE_SIGNALS']
 
 CASES = ('small', 'wide')
+FORMAT_VERSIONS = (1, 2)
+PRESSURE_SIGNALS = ('load_pressure',)     # P_a - P_b, Pa
 
 
 @dataclass(frozen=True)
@@ -71,7 +85,8 @@ def _tf(where: str, value: Any, *, allow_marginal: bool) -> TransferFunctionSpec
 
 @dataclass(frozen=True)
 class ControllerSpec:
-    """A two-degree-of-freedom controller: feedback ``K`` (V/V), prefilter ``F``, sensor gain K_P (V/m)."""
+    """A two-degree-of-freedom controller: feedback ``K`` (V/V), prefilter ``F``, sensor gain K_P (V/m),
+    and optionally the pressure feedback ``H`` (V/Pa) on the measured load pressure (version 2)."""
 
     case: str
     K: TransferFunctionSpec
@@ -80,10 +95,17 @@ class ControllerSpec:
     source: Mapping[str, Any] = field(default_factory=dict)
     path: str = '<memory>'
     extra: Mapping[str, Any] = field(default_factory=dict)
+    H: TransferFunctionSpec | None = None
+    version: int = 1
 
     @property
     def name(self) -> str:
         return Path(self.path).stem
+
+    @property
+    def uses_pressure(self) -> bool:
+        """Whether the law reads the chamber pressures (the node then subscribes to them)."""
+        return self.H is not None
 
 
 def controller_path(name_or_path: str) -> Path:
@@ -110,9 +132,28 @@ def load_controller(path: str | os.PathLike[str]) -> ControllerSpec:
     if missing:
         raise ControllerConfigError(f'{p}: missing key(s) {missing}')
     doc = d.data
+    version = doc.get('version', 1)
+    if isinstance(version, bool) or version not in FORMAT_VERSIONS:
+        raise ControllerConfigError(f'{p}: version: {version!r} is not a controller file version this reader knows '
+                                    f'{FORMAT_VERSIONS}')
     case = d.choice('case', CASES)
     kp = d.number('sensor_gain', 0.0, math.inf, lo_open=True)     # V/m
     k = _tf(f'{p}: K', doc['K'], allow_marginal=True)
     f = _tf(f'{p}: F', doc['F'], allow_marginal=False)
-    extra = {key: v for key, v in doc.items() if key not in ('case', 'sensor_gain', 'K', 'F', 'source')}
-    return ControllerSpec(case, k, f, float(kp), doc.get('source') or {}, str(p), extra)
+    h = None
+    if 'pressure' in doc:
+        if version < 2:
+            raise ControllerConfigError(f'{p}: pressure: needs version: 2 (a version-1 file is position-only)')
+        h = _pressure(f'{p}: pressure', doc['pressure'])
+    keys = ('version', 'case', 'sensor_gain', 'K', 'F', 'pressure', 'source')
+    extra = {key: v for key, v in doc.items() if key not in keys}
+    return ControllerSpec(case, k, f, float(kp), doc.get('source') or {}, str(p), extra, h, int(version))
+
+
+def _pressure(where: str, value: Any) -> TransferFunctionSpec:
+    if not isinstance(value, dict) or set(value) != {'signal', 'H'}:
+        raise ControllerConfigError(f'{where}: expected {{signal: load_pressure, H: {{num: [...], den: [...]}}}}, '
+                                    f'got {value!r}')
+    if value['signal'] not in PRESSURE_SIGNALS:
+        raise ControllerConfigError(f'{where}.signal: {value["signal"]!r} is not one of {PRESSURE_SIGNALS}')
+    return _tf(f'{where}.H', value['H'], allow_marginal=False)

@@ -2,7 +2,10 @@
 
 Loop (see ``config/controllers/paper_small.yaml`` for why K_P sits in the loop)::
 
-    r [m] -> K_P -> F(z) -> r_f [V] -> e = r_f - K_P y_meas -> K(z) -> u_unsat -> sat(+/- u_max) -> u [V]
+    r [m] -> K_P -> F(z) -> r_f [V] -> e = r_f - K_P y_meas -> K(z) -> (-) -> u_unsat -> sat(+/- u_max) -> u [V]
+                                                    p_meas [Pa] -> H(z) --'
+
+with the pressure feedback ``H`` only in a controller file that has one (version 2).
 
 Stiff parasitic poles. The paper's prefilters carry poles far beyond the Nyquist frequency
 (F_s: -4.9e3 rad/s; F_w: -6e5 rad/s, against pi*f_s = 3.1e3 rad/s at 1 kHz). Tustin maps such a
@@ -190,10 +193,12 @@ class TwoDofLaw:
         self.anti_windup = anti_windup
         self.k = tustin(spec.K, self.dt, prewarp=prewarp, stiff_factor=stiff_factor)
         self.f = tustin(spec.F, self.dt, prewarp=prewarp, stiff_factor=stiff_factor)
+        self.h = None if spec.H is None else tustin(spec.H, self.dt, prewarp=prewarp, stiff_factor=stiff_factor)
         self.sensor_gain = spec.sensor_gain
+        hpart = () if self.h is None else (self.h.a, self.h.b, self.h.c, self.h.d)
         self.packed = pack_law(self.f.a, self.f.b, self.f.c, self.f.d, self.k.a, self.k.b, self.k.c, self.k.d,
-                               float(self.sensor_gain), self.anti_windup == 'clamp')
-        self._work = np.empty(work_size(self.f.order, self.k.order, 1))      # law_step's scratch
+                               float(self.sensor_gain), self.anti_windup == 'clamp', *hpart)
+        self._work = np.empty(work_size(self.f.order, self.k.order, self.h_order, 1))      # law_step's scratch
         self.saturated = False
         self.last_unsaturated = 0.0
         self.reset()
@@ -201,43 +206,65 @@ class TwoDofLaw:
             return
         # one period on copies loads the compiled kernel now, not in the first control period
         # (numba's cache load took a real-time controller's first callback past its feedback timeout)
-        law_step(self._xf.copy(), self._xk.copy(), self.packed, 0.0, 0.0, self.valve_limit, self._work)
+        law_step(self._xf.copy(), self._xk.copy(), self._xh.copy(), self.packed, 0.0, 0.0, 0.0, self.valve_limit,
+                 self._work)
 
-    def reset(self, position: float = 0.0) -> None:
-        """Bumpless (re)start at the measured ``position`` (m): F at rest for ``position``, K at rest.
+    @property
+    def uses_pressure(self) -> bool:
+        """Whether :meth:`step` reads the measured load pressure."""
+        return self.h is not None
+
+    @property
+    def h_order(self) -> int:
+        """Order of the discrete pressure feedback (0 without one)."""
+        return 0 if self.h is None else self.h.order
+
+    def reset(self, position: float = 0.0, pressure: float = 0.0) -> None:
+        """Bumpless (re)start at the measured ``position`` (m) and load ``pressure`` (Pa): F at rest
+        for ``position``, K at rest, H at rest for ``pressure``.
 
         The prefilter's output then starts at :math:`K_P y` and the error at zero, so K's first
         output is 0 V (the valve-neutral output a stale-feedback stop gave) whatever the setpoint;
         F then carries its output from the position to the setpoint along its own response
         instead of K seeing the whole step at once. With a strictly proper F the first command is
-        exactly 0 V; a biproper F passes :math:`D_F D_K K_P (r - y)` at once.
+        exactly 0 V; a biproper F passes :math:`D_F D_K K_P (r - y)` at once. H at rest outputs
+        :math:`H(1) p` (its DC gain times ``pressure``), 0 V for a high-pass H.
         """
         self._xf = self.f.steady_state(self.sensor_gain * position)
         self._xk = np.zeros(self.k.order)
+        self._xh = np.zeros(0) if self.h is None else self.h.steady_state(float(pressure))
         self.saturated = False
         self.last_unsaturated = 0.0
 
-    def step(self, setpoint: float, position: float) -> float:
-        """One control period: setpoint and measured position in metres -> valve command in volts
-        (:func:`~.law_kernel.law_step`)."""
-        u, u_unsat = law_step(self._xf, self._xk, self.packed, float(setpoint), float(position), self.valve_limit,
-                              self._work)
+    def rest_pressure(self, pressure: float) -> None:
+        """Put the pressure feedback at rest for the load ``pressure`` (Pa), the rest unchanged
+        (the bumpless start of a law whose first pressure reading comes with its first step)."""
+        if self.h is not None:
+            self._xh = self.h.steady_state(float(pressure))
+
+    def step(self, setpoint: float, position: float, pressure: float = 0.0) -> float:
+        """One control period: setpoint and measured position in metres (and the measured load
+        pressure in Pa, read only with H) -> valve command in volts (:func:`~.law_kernel.law_step`)."""
+        u, u_unsat = law_step(self._xf, self._xk, self._xh, self.packed, float(setpoint), float(position),
+                              float(pressure), self.valve_limit, self._work)
         self.saturated = u != u_unsat
         self.last_unsaturated = u_unsat
         return u
 
     def batch(self, n: int) -> BatchState:
         """State of ``n`` independent copies of this law, at rest (for :meth:`step_batch`)."""
-        return BatchState(np.zeros((self.f.order, n)), np.zeros((self.k.order, n)))
+        return BatchState(np.zeros((self.f.order, n)), np.zeros((self.k.order, n)), np.zeros((self.h_order, n)))
 
-    def step_batch(self, state: BatchState, setpoint: np.ndarray, position: np.ndarray) -> np.ndarray:
+    def step_batch(self, state: BatchState, setpoint: np.ndarray, position: np.ndarray,
+                   pressure: np.ndarray | float = 0.0) -> np.ndarray:
         """:meth:`step` for ``n`` loops at once (one column of ``state`` each), the same law kernel
         over lanes, so copy ``i`` follows the scalar law fed with copy ``i``'s signals bit for bit."""
         n = state.xf.shape[1]
         u = np.empty(n)
-        law_step_batch(state.xf, state.xk, self.packed,
-                       np.ascontiguousarray(np.broadcast_to(np.asarray(setpoint, float), (n,))),
-                       np.ascontiguousarray(np.broadcast_to(np.asarray(position, float), (n,))),
+
+        def lanes(v: np.ndarray | float) -> np.ndarray:
+            return np.ascontiguousarray(np.broadcast_to(np.asarray(v, float), (n,)))
+        law_step_batch(state.xf, state.xk, state.xh, self.packed, lanes(setpoint), lanes(position), lanes(pressure),
                        self.valve_limit, u)
         return u
 
@@ -245,7 +272,8 @@ class TwoDofLaw:
 @dataclass
 class BatchState:
     """States of many copies of one :class:`TwoDofLaw` in lane layout: prefilter ``xf`` (n_F, N),
-    K ``xk`` (n_K, N)."""
+    K ``xk`` (n_K, N), pressure feedback ``xh`` (n_H, N)."""
 
     xf: np.ndarray
     xk: np.ndarray
+    xh: np.ndarray

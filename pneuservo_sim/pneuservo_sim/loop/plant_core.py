@@ -25,7 +25,7 @@ from typing import NamedTuple
 
 from ..params import PlantParams
 from ..plant import Plant, PlantState
-from ..sensor import Potentiometer
+from ..sensor import Potentiometer, PressureSensors
 from .lockstep import HeldStream, period_index
 from .pacing import SPIN_MARGIN, Pacer
 
@@ -36,8 +36,9 @@ OK, WARN, ERROR = 'ok', 'warn', 'error'     # status levels (the node maps them 
 
 class PlantSample(NamedTuple):
     """What the plant publishes for one instant: stamp, measured position (m), velocity (m/s),
-    pneumatic force :math:`A(P_a - P_b)` (N), chamber pressures (Pa absolute) and the true
-    position (m). A named tuple: one is made per period, in the real-time loop too."""
+    pneumatic force :math:`A(P_a - P_b)` (N), the chamber pressure transducers' readings (Pa
+    absolute, :class:`~pneuservo_sim.sensor.PressureSensors`) and the true position (m). A named
+    tuple: one is made per period, in the real-time loop too."""
 
     stamp_ns: int
     measured: float
@@ -99,6 +100,7 @@ class PlantCore:
         # (numba's cache load took the first real-time periods past the controller's timeout)
         Plant(params, substeps=substeps, position=initial_position).step(0.0, 0.0, self.dt)
         self.sensor = Potentiometer.from_params(params)
+        self.pressure_sensors = PressureSensors(params, rate)
         self.watchdog_timeout = watchdog_timeout
         self.load_force = load_force
         self.n_steps = n_steps
@@ -124,12 +126,14 @@ class PlantCore:
     def set_params(self, params: PlantParams) -> None:
         """New parameters from the next step on (state kept)."""
         self.plant.set_params(params)
+        self.pressure_sensors.set_params(params)
 
     def sample(self, stamp_ns: int, s: PlantState | None = None) -> PlantSample:
         """The current state (``s``, if the caller has it) as published, stamped ``stamp_ns``."""
         s = self.plant.state if s is None else s
-        return PlantSample(stamp_ns, self.sensor.measure_position(s.position), s.velocity, s.force, s.pressure_a,
-                           s.pressure_b, s.position)
+        pa, pb = self.pressure_sensors.measure(s.pressure_a, s.pressure_b)
+        return PlantSample(stamp_ns, self.sensor.measure_position(s.position), s.velocity, s.force, pa, pb,
+                           s.position)
 
     def start(self, stamp_ns: int = 0) -> PlantSample:
         """Start at period 0; the state to publish (lockstep: stamped 0)."""

@@ -24,9 +24,9 @@ from .. import model_lanes
 from ..model import I_FC, I_FS, I_VALVE, pack_params
 from ..params import PlantParams
 from ..plant import equilibrium_state
-from ..sensor import measure_volts
+from ..sensor import lag_factor, measure_volts, pressure_reading, pressure_seed
 from .job import MAX_SUBSTEPS, METRICS, Job
-from .kernel import RunSpec, SampleInputs, run_lanes, run_samples
+from .kernel import PSENS, RunSpec, SampleInputs, run_lanes, run_samples
 
 __all__ = ['ChunkResult', 'substeps_for', 'run_chunk', 'run_in_process', 'run_params', 'RK4_REACH']
 
@@ -101,6 +101,8 @@ def run_params(job: Job, plist: list[PlantParams]) -> tuple[np.ndarray, np.ndarr
         block = plist[b:b + BLOCK]
         noise = np.zeros((len(block), steps))
         xf0 = np.empty((len(block), f.order))
+        x0 = np.stack([equilibrium_state(p, 0.0) for p in block])
+        pnoise, psens, xh0 = _pressure_inputs(law, block, x0, steps, 1.0 / dt)
         for j, p in enumerate(block):
             if p.sensor_noise_std > 0.0:       # the draws of Potentiometer(p), in order
                 noise[j] = np.random.default_rng(p.sensor_seed).standard_normal(steps)
@@ -108,7 +110,6 @@ def run_params(job: Job, plist: list[PlantParams]) -> tuple[np.ndarray, np.ndarr
                 / p.sensor_gain
             xf0[j] = f.steady_state(law.sensor_gain * ym0)      # the controller's bumpless reset
         packed = np.ascontiguousarray(np.stack([pack_params(p) for p in block]))
-        x0 = np.stack([equilibrium_state(p, 0.0) for p in block])
         sensor = np.array([[p.sensor_gain, p.sensor_noise_std, p.sensor_quantisation, p.valve_limit] for p in block])
         ns = nsub[b:b + BLOCK]
         res = out[b:b + BLOCK]
@@ -116,7 +117,8 @@ def run_params(job: Job, plist: list[PlantParams]) -> tuple[np.ndarray, np.ndarr
             o = np.empty((len(rows), len(METRICS)))
             s = sensor[rows]
             smp = SampleInputs(np.ascontiguousarray(xf0[rows]), np.ascontiguousarray(noise[rows].T),
-                               *(np.ascontiguousarray(s[:, j]) for j in range(4)))
+                               *(np.ascontiguousarray(s[:, j]) for j in range(4)), np.ascontiguousarray(xh0[rows]),
+                               np.ascontiguousarray(pnoise[:, :, rows]), np.ascontiguousarray(psens[:, rows]))
             if LANES:
                 xl = model_lanes.to_lanes(x0[rows], 1)[0]
                 cl = model_lanes.lane_table(packed[rows], 1)[0]
@@ -128,6 +130,27 @@ def run_params(job: Job, plist: list[PlantParams]) -> tuple[np.ndarray, np.ndarr
     if not len(job.envelope[0]):
         out[:, METRICS.index('envelope_violation_m')] = np.nan
     return nsub, out
+
+
+def _pressure_inputs(law, block: list[PlantParams], x0: np.ndarray, steps: int,  # noqa: ANN001 - a TwoDofLaw
+                     rate: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The transducers' draws (steps, 2, n), figures (8, n) and H's state at rest (n, n_H) for a
+    block, as :class:`~pneuservo_sim.sensor.PressureSensors` and the controller's bumpless start
+    give them; empty draws for a position-only law (the kernel then reads no pressure)."""
+    n = len(block)
+    if not law.uses_pressure:
+        return np.zeros((0, 2, n)), np.zeros((len(PSENS), n)), np.zeros((n, 0))
+    pnoise = np.zeros((steps, 2, n))
+    psens = np.empty((len(PSENS), n))
+    xh0 = np.empty((n, law.h_order))
+    for j, p in enumerate(block):
+        if p.pressure_noise_std > 0.0:         # the draws of PressureSensors(p), in order: a, b per period
+            pnoise[:, :, j] = np.random.default_rng(pressure_seed(p.sensor_seed)).standard_normal((steps, 2))
+        psens[:, j] = [getattr(p, key) for key in PSENS[:-1]] + [lag_factor(p.pressure_bandwidth, rate)]
+        m = [pressure_reading(x0[j, 2 + c], psens[c, j], psens[2 + c, j], psens[4, j], psens[5, j], psens[6, j],
+                              pnoise[0, c, j]) for c in (0, 1)]
+        xh0[j] = law.h.steady_state(m[0] - m[1])
+    return pnoise, psens, xh0
 
 
 def run_chunk(job: Job, start: int, count: int, unit: np.ndarray | None = None) -> ChunkResult:

@@ -97,7 +97,8 @@ class Job:
     case: str = ''
 
     def sampler(self) -> Sampler:
-        return Sampler(UncertaintySet(self.case, self.nominal, (), dict(self.bounds)), self.config, self.seed)
+        return Sampler(UncertaintySet(self.case, self.nominal, (), dict(self.bounds)), self.config, self.seed,
+                       pressure=self.spec.uses_pressure)
 
     def law(self, valve_limit: float) -> TwoDofLaw:
         from ..loop.law import TwoDofLaw  # the workers' import, not the driver's

@@ -7,7 +7,9 @@ with the one definition of each step, inlined:
 
 1. fold the true position :math:`y_k` into the sample's figures (:mod:`pneuservo_sim.analysis.folds`);
 2. measure :math:`y_{m,k}` (:func:`~pneuservo_sim.sensor.measure_volts`' formula with the sample's
-   ``k``-th normal draw);
+   ``k``-th normal draw) and, for a law with pressure feedback, the chamber pressures
+   (:class:`~pneuservo_sim.sensor.PressureSensors`: the lag, then
+   :func:`~pneuservo_sim.sensor.pressure_reading`'s formula with the sample's draws);
 3. step the law (:func:`~pneuservo_sim.loop.law_kernel.law_lanes`);
 4. advance the plant over :math:`[t_k, t_{k+1})` (:func:`~pneuservo_sim.model.rk4_substep`) with the
    load force :math:`F_L` from period ``n_load`` on.
@@ -56,7 +58,7 @@ from ..analysis.folds import (
 from ..loop.law_kernel import LawWork, law_lanes, law_matrices, law_step, law_work, work_size
 from ..model import I_HALF, _inline, advance
 from ..model_lanes import _lanes_body
-from ..sensor import measure_inline
+from ..sensor import measure_inline, pressure_inline
 from .job import METRICS
 
 __all__ = ['METRICS', 'RunSpec', 'SampleInputs', 'run_samples', 'run_lanes']
@@ -87,7 +89,9 @@ class RunSpec(NamedTuple):
 class SampleInputs(NamedTuple):
     """Per sample (one entry or column each): the prefilter state after the bumpless reset ``xf0``
     (n, n_F), the normal draws ``noise_t`` (steps, n), the sensor gain (V/m), noise std (V) and
-    quantisation (V), and the valve limit (V)."""
+    quantisation (V), and the valve limit (V). For a law with pressure feedback: H's state at
+    rest ``xh0`` (n, n_H), the transducers' draws ``pnoise_t`` (steps, 2, n; chamber a, then b) and
+    their figures ``psens`` (8, n: :data:`PSENS` rows); else ``pnoise_t`` is (0, 2, n)."""
 
     xf0: np.ndarray
     noise_t: np.ndarray
@@ -95,6 +99,14 @@ class SampleInputs(NamedTuple):
     std: np.ndarray
     quant: np.ndarray
     limit: np.ndarray
+    xh0: np.ndarray
+    pnoise_t: np.ndarray
+    psens: np.ndarray
+
+
+#: rows of :attr:`SampleInputs.psens`
+PSENS = ('pressure_gain_a', 'pressure_gain_b', 'pressure_offset_a', 'pressure_offset_b', 'pressure_noise_std',
+         'pressure_quantisation', 'pressure_full_scale', 'lag')
 
 
 @_inline
@@ -184,6 +196,24 @@ def _measure(ys: np.ndarray, k: int, smp: SampleInputs, w: LawWork) -> None:
 
 
 @_inline
+def _measure_pressure(pa: np.ndarray, pb: np.ndarray, q: np.ndarray, k: int, smp: SampleInputs,
+                      p_out: np.ndarray) -> None:
+    """The measured load pressures :math:`p_a - p_b` of period ``k`` (Pa) into ``p_out``, the
+    transducers' lag states ``q`` (2, n) advanced (at rest on period 0)."""
+    z = smp.pnoise_t[k]
+    c = smp.psens
+    for i in range(p_out.shape[0]):
+        if k == 0:
+            q[0, i], q[1, i] = pa[i], pb[i]
+        else:
+            q[0, i] = q[0, i] + c[7, i] * (pa[i] - q[0, i])
+            q[1, i] = q[1, i] + c[7, i] * (pb[i] - q[1, i])
+        ma = pressure_inline(q[0, i], c[0, i], c[2, i], c[4, i], c[5, i], c[6, i], z[0, i])
+        mb = pressure_inline(q[1, i], c[1, i], c[3, i], c[4, i], c[5, i], c[6, i], z[1, i])
+        p_out[i] = ma - mb
+
+
+@_inline
 def _diverged(acc: np.ndarray, xs) -> None:  # noqa: ANN001 - xs: the plant's state rows
     """Mark the lanes whose integration left the finite numbers."""
     for i in range(acc.shape[1]):
@@ -197,20 +227,27 @@ def run_samples(params: np.ndarray, substeps: np.ndarray, x0: np.ndarray, law: n
     """Every sample alone (module notes): plant ``params[i]`` (:func:`~pneuservo_sim.model.pack_params`)
     from ``x0[i]`` with ``substeps[i]`` RK4 sub-steps; metrics into ``out[i]``."""
     m = law_matrices(law)
-    nf, nk = m.fa.shape[0], m.ka.shape[0]
+    nf, nk, nh = m.fa.shape[0], m.ka.shape[0], m.ha.shape[0]
     acc = np.empty((N_ACC, 1))
-    buf = np.empty(work_size(nf, nk, 1))
+    buf = np.empty(work_size(nf, nk, nh, 1))
     ys = np.empty(1)
     half = np.empty(1)
+    use_p = smp.pnoise_t.shape[0] > 0
+    q = np.empty((2, 1))
+    pm = np.zeros(1)
     for i in range(params.shape[0]):
-        x, xf, xk = x0[i].copy(), smp.xf0[i].copy(), np.zeros(nk)
+        x, xf, xk, xh = x0[i].copy(), smp.xf0[i].copy(), np.zeros(nk), smp.xh0[i].copy()
+        one = SampleInputs(smp.xf0, smp.noise_t, smp.gain, smp.std, smp.quant, smp.limit, smp.xh0,
+                           smp.pnoise_t[:, :, i:i + 1], smp.psens[:, i:i + 1])
         half[0] = params[i, I_HALF]
         _start(acc)
         for k in range(run.steps):
             ys[0] = x[0]
             _observe(acc, k, ys, half, run)
             ym = measure_inline(x[0], smp.gain[i], smp.std[i], smp.quant[i], smp.noise_t[k, i]) / smp.gain[i]
-            u, u_unsat = law_step(xf, xk, law, run.step_m, ym, smp.limit[i], buf)
+            if use_p:
+                _measure_pressure(x[2:3], x[3:4], q, k, one, pm)
+            u, u_unsat = law_step(xf, xk, xh, law, run.step_m, ym, pm[0], smp.limit[i], buf)
             acc[A_SAT, 0] += 1.0 if u != u_unsat else 0.0
             advance(x, u, run.force_n if k >= run.n_load else 0.0, run.dt, substeps[i], params[i])
             _diverged(acc, (x[0:1], x[1:2], x[2:3], x[3:4]))
@@ -238,11 +275,15 @@ def _lanes_loop(orifice: bool, friction: bool):  # noqa: ANN202 - returns a numb
             out: np.ndarray) -> None:
         n = out.shape[0]
         law = law_matrices(packed)
-        nf, nk = law.fa.shape[0], law.ka.shape[0]
+        nf, nk, nh = law.fa.shape[0], law.ka.shape[0], law.ha.shape[0]
         xf = np.ascontiguousarray(smp.xf0.T)
         xk = np.zeros((nk, n))
-        w = law_work(np.empty(work_size(nf, nk, n)), nf, nk, n)
+        xh = np.ascontiguousarray(smp.xh0.T)
+        w = law_work(np.empty(work_size(nf, nk, nh, n)), nf, nk, nh, n)
         w.r[:] = spec.step_m
+        w.p[:] = 0.0
+        use_p = smp.pnoise_t.shape[0] > 0
+        q = np.empty((2, n))
         w.limit[:] = smp.limit
         acc = np.empty((N_ACC, n))
         _start(acc)
@@ -253,7 +294,9 @@ def _lanes_loop(orifice: bool, friction: bool):  # noqa: ANN202 - returns a numb
         for k in range(spec.steps):
             _observe(acc, k, xs[0], half, spec)
             _measure(xs[0], k, smp, w)
-            law_lanes(xf, xk, law, w)
+            if use_p:
+                _measure_pressure(xs[2], xs[3], q, k, smp, w.p)
+            law_lanes(xf, xk, xh, law, w)
             for i in range(n):
                 acc[A_SAT, i] += 1.0 if w.u[i] != w.u_unsat[i] else 0.0
                 ul[i] = w.u[i]

@@ -3,7 +3,9 @@ r"""The samples of a Monte Carlo run: a case's uncertainty box plus the nonlinea
 Every dimension is a coordinate :math:`u \in [0, 1)` of a scrambled Sobol sequence (or a Latin
 hypercube), mapped to its range: uniform, and log-uniform for the load mass. The valve model is
 one more coordinate (``u < 1/2``: the first model). ``supply_pressure_rel`` scales the nominal
-supply pressure by :math:`1 + r`.
+supply pressure by :math:`1 + r`. ``pressure_ranges`` (the chamber pressure transducers' gain and
+offset errors) are dimensions of a run only for a controller that reads the pressures, so adding
+them leaves every position-only run's samples as they were.
 
 **Determinism.** Sample ``i`` depends on the seed and ``i`` only. Sobol: the sequence of the
 seed's scrambling, fast-forwarded to ``i`` (its points are the same whatever the total).
@@ -47,6 +49,7 @@ class MonteCarloConfig:
     ranges: Mapping[str, tuple[float, float]] = field(default_factory=dict)
     source: str = '<memory>'
     scenario: Mapping[str, Any] = field(default_factory=dict)    # raw; checked by job.parse_scenario
+    pressure_ranges: Mapping[str, tuple[float, float]] = field(default_factory=dict)
 
 
 def parse_montecarlo_config(doc: Any, source: str = '<memory>') -> MonteCarloConfig:
@@ -54,9 +57,10 @@ def parse_montecarlo_config(doc: Any, source: str = '<memory>') -> MonteCarloCon
     if not isinstance(doc, Mapping):
         raise ConfigError(f'{source}: expected a mapping, got {type(doc).__name__}')
     d = Document(doc, source, ConfigError)
-    unknown = sorted(set(doc) - {'sampler', 'valve_models', 'ranges', 'scenario'})
+    unknown = sorted(set(doc) - {'sampler', 'valve_models', 'ranges', 'pressure_ranges', 'scenario'})
     if unknown:
-        raise ConfigError(f'{source}: unknown key(s) {unknown}; expected sampler, valve_models, ranges, scenario')
+        raise ConfigError(f'{source}: unknown key(s) {unknown}; expected sampler, valve_models, ranges, '
+                          'pressure_ranges, scenario')
     scenario = doc.get('scenario') or {}
     if not isinstance(scenario, Mapping):
         raise ConfigError(f'{d.name("scenario")} = {scenario!r}: expected a mapping of the scenario keys '
@@ -67,21 +71,30 @@ def parse_montecarlo_config(doc: Any, source: str = '<memory>') -> MonteCarloCon
             or not set(models) <= set(VALVE_MODELS)):
         raise ConfigError(f'{d.name("valve_models")} = {models!r}: expected a non-empty list of distinct '
                           f'models out of {list(VALVE_MODELS)}')
-    raw = doc.get('ranges') or {}
+    ranges = _ranges(d, doc, 'ranges')
+    pressure = _ranges(d, doc, 'pressure_ranges')
+    both = sorted(set(ranges) & set(pressure))
+    if both:
+        raise ConfigError(f'{d.name("pressure_ranges")}: {both} also in ranges; give each parameter once')
+    return MonteCarloConfig(sampler, tuple(models), ranges, source, dict(scenario), pressure)
+
+
+def _ranges(d: Document, doc: Mapping[str, Any], key: str) -> dict[str, tuple[float, float]]:
+    raw = doc.get(key) or {}
     if not isinstance(raw, Mapping):
-        raise ConfigError(f'{d.name("ranges")} = {raw!r}: expected a mapping of parameter: [min, max]')
+        raise ConfigError(f'{d.name(key)} = {raw!r}: expected a mapping of parameter: [min, max]')
     ranges = {}
-    for key, v in raw.items():
-        if key not in _FIELDS and key not in _RELATIVE:
-            raise ConfigError(f'{d.name("ranges")}.{key}: unknown parameter; expected a PlantParams field '
+    for name, v in raw.items():
+        if name not in _FIELDS and name not in _RELATIVE:
+            raise ConfigError(f'{d.name(key)}.{name}: unknown parameter; expected a PlantParams field '
                               f'or {sorted(_RELATIVE)}')
         if (not isinstance(v, list) or len(v) != 2 or not all(isinstance(x, (int, float)) and not isinstance(x, bool)
                                                                and math.isfinite(x) for x in v)):
-            raise ConfigError(f'{d.name("ranges")}.{key} = {v!r}: expected [min, max] (two finite numbers)')
+            raise ConfigError(f'{d.name(key)}.{name} = {v!r}: expected [min, max] (two finite numbers)')
         if v[0] > v[1]:
-            raise ConfigError(f'{d.name("ranges")}.{key} = {v!r}: min {v[0]} > max {v[1]}')
-        ranges[str(key)] = (float(v[0]), float(v[1]))
-    return MonteCarloConfig(sampler, tuple(models), ranges, source, dict(scenario))
+            raise ConfigError(f'{d.name(key)}.{name} = {v!r}: min {v[0]} > max {v[1]}')
+        ranges[str(name)] = (float(v[0]), float(v[1]))
+    return ranges
 
 
 def load_montecarlo_config(path: str | Path | None = None) -> MonteCarloConfig:
@@ -94,14 +107,18 @@ def load_montecarlo_config(path: str | Path | None = None) -> MonteCarloConfig:
 
 class Sampler:
     """Sample ``i`` of a run: the box of ``uset`` (a case's uncertainty set) and the ranges of
-    ``config``, seeded by ``seed``. :attr:`names` lists the dimensions in coordinate order."""
+    ``config`` (with ``pressure``, its pressure ranges too), seeded by ``seed``. :attr:`names`
+    lists the dimensions in coordinate order."""
 
-    def __init__(self, uset: UncertaintySet, config: MonteCarloConfig, seed: int = 0) -> None:
+    def __init__(self, uset: UncertaintySet, config: MonteCarloConfig, seed: int = 0, *,
+                 pressure: bool = False) -> None:
         if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
             raise ConfigError(f'seed {seed!r}: expected an integer >= 0')
         self.uset, self.config, self.seed = uset, config, int(seed)
         box = dict(uset.bounds)
         box.update(config.ranges)
+        if pressure:
+            box.update(config.pressure_ranges)
         self.names = tuple(box)
         self.lo = np.array([box[k][0] for k in self.names])
         self.hi = np.array([box[k][1] for k in self.names])

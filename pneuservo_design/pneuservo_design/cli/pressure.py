@@ -1,0 +1,129 @@
+"""``pneuservo-design pressure``: the chamber-pressure feedback around a position law, and its check.
+
+``pneuservo-design pressure --case wide [--samples N] [--sample-seed N] [--out DIR] [--force]``
+``pneuservo-design pressure --check CONTROLLER [--samples N]``  (exit 1: not certified)
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from pathlib import Path
+from typing import Any
+
+from pneuservo_sim.loop.controller_file import load_controller
+
+from pneuservo_sim import cli_support
+
+from .output import fmt, text_table
+
+__all__ = ['add_parsers', 'COMMANDS']
+
+_ROWS = (('rise_time_s', 'rise time (s)'), ('settling_time_s', 'settling time (s)'),
+         ('overshoot_pct', 'overshoot (%)'), ('position_gm_db', 'GM at the position path (dB)'),
+         ('position_pm_deg', 'PM at the position path (deg)'), ('pressure_gm_db', 'GM at the pressure loop (dB)'),
+         ('pressure_pm_deg', 'PM at the pressure loop (deg)'), ('load_recovery_s', 'load step back in band (s)'),
+         ('load_steady_error_m', 'load steady-state error (m)'))
+
+
+def _settings(design: Any, case: str) -> Any:
+    from ..errors import DesignConfigError
+    from ..pressure.config import parse_pressure
+    raw = design.case(case).pressure
+    if raw is None:
+        raise DesignConfigError(f'{design.source}: cases.{case} has no pressure section (see cases.wide.pressure)')
+    return parse_pressure(raw, f'{design.source}: cases.{case}.pressure')
+
+
+def _goal(key: str, table3: dict[str, float], s: Any) -> str:
+    if key in s.margins:
+        return f'>= {s.margins[key]:g}'
+    if key == 'load_recovery_s':
+        return f'<= {s.recovery_s:g}'
+    if key == 'load_steady_error_m':
+        return '0'
+    return f'<= {table3[key]:g}'
+
+
+def _print(cert: Any, base: dict[str, float] | None, table3: dict[str, float], s: Any, title: str) -> None:
+    rows = [['row', 'goal'] + (['position-only base'] if base else []) + ['with pressure feedback']]
+    for key, label in _ROWS:
+        v = cert.worst[key]
+        rows.append([label, _goal(key, table3, s)] + ([fmt(base.get(key, math.nan))] if base else []) + [fmt(v)])
+    print(f'{title}: worst case over {cert.plants} plants (grid + {cert.samples} random, seed {cert.seed}) at '
+          f'transducer gain errors {list(cert.gain_errors)}')
+    print(text_table(rows))
+    print('certified' if cert.certified else 'NOT certified: ' + '; '.join(cert.misses))
+
+
+def cmd_pressure(args: argparse.Namespace) -> int:
+    from ..controller_doc import write_controller
+    from ..design_config import DesignCase, load_design_config
+    from ..pressure.certificate import certify, pressure_document
+    from ..pressure.loop import TwoLoopPlants
+    from ..pressure.search import search, shortfalls
+    design = load_design_config(args.design)
+    if args.check:
+        spec = load_controller(args.check)
+        if spec.H is None:
+            print(f'pneuservo-design pressure: error: {spec.path} has no pressure feedback (a version-2 file with a '
+                  'pressure: section)', file=sys.stderr)
+            return 2
+        s = _settings(design, spec.case)
+        ctx = DesignCase(design, design.case(spec.case))
+        cert = certify(ctx, spec, s, samples=args.samples, seed=args.sample_seed)
+        _print(cert, None, dict(ctx.case.table3), s, str(spec.path))
+        return 0 if cert.certified else 1
+    if not args.case:
+        print('pneuservo-design pressure: error: give --case wide (design) or --check CONTROLLER', file=sys.stderr)
+        return 2
+    s = _settings(design, args.case)
+    out = cli_support.refuse_existing(Path(args.out) / f'{args.case}_pressure.yaml', args.force, 'a controller file')
+    base = load_controller(s.base)
+    ctx = DesignCase(design, design.case(args.case))
+    table3 = dict(ctx.case.table3)
+    found = search(base, TwoLoopPlants.from_params(ctx.plants.params), ctx.omega, table3, s,
+                   horizon=ctx.case.horizon, dt=ctx.design.dt)
+    tried = 0
+    for cand in found:
+        if shortfalls(cand.evaluation.worst, table3, s):
+            break                                   # the rest miss a goal on the grid already
+        tried += 1
+        cert = certify(ctx, base, s, cand.h, samples=args.samples, seed=args.sample_seed)
+        if cert.certified:
+            break
+    else:
+        cand = None
+    if cand is None or tried == 0 or not cert.certified:
+        best = found[0]
+        print(f'pneuservo-design pressure: no pair of the {len(found)} on the grid of design.yaml is feasible and '
+              f'certified ({tried} certified and refused); the best on the grid, g = {best.gain:.3g} V/Pa, w_h = '
+              f'{best.corner:.3g} rad/s, misses: {"; ".join(shortfalls(best.evaluation.worst, table3, s))}',
+              file=sys.stderr)
+        return 1
+    base_cert = certify(ctx, base, s, None, samples=args.samples, seed=args.sample_seed)
+    info = {'grid': f'{s.points} x {s.points} log-spaced pairs', 'evaluated': len(found),
+            'feasible_on_grid': sum(not shortfalls(c.evaluation.worst, table3, s) for c in found),
+            'certification_attempts': tried}
+    write_controller(out, pressure_document(base, cand.h, cert, s, info),
+                     header=f'# Position law {s.base}.yaml plus chamber-pressure feedback, by pneuservo-design.\n'
+                            f'# u = K (F K_P r - K_P y) - H (P_a - P_b). Re-run: pneuservo-design pressure --case '
+                            f'{args.case} --out {out.parent} --force\n')
+    _print(cert, base_cert.worst, table3, s, f'{out}: g = {cand.gain:.4g} V/Pa, w_h = {cand.corner:.4g} rad/s')
+    print(f'orders: K {len(base.K.den) - 1}, F {len(base.F.den) - 1}, H 1; written {out}')
+    return 0
+
+
+def add_parsers(sub: Any, add_samples: Any) -> None:
+    """The ``pressure`` subcommand."""
+    p = sub.add_parser('pressure', help='chamber-pressure feedback around a position law (or --check a version-2 '
+                       'controller file)')
+    p.add_argument('--case', choices=('wide',), help='the case whose design.yaml pressure section to design')
+    p.add_argument('--check', metavar='CONTROLLER', help='certify this controller file (exit 1 if not certified)')
+    p.add_argument('--out', default='out/design', metavar='DIR',
+                   help='folder for <case>_pressure.yaml (default out/design; into config/controllers needs --force)')
+    cli_support.add_force(p, 'DIR/<case>_pressure.yaml')
+    add_samples(p)
+
+
+COMMANDS = {'pressure': cmd_pressure}

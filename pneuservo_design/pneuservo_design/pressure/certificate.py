@@ -1,0 +1,123 @@
+r"""What a pressure-feedback law is certified for, on which set, and its controller document.
+
+**The claim.** For every plant of the set :math:`\mathcal P` (the case's grid plus a seeded random
+sample of its box, the printed set by default) and every transducer gain error :math:`\gamma` of
+the case's ``gain_errors`` (and 1), the linear two-loop closed loop (:mod:`.loop`: linear valve,
+mid-stroke, the transducers' 1 kHz lag) is
+
+1. stable: every eigenvalue of its state matrix in the open left half plane;
+2. robust at both loop-breaking points: gain and phase margins at least the case's
+   ``margins``, at the position path (pressure loop closed) and at the pressure measurement
+   (position loop closed);
+
+and meets Table 3's step rows and the load goal. This is a verification on a finite set, not a
+covering bound: a plant between samples is judged by the nonlinear runs and the Monte Carlo
+qualification (``pneuservo-mc``), which also samples the transducers' offsets and gains.
+Offsets do not enter the linear loop (H(0) = 0). :func:`certify` with a destabilised H (the sign
+of g flipped, or g a hundred times larger) fails it: the tests show both.
+"""
+from __future__ import annotations
+
+import datetime
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+from pneuservo_sim.loop.controller_file import ControllerSpec, TransferFunctionSpec
+
+from ..design_config import DesignCase
+from .config import PressureSettings
+from .loop import Blocks, TwoLoopPlants, evaluate
+from .search import shortfalls
+
+__all__ = ['Certificate', 'certify', 'pressure_document', 'CERTIFIED_KEYS']
+
+CERTIFIED_KEYS = ('rise_time_s', 'settling_time_s', 'overshoot_pct', 'position_gm_db', 'position_pm_deg',
+                  'pressure_gm_db', 'pressure_pm_deg', 'load_peak_m', 'load_recovery_s', 'load_steady_error_m',
+                  'max_pole_real')
+
+
+@dataclass
+class Certificate:
+    """Worst case per (set, gain error), overall, and what it misses."""
+
+    plants: int
+    samples: int
+    seed: int
+    gain_errors: tuple[float, ...]
+    worst: dict[str, float]
+    parts: dict[str, dict[str, float]] = field(default_factory=dict)
+    misses: list[str] = field(default_factory=list)
+
+    @property
+    def certified(self) -> bool:
+        return not self.misses
+
+    def as_dict(self) -> dict[str, Any]:
+        return {'claim': 'stable, margins at both loop-breaking points, Table 3 rows and the load goal; worst case '
+                         'over the grid and the sample, at every transducer gain error',
+                'plants': self.plants, 'samples': self.samples, 'sample_seed': self.seed,
+                'gain_errors': list(self.gain_errors), 'certified': self.certified, 'misses': self.misses,
+                'worst': {k: _plain(self.worst[k]) for k in CERTIFIED_KEYS}}
+
+
+def _plain(v: float) -> float | str:
+    return float(v) if math.isfinite(v) else str(v)
+
+
+def _combine(a: dict[str, float], b: dict[str, float]) -> dict[str, float]:
+    out = {}
+    for k in a:
+        x, y = a[k], b[k]
+        if k in ('position_gm_db', 'position_pm_deg', 'pressure_gm_db', 'pressure_pm_deg'):
+            out[k] = min(x, y)
+        else:
+            out[k] = math.nan if math.isnan(x) or math.isnan(y) else max(x, y)
+    return out
+
+
+def certify(ctx: DesignCase, spec: ControllerSpec, s: PressureSettings, h: TransferFunctionSpec | None = None, *,
+            samples: int = 2000, seed: int = 0) -> Certificate:
+    """Judge ``spec`` (with ``h`` in place of its H, if given) on the module's set."""
+    sets = {'grid': ctx.plants.params}
+    if samples:
+        sets['sample'] = ctx.on_sample(samples, seed).plants.params[1:]
+    blocks = Blocks.from_spec(spec, h)
+    worst: dict[str, float] | None = None
+    parts = {}
+    lag = 2.0 * math.pi * s.bandwidth_hz
+    for name, params in sets.items():
+        pl = TwoLoopPlants.from_params(params)
+        for g in s.gain_errors:
+            ev = evaluate(pl, blocks, ctx.omega, lag, horizon=ctx.case.horizon, dt=ctx.design.dt, force_n=s.force_n,
+                          band_m=s.band_m, gain_error=g)
+            parts[f'{name} x{g:g}'] = ev.worst
+            worst = ev.worst if worst is None else _combine(worst, ev.worst)
+    assert worst is not None
+    n = sum(len(p) for p in sets.values())
+    return Certificate(n, samples, seed, s.gain_errors, worst, parts, shortfalls(worst, ctx.case.table3, s))
+
+
+def pressure_document(base: ControllerSpec, h: TransferFunctionSpec, cert: Certificate, s: PressureSettings,
+                      search_info: Mapping[str, Any]) -> dict[str, Any]:
+    """The version-2 controller file: the base law's K and F, the pressure feedback H, and the
+    certificate with how it was found."""
+    return {
+        'version': 2, 'case': base.case, 'sensor_gain': base.sensor_gain,
+        'K': {'num': list(base.K.num), 'den': list(base.K.den)},
+        'F': {'num': list(base.F.num), 'den': list(base.F.den)},
+        'pressure': {'signal': 'load_pressure', 'H': {'num': list(h.num), 'den': list(h.den)}},
+        'source': {'K': f'the {s.base} controller (config/controllers/{s.base}.yaml), unchanged',
+                   'F': f'the {s.base} controller, unchanged',
+                   'H': 'pneuservo-design pressure: dynamic pressure feedback g s/(s + w_h), g and w_h from a log grid '
+                        '(pressure/search.py)'},
+        'design': {
+            'orders': {'K': len(base.K.den) - 1, 'F': len(base.F.den) - 1, 'H': len(h.den) - 1},
+            'pressure_feedback': {'gain_v_per_pa': float(h.num[0]), 'corner_rad_s': float(h.den[1])},
+            'search': dict(search_info),
+            'certificate': cert.as_dict(),
+            'date': datetime.date.today().isoformat(),
+        },
+    }
+
