@@ -29,8 +29,8 @@ design:
     gain_errors: [0.99, 1.0, 1.01]
     certified: true
     misses: []
-    worst: {rise_time_s: 0.8925937160380373, settling_time_s: 1.1955234226902884, overshoot_pct: 2.08429210403267,
+    worst: {rise_time_s: 0.8859262806583676, settling_time_s: 1.1754544408573582, overshoot_pct: 2.2550965454231964,
       position_gm_db: 9.557804059087449, position_pm_deg: 59.54738715476714, pressure_gm_db: 25.315271590081085,
-      pressure_pm_deg: 71.01735243989786, load_peak_m: 0.004324726828462513, load_recovery_s: 0.93, load_steady_error_m: 0.0,
-      max_pole_real: -0.20634277440477777}
+      pressure_pm_deg: 71.01735243989786, load_peak_m: 0.004325400953098795, load_recovery_s: 0.93, load_steady_error_m: 0.0,
+      max_pole_real: -0.2063427744047291}
   date: '2026-12-18'

@@ -28,6 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 from pneuservo_sim.analysis.metrics import step_metrics
 from pneuservo_sim.loop.controller_file import ControllerSpec, TransferFunctionSpec
+from pneuservo_sim.loop.law import residualize_fast_poles
 from pneuservo_sim.lti import controller_canonical
 from pneuservo_sim.params import PlantParams
 
@@ -76,12 +77,19 @@ class TwoLoopPlants:
         return self.kq[:, None] * (m * s + f) / (m * s * s + f * s + a * self.kc[:, None])
 
 
+#: Real poles faster than this (rad/s) are residualised before realisation (as the discrete law
+#: residualises those beyond pi/T): an H-infinity K carries one at -1e9 rad/s, whose canonical
+#: form has entries up to 1e12 and shifted the sampled step by ~2 ms (measured against the
+#: residualised form, which agrees with the single-loop verification to 3e-5 s median).
+FAST_POLE_RAD_S = 1.0e6
+
+
 def _ss(tf: TransferFunctionSpec | None) -> SS:
-    """A balanced realisation (the canonical form of a K with a pole at -1e9 rad/s has entries
-    up to 1e12, and its exponential loses the loop's DC gain)."""
+    """A balanced realisation of ``tf`` with its poles beyond :data:`FAST_POLE_RAD_S` residualised."""
     if tf is None:
         return np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), np.zeros((1, 1))
     import scipy.linalg
+    tf = residualize_fast_poles(tf, FAST_POLE_RAD_S)
     a, b, c, d = controller_canonical(tf.num, tf.den)
     if a.size:
         _, (scale, _perm) = scipy.linalg.matrix_balance(a, permute=False, separate=True)

@@ -170,3 +170,38 @@ def test_bad_scenarios_name_the_value(over, words):
 def test_scenario_nulls_keep_the_defaults():
     sc = parse_scenario({'force_n': None, 'step_m': -0.005}, 'mc.yaml', SC, 0.025)
     assert sc.force_n == SC.force_n and sc.step_m == -0.005 and sc.n_load == 800 and sc.steps == 1600
+
+
+@pytest.fixture(scope='module')
+def pressure_job() -> Job:
+    sc = McScenario(step_m=0.01, force_n=100.0, load_time_s=1.0, duration_s=2.5, band_m=2e-4)
+    return _job(load_montecarlo_config(), 'wide_pressure', sc)
+
+
+@pytest.mark.determinism
+def test_a_pressure_law_sample_is_its_offline_lockstep_run_transducers_included(pressure_job):
+    """The kernel's transducers (lag, gain, offset, noise, quantisation) and the law's pressure
+    input against PlantCore's PressureSensors through ControllerCore: the same load figures
+    exactly; the pressure ranges are sampled for this law only."""
+    job, sc = pressure_job, pressure_job.scenario
+    names = job.sampler().names
+    assert {'pressure_gain_a', 'pressure_offset_b'} <= set(names)
+    assert 'pressure_gain_a' not in _job(load_montecarlo_config()).sampler().names
+    for index in (0, 3):
+        p = job.sampler().params(index, 1)[0]
+        assert p.pressure_noise_std > 0 and p.pressure_offset_a != 0.0 and p.pressure_gain_b != 1.0
+        nsub, m = run_params(job, [p])
+        got = _m(m[0])
+        res = _offline(job, p, int(nsub[0]))
+        e = res.position[sc.n_load:] - sc.step_m
+        assert got['load_peak_m'] == np.abs(e).max()
+        assert got['iae_m_s'] == pytest.approx(np.sum(np.abs(res.position - sc.step_m)) * sc.dt, rel=1e-12)
+
+
+@pytest.mark.determinism
+def test_a_pressure_law_lane_path_equals_the_row_path_bit_for_bit(pressure_job, monkeypatch):
+    plist = pressure_job.sampler().params(0, 12)
+    _, lanes = run_params(pressure_job, plist)
+    monkeypatch.setattr(chunk_mod, 'LANES', False)
+    _, rows = run_params(pressure_job, plist)
+    assert np.array_equal(lanes, rows, equal_nan=True)
