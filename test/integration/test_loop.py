@@ -415,3 +415,30 @@ def test_a_volatile_setpoint_from_topic_pub_steers_a_lockstep_loop_with_setpoint
     assert abs(states[-1].position[0]) < 1e-4                   # holding its first position
     pub.publish(JointState(name=[c.PISTON], position=[0.005]))
     assert spin_until(ex, lambda: states[-1].position[0] > 0.0045, 60.0), (states[-1].position, plant.output())
+
+
+@pytest.fixture(scope='module')
+def pressure_sil_run(tmp_path_factory):
+    """A lockstep sil run of the pressure-feedback controller (noisy, quantised transducers)."""
+    from ..conftest import _domains
+    tmp = tmp_path_factory.mktemp('sil_pressure')
+    sc = _scenario(tmp, controller='wide_pressure', plant={'sensor_seed': 7},
+                   runs=[{'name': 'a', 'plant': {'load_mass': 30.0}}])
+    out = tmp / 'out'
+    return sc, out, _sil(sc, out, 1 + next(_domains) % 101)
+
+
+@pytest.mark.determinism
+def test_a_pressure_feedback_controller_over_ros_equals_its_offline_run(pressure_sil_run):
+    """The controller subscribes to both chamber pressures for a version-2 file and pairs each
+    state with its pressures by stamp: the bag equals the offline loop as for a position-only law."""
+    from pneuservo_sim.analysis.offline_match import TOLERANCE, offline_differences
+    from pneuservo_sim.analysis.signals import read_run
+    from pneuservo_sim.loop.scenario import load_scenario, run_offline
+    sc_path, out, proc = pressure_sil_run
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    sc = load_scenario(sc_path)
+    ref = run_offline(sc, sc.run('a'))
+    diffs = offline_differences(read_run(out / 'a' / 'bag', NS), ref)
+    assert all(d <= TOLERANCE for d in diffs.values()), diffs
+    assert np.ptp(ref.pressure_a) > 1e3                     # the pressures moved (and were read)
