@@ -46,7 +46,10 @@ def test_plant_node_publishes_and_stops_on_sigint(ros_context, spawn):
         assert spin_until(ex, lambda: len(got['js']) >= 5 and got['pa'], 30.0), proc.output()
         js = got['js'][-1]
         assert js.name == ['piston'] and abs(js.position[0]) < 1e-9
-        assert abs(got['pa'][-1].fluid_pressure - 3.0e5) < 1.0
+        # a transducer reading of 3 bar (plant.yaml: 1 kPa noise std, 244 Pa counts): within 5 sigma
+        # and a count, its noise stated as the message's variance
+        pa = got['pa'][-1]
+        assert abs(pa.fluid_pressure - 3.0e5) < 5 * 1e3 + 245.0 and pa.variance == 1e3 ** 2
         # a positive valve command moves the piston towards +y
         n0 = len(got['js'])
         assert spin_until(ex, lambda: (cmd.publish(JointState(name=['valve'], effort=[1.0])) or True) and len(got['js']) > n0 + 40
