@@ -18,6 +18,7 @@ from pneuservo_sim.uncertainty import UncertaintySet, uncertainty_set
 from .errors import DesignConfigError
 from .freq import PlantSet, design_grid
 from .hinf.weights import WEIGHT_NAMES, WeightParams
+from .pressure.config import PressureSettings, parse_pressure
 from .qft.config import QftSettings, parse_qft
 from .tracking.bounds import TrackingBounds
 from .uncertainty_weight import UncertaintyWeight, fit_uncertainty_weight, multiplicative_envelope
@@ -87,7 +88,7 @@ class CaseConfig:
     constraints: Mapping[str, float]
     load: LoadStep = LoadStep()
     qft: QftSettings | None = None
-    pressure: Mapping[str, Any] | None = None      # raw; parsed by pressure.config.parse_pressure
+    pressure: PressureSettings | None = None       # chamber-pressure feedback (pneuservo-design pressure)
 
 
 @dataclass(frozen=True)
@@ -151,7 +152,8 @@ def _case(name: str, d: Any, where: str) -> CaseConfig:
         prefilter_poles=_int(pre, 'poles', f'{where}.prefilter', 1, 4),
         tau_range=(float(tr[0]), float(tr[1])), search=box,
         constraints={k: float(v) for k, v in cons.items()}, load=_load(d.get('load'), where),
-        qft=parse_qft(d['qft'], f'{where}.qft') if 'qft' in d else None, pressure=d.get('pressure'))
+        qft=parse_qft(d['qft'], f'{where}.qft') if 'qft' in d else None,
+        pressure=parse_pressure(d['pressure'], f'{where}.pressure') if 'pressure' in d else None)
 
 
 def parse_design_config(doc: Any, source: str = '<memory>') -> DesignConfig:

@@ -113,6 +113,15 @@ class Document:
         """An integer in ``[lo, hi]``."""
         return check_number(self.name(key), self.get(key, default), lo, hi, integer=True, error=self.error)
 
+    def positive_range(self, key: str, default: Any = REQUIRED) -> tuple[float, float]:
+        """``[min, max]``: two finite numbers with ``0 < min < max``."""
+        v = self.get(key, default)
+        if (not isinstance(v, (list, tuple)) or len(v) != 2
+                or not all(isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) for x in v)
+                or not 0 < v[0] < v[1]):
+            raise self.error(f'{self.name(key)} = {v!r}: expected [min, max] with 0 < min < max')
+        return float(v[0]), float(v[1])
+
     def choice(self, key: str, choices: Iterable[str], default: Any = REQUIRED) -> str:
         """One of ``choices``."""
         choices = tuple(choices)

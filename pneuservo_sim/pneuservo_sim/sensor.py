@@ -9,8 +9,8 @@ import numpy as np
 
 from .params import PlantParams
 
-__all__ = ['Potentiometer', 'measure_volts', 'measure_inline', 'PressureSensors', 'pressure_reading',
-           'pressure_inline', 'lag_factor', 'pressure_seed']
+__all__ = ['Potentiometer', 'measure_volts', 'measure_inline', 'PressureSensors', 'transducer_step',
+           'transducer_inline', 'lag_factor', 'pressure_seed']
 
 
 def _measure(position: float, gain: float, noise_std: float, quantisation: float, z: float) -> float:
@@ -54,18 +54,22 @@ class Potentiometer:
         return self.measure(position) / self.gain
 
 
-def _pressure(p: float, gain: float, offset: float, noise_std: float, quantisation: float, full_scale: float,
-              z: float) -> float:
-    """A transducer's reading (Pa) of the pressure ``p`` (Pa, after its lag) with the standard
-    normal draw ``z``: the one formula of :class:`PressureSensors` and the Monte Carlo kernel."""
-    v = gain * p + offset
+def _transducer(q: float, p: float, first: bool, alpha: float, gain: float, offset: float, noise_std: float,
+                quantisation: float, full_scale: float, z: float) -> tuple[float, float]:
+    """One period of a transducer (:class:`PressureSensors`' formula): its lag state ``q`` moved
+    towards the pressure ``p`` (Pa; at rest there on the ``first`` period), and its reading (Pa)
+    with the standard normal draw ``z``. Returns ``(q, reading)``: the one definition of
+    :class:`PressureSensors` and the Monte Carlo kernel."""
+    q = p if first else q + alpha * (p - q)
+    v = gain * q + offset
     v = v + noise_std * z if noise_std > 0.0 else v
     v = quantisation * np.rint(v / quantisation) if quantisation > 0.0 else v
-    return min(max(v, 0.0), full_scale)
+    return q, min(max(v, 0.0), full_scale)
 
 
-pressure_reading = numba.njit(cache=True, nogil=True, error_model='numpy')(_pressure)
-pressure_inline = numba.njit(inline='always', error_model='numpy')(_pressure)
+# one formula, compiled twice, as the potentiometer's
+transducer_step = numba.njit(cache=True, nogil=True, error_model='numpy')(_transducer)
+transducer_inline = numba.njit(inline='always', error_model='numpy')(_transducer)
 
 
 def lag_factor(bandwidth_hz: float, rate_hz: float) -> float:
@@ -95,7 +99,8 @@ class PressureSensors:
         self.rate = float(rate)
         self.set_params(params)
         self._rng = np.random.default_rng(pressure_seed(params.sensor_seed))
-        self._q: tuple[float, float] | None = None
+        self._q = (0.0, 0.0)
+        self._first = True
 
     def set_params(self, params: PlantParams) -> None:
         """New transducer parameters from the next reading on (lag state and noise stream kept)."""
@@ -105,13 +110,11 @@ class PressureSensors:
     def measure(self, pa: float, pb: float) -> tuple[float, float]:
         """The readings (Pa) of this period's chamber pressures ``pa``, ``pb`` (Pa)."""
         p = self.params
-        if self._q is None:
-            qa, qb = pa, pb
-        else:
-            qa = self._q[0] + self.alpha * (pa - self._q[0])
-            qb = self._q[1] + self.alpha * (pb - self._q[1])
-        self._q = (qa, qb)
         za, zb = (float(v) for v in self._rng.standard_normal(2)) if p.pressure_noise_std > 0.0 else (0.0, 0.0)
-        fs, sd, dq = p.pressure_full_scale, p.pressure_noise_std, p.pressure_quantisation
-        return (pressure_reading(qa, p.pressure_gain_a, p.pressure_offset_a, sd, dq, fs, za),
-                pressure_reading(qb, p.pressure_gain_b, p.pressure_offset_b, sd, dq, fs, zb))
+        fs, sd, dq, first = p.pressure_full_scale, p.pressure_noise_std, p.pressure_quantisation, self._first
+        qa, ma = transducer_step(self._q[0], pa, first, self.alpha, p.pressure_gain_a, p.pressure_offset_a, sd, dq, fs,
+                                 za)
+        qb, mb = transducer_step(self._q[1], pb, first, self.alpha, p.pressure_gain_b, p.pressure_offset_b, sd, dq, fs,
+                                 zb)
+        self._q, self._first = (qa, qb), False
+        return ma, mb

@@ -28,11 +28,10 @@ _ROWS = (('rise_time_s', 'rise time (s)'), ('settling_time_s', 'settling time (s
 
 def _settings(design: Any, case: str) -> Any:
     from ..errors import DesignConfigError
-    from ..pressure.config import parse_pressure
-    raw = design.case(case).pressure
-    if raw is None:
+    s = design.case(case).pressure
+    if s is None:
         raise DesignConfigError(f'{design.source}: cases.{case} has no pressure section (see cases.wide.pressure)')
-    return parse_pressure(raw, f'{design.source}: cases.{case}.pressure')
+    return s
 
 
 def _goal(key: str, table3: dict[str, float], s: Any) -> str:
@@ -84,32 +83,29 @@ def cmd_pressure(args: argparse.Namespace) -> int:
     table3 = dict(ctx.case.table3)
     found = search(base, TwoLoopPlants.from_params(ctx.plants.params), ctx.omega, table3, s,
                    horizon=ctx.case.horizon, dt=ctx.design.dt)
-    tried = 0
-    for cand in found:
-        if shortfalls(cand.evaluation.worst, table3, s):
-            break                                   # the rest miss a goal on the grid already
+    feasible = [c for c in found if not shortfalls(c.evaluation.worst, table3, s)]   # best first
+    chosen, tried = None, 0
+    for cand in feasible:
         tried += 1
         cert = certify(ctx, base, s, cand.h, samples=args.samples, seed=args.sample_seed)
         if cert.certified:
+            chosen = cand
             break
-    else:
-        cand = None
-    if cand is None or tried == 0 or not cert.certified:
+    if chosen is None:
         best = found[0]
         print(f'pneuservo-design pressure: no pair of the {len(found)} on the grid of design.yaml is feasible and '
-              f'certified ({tried} certified and refused); the best on the grid, g = {best.gain:.3g} V/Pa, w_h = '
-              f'{best.corner:.3g} rad/s, misses: {"; ".join(shortfalls(best.evaluation.worst, table3, s))}',
+              f'certified ({tried} feasible on the grid, refused on the sample); the best, g = {best.gain:.3g} V/Pa, '
+              f'w_h = {best.corner:.3g} rad/s, misses: {"; ".join(shortfalls(best.evaluation.worst, table3, s))}',
               file=sys.stderr)
         return 1
     base_cert = certify(ctx, base, s, None, samples=args.samples, seed=args.sample_seed)
     info = {'grid': f'{s.points} x {s.points} log-spaced pairs', 'evaluated': len(found),
-            'feasible_on_grid': sum(not shortfalls(c.evaluation.worst, table3, s) for c in found),
-            'certification_attempts': tried}
-    write_controller(out, pressure_document(base, cand.h, cert, s, info),
+            'feasible_on_grid': len(feasible), 'certification_attempts': tried}
+    write_controller(out, pressure_document(base, chosen.h, cert, s, info),
                      header=f'# Position law {s.base}.yaml plus chamber-pressure feedback, by pneuservo-design.\n'
                             f'# u = K (F K_P r - K_P y) - H (P_a - P_b). Re-run: pneuservo-design pressure --case '
                             f'{args.case} --out {out.parent} --force\n')
-    _print(cert, base_cert.worst, table3, s, f'{out}: g = {cand.gain:.4g} V/Pa, w_h = {cand.corner:.4g} rad/s')
+    _print(cert, base_cert.worst, table3, s, f'{out}: g = {chosen.gain:.4g} V/Pa, w_h = {chosen.corner:.4g} rad/s')
     print(f'orders: K {len(base.K.den) - 1}, F {len(base.F.den) - 1}, H 1; written {out}')
     return 0
 

@@ -8,7 +8,6 @@ stability (W_m bounds the plants and :math:`\\|W_m T_0\\|_\\infty < 1`), and the
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -20,24 +19,12 @@ from ..design_config import DesignCase, DesignConfig
 from ..timeresp import STEADY_ERROR_FLOOR_M
 from ..uncertainty_weight import multiplicative_envelope, weight_from_tf
 from .nonlinear import NonlinearResult, box_corners, run_nonlinear
-from .rows import TABLE3_KEYS, WORST_IS_MIN, beats_rows
+from .rows import TABLE3_KEYS, WORST_IS_MIN, beats_rows, combine_worst
 from .verify import Verification, verify
 
 __all__ = ['Qualification', 'qualify', 'controller_case', 'beats_rows', 'TABLE3_KEYS', 'DEFAULT_SAMPLES', 'nonlinear_plants']
 
 DEFAULT_SAMPLES = 2000
-
-
-def _combined(a: dict[str, float], b: dict[str, float]) -> dict[str, float]:
-    """Worst case of two worst-case dicts (margins: the smaller; the rest: the larger, NaN wins)."""
-    out = {}
-    for key, x in a.items():
-        y = b.get(key, x)
-        if key in WORST_IS_MIN:
-            out[key] = min(x, y)
-        else:
-            out[key] = math.nan if math.isnan(x) or math.isnan(y) else max(x, y)
-    return out
 
 
 @dataclass
@@ -132,7 +119,7 @@ def qualify(design: DesignConfig, spec: ControllerSpec, *, samples: int = DEFAUL
     if samples:
         sctx = ctx.on_sample(samples, seed)
         sample = verify(sctx, k, f)
-        worst = _combined(worst, sample['worst'])
+        worst = combine_worst(worst, sample['worst'])
     q = Qualification(spec.case, ctx.plant_config.parameter_set, grid, sample, samples, seed, worst,
                       beats_rows(dict(ctx.case.table3), worst))
     if nonlinear:

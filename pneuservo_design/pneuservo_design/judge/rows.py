@@ -10,7 +10,8 @@ from __future__ import annotations
 
 import math
 
-__all__ = ['TABLE3_KEYS', 'WORST_IS_MAX', 'WORST_IS_MIN', 'OVERSHOOT_NONE_PCT', 'row_goal', 'beats_rows']
+__all__ = ['TABLE3_KEYS', 'WORST_IS_MAX', 'WORST_IS_MIN', 'OVERSHOOT_NONE_PCT', 'row_goal', 'beats_rows',
+           'combine_worst']
 
 TABLE3_KEYS = ('rise_time_s', 'settling_time_s', 'overshoot_pct', 'gm_db', 'pm_deg', 'order')
 WORST_IS_MAX = ('rise_time_s', 'rise_time_10_90_s', 'settling_time_s', 'overshoot_pct', 'peak_s', 'peak_t',
@@ -36,4 +37,18 @@ def beats_rows(table3: dict[str, float], worst: dict[str, float]) -> dict[str, b
             out[key] = False
         else:
             out[key] = bool(w >= goal) if key in WORST_IS_MIN else bool(w <= goal)
+    return out
+
+
+def combine_worst(a: dict[str, float], b: dict[str, float],
+                  minimised: tuple[str, ...] = WORST_IS_MIN) -> dict[str, float]:
+    """Worst case of two worst-case dicts: for the keys of ``minimised`` (margins) the smaller, for
+    the rest the larger, NaN winning; a key missing from ``b`` keeps ``a``'s value."""
+    out = {}
+    for key, x in a.items():
+        y = b.get(key, x)
+        if key in minimised:
+            out[key] = min(x, y)
+        else:
+            out[key] = math.nan if math.isnan(x) or math.isnan(y) else max(x, y)
     return out

@@ -27,7 +27,8 @@ from typing import Any
 from pneuservo_sim.loop.controller_file import ControllerSpec, TransferFunctionSpec
 
 from ..design_config import DesignCase
-from .config import PressureSettings
+from ..judge.rows import combine_worst
+from .config import MARGIN_KEYS, PressureSettings
 from .loop import Blocks, TwoLoopPlants, evaluate
 from .search import shortfalls
 
@@ -40,14 +41,13 @@ CERTIFIED_KEYS = ('rise_time_s', 'settling_time_s', 'overshoot_pct', 'position_g
 
 @dataclass
 class Certificate:
-    """Worst case per (set, gain error), overall, and what it misses."""
+    """The worst case over the set and the gain errors, and what it misses."""
 
     plants: int
     samples: int
     seed: int
     gain_errors: tuple[float, ...]
     worst: dict[str, float]
-    parts: dict[str, dict[str, float]] = field(default_factory=dict)
     misses: list[str] = field(default_factory=list)
 
     @property
@@ -66,37 +66,22 @@ def _plain(v: float) -> float | str:
     return float(v) if math.isfinite(v) else str(v)
 
 
-def _combine(a: dict[str, float], b: dict[str, float]) -> dict[str, float]:
-    out = {}
-    for k in a:
-        x, y = a[k], b[k]
-        if k in ('position_gm_db', 'position_pm_deg', 'pressure_gm_db', 'pressure_pm_deg'):
-            out[k] = min(x, y)
-        else:
-            out[k] = math.nan if math.isnan(x) or math.isnan(y) else max(x, y)
-    return out
-
-
 def certify(ctx: DesignCase, spec: ControllerSpec, s: PressureSettings, h: TransferFunctionSpec | None = None, *,
             samples: int = 2000, seed: int = 0) -> Certificate:
-    """Judge ``spec`` (with ``h`` in place of its H, if given) on the module's set."""
-    sets = {'grid': ctx.plants.params}
-    if samples:
-        sets['sample'] = ctx.on_sample(samples, seed).plants.params[1:]
+    """Judge ``spec`` (with ``h`` in place of its H, if given) on the module's set (a law without
+    H has no transducer in its loop: one gain error, 1, is enough)."""
+    sets = [ctx.plants.params] + ([ctx.on_sample(samples, seed).plants.params[1:]] if samples else [])
     blocks = Blocks.from_spec(spec, h)
-    worst: dict[str, float] | None = None
-    parts = {}
+    errors = s.gain_errors if blocks.h is not None else (1.0,)
+    worst: dict[str, float] = {}
     lag = 2.0 * math.pi * s.bandwidth_hz
-    for name, params in sets.items():
+    for params in sets:
         pl = TwoLoopPlants.from_params(params)
-        for g in s.gain_errors:
+        for g in errors:
             ev = evaluate(pl, blocks, ctx.omega, lag, horizon=ctx.case.horizon, dt=ctx.design.dt, force_n=s.force_n,
                           band_m=s.band_m, gain_error=g)
-            parts[f'{name} x{g:g}'] = ev.worst
-            worst = ev.worst if worst is None else _combine(worst, ev.worst)
-    assert worst is not None
-    n = sum(len(p) for p in sets.values())
-    return Certificate(n, samples, seed, s.gain_errors, worst, parts, shortfalls(worst, ctx.case.table3, s))
+            worst = combine_worst(worst or ev.worst, ev.worst, MARGIN_KEYS)
+    return Certificate(sum(len(p) for p in sets), samples, seed, errors, worst, shortfalls(worst, ctx.case.table3, s))
 
 
 def pressure_document(base: ControllerSpec, h: TransferFunctionSpec, cert: Certificate, s: PressureSettings,

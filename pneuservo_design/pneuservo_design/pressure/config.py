@@ -6,6 +6,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
+from pneuservo_sim.document import Document
+
 from ..errors import DesignConfigError
 
 __all__ = ['PressureSettings', 'parse_pressure', 'MARGIN_KEYS']
@@ -31,19 +33,8 @@ class PressureSettings:
     gain_errors: tuple[float, ...]
 
 
-def _range(d: Mapping[str, Any], key: str, where: str) -> tuple[float, float]:
-    v = d.get(key)
-    if (not isinstance(v, list) or len(v) != 2 or not all(isinstance(x, (int, float)) and not isinstance(x, bool)
-                                                           for x in v) or not 0 < v[0] < v[1] or not math.isfinite(v[1])):
-        raise DesignConfigError(f'{where}.{key} = {v!r}: expected [min, max] with 0 < min < max')
-    return float(v[0]), float(v[1])
-
-
 def _pos(d: Mapping[str, Any], key: str, where: str) -> float:
-    v = d.get(key)
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not (0 < v < math.inf):
-        raise DesignConfigError(f'{where}.{key} = {v!r}: expected a finite number > 0')
-    return float(v)
+    return Document(d, where, DesignConfigError).number(key, 0.0, math.inf, lo_open=True)
 
 
 def parse_pressure(d: Any, where: str) -> PressureSettings:
@@ -68,8 +59,9 @@ def parse_pressure(d: Any, where: str) -> PressureSettings:
     if not isinstance(errs, list) or not errs or not all(isinstance(x, (int, float)) and not isinstance(x, bool)
                                                          and 0 < x < math.inf for x in errs):
         raise DesignConfigError(f'{where}.gain_errors = {errs!r}: expected a non-empty list of gains > 0')
+    doc = Document(d, where, DesignConfigError)
     return PressureSettings(
-        d['base'], _range(d, 'gain_v_per_pa', where), _range(d, 'corner_rad_s', where), pts,
+        d['base'], doc.positive_range('gain_v_per_pa'), doc.positive_range('corner_rad_s'), pts,
         {k: _pos(m, k, f'{where}.margins') for k in MARGIN_KEYS}, _pos(load, 'force_n', f'{where}.load'),
         _pos(load, 'band_m', f'{where}.load'), _pos(load, 'recovery_s', f'{where}.load'),
         _pos(d, 'transducer_bandwidth_hz', where), tuple(sorted({1.0, *(float(x) for x in errs)})))

@@ -34,6 +34,7 @@ from pneuservo_sim.params import PlantParams
 
 from ..freq import margins, poly_response
 from ..timeresp import STEADY_ERROR_FLOOR_M, _zoh_steps, recovery_times
+from .config import MARGIN_KEYS
 
 __all__ = ['TwoLoopPlants', 'Blocks', 'closed_loop', 'loop_responses', 'evaluate', 'Evaluation', 'SS', 'phase_margins']
 
@@ -196,9 +197,6 @@ class Evaluation:
         return bool(np.all(self.per_plant['max_pole_real'] < 0))
 
 
-_MIN = ('position_gm_db', 'position_pm_deg', 'pressure_gm_db', 'pressure_pm_deg')
-
-
 def evaluate(plants: TwoLoopPlants, blocks: Blocks, omega: np.ndarray, lag_rad_s: float, *, horizon: float,
              dt: float, force_n: float, band_m: float, gain_error: float = 1.0) -> Evaluation:
     """Stability, Table 3's step rows, the margins at both loop-breaking points and the load step."""
@@ -229,11 +227,13 @@ def evaluate(plants: TwoLoopPlants, blocks: Blocks, omega: np.ndarray, lag_rad_s
 
 
 def _worst(per: dict[str, np.ndarray]) -> dict[str, float]:
+    """Margins (:data:`~.config.MARGIN_KEYS`): the least, NaN ignored; the rest: the largest, NaN
+    winning."""
     out = {}
     for key, v in per.items():
         v = np.asarray(v, float)
-        if key in _MIN:
-            out[key] = float(np.nanmin(v)) if np.isfinite(v).any() or np.isinf(v).any() else math.nan
+        if key in MARGIN_KEYS:
+            out[key] = math.nan if np.isnan(v).all() else float(np.nanmin(v))
         else:
             out[key] = math.nan if np.isnan(v).any() else float(v.max())
     return out

@@ -90,11 +90,7 @@ class QftSettings:
 
 
 def _range(d: Mapping[str, Any], key: str, where: str, default: tuple[float, float]) -> tuple[float, float]:
-    v = d.get(key, list(default))
-    if (not isinstance(v, list) or len(v) != 2 or not all(isinstance(x, (int, float)) and math.isfinite(x) for x in v)
-            or not 0 < v[0] < v[1]):
-        raise DesignConfigError(f'{where}.{key} = {v!r}: expected [min, max] with 0 < min < max')
-    return float(v[0]), float(v[1])
+    return Document(d, where, DesignConfigError).positive_range(key, list(default))
 
 
 def parse_qft(d: Any, where: str) -> QftSettings:

@@ -23,8 +23,9 @@ Pressures (a law with pressure feedback, :attr:`~.law.TwoDofLaw.uses_pressure`):
 both chamber readings with its state's stamp. In lockstep a state is answered only once both
 readings of its period are in, so state and pressures are one sample whatever the arrival order
 (and the ROS run still equals the offline run); in real time the law takes the latest readings.
-A non-finite reading is refused (the previous one holds). The bumpless reset puts the pressure
-feedback at rest at the first reading it steps with.
+A non-finite reading is refused (the previous one holds; before any valid reading of a chamber
+the law steps with H at rest at 0 Pa, which contributes nothing). The bumpless reset puts the
+pressure feedback at rest at the first valid load pressure it steps with.
 """
 from __future__ import annotations
 
@@ -178,6 +179,12 @@ class ControllerCore:
         return pair[0] - pair[1]
 
     def _step(self, r: float, y: float, p: float) -> float:
+        if self.uses_pressure and not math.isfinite(p):
+            # a chamber refused with no valid reading before: H at rest at 0 Pa adds nothing, and
+            # is put at rest again at the first valid load pressure
+            self.law.rest_pressure(0.0)
+            self._h_rest_due = True
+            return self.law.step(r, y, 0.0)
         if self.uses_pressure and self._h_rest_due:
             self._h_rest_due = False
             self.law.rest_pressure(p)

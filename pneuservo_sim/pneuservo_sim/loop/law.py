@@ -219,26 +219,26 @@ class TwoDofLaw:
         """Order of the discrete pressure feedback (0 without one)."""
         return 0 if self.h is None else self.h.order
 
-    def reset(self, position: float = 0.0, pressure: float = 0.0) -> None:
-        """Bumpless (re)start at the measured ``position`` (m) and load ``pressure`` (Pa): F at rest
-        for ``position``, K at rest, H at rest for ``pressure``.
+    def reset(self, position: float = 0.0) -> None:
+        """Bumpless (re)start at the measured ``position`` (m): F at rest for ``position``, K at
+        rest, H at rest for a load pressure of 0 (:meth:`rest_pressure` puts it at rest elsewhere).
 
         The prefilter's output then starts at :math:`K_P y` and the error at zero, so K's first
         output is 0 V (the valve-neutral output a stale-feedback stop gave) whatever the setpoint;
         F then carries its output from the position to the setpoint along its own response
         instead of K seeing the whole step at once. With a strictly proper F the first command is
-        exactly 0 V; a biproper F passes :math:`D_F D_K K_P (r - y)` at once. H at rest outputs
-        :math:`H(1) p` (its DC gain times ``pressure``), 0 V for a high-pass H.
+        exactly 0 V; a biproper F passes :math:`D_F D_K K_P (r - y)` at once.
         """
         self._xf = self.f.steady_state(self.sensor_gain * position)
         self._xk = np.zeros(self.k.order)
-        self._xh = np.zeros(0) if self.h is None else self.h.steady_state(float(pressure))
+        self._xh = np.zeros(self.h_order)
         self.saturated = False
         self.last_unsaturated = 0.0
 
     def rest_pressure(self, pressure: float) -> None:
         """Put the pressure feedback at rest for the load ``pressure`` (Pa), the rest unchanged
-        (the bumpless start of a law whose first pressure reading comes with its first step)."""
+        (the bumpless start of a law whose first pressure reading comes with its first step). H
+        at rest outputs :math:`H(1) p` (its DC gain times ``pressure``), 0 V for a high-pass H."""
         if self.h is not None:
             self._xh = self.h.steady_state(float(pressure))
 

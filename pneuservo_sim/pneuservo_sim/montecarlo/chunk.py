@@ -17,6 +17,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -24,9 +25,12 @@ from .. import model_lanes
 from ..model import I_FC, I_FS, I_VALVE, pack_params
 from ..params import PlantParams
 from ..plant import equilibrium_state
-from ..sensor import lag_factor, measure_volts, pressure_reading, pressure_seed
+from ..sensor import lag_factor, measure_volts, pressure_seed, transducer_step
 from .job import MAX_SUBSTEPS, METRICS, Job
 from .kernel import PSENS, RunSpec, SampleInputs, run_lanes, run_samples
+
+if TYPE_CHECKING:
+    from ..loop.law import TwoDofLaw
 
 __all__ = ['ChunkResult', 'substeps_for', 'run_chunk', 'run_in_process', 'run_params', 'RK4_REACH']
 
@@ -132,7 +136,7 @@ def run_params(job: Job, plist: list[PlantParams]) -> tuple[np.ndarray, np.ndarr
     return nsub, out
 
 
-def _pressure_inputs(law, block: list[PlantParams], x0: np.ndarray, steps: int,  # noqa: ANN001 - a TwoDofLaw
+def _pressure_inputs(law: TwoDofLaw, block: list[PlantParams], x0: np.ndarray, steps: int,
                      rate: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The transducers' draws (steps, 2, n), figures (8, n) and H's state at rest (n, n_H) for a
     block, as :class:`~pneuservo_sim.sensor.PressureSensors` and the controller's bumpless start
@@ -147,8 +151,8 @@ def _pressure_inputs(law, block: list[PlantParams], x0: np.ndarray, steps: int, 
         if p.pressure_noise_std > 0.0:         # the draws of PressureSensors(p), in order: a, b per period
             pnoise[:, :, j] = np.random.default_rng(pressure_seed(p.sensor_seed)).standard_normal((steps, 2))
         psens[:, j] = [getattr(p, key) for key in PSENS[:-1]] + [lag_factor(p.pressure_bandwidth, rate)]
-        m = [pressure_reading(x0[j, 2 + c], psens[c, j], psens[2 + c, j], psens[4, j], psens[5, j], psens[6, j],
-                              pnoise[0, c, j]) for c in (0, 1)]
+        m = [transducer_step(0.0, x0[j, 2 + c], True, psens[7, j], psens[c, j], psens[2 + c, j], psens[4, j],
+                             psens[5, j], psens[6, j], pnoise[0, c, j])[1] for c in (0, 1)]
         xh0[j] = law.h.steady_state(m[0] - m[1])
     return pnoise, psens, xh0
 

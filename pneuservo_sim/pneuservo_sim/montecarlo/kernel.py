@@ -8,8 +8,8 @@ with the one definition of each step, inlined:
 1. fold the true position :math:`y_k` into the sample's figures (:mod:`pneuservo_sim.analysis.folds`);
 2. measure :math:`y_{m,k}` (:func:`~pneuservo_sim.sensor.measure_volts`' formula with the sample's
    ``k``-th normal draw) and, for a law with pressure feedback, the chamber pressures
-   (:class:`~pneuservo_sim.sensor.PressureSensors`: the lag, then
-   :func:`~pneuservo_sim.sensor.pressure_reading`'s formula with the sample's draws);
+   (:func:`~pneuservo_sim.sensor.transducer_step`'s formula, the one of
+   :class:`~pneuservo_sim.sensor.PressureSensors`, with the sample's draws);
 3. step the law (:func:`~pneuservo_sim.loop.law_kernel.law_lanes`);
 4. advance the plant over :math:`[t_k, t_{k+1})` (:func:`~pneuservo_sim.model.rk4_substep`) with the
    load force :math:`F_L` from period ``n_load`` on.
@@ -58,7 +58,7 @@ from ..analysis.folds import (
 from ..loop.law_kernel import LawWork, law_lanes, law_matrices, law_step, law_work, work_size
 from ..model import I_HALF, _inline, advance
 from ..model_lanes import _lanes_body
-from ..sensor import measure_inline, pressure_inline
+from ..sensor import measure_inline, transducer_inline
 from .job import METRICS
 
 __all__ = ['METRICS', 'RunSpec', 'SampleInputs', 'run_samples', 'run_lanes']
@@ -196,20 +196,16 @@ def _measure(ys: np.ndarray, k: int, smp: SampleInputs, w: LawWork) -> None:
 
 
 @_inline
-def _measure_pressure(pa: np.ndarray, pb: np.ndarray, q: np.ndarray, k: int, smp: SampleInputs,
+def _measure_pressure(pa: np.ndarray, pb: np.ndarray, q: np.ndarray, first: bool, z: np.ndarray, c: np.ndarray,
                       p_out: np.ndarray) -> None:
-    """The measured load pressures :math:`p_a - p_b` of period ``k`` (Pa) into ``p_out``, the
-    transducers' lag states ``q`` (2, n) advanced (at rest on period 0)."""
-    z = smp.pnoise_t[k]
-    c = smp.psens
+    """The measured load pressures :math:`p_a - p_b` (Pa) of one period into ``p_out``: chamber
+    pressures ``pa``, ``pb``, the transducers' lag states ``q`` (2, n, advanced), the period's draws
+    ``z`` (2, n) and the figures ``c`` (:data:`PSENS` rows, n)."""
     for i in range(p_out.shape[0]):
-        if k == 0:
-            q[0, i], q[1, i] = pa[i], pb[i]
-        else:
-            q[0, i] = q[0, i] + c[7, i] * (pa[i] - q[0, i])
-            q[1, i] = q[1, i] + c[7, i] * (pb[i] - q[1, i])
-        ma = pressure_inline(q[0, i], c[0, i], c[2, i], c[4, i], c[5, i], c[6, i], z[0, i])
-        mb = pressure_inline(q[1, i], c[1, i], c[3, i], c[4, i], c[5, i], c[6, i], z[1, i])
+        q[0, i], ma = transducer_inline(q[0, i], pa[i], first, c[7, i], c[0, i], c[2, i], c[4, i], c[5, i], c[6, i],
+                                        z[0, i])
+        q[1, i], mb = transducer_inline(q[1, i], pb[i], first, c[7, i], c[1, i], c[3, i], c[4, i], c[5, i], c[6, i],
+                                        z[1, i])
         p_out[i] = ma - mb
 
 
@@ -237,8 +233,6 @@ def run_samples(params: np.ndarray, substeps: np.ndarray, x0: np.ndarray, law: n
     pm = np.zeros(1)
     for i in range(params.shape[0]):
         x, xf, xk, xh = x0[i].copy(), smp.xf0[i].copy(), np.zeros(nk), smp.xh0[i].copy()
-        one = SampleInputs(smp.xf0, smp.noise_t, smp.gain, smp.std, smp.quant, smp.limit, smp.xh0,
-                           smp.pnoise_t[:, :, i:i + 1], smp.psens[:, i:i + 1])
         half[0] = params[i, I_HALF]
         _start(acc)
         for k in range(run.steps):
@@ -246,7 +240,7 @@ def run_samples(params: np.ndarray, substeps: np.ndarray, x0: np.ndarray, law: n
             _observe(acc, k, ys, half, run)
             ym = measure_inline(x[0], smp.gain[i], smp.std[i], smp.quant[i], smp.noise_t[k, i]) / smp.gain[i]
             if use_p:
-                _measure_pressure(x[2:3], x[3:4], q, k, one, pm)
+                _measure_pressure(x[2:3], x[3:4], q, k == 0, smp.pnoise_t[k, :, i:i + 1], smp.psens[:, i:i + 1], pm)
             u, u_unsat = law_step(xf, xk, xh, law, run.step_m, ym, pm[0], smp.limit[i], buf)
             acc[A_SAT, 0] += 1.0 if u != u_unsat else 0.0
             advance(x, u, run.force_n if k >= run.n_load else 0.0, run.dt, substeps[i], params[i])
@@ -295,7 +289,7 @@ def _lanes_loop(orifice: bool, friction: bool):  # noqa: ANN202 - returns a numb
             _observe(acc, k, xs[0], half, spec)
             _measure(xs[0], k, smp, w)
             if use_p:
-                _measure_pressure(xs[2], xs[3], q, k, smp, w.p)
+                _measure_pressure(xs[2], xs[3], q, k == 0, smp.pnoise_t[k], smp.psens, w.p)
             law_lanes(xf, xk, xh, law, w)
             for i in range(n):
                 acc[A_SAT, i] += 1.0 if w.u[i] != w.u_unsat[i] else 0.0

@@ -29,7 +29,7 @@ def wide() -> DesignCase:
 
 @pytest.fixture(scope='module')
 def settings(wide):
-    return parse_pressure(wide.case.pressure, 'wide.pressure')
+    return wide.case.pressure
 
 
 def test_the_two_output_plant_is_the_nonlinear_models_linearisation(wide):

@@ -68,7 +68,8 @@ def test_the_dynamic_pressure_feedback_has_no_steady_command_and_opposes_a_press
     pressure subtracts g times it at once (Tustin's direct feed, 2g/(2 + w_h T)), then decays."""
     spec = load_controller(str(_file(tmp_path, V2)))
     law, ref = TwoDofLaw(spec), TwoDofLaw(spec.__class__(spec.case, spec.K, spec.F, spec.sensor_gain))
-    law.reset(0.0, 1e5)
+    law.reset(0.0)
+    law.rest_pressure(1e5)
     ref.reset(0.0)
     for _ in range(50):
         assert law.step(0.0, 0.0, 1e5) == pytest.approx(ref.step(0.0, 0.0), abs=1e-15)
@@ -171,3 +172,22 @@ def test_transducer_noise_is_seeded_zero_mean_and_of_the_given_spread():
     e = ra - 3e5
     assert abs(e.mean()) < 4 * 1e3 / math.sqrt(e.size) and e.std() == pytest.approx(1e3, rel=0.05)
     assert abs(np.corrcoef(e[:, 0], e[:, 1])[0, 1]) < 0.1     # the two chambers' draws are apart
+
+
+def test_lockstep_steps_with_no_pressure_feedback_while_a_chamber_has_no_valid_reading_yet():
+    """A refused first reading has nothing to hold: the state is still answered (a lockstep loop
+    never stalls on it), with a finite command, H adding nothing; H is put at rest at the first
+    valid load pressure, so that one adds nothing either."""
+    core, ref = ControllerCore(_pressure_law()), _pressure_law()
+    ref.reset(0.0)
+    core.setpoint(0.01, 0)
+    core.feedback(0.0, 0)
+    core.pressure(0, math.nan, 0)
+    (c0,) = core.pressure(1, 3.0e5, 0)
+    assert math.isfinite(c0.u) and c0.u == ref.step(0.01, 0.0, 0.0)
+    core.setpoint(0.01, T_NS)
+    core.pressure(0, 3.1e5, T_NS)
+    core.pressure(1, 3.0e5, T_NS)
+    (c1,) = core.feedback(0.0001, T_NS)
+    ref.rest_pressure(1e4)
+    assert c1.u == ref.step(0.01, 0.0001, 1e4)
