@@ -39,11 +39,8 @@ def _pos(d: Mapping[str, Any], key: str, where: str) -> float:
 
 def parse_pressure(d: Any, where: str) -> PressureSettings:
     """Validate a case's ``pressure`` mapping; errors name the key, the value and what was expected."""
-    if not isinstance(d, Mapping):
-        raise DesignConfigError(f'{where} = {d!r}: expected a mapping (see config/design.yaml, cases.wide.pressure)')
-    unknown = sorted(set(d) - _KEYS)
-    if unknown:
-        raise DesignConfigError(f'{where}: unknown key(s) {unknown}; expected {sorted(_KEYS)}')
+    doc = Document(d, where, DesignConfigError)      # a mapping, or the error naming it
+    doc.check_keys(_KEYS)
     if not isinstance(d.get('base'), str) or not d['base']:
         raise DesignConfigError(f'{where}.base = {d.get("base")!r}: expected a controller name (e.g. wide)')
     pts = d.get('points')
@@ -59,7 +56,6 @@ def parse_pressure(d: Any, where: str) -> PressureSettings:
     if not isinstance(errs, list) or not errs or not all(isinstance(x, (int, float)) and not isinstance(x, bool)
                                                          and 0 < x < math.inf for x in errs):
         raise DesignConfigError(f'{where}.gain_errors = {errs!r}: expected a non-empty list of gains > 0')
-    doc = Document(d, where, DesignConfigError)
     return PressureSettings(
         d['base'], doc.positive_range('gain_v_per_pa'), doc.positive_range('corner_rad_s'), pts,
         {k: _pos(m, k, f'{where}.margins') for k in MARGIN_KEYS}, _pos(load, 'force_n', f'{where}.load'),
