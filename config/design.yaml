@@ -42,6 +42,18 @@ cases:
     # load rejection (beyond the paper): after a 100 N load step, back within 0.2 mm of the setpoint
     # within Table 3's settling time, and no steady-state error
     load: {force_n: 100.0, band_m: 2.0e-4, recovery_s: 0.533}
+    # chamber-pressure feedback around the small law, as for wide (which explains the keys): the
+    # small law already meets its load goal; H shortens the recovery, keeping Table 3's small rows
+    # and margins
+    pressure:
+      base: small
+      gain_v_per_pa: [1.0e-6, 2.0e-5]
+      corner_rad_s: [1.0, 100.0]
+      points: 12
+      margins: {position_gm_db: 6.35, position_pm_deg: 53.2, pressure_gm_db: 6.0, pressure_pm_deg: 45.0}
+      load: {force_n: 100.0, band_m: 2.0e-4, recovery_s: 0.533}
+      transducer_bandwidth_hz: 1000.0
+      gain_errors: [0.99, 1.01]
     # standard QFT design (pneuservo-design qft, qft_config.py): design frequencies (rad/s), specs
     # (each optional), the fixed structure of K, the prefilter and the search
     qft:

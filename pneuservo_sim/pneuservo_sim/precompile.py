@@ -31,7 +31,7 @@ def precompile() -> list[str]:
     from .loop.law import TwoDofLaw
     from .plant import BatchPlant, Plant
     from .plant_config import load_plant_config
-    from .sensor import Potentiometer, PressureSensors
+    from .sensor import BatchPressureSensors, Potentiometer, PressureSensors
 
     done = []
     nominal = load_plant_config().nominal
@@ -47,6 +47,7 @@ def precompile() -> list[str]:
     model.derivative(x, 0.0, 0.0, model.pack_params(nominal))          # the linearisation's Jacobian
     Potentiometer(nominal.sensor_gain, 1e-3, 1e-4, seed=0).measure(0.001)
     PressureSensors(nominal.replace(pressure_noise_std=1e3, pressure_quantisation=244.0), 1000.0).measure(3e5, 3e5)
+    BatchPressureSensors([nominal, nominal], 1000.0).measure(np.full(2, 3e5), np.full(2, 3e5))
     spec = load_controller('small')
     law = TwoDofLaw(spec, 1000.0)
     law.step(0.01, 0.0)

@@ -3,14 +3,15 @@ quantisation) and the two chamber pressure transducers (lag, gain, offset, noise
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numba
 import numpy as np
 
 from .params import PlantParams
 
-__all__ = ['Potentiometer', 'measure_volts', 'measure_inline', 'PressureSensors', 'transducer_step',
-           'transducer_inline', 'lag_factor', 'pressure_seed']
+__all__ = ['Potentiometer', 'measure_volts', 'measure_inline', 'PressureSensors', 'BatchPressureSensors',
+           'transducer_step', 'transducer_inline', 'lag_factor', 'pressure_seed']
 
 
 def _measure(position: float, gain: float, noise_std: float, quantisation: float, z: float) -> float:
@@ -118,3 +119,35 @@ class PressureSensors:
                                  zb)
         self._q, self._first = (qa, qb), False
         return ma, mb
+
+
+@numba.njit(cache=True, nogil=True, error_model='numpy')
+def _transducer_lanes(q: np.ndarray, p: np.ndarray, first: bool, c: np.ndarray, out: np.ndarray) -> None:
+    """One period of ``n`` noise-free transducers: lane ``i`` is :func:`transducer_step` with row
+    ``i`` of ``c`` = (gain, offset, quantisation, full scale, lag factor)."""
+    for i in range(p.size):
+        q[i], out[i] = transducer_inline(q[i], p[i], first, c[i, 4], c[i, 0], c[i, 1], 0.0, c[i, 2], c[i, 3], 0.0)
+
+
+class BatchPressureSensors:
+    """The two transducers of many plants, read together without their noise (the nonlinear judge
+    reads its sensors noise-free, as :mod:`pneuservo_design.judge.nonlinear` reads the position):
+    plant ``i``'s readings are :class:`PressureSensors` of ``params[i]`` with
+    ``pressure_noise_std = 0``, lane by lane the one formula (:func:`transducer_step`)."""
+
+    def __init__(self, params: Sequence[PlantParams], rate: float) -> None:
+        def rows(chamber: str) -> np.ndarray:
+            return np.array([[getattr(p, f'pressure_gain_{chamber}'), getattr(p, f'pressure_offset_{chamber}'),
+                              p.pressure_quantisation, p.pressure_full_scale,
+                              lag_factor(p.pressure_bandwidth, float(rate))] for p in params])
+        self._c = (rows('a'), rows('b'))
+        self._q = (np.zeros(len(params)), np.zeros(len(params)))
+        self._first = True
+
+    def measure(self, pa: np.ndarray, pb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The readings (Pa) of this period's chamber pressures ``pa``, ``pb`` (Pa, one per plant)."""
+        out = (np.empty(len(self._q[0])), np.empty(len(self._q[0])))
+        for q, p, c, o in zip(self._q, (pa, pb), self._c, out):
+            _transducer_lanes(q, np.ascontiguousarray(p, dtype=float), self._first, c, o)
+        self._first = False
+        return out

@@ -11,6 +11,9 @@ machine or on a Dask cluster.
 ``pneuservo-mc replay DIR --sample I [--out DIR2]``
     Sample I alone again with its time series (:mod:`pneuservo_design.montecarlo.replay`); over ROS 2 it is
     ``sil --mc-run DIR --sample I`` (pneuservo_ros).
+``pneuservo-mc compare DIR_A DIR_B [--by PARAM] [--bins N] [--row ROW ...]``
+    Two controllers on the same cylinders (:mod:`pneuservo_design.montecarlo.compare`): per spec
+    row both yields and the cylinders only one meets, optionally per quantile bin of a parameter.
 ``pneuservo-mc table DIR [DIR ...]``
     The README's table of runs: per spec row the linear grid's worst case next to the Monte
     Carlo yield and worst sample.
@@ -144,9 +147,9 @@ def runs_table(dirs: Sequence[str | Path], linear: bool = True) -> str:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """``pneuservo-mc run|replay|table`` (module notes)."""
+    """``pneuservo-mc run|replay|compare|table`` (module notes)."""
     ap = cli_support.parser('pneuservo-mc', __doc__)
-    sub = ap.add_subparsers(dest='cmd', required=True, metavar='{run,replay,table}')
+    sub = ap.add_subparsers(dest='cmd', required=True, metavar='{run,replay,compare,table}')
     r = sub.add_parser('run', help='sample, run every closed loop, judge the spec rows: DIR/samples.csv, '
                                    'summary.json, report.md', epilog=cli_support.EXIT_CODES)
     r.add_argument('--controller', required=True, help='controller file or name in config/controllers')
@@ -172,6 +175,14 @@ def build_parser() -> argparse.ArgumentParser:
     rp.add_argument('--sample', required=True, type=cli_support.integer(0), help='sample index')
     rp.add_argument('--out', metavar='DIR', help='output folder (default RUN_DIR/replay_I)')
     cli_support.add_force(rp, 'DIR')
+    c = sub.add_parser('compare', help='two runs on the same cylinders: yields side by side (markdown)',
+                       epilog=cli_support.EXIT_CODES)
+    c.add_argument('run_a', metavar='DIR_A')
+    c.add_argument('run_b', metavar='DIR_B')
+    c.add_argument('--by', metavar='PARAM', help='also per quantile bin of this sampled parameter (samples.csv column)')
+    c.add_argument('--bins', type=cli_support.integer(1), default=4, help='bins of --by (default 4)')
+    c.add_argument('--row', action='append', default=[], metavar='ROW',
+                   help="a spec row for the --by table (repeatable; default all), e.g. 'load recovery'")
     t = sub.add_parser('table', help='the results table of runs (markdown)', epilog=cli_support.EXIT_CODES)
     t.add_argument('run_dirs', nargs='+', metavar='DIR')
     t.add_argument('--no-linear', action='store_true', help='without the linear-grid column')
@@ -190,6 +201,10 @@ def _command(a: argparse.Namespace) -> int:
     if a.cmd == 'replay':
         from ..montecarlo.replay import main_replay
         return main_replay(a)
+    if a.cmd == 'compare':
+        from ..montecarlo.compare import compare_runs
+        print(compare_runs(a.run_a, a.run_b, by=a.by, bins=a.bins, rows=a.row), end='')
+        return cli_support.OK
     if a.cmd == 'table':
         print(runs_table(a.run_dirs, linear=not a.no_linear))
         return cli_support.OK

@@ -1,6 +1,6 @@
 """``pneuservo-design pressure``: the chamber-pressure feedback around a position law, and its check.
 
-``pneuservo-design pressure --case wide [--samples N] [--sample-seed N] [--out DIR] [--force]``
+``pneuservo-design pressure --case {small,wide} [--samples N] [--sample-seed N] [--out DIR] [--force]``
 ``pneuservo-design pressure --check CONTROLLER [--samples N]``  (exit 1: not certified)
 """
 from __future__ import annotations
@@ -15,6 +15,7 @@ from pneuservo_sim.loop.controller_file import load_controller
 
 from pneuservo_sim import cli_support
 
+from ..judge.rows import row_goal
 from .output import fmt, text_table
 
 __all__ = ['add_parsers', 'COMMANDS']
@@ -41,7 +42,7 @@ def _goal(key: str, table3: dict[str, float], s: Any) -> str:
         return f'<= {s.recovery_s:g}'
     if key == 'load_steady_error_m':
         return '0'
-    return f'<= {table3[key]:g}'
+    return f'<= {row_goal(key, table3[key]):g}'
 
 
 def _print(cert: Any, base: dict[str, float] | None, table3: dict[str, float], s: Any, title: str) -> None:
@@ -114,7 +115,7 @@ def add_parsers(sub: Any, add_samples: Any) -> None:
     """The ``pressure`` subcommand."""
     p = sub.add_parser('pressure', help='chamber-pressure feedback around a position law (or --check a version-2 '
                        'controller file)')
-    p.add_argument('--case', choices=('wide',), help='the case whose design.yaml pressure section to design')
+    p.add_argument('--case', choices=('small', 'wide'), help='the case whose design.yaml pressure section to design')
     p.add_argument('--check', metavar='CONTROLLER', help='certify this controller file (exit 1 if not certified)')
     p.add_argument('--out', default='out/design', metavar='DIR',
                    help='folder for <case>_pressure.yaml (default out/design; into config/controllers needs --force)')

@@ -1,8 +1,9 @@
 """Table 3's four columns side by side, produced by ``pneuservo-design compare`` (never typed in).
 
 Per case: the paper's standard-QFT column and its hybrid column as printed, and our standard QFT
-(``config/controllers/qft_<case>.yaml``) and our hybrid (``config/controllers/<case>.yaml``) as
-verified, worst case over the case's grid and the same seeded random sample of its box.
+(``config/controllers/qft_<case>.yaml``), our hybrid (``config/controllers/<case>.yaml``) and our
+hybrid with chamber-pressure feedback (``<case>_pressure.yaml``, :mod:`.two_loop`) as verified,
+worst case over the case's grid and the same seeded random sample of its box.
 """
 from __future__ import annotations
 
@@ -28,14 +29,18 @@ def compare_table(design: DesignConfig, *, samples: int = DEFAULT_SAMPLES, seed:
         paper_hyb = dict(design.case(case).table3)
         q_qft = qualify(design, load_controller(f'qft_{case}'), samples=samples, seed=seed)
         q_hyb = qualify(design, load_controller(case), samples=samples, seed=seed)
+        q_p = qualify(design, load_controller(f'{case}_pressure'), samples=samples, seed=seed)
         cols[(case, 'paper QFT')] = (paper_qft, None, '')
         cols[(case, 'our QFT')] = (q_qft.worst, beats_rows(paper_qft, q_qft.worst), bounds_cell(q_qft))
         cols[(case, 'paper hybrid')] = (paper_hyb, None, '')
         cols[(case, 'our hybrid')] = (q_hyb.worst, beats_rows(paper_hyb, q_hyb.worst), bounds_cell(q_hyb))
+        cols[(case, 'our hybrid + P_L')] = (q_p.worst, beats_rows(paper_hyb, q_p.worst), bounds_cell(q_p))
     head = ['row'] + [f'{case}: {who}' for case, who in cols]
     lines = [f'Worst case over the grid and {samples} random plants (seed {seed}); paper columns as printed in '
              f'Table 3, whose "–" overshoot is read as at most {OVERSHOOT_NONE_PCT:g} % in every column. ✓/✗: ours '
-             'meets or beats the paper\'s column of the same method.\n', '| ' + ' | '.join(head) + ' |',
+             'meets or beats the paper\'s column of the same method; *our hybrid + P_L* is our hybrid with '
+             'chamber-pressure feedback (`<case>_pressure.yaml`, both loops closed; GM/PM at the position path, '
+             'order of K), held to the hybrid column.\n', '| ' + ' | '.join(head) + ' |',
              '|' + '---|' * len(head)]
     for key in TABLE3_KEYS:
         label, f = _LABELS[key]

@@ -5,7 +5,11 @@ Each plant starts at rest at mid-stroke, the setpoint steps by ``step_m`` at t =
 Plants are stepped together by :class:`pneuservo_sim.plant.BatchPlant` (the batch integrator)
 and the law by :meth:`pneuservo_sim.loop.law.TwoDofLaw.step_batch`, with the order of
 :mod:`pneuservo_sim.loop.closed_loop` (measure, command, advance). The position is read without
-sensor noise. Figures are those of :func:`pneuservo_design.judge.verify.verify`, in the same units:
+sensor noise, and a law with pressure feedback reads the chamber pressures through the
+transducers (lag, gain, offset, counts) without their noise
+(:class:`pneuservo_sim.sensor.BatchPressureSensors`), paired with the position of the same
+period as the controller node pairs them. Figures are those of
+:func:`pneuservo_design.judge.verify.verify`, in the same units:
 rise time 0-90 %, 2 % settling time, overshoot (% of the step), then the load's peak deviation
 (m), its recovery time (s after the load step until the position stays within ``band_m``) and
 the steady-state error (m, mean over the last 5 % of the run).
@@ -23,6 +27,7 @@ from pneuservo_sim.loop.controller_file import ControllerSpec
 from pneuservo_sim.loop.law import TwoDofLaw
 from pneuservo_sim.params import PlantParams
 from pneuservo_sim.plant import BatchPlant
+from pneuservo_sim.sensor import BatchPressureSensors
 from pneuservo_sim.uncertainty import UncertaintySet
 
 __all__ = ['NonlinearResult', 'run_nonlinear', 'box_corners', 'WORST_ROWS']
@@ -68,11 +73,19 @@ def run_nonlinear(spec: ControllerSpec, params: Sequence[PlantParams], *, horizo
     plant = BatchPlant(plist, substeps=substeps)
     state = law.batch(len(plist))
     y = np.empty((len(plist), steps))
-    pos = plant.x[:, 0]
+    x = plant.x
+    sensors = BatchPressureSensors([p.replace(pressure_noise_std=0.0) for p in plist], rate) if law.uses_pressure \
+        else None
     for k in range(steps):
-        y[:, k] = pos
-        u = law.step_batch(state, np.full(len(plist), step_m), pos)
-        pos = plant.step(u, force_n if k >= n1 else 0.0, law.dt)[:, 0]
+        y[:, k] = x[:, 0]
+        load_pressure = 0.0
+        if sensors is not None:
+            pa, pb = sensors.measure(x[:, 2], x[:, 3])
+            load_pressure = pa - pb
+            if k == 0:                                # the bumpless start of the node (ControllerCore)
+                law.rest_pressure_batch(state, load_pressure)
+        u = law.step_batch(state, np.full(len(plist), step_m), x[:, 0], load_pressure)
+        x = plant.step(u, force_n if k >= n1 else 0.0, law.dt)
     t = np.arange(steps) * law.dt
     per: dict[str, list[float]] = {key: [] for key in WORST_ROWS}
     for row in y:

@@ -20,6 +20,7 @@ from ..timeresp import STEADY_ERROR_FLOOR_M
 from ..uncertainty_weight import multiplicative_envelope, weight_from_tf
 from .nonlinear import NonlinearResult, box_corners, run_nonlinear
 from .rows import TABLE3_KEYS, WORST_IS_MIN, beats_rows, combine_worst
+from .two_loop import TwoLoopQualification, qualify_two_loop
 from .verify import Verification, verify
 
 __all__ = ['Qualification', 'qualify', 'controller_case', 'beats_rows', 'TABLE3_KEYS', 'DEFAULT_SAMPLES', 'nonlinear_plants']
@@ -40,6 +41,18 @@ class Qualification:
     worst: dict[str, float]
     beats: dict[str, bool]
     nonlinear: dict[str, NonlinearResult] = field(default_factory=dict)
+
+    @property
+    def plants(self) -> int:
+        """Plants the worst case is over (the grid and the sample)."""
+        return self.grid['plants'] + (self.sample['plants'] if self.sample else 0)
+
+    @property
+    def tracking_excess(self) -> tuple[float, float, bool]:
+        """Worst frequency-bound excess (dB), worst time-bound excess (fraction), time bounds met."""
+        parts = [self.grid] + ([self.sample] if self.sample else [])
+        return (max(p['bounds']['freq_worst_db'] for p in parts), max(p['bounds']['time_worst'] for p in parts),
+                all(p['bounds']['time_ok'] for p in parts))
 
     @property
     def bounds_ok(self) -> bool:
@@ -105,10 +118,15 @@ def controller_case(design: DesignConfig, spec: ControllerSpec) -> DesignCase:
 
 
 def qualify(design: DesignConfig, spec: ControllerSpec, *, samples: int = DEFAULT_SAMPLES, seed: int = 0,
-            nonlinear: bool = False, valve_models: tuple[str, ...] = ('linear', 'orifice')) -> Qualification:
+            nonlinear: bool = False,
+            valve_models: tuple[str, ...] = ('linear', 'orifice')) -> Qualification | TwoLoopQualification:
     """Verify ``spec`` on its case of ``design`` (whose ``parameter_set`` selects the ranges): on
     the grid, on ``samples`` random plants (0: none) and, with ``nonlinear``, on the nonlinear
-    plant (:func:`nonlinear_plants`, each valve model of ``valve_models``)."""
+    plant (:func:`nonlinear_plants`, each valve model of ``valve_models``). A law with pressure
+    feedback is judged whole, with both loops closed (:func:`.two_loop.qualify_two_loop`)."""
+    if spec.uses_pressure:
+        return qualify_two_loop(design, spec, samples=samples, seed=seed, nonlinear=nonlinear,
+                                valve_models=valve_models)
     ctx = controller_case(design, spec)
     k = control.tf(list(spec.K.num), list(spec.K.den))
     f = control.tf(list(spec.F.num), list(spec.F.den))

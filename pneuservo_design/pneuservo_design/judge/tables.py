@@ -1,7 +1,8 @@
 """The README's verification tables, produced by ``pneuservo-design table`` (never typed in).
 
 Worst case over the grid and the random sample together, the paper's controllers against the
-committed ones, on every parameter set of plant.yaml; then the committed controllers on the
+committed ones (the position laws and the same laws with chamber-pressure feedback,
+:mod:`.two_loop`), on every parameter set of plant.yaml; then the committed controllers on the
 nonlinear plant with both valve models, next to their linear worst case.
 """
 from __future__ import annotations
@@ -18,8 +19,9 @@ from pneuservo_sim import numfmt
 from ..design_config import DesignConfig
 from ..timeresp import STEADY_ERROR_FLOOR_M
 from .qualify import DEFAULT_SAMPLES, Qualification, qualify
+from .two_loop import TwoLoopQualification
 
-__all__ = ['readme_tables', 'bounds_cell', 'cell', 'CASES', 'ROWS']
+__all__ = ['readme_tables', 'bounds_cell', 'cell', 'CASES', 'ROWS', 'COLUMNS']
 
 CASES = ('small', 'wide')
 
@@ -41,6 +43,11 @@ _FLOOR_NOTE = (f'A steady-state error below {numfmt.power(STEADY_ERROR_FLOOR_M)}
                'the computation.')
 
 
+_PRESSURE_NOTE = ('**ours + P_L**: the same K and F with chamber-pressure feedback H on P_a − P_b '
+                  '(`config/controllers/<case>_pressure.yaml`), judged with both loops closed at every transducer '
+                  'gain error of design.yaml (GM/PM: at the position path; order: of K).')
+
+
 def cell(v: Any, decimals: int, floor: float | None = None) -> str:
     """One figure of a table (:func:`pneuservo_sim.numfmt.fixed`; NaN: a time never reached)."""
     return numfmt.fixed(v, decimals, floor=floor)
@@ -57,49 +64,67 @@ def _t3(key: str, table3: dict[str, float]) -> str:
     return cell(v, dict((k, d) for k, _, d in ROWS)[key])
 
 
-def bounds_cell(q: Qualification) -> str:
+def bounds_cell(q: Qualification | TwoLoopQualification) -> str:
     """The tracking-bound check of a qualification over grid and sample: ``freq / time``, each
     ``met`` or how far outside (dB, % of the step)."""
-    parts = [q.grid] + ([q.sample] if q.sample else [])
-    fb = max(p['bounds']['freq_worst_db'] for p in parts)
-    tb = max(p['bounds']['time_worst'] for p in parts)
+    fb, tb, time_ok = q.tracking_excess
     freq = 'met' if fb <= 1e-9 else (f'+{fb:.2f} dB' if fb >= 0.01 else f'+{numfmt.sig(fb, 1)} dB')
-    time = 'met' if all(p['bounds']['time_ok'] for p in parts) else f'+{100 * tb:.2f} %'
+    time = 'met' if time_ok else f'+{100 * tb:.2f} %'
     return f'{freq} / {time}'
 
 
-def _checks(q: Qualification) -> dict[str, str]:
+def _checks(q: Qualification | TwoLoopQualification) -> dict[str, str]:
+    if isinstance(q, TwoLoopQualification):
+        w = q.worst
+        return {'bounds': bounds_cell(q) + _mark(q.bounds_ok), 'robust': 'two-loop margins' + _mark(q.robust),
+                'pressure': f'{cell(w["pressure_gm_db"], 2)} / {cell(w["pressure_pm_deg"], 1)} / {q.h_order}'
+                            + _mark(q.pressure_margins_ok)}
     rs = q.grid['robust_stability']
     return {'bounds': bounds_cell(q) + _mark(q.bounds_ok),
-            'robust': f'{rs["wm_t_inf"]:.3f}' + _mark(q.robust)}
+            'robust': f'{rs["wm_t_inf"]:.3f}' + _mark(q.robust), 'pressure': ''}
 
 
-def _set_table(quals: dict[tuple[str, str], Qualification], design: DesignConfig) -> list[str]:
+#: the columns of a case after Table 3's: who, and the controller file (``{case}`` filled in)
+COLUMNS = (('paper', 'paper_{case}'), ('**ours**', '{case}'), ('**ours + P_L**', '{case}_pressure'))
+
+
+def _pressure_goal(design: DesignConfig, case: str) -> str:
+    s = design.case(case).pressure
+    if s is None:
+        return ''
+    return f'≥ {s.margins["pressure_gm_db"]:g} / ≥ {s.margins["pressure_pm_deg"]:g} / –'
+
+
+def _set_table(quals: dict[tuple[str, str], Qualification | TwoLoopQualification],
+               design: DesignConfig) -> list[str]:
     head = ['row']
     for case in CASES:
-        head += [f'{case}: Table 3', 'paper', '**ours**']
+        head += [f'{case}: Table 3'] + [who for who, _ in COLUMNS]
+    whos = [who for who, _ in COLUMNS]
     lines = ['| ' + ' | '.join(head) + ' |', '|' + '---|' * len(head)]
     for key, label, decimals in ROWS:
         cells = [label]
         for case in CASES:
             t3 = dict(design.case(case).table3)
             cells.append(_t3(key, t3))
-            for who in ('paper', 'ours'):
+            for who in whos:
                 q = quals[(case, who)]
                 cells.append(cell(q.worst.get(key), decimals) + _mark(q.beats.get(key)))
         lines.append('| ' + ' | '.join(cells) + ' |')
-    for label, part in (('tracking bounds freq / time', 'bounds'), ('‖W_m T₀‖∞ (robust stability)', 'robust')):
+    for label, part in (('pressure loop GM (dB) / PM (deg) / order of H', 'pressure'),
+                        ('tracking bounds freq / time', 'bounds'),
+                        ('robust stability: ‖W_m T₀‖∞, or both loops\' margins', 'robust')):
         cells = [label]
         for case in CASES:
-            cells.append('')
-            cells += [_checks(quals[(case, who)])[part] for who in ('paper', 'ours')]
+            cells.append(_pressure_goal(design, case) if part == 'pressure' else '')
+            cells += [_checks(quals[(case, who)])[part] for who in whos]
         lines.append('| ' + ' | '.join(cells) + ' |')
     for key, label, scale, decimals, floor in _LOAD:
         cells = [label]
         for case in CASES:
             goal = design.case(case).load
             cells.append(f'≤ {goal.recovery_s:g}' if key == 'load_recovery_s' else ('0' if 'steady' in key else ''))
-            for who in ('paper', 'ours'):
+            for who in whos:
                 q = quals[(case, who)]
                 v = q.worst[key]
                 ok = None
@@ -118,36 +143,36 @@ def readme_tables(design: DesignConfig, *, samples: int = DEFAULT_SAMPLES, seed:
     cfg = load_plant_config()
     sets = [cfg.parameter_set] + sorted(n for n in cfg.parameter_sets if n != cfg.parameter_set)
     out = []
-    ours_default: dict[str, Qualification] = {}
+    ours_default: dict[str, Qualification | TwoLoopQualification] = {}
     for set_name in sets:
         d = dataclasses.replace(design, parameter_set=set_name)
-        quals = {}
+        quals: dict[tuple[str, str], Qualification | TwoLoopQualification] = {}
         for case in CASES:
-            for who, name in (('paper', f'paper_{case}'), ('ours', case)):
-                quals[(case, who)] = qualify(d, load_controller(name), samples=samples, seed=seed,
-                                             nonlinear=nonlinear and who == 'ours' and set_name == sets[0])
-        n = {case: (quals[(case, 'ours')].grid['plants'], samples) for case in CASES}
+            for who, name in COLUMNS:
+                quals[(case, who)] = qualify(d, load_controller(name.format(case=case)), samples=samples, seed=seed,
+                                             nonlinear=nonlinear and who != 'paper' and set_name == sets[0])
+        n = {case: (quals[(case, '**ours**')].grid['plants'], samples) for case in CASES}
         out.append(f'Parameter set `{set_name}`{" (default)" if set_name == sets[0] else ""}: worst case over the '
                    f'grid and {samples} random plants (seed {seed}); grid {n["small"][0]} (small) / {n["wide"][0]} '
-                   f'(wide) plants. ✓/✗: meets or beats Table 3 (and the goal). {_FLOOR_NOTE}\n')
+                   f'(wide) plants. ✓/✗: meets or beats Table 3 (and the goal). {_PRESSURE_NOTE} {_FLOOR_NOTE}\n')
         out += _set_table(quals, d)
         out.append('')
         if set_name == sets[0]:
-            ours_default = {case: quals[(case, 'ours')] for case in CASES}
+            ours_default = {name.format(case=case): quals[(case, who)] for case in CASES for who, name in COLUMNS
+                            if who != 'paper'}
     if nonlinear:
         out.append('Committed controllers on the nonlinear plant (10 mm step, then the 100 N load step for the '
                    "case's horizon, 3 s / 6 s), box corners plus the worst linear plants of each row, against their "
                    'linear worst case (whose last column is the exact final value; the nonlinear one is the mean '
                    f'error over the last 5 % of the run). {_FLOOR_NOTE}\n')
-        head = ['case', 'valve', 'plants', 'rise (s)', 'settling (s)', 'overshoot (%)', 'load peak (mm)',
+        head = ['controller', 'valve', 'plants', 'rise (s)', 'settling (s)', 'overshoot (%)', 'load peak (mm)',
                 'load back within 0.2 mm (s)', 'error at the end (mm)']
         out += ['| ' + ' | '.join(head) + ' |', '|' + '---|' * len(head)]
-        for case in CASES:
-            q = ours_default[case]
-            rows = [('linear model', len(q.grid['per_plant']['rise_time_s']) + q.samples - 1, q.worst)]
+        for name, q in ours_default.items():
+            rows = [('linear model', q.plants, q.worst)]
             rows += [(f'nonlinear, {m}', len(r.params), r.worst) for m, r in q.nonlinear.items()]
             for label, count, w in rows:
-                cells = [case, label, str(count), cell(w['rise_time_s'], 3), cell(w['settling_time_s'], 3),
+                cells = [name, label, str(count), cell(w['rise_time_s'], 3), cell(w['settling_time_s'], 3),
                          cell(w['overshoot_pct'], 2), cell(1e3 * w['load_peak_m'], 2), cell(w['load_recovery_s'], 3),
                          numfmt.sig(1e3 * abs(w['load_steady_error_m']), 2, floor=1e3 * STEADY_ERROR_FLOOR_M)]
                 out.append('| ' + ' | '.join(cells) + ' |')

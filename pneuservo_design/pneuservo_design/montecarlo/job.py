@@ -73,18 +73,28 @@ def case_rows(design: DesignConfig, job: Job) -> list[SpecRow]:
 def job_document(job: Job, parameter_set: str, plant_config: str | None) -> dict[str, Any]:
     """What ``replay`` needs to rebuild the job, as JSON."""
     cfg = job.config
-    return {'controller': job.spec.path, 'case': job.case, 'parameter_set': parameter_set,
+    doc: dict[str, Any] = {'controller': job.spec.path, 'case': job.case, 'parameter_set': parameter_set,
             'plant_config': plant_config, 'seed': job.seed, 'scenario': job.scenario.as_dict(),
             'montecarlo': {'sampler': cfg.sampler, 'valve_models': list(cfg.valve_models),
                            'ranges': {k: list(v) for k, v in cfg.ranges.items()}, 'source': cfg.source},
             'controller_K': {'num': list(job.spec.K.num), 'den': list(job.spec.K.den)},
-            'controller_F': {'num': list(job.spec.F.num), 'den': list(job.spec.F.den)}}
+            'controller_F': {'num': list(job.spec.F.num), 'den': list(job.spec.F.den)},
+            **({'controller_H': {'num': list(job.spec.H.num), 'den': list(job.spec.H.den)}} if job.spec.H else {})}
+    doc['montecarlo']['pressure_ranges'] = {k: list(v) for k, v in cfg.pressure_ranges.items()}
+    return doc
+
+
+def _blocks(spec: Any) -> list[list[float]]:
+    """The coefficients of K, F (and H) as a run's summary holds them."""
+    out = [list(spec.K.num), list(spec.K.den), list(spec.F.num), list(spec.F.den)]
+    return out + ([list(spec.H.num), list(spec.H.den)] if spec.H else [])
 
 
 def job_from_document(doc: dict[str, Any], where: str) -> tuple[Job, DesignConfig]:
     """The job of a run folder's ``summary.json``; refuses a controller file changed since."""
     try:
-        mc = parse_montecarlo_config({k: doc['montecarlo'][k] for k in ('sampler', 'valve_models', 'ranges')},
+        keys = ('sampler', 'valve_models', 'ranges', 'pressure_ranges')    # pressure_ranges: since version 2
+        mc = parse_montecarlo_config({k: doc['montecarlo'][k] for k in keys if k in doc['montecarlo']},
                                      f'{where}: montecarlo')
         spec = load_controller(doc['controller'])
         design = load_design_config()
@@ -95,9 +105,9 @@ def job_from_document(doc: dict[str, Any], where: str) -> tuple[Job, DesignConfi
         sc = McScenario(**doc['scenario'])
     except (KeyError, TypeError) as exc:
         raise ConfigError(f'{where}: not a pneuservo-mc run summary (job section: {exc})') from None
-    if [list(spec.K.num), list(spec.K.den), list(spec.F.num), list(spec.F.den)] != [
-            doc['controller_K']['num'], doc['controller_K']['den'], doc['controller_F']['num'],
-            doc['controller_F']['den']]:
+    h = doc.get('controller_H')
+    if _blocks(spec) != [doc['controller_K']['num'], doc['controller_K']['den'], doc['controller_F']['num'],
+                         doc['controller_F']['den']] + ([h['num'], h['den']] if h else []):
         raise ConfigError(f'{where}: controller {doc["controller"]} has changed since the run; replay needs the '
                           'controller the run used')
     job = Job(spec, uset.nominal, dict(uset.bounds), mc, int(doc['seed']), sc, _envelope(design, doc['case'], sc),

@@ -29,7 +29,7 @@ from pneuservo_sim.loop.controller_file import ControllerSpec, TransferFunctionS
 from ..design_config import DesignCase
 from ..judge.rows import combine_worst
 from .config import MARGIN_KEYS, PressureSettings
-from .loop import Blocks, TwoLoopPlants, evaluate
+from .loop import Blocks, Evaluation, Tracking, TwoLoopPlants, evaluate
 from .search import shortfalls
 
 __all__ = ['Certificate', 'certify', 'pressure_document', 'CERTIFIED_KEYS']
@@ -49,6 +49,8 @@ class Certificate:
     gain_errors: tuple[float, ...]
     worst: dict[str, float]
     misses: list[str] = field(default_factory=list)
+    #: per set (the grid, then the sample), its evaluation at gain error 1 (per-plant figures)
+    evaluations: list[Evaluation] = field(default_factory=list, repr=False)
 
     @property
     def certified(self) -> bool:
@@ -67,21 +69,27 @@ def _plain(v: float) -> float | str:
 
 
 def certify(ctx: DesignCase, spec: ControllerSpec, s: PressureSettings, h: TransferFunctionSpec | None = None, *,
-            samples: int = 2000, seed: int = 0) -> Certificate:
+            samples: int = 2000, seed: int = 0, tracking: bool = False) -> Certificate:
     """Judge ``spec`` (with ``h`` in place of its H, if given) on the module's set (a law without
-    H has no transducer in its loop: one gain error, 1, is enough)."""
+    H has no transducer in its loop: one gain error, 1, is enough); with ``tracking``, the worst
+    case also holds the case's tracking-bound violations (not part of the claim)."""
     sets = [ctx.plants.params] + ([ctx.on_sample(samples, seed).plants.params[1:]] if samples else [])
     blocks = Blocks.from_spec(spec, h)
     errors = s.gain_errors if blocks.h is not None else (1.0,)
     worst: dict[str, float] = {}
     lag = 2.0 * math.pi * s.bandwidth_hz
+    track = Tracking(ctx.case.bounds, *ctx.envelopes, ctx.design.time_tolerance) if tracking else None
+    at_one = []
     for params in sets:
         pl = TwoLoopPlants.from_params(params)
         for g in errors:
             ev = evaluate(pl, blocks, ctx.omega, lag, horizon=ctx.case.horizon, dt=ctx.design.dt, force_n=s.force_n,
-                          band_m=s.band_m, gain_error=g)
+                          band_m=s.band_m, gain_error=g, tracking=track)
             worst = combine_worst(worst or ev.worst, ev.worst, MARGIN_KEYS)
-    return Certificate(sum(len(p) for p in sets), samples, seed, errors, worst, shortfalls(worst, ctx.case.table3, s))
+            if g == 1.0:
+                at_one.append(ev)
+    return Certificate(sum(len(p) for p in sets), samples, seed, errors, worst, shortfalls(worst, ctx.case.table3, s),
+                       at_one)
 
 
 def pressure_document(base: ControllerSpec, h: TransferFunctionSpec, cert: Certificate, s: PressureSettings,

@@ -34,9 +34,11 @@ from pneuservo_sim.params import PlantParams
 
 from ..freq import margins, poly_response
 from ..timeresp import STEADY_ERROR_FLOOR_M, _zoh_steps, recovery_times
+from ..tracking.bounds import TrackingBounds, check_frequency_bounds, check_time_bounds
 from .config import MARGIN_KEYS
 
-__all__ = ['TwoLoopPlants', 'Blocks', 'closed_loop', 'loop_responses', 'evaluate', 'Evaluation', 'SS', 'phase_margins']
+__all__ = ['TwoLoopPlants', 'Blocks', 'closed_loop', 'loop_responses', 'evaluate', 'Evaluation', 'SS', 'phase_margins',
+           'Tracking']
 
 SS = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
 
@@ -186,6 +188,18 @@ def phase_margins(omega: np.ndarray, loop: np.ndarray) -> np.ndarray:
 
 
 @dataclass(frozen=True)
+class Tracking:
+    """The tracking bounds a law is checked against (optional in :func:`evaluate`): T_L/T_U in
+    frequency and their unit steps ``lower``, ``upper`` on the evaluation's time grid, with the
+    design's time tolerance (fractions of the step)."""
+
+    bounds: TrackingBounds
+    lower: np.ndarray
+    upper: np.ndarray
+    tolerance: float
+
+
+@dataclass(frozen=True)
 class Evaluation:
     """Per plant (arrays of length N) and worst case of one law on one plant set."""
 
@@ -198,8 +212,12 @@ class Evaluation:
 
 
 def evaluate(plants: TwoLoopPlants, blocks: Blocks, omega: np.ndarray, lag_rad_s: float, *, horizon: float,
-             dt: float, force_n: float, band_m: float, gain_error: float = 1.0) -> Evaluation:
-    """Stability, Table 3's step rows, the margins at both loop-breaking points and the load step."""
+             dt: float, force_n: float, band_m: float, gain_error: float = 1.0,
+             tracking: Tracking | None = None) -> Evaluation:
+    r"""Stability, Table 3's step rows, the margins at both loop-breaking points and the load step;
+    with ``tracking``, how far :math:`T_{ry} = F L_y/(1 + L_y)` leaves T_L/T_U (dB,
+    ``freq_violation_db``) and its step leaves their steps (fractions of the step,
+    ``time_violation``), as :func:`pneuservo_design.judge.verify.verify` checks a single loop."""
     a, b = closed_loop(plants, blocks, lag_rad_s, gain_error)
     pole = np.linalg.eigvals(a).real.max(axis=1)
     per: dict[str, np.ndarray] = {'max_pole_real': pole}
@@ -212,8 +230,17 @@ def evaluate(plants: TwoLoopPlants, blocks: Blocks, omega: np.ndarray, lag_rad_s
     if not np.all(pole < 0):
         per.update(rise_time_s=nan, settling_time_s=nan, overshoot_pct=nan, load_peak_m=nan, load_recovery_s=nan,
                    load_steady_error_m=nan)
+        if tracking is not None:
+            per.update(freq_violation_db=nan, time_violation=nan)
         return Evaluation(per, _worst(per))
     t, y = _zoh_steps(a, b[:, :, :1], horizon, dt)
+    if tracking is not None:
+        if tracking.lower.shape != t.shape:
+            raise ValueError(f'tracking envelopes of {tracking.lower.size} samples: expected {t.size} (horizon '
+                             f'{horizon} s at {dt} s)')
+        fr = poly_response(blocks.f.num, blocks.f.den, np.asarray(omega, float))[None, :]
+        per['freq_violation_db'] = check_frequency_bounds(omega, fr * ly / (1.0 + ly), tracking.bounds).violation
+        per['time_violation'] = check_time_bounds(t, y, tracking.lower, tracking.upper, tracking.tolerance).violation
     steps = [step_metrics(t, yi, 1.0, 0.0) for yi in y]
     per['rise_time_s'] = np.array([m.rise_time_s for m in steps])
     per['settling_time_s'] = np.array([m.settling_time_s for m in steps])

@@ -31,6 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 from pneuservo_sim.loop.controller_file import ControllerSpec, TransferFunctionSpec
 
+from ..judge.rows import row_goal
 from .config import PressureSettings
 from .loop import Blocks, Evaluation, TwoLoopPlants, evaluate
 
@@ -54,12 +55,13 @@ class Candidate:
 
 
 def shortfalls(worst: Mapping[str, float], table3: Mapping[str, float], s: PressureSettings) -> list[str]:
-    """What ``worst`` misses: Table 3's step rows, the margins, the load goal (empty: feasible)."""
+    """What ``worst`` misses: Table 3's step rows (its ``–`` overshoot read as
+    :func:`~pneuservo_design.judge.rows.row_goal` does), the margins, the load goal (empty: feasible)."""
     miss = []
     for key in ('rise_time_s', 'settling_time_s', 'overshoot_pct'):
-        v = worst[key]
-        if not (v <= table3[key]):
-            miss.append(f'{key} {v:.3g} > {table3[key]:g}')
+        v, goal = worst[key], row_goal(key, table3[key])
+        if not (v <= goal):
+            miss.append(f'{key} {v:.3g} > {goal:g}')
     for key, goal in s.margins.items():
         if not (worst[key] >= goal):
             miss.append(f'{key} {worst[key]:.3g} < {goal:g}')

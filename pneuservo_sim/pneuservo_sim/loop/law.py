@@ -242,6 +242,11 @@ class TwoDofLaw:
         if self.h is not None:
             self._xh = self.h.steady_state(float(pressure))
 
+    def rest_pressure_batch(self, state: BatchState, pressure: np.ndarray) -> None:
+        """:meth:`rest_pressure` for every copy of ``state``, copy ``i`` at ``pressure[i]`` (Pa)."""
+        if self.h is not None:
+            state.xh[:] = np.stack([self.h.steady_state(float(p)) for p in np.asarray(pressure, float)], axis=1)
+
     def step(self, setpoint: float, position: float, pressure: float = 0.0) -> float:
         """One control period: setpoint and measured position in metres (and the measured load
         pressure in Pa, read only with H) -> valve command in volts (:func:`~.law_kernel.law_step`)."""

@@ -4,8 +4,10 @@ Every dimension is a coordinate :math:`u \in [0, 1)` of a scrambled Sobol sequen
 hypercube), mapped to its range: uniform, and log-uniform for the load mass. The valve model is
 one more coordinate (``u < 1/2``: the first model). ``supply_pressure_rel`` scales the nominal
 supply pressure by :math:`1 + r`. ``pressure_ranges`` (the chamber pressure transducers' gain and
-offset errors) are dimensions of a run only for a controller that reads the pressures, so adding
-them leaves every position-only run's samples as they were.
+offset errors) are dimensions of a run only for a controller that reads the pressures, drawn from
+a sequence of their own: a position-only run's samples are as they were without them, and a
+pressure run has the same plants, sample for sample, so the two laws are compared on the same
+cylinders.
 
 **Determinism.** Sample ``i`` depends on the seed and ``i`` only. Sobol: the sequence of the
 seed's scrambling, fast-forwarded to ``i`` (its points are the same whatever the total).
@@ -117,23 +119,34 @@ class Sampler:
         self.uset, self.config, self.seed = uset, config, int(seed)
         box = dict(uset.bounds)
         box.update(config.ranges)
+        self._plant_dims = len(box)
+        self._valve_dim = 1 if len(config.valve_models) > 1 else 0
         if pressure:
             box.update(config.pressure_ranges)
         self.names = tuple(box)
         self.lo = np.array([box[k][0] for k in self.names])
         self.hi = np.array([box[k][1] for k in self.names])
         self.log = np.array([k == 'load_mass' for k in self.names])
-        self.dims = len(self.names) + (1 if len(config.valve_models) > 1 else 0)
+        self.dims = len(self.names) + self._valve_dim
 
     def unit(self, start: int, count: int) -> np.ndarray:
-        """Coordinates in [0, 1) of samples ``start .. start + count - 1``, shape ``(count, dims)``."""
+        """Coordinates in [0, 1) of samples ``start .. start + count - 1``, shape ``(count, dims)``:
+        the plant's (and the valve model's) from one sequence, the transducers' from another, so a
+        pressure run has the plants of the position-only run sample for sample."""
         if start < 0 or count < 0:
             raise ConfigError(f'samples {start}..{start + count}: expected start >= 0 and count >= 0')
         if count == 0:
             return np.empty((0, self.dims))
+        plant = self._plant_dims + self._valve_dim
+        parts = [self._sequence(plant, 0, start, count)]
+        if self.dims > plant:
+            parts.append(self._sequence(self.dims - plant, 3, start, count))
+        return np.hstack(parts)
+
+    def _sequence(self, dims: int, stream: int, start: int, count: int) -> np.ndarray:
         from scipy.stats import qmc  # here: the driver imports this module, the workers draw
         if self.config.sampler == 'sobol':
-            s = qmc.Sobol(self.dims, scramble=True, seed=np.random.default_rng([self.seed, 0]))
+            s = qmc.Sobol(dims, scramble=True, seed=np.random.default_rng([self.seed, stream]))
             if start:
                 s.fast_forward(start)
             with warnings.catch_warnings():     # balance over powers of 2: a run's total, not a chunk's
@@ -141,7 +154,8 @@ class Sampler:
                 return s.random(count)
         out = []
         for b in range(start // LHS_BLOCK, (start + count - 1) // LHS_BLOCK + 1):
-            block = qmc.LatinHypercube(self.dims, seed=np.random.default_rng([self.seed, 1, b])).random(LHS_BLOCK)
+            seq = [self.seed, 1, b] if stream == 0 else [self.seed, 1, b, stream]
+            block = qmc.LatinHypercube(dims, seed=np.random.default_rng(seq)).random(LHS_BLOCK)
             lo, hi = max(start, b * LHS_BLOCK) - b * LHS_BLOCK, min(start + count, (b + 1) * LHS_BLOCK) - b * LHS_BLOCK
             out.append(block[lo:hi])
         return np.concatenate(out)
@@ -150,7 +164,8 @@ class Sampler:
         """The physical values ``(count, len(names))`` and the valve model of each sample, from
         ``unit`` if given (what :meth:`unit` returns for these samples, drawn elsewhere)."""
         u = self.unit(start, count) if unit is None else self._checked_unit(unit, count)
-        x = u[:, :len(self.names)]
+        n, v_dim = self._plant_dims, self._valve_dim
+        x = np.hstack([u[:, :n], u[:, n + v_dim:]])
         lo_t, hi_t = self.lo.copy(), self.hi.copy()
         lo_t[self.log], hi_t[self.log] = np.log(self.lo[self.log]), np.log(self.hi[self.log])
         v = lo_t + x * (hi_t - lo_t)
@@ -158,7 +173,7 @@ class Sampler:
         v = np.clip(v, self.lo, self.hi)
         models = list(self.config.valve_models)
         if len(models) > 1:
-            pick = np.minimum((u[:, -1] * len(models)).astype(int), len(models) - 1)
+            pick = np.minimum((u[:, n] * len(models)).astype(int), len(models) - 1)
             return v, [models[k] for k in pick]
         return v, models * count
 

@@ -57,9 +57,12 @@ def test_constant_load_leaves_no_steady_state_error_even_after_saturation(nomina
     assert err[-500:].max() < 0.5 * err[14500:15000].max()        # and is still converging (slow lag)
 
 
-def test_batch_law_equals_the_scalar_law(nominal):
-    spec = load_controller('small')
-    plants = [nominal.replace(load_mass=m) for m in (0.1, 1.0, 5.0)]
+@pytest.mark.parametrize('name', ['small', 'small_pressure'])
+def test_batch_law_equals_the_scalar_law(nominal, name):
+    """The nonlinear judge's batch loop is the offline loop of each plant; with pressure feedback
+    it reads the transducers as the controller core does (noise off: the judge reads no noise)."""
+    spec = load_controller(name)
+    plants = [nominal.replace(load_mass=m, pressure_noise_std=0.0) for m in (0.1, 1.0, 5.0)]
     batch = run_nonlinear(spec, plants, horizon=0.5, step_m=0.01, force_n=100.0)
     for p, rec in zip(plants, batch.per_plant['load_peak_m']):
         law = TwoDofLaw(spec, 1000.0, valve_limit=p.valve_limit)

@@ -91,3 +91,21 @@ def test_bad_seeds_and_chunks_name_the_value(uset):
     with pytest.raises(ConfigError, match='samples 0, chunk 10'):
         Sampler(uset, cfg).indices(0, 10)
     assert Sampler(uset, cfg).indices(25, 10) == [(0, 10), (10, 10), (20, 5)]
+
+
+@pytest.mark.parametrize('sampler', ['sobol', 'lhs'])
+def test_a_pressure_run_has_the_plants_of_the_position_only_run(uset, sampler):
+    """The transducers' ranges come from a sequence of their own: sample i's cylinder is the same
+    in both runs, only its transducer gains and offsets are added, inside their ranges."""
+    cfg = parse_montecarlo_config({**_doc(), 'sampler': sampler,
+                                   'pressure_ranges': {'pressure_gain_a': [0.99, 1.01],
+                                                       'pressure_offset_b': [-5.0e3, 5.0e3]}})
+    plain, with_p = Sampler(uset, cfg, seed=5), Sampler(uset, cfg, seed=5, pressure=True)
+    assert with_p.dims == plain.dims + 2
+    a, b = plain.params(LHS_BLOCK - 20, 300), with_p.params(LHS_BLOCK - 20, 300)
+    assert [q.replace(pressure_gain_a=1.0, pressure_offset_b=0.0) for q in b] == a
+    gains = np.array([q.pressure_gain_a for q in b])
+    offsets = np.array([q.pressure_offset_b for q in b])
+    assert gains.min() >= 0.99 and gains.max() <= 1.01 and gains.max() - gains.min() > 0.018
+    assert offsets.min() >= -5e3 and offsets.max() <= 5e3 and offsets.max() - offsets.min() > 9e3
+    assert all(q.pressure_gain_a == 1.0 and q.pressure_offset_b == 0.0 for q in a)
