@@ -110,7 +110,7 @@ frontier: build
 
 # The README's Monte Carlo results: every committed controller, 10 000 samples each on the nonlinear
 # plant (config/montecarlo.yaml), runs in out/mc/<controller>, then the table the README quotes.
-MC_CONTROLLERS := small paper_small qft_small wide paper_wide qft_wide wide_pressure
+MC_CONTROLLERS := small paper_small qft_small small_pressure wide paper_wide qft_wide wide_pressure
 MC_SAMPLES ?= 10000
 mc: build
 	@for c in $(MC_CONTROLLERS); do \

@@ -31,6 +31,7 @@ from typing import Any
 import yaml
 from pneuservo_sim.analysis.result import disturbance_table, fmt, step_table
 from pneuservo_sim.loop import contract as c
+from pneuservo_sim.loop.controller_file import ControllerSpec, load_controller
 from pneuservo_sim.loop.lockstep import run_counts
 from pneuservo_sim.loop.scenario import RunSpec, Scenario, load_scenario
 
@@ -81,7 +82,7 @@ def node_parameters(sc: Scenario, run: RunSpec, run_dir: Path) -> dict[str, Any]
             'min_subscribers': 2 if lock else 4, 'wait_for_loop': True,
             'status_file': str(run_dir / 'plant_status.json')}},
         '/**/controller': {'ros__parameters': {
-            **common, **mode, 'controller': sc.controller, 'valve_limit': params.valve_limit,
+            **common, **mode, 'controller': sc.controller_of(run), 'valve_limit': params.valve_limit,
             'setpoint_limit': params.half_stroke, 'duration': sc.duration}},
         '/**/setpoint': {'ros__parameters': {
             **common, **mode, 'profile': json.dumps(dict(sc.setpoint)), 'duration': sc.duration, 'lead': LEAD,
@@ -222,12 +223,12 @@ def run_scenario_run(sc: Scenario, run: RunSpec, out: Path, timeout: float) -> d
         raise RuntimeError(f'run {run.name!r}: nodes exited with {bad}; see {run_dir / "logs"}')
     wall = time.monotonic() - t0
     params = sc.plant_params(run)
-    analysed = analyse(run_dir / 'bag', case=sc.controller_spec().case, namespace=NAMESPACE,
+    analysed = analyse(run_dir / 'bag', case=sc.controller_spec(run).case, namespace=NAMESPACE,
                        valve_limit=params.valve_limit, half_stroke=params.half_stroke, plots=run_dir / 'plots',
                        report=run_dir / 'report.md', title=f'{sc.name} / {run.name}')
     metrics = analysed['metrics']
     plant = _read_json(run_dir / 'plant_status.json')
-    doc = {'scenario': sc.name, 'run': run.name, 'mode': sc.mode, 'controller': sc.controller,
+    doc = {'scenario': sc.name, 'run': run.name, 'mode': sc.mode, 'controller': sc.controller_of(run),
            'load_mass_kg': params.load_mass, 'plant_overrides': {**sc.plant, **run.plant}, 'relay': dict(sc.relay),
            'steps_simulated': plant.get('steps'), 'wall_time_s': wall, 'plant_counts': plant.get('counts'),
            'loop_wall_s': plant.get('run_wall_s'), 'recorded_wall_s': recorded_after,
@@ -238,19 +239,46 @@ def run_scenario_run(sc: Scenario, run: RunSpec, out: Path, timeout: float) -> d
 
 
 def summary_table(docs: list[dict[str, Any]]) -> str:
-    """Markdown: one line per step of every run, then one per load event."""
-    lead = [(d['run'], f'{d["load_mass_kg"]:g}') for d in docs]
-    lines = step_table([(cells, d['metrics']['steps']) for cells, d in zip(lead, docs)], ('run', 'M kg'))
+    """Markdown: one line per step of every run, then one per load event (with a controller column
+    when the runs use more than one)."""
+    mixed = len({d['controller'] for d in docs}) > 1
+    names: tuple[str, ...] = ('run', 'controller', 'M kg') if mixed else ('run', 'M kg')
+    lead = [(d['run'], Path(d['controller']).stem, f'{d["load_mass_kg"]:g}') if mixed
+            else (d['run'], f'{d["load_mass_kg"]:g}') for d in docs]
+    lines = step_table([(cells, d['metrics']['steps']) for cells, d in zip(lead, docs)], names)
     if any(d['metrics']['disturbances'] for d in docs):
         lines += [''] + disturbance_table([(cells, d['metrics']['disturbances']) for cells, d in zip(lead, docs)],
-                                          ('run', 'M kg'))
+                                          names)
     return '\n'.join(lines)
 
 
 def design_note(sc: Scenario) -> str:
-    """What the controller's own design verification says about the envelope and the load step
-    (its YAML's ``design.verification``), so that a step outside the envelope has its reason."""
-    ver = (sc.controller_spec().extra.get('design') or {}).get('verification')
+    """What each controller's own design verification says about the envelope and the load step
+    (its YAML's ``design.verification``, or a pressure law's ``design.certificate``), so that a
+    step outside the envelope has its reason."""
+    notes = [_design_note(load_controller(path)) for path in sc.controllers]
+    if len(notes) == 1:
+        return notes[0]
+    return ' '.join(f'`{Path(path).stem}`: {n}' for path, n in zip(sc.controllers, notes))
+
+
+def _recovery_text(value: Any) -> str:
+    try:
+        rec = float(value)          # YAML holds a non-finite value as a string
+    except (TypeError, ValueError):
+        rec = math.nan
+    return (f'load step back within 0.2 mm after {rec:.2f} s at worst' if math.isfinite(rec)
+            else 'load step not back within 0.2 mm within the design horizon for every plant')
+
+
+def _design_note(spec: ControllerSpec) -> str:
+    design = spec.extra.get('design') or {}
+    cert = design.get('certificate')
+    if isinstance(cert, dict) and 'worst' in cert:
+        return (f'Two-loop certificate of this controller (linear, worst case over {cert.get("plants")} plants and '
+                f'the transducer gain errors): {"certified" if cert.get("certified") else "NOT certified"}; '
+                f'{_recovery_text(cert["worst"].get("load_recovery_s"))}.')
+    ver = design.get('verification')
     if not isinstance(ver, dict) or 'bounds' not in ver:
         return 'The controller file records no design verification.'
     b, w = ver['bounds'], ver.get('worst', {})
@@ -258,12 +286,7 @@ def design_note(sc: Scenario) -> str:
     text = (f'Design verification of this controller (linear, worst case over its grid): step responses {time_ok} '
             f'the time-domain envelope; frequency-domain bounds {"met" if b.get("freq_ok") else "not met"}')
     if 'load_recovery_s' in w:
-        try:
-            rec = float(w['load_recovery_s'])          # YAML holds a non-finite value as a string
-        except (TypeError, ValueError):
-            rec = math.nan
-        text += (f'; load step back within 0.2 mm after {rec:.2f} s at worst' if math.isfinite(rec)
-                 else '; load step not back within 0.2 mm within the design horizon for every plant')
+        text += '; ' + _recovery_text(w['load_recovery_s'])
     return text + '. The steps above are the nonlinear plant at one load mass each, discretised at the scenario rate.'
 
 
@@ -282,7 +305,8 @@ def run_scenario(path: str, out: Path, run_name: str | None = None, timeout: flo
     cli_support.write_json(out / 'summary.json', docs)
     table = summary_table(docs)
     report = [f'# {sc.name}: {sc.description or "SIL run"}', '',
-              f'Controller `{sc.controller}`, {sc.mode}, {sc.rate:g} Hz, {sc.duration:g} s per run. '
+              f'Controller {", ".join(f"`{c}`" for c in sc.controllers)}, {sc.mode}, {sc.rate:g} Hz, '
+              f'{sc.duration:g} s per run. '
               'Metrics computed from the recorded bags.', '', table, '', design_note(sc), '']
     for d in docs:
         report.append(f'- `{d["run"]}`: {d["steps_simulated"]} steps in {d["wall_time_s"]:.2f} s wall, bag `{d["bag"]}`, '
@@ -290,7 +314,7 @@ def run_scenario(path: str, out: Path, run_name: str | None = None, timeout: flo
                       f'{fmt(d["metrics"].get("pressure_max_pa"), ".0f")} Pa, |u|max '
                       f'{fmt(d["metrics"].get("u_peak"), ".2f")} V')
     (out / 'report.md').write_text('\n'.join(report) + '\n')
-    print(f'{sc.name}: {sc.mode}, controller {Path(sc.controller).stem}, {len(docs)} run(s)')
+    print(f'{sc.name}: {sc.mode}, controller {", ".join(Path(c).stem for c in sc.controllers)}, {len(docs)} run(s)')
     print(table)
     print(f'(bags, metrics.json and report.md in {out})')
     return docs

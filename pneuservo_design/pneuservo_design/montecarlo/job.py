@@ -105,7 +105,7 @@ def job_from_document(doc: dict[str, Any], where: str) -> tuple[Job, DesignConfi
         sc = McScenario(**doc['scenario'])
     except (KeyError, TypeError) as exc:
         raise ConfigError(f'{where}: not a pneuservo-mc run summary (job section: {exc})') from None
-    h = doc.get('controller_H')
+    h = doc.get('controller_H')         # a law with pressure feedback records H too
     if _blocks(spec) != [doc['controller_K']['num'], doc['controller_K']['den'], doc['controller_F']['num'],
                          doc['controller_F']['den']] + ([h['num'], h['den']] if h else []):
         raise ConfigError(f'{where}: controller {doc["controller"]} has changed since the run; replay needs the '

@@ -65,7 +65,7 @@ def run_scenario_offline(scenario: str, run: str | None = None, csv_path: str | 
     metrics: dict[str, Any] = {'steps': step_segments(res.t, res.setpoint, res.measured, breaks=load_changes)}
     metrics.update(tracking_errors(res.t, res.setpoint, res.measured))
     metrics.update(control_effort(res.u, params.valve_limit))
-    return {'scenario': sc.name, 'run': spec.name, 'controller': sc.controller, 'load_mass_kg': params.load_mass,
+    return {'scenario': sc.name, 'run': spec.name, 'controller': sc.controller_of(spec), 'load_mass_kg': params.load_mass,
             'duration_s': sc.duration, 'rate_hz': sc.rate, 'valve_model': params.valve_model,
             'metrics': numfmt.json_safe(metrics)}
 

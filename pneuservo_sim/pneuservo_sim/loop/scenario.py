@@ -15,7 +15,11 @@ more runs, each with its own plant overrides (for example a load-mass change bet
     runs:
       - {name: light, plant: {load_mass: 1.0}}
       - {name: heavy, plant: {load_mass: 50.0}}
+      - {name: heavy_pressure, controller: wide_pressure, plant: {load_mass: 50.0}}   # its own controller
     relay: {drop_fraction: 0.1, delay: 0, seed: 1}   # optional: a lossy link controller -> plant
+
+A run may name its own ``controller`` (of the same case as the scenario's, whose envelope the
+steps are judged against), so one scenario sets two laws side by side on the same plant.
 
 :func:`run_offline` runs one of them through :func:`pneuservo_sim.loop.closed_loop.simulate`; the
 ``sil`` command of pneuservo_ros runs the same file over ROS topics.
@@ -48,10 +52,12 @@ _KEYS = {'name', 'description', 'controller', 'mode', 'rate', 'duration', 'subst
 
 @dataclass(frozen=True)
 class RunSpec:
-    """One run of a scenario: a name and the plant overrides on top of the scenario's."""
+    """One run of a scenario: a name, the plant overrides on top of the scenario's, and its own
+    controller file (resolved path; empty: the scenario's)."""
 
     name: str
     plant: Mapping[str, Any]
+    controller: str = ''
 
 
 @dataclass(frozen=True)
@@ -100,8 +106,21 @@ class Scenario:
         except (ConfigError, ParameterError) as exc:
             raise ScenarioError(f'{self.path}: run {run.name!r}: {exc}') from None
 
-    def controller_spec(self) -> ControllerSpec:
-        return load_controller(self.controller)
+    def controller_of(self, run: RunSpec | None = None) -> str:
+        """The controller file of ``run`` (its own, or the scenario's)."""
+        return (run.controller if run is not None else '') or self.controller
+
+    def controller_spec(self, run: RunSpec | None = None) -> ControllerSpec:
+        return load_controller(self.controller_of(run))
+
+    @property
+    def controllers(self) -> tuple[str, ...]:
+        """Every controller file the runs use, the scenario's first."""
+        out = [self.controller]
+        for r in self.runs:
+            if self.controller_of(r) not in out:
+                out.append(self.controller_of(r))
+        return tuple(out)
 
     def setpoint_profile(self) -> Profile:
         return profile_from_dict(self.setpoint, 'setpoint')
@@ -144,19 +163,26 @@ def load_scenario(path: str | os.PathLike[str]) -> Scenario:
     if not isinstance(runs_doc, list):
         raise ScenarioError(f'{p}: runs: expected a list of {{name, plant}}, got {runs_doc!r}')
     runs = []
-    for i, r in enumerate(runs_doc):
-        if not isinstance(r, Mapping) or not set(r) <= {'name', 'plant'}:
-            raise ScenarioError(f'{p}: runs[{i}]: expected a mapping with name and plant, got {r!r}')
-        name = str(r.get('name', f'run{i}'))
-        if not name.replace('_', '').replace('-', '').isalnum():
-            raise ScenarioError(f'{p}: runs[{i}].name {name!r}: use letters, digits, - and _ only')
-        runs.append(RunSpec(name, dict(Document(r.get('plant'), f'{p}: runs[{i}].plant', ScenarioError).data)))
-    if len({r.name for r in runs}) != len(runs):
-        raise ScenarioError(f'{p}: run names {[r.name for r in runs]} must be unique')
     try:
         controller = str(controller_path(str(d.get('controller'))))
     except ValueError as exc:
         raise ScenarioError(f'{p}: controller: {exc}') from None
+    for i, r in enumerate(runs_doc):
+        if not isinstance(r, Mapping) or not set(r) <= {'name', 'plant', 'controller'}:
+            raise ScenarioError(f'{p}: runs[{i}]: expected a mapping with name, plant and optionally controller, '
+                                f'got {r!r}')
+        name = str(r.get('name', f'run{i}'))
+        if not name.replace('_', '').replace('-', '').isalnum():
+            raise ScenarioError(f'{p}: runs[{i}].name {name!r}: use letters, digits, - and _ only')
+        own = ''
+        if r.get('controller') is not None:
+            try:
+                own = str(controller_path(str(r['controller'])))
+            except ValueError as exc:
+                raise ScenarioError(f'{p}: runs[{i}].controller: {exc}') from None
+        runs.append(RunSpec(name, dict(Document(r.get('plant'), f'{p}: runs[{i}].plant', ScenarioError).data), own))
+    if len({r.name for r in runs}) != len(runs):
+        raise ScenarioError(f'{p}: run names {[r.name for r in runs]} must be unique')
     sc = Scenario(
         name=str(d.get('name', p.stem)), path=str(p), controller=controller, mode=d.choice('mode', MODES, 'lockstep'),
         rate=d.number('rate', 1.0, 10000.0, 1000.0), duration=d.number('duration', 1e-3, 3600.0),
@@ -170,9 +196,14 @@ def load_scenario(path: str | os.PathLike[str]) -> Scenario:
     try:
         sp = sc.setpoint_profile()
         dp = sc.disturbance_profile()
-        sc.controller_spec()
+        cases = {run.name: sc.controller_spec(run).case for run in sc.runs}
+        case = sc.controller_spec().case
     except ValueError as exc:
         raise ScenarioError(f'{p}: {exc}') from None
+    for run in sc.runs:
+        if cases[run.name] != case:
+            raise ScenarioError(f"{p}: run {run.name!r}: controller {run.controller} is of case {cases[run.name]!r}; "
+                                f"expected the scenario's case {case!r} (its envelope judges every run)")
     for run in sc.runs:
         half = sc.plant_params(run).half_stroke
         lo, hi = profile_range(sp, sc.duration, sc.dt)
@@ -190,6 +221,6 @@ def run_offline(sc: Scenario, run: RunSpec | None = None) -> ClosedLoopResult:
     """One run of the scenario through the offline closed loop (the reference for lockstep)."""
     run = run or sc.runs[0]
     params = sc.plant_params(run)
-    law = TwoDofLaw(sc.controller_spec(), rate=sc.rate, valve_limit=params.valve_limit)
+    law = TwoDofLaw(sc.controller_spec(run), rate=sc.rate, valve_limit=params.valve_limit)
     return simulate(params, law, sc.setpoint_profile(), sc.disturbance_profile(), sc.duration,
                     substeps=sc.substeps)

@@ -65,3 +65,29 @@ def test_recorded_verification_matches_a_fresh_one(both):
     assert rs['wm_t_inf'] == pytest.approx(q.grid['robust_stability']['wm_t_inf'], rel=1e-6)
     assert q.grid['robust_stability']['wm_bounds_plants'] and q.grid['robust_stability']['wm_margin_here'] >= 0
     assert spec.K.order <= q.grid['worst']['order'] <= dict(load_design_config().case(spec.case).table3)['order']
+
+
+@pytest.fixture(scope='module', params=['small_pressure', 'wide_pressure'])
+def with_pressure(request, qualified):
+    """A committed pressure-feedback law, judged whole (judge/two_loop.py) as the README's table
+    judges it."""
+    design = load_design_config()
+    spec = load_controller(request.param)
+    return design, spec, qualified(design, spec, samples=DEFAULT_SAMPLES, seed=0, nonlinear=True)
+
+
+def test_pressure_laws_meet_every_row_the_goal_and_their_recorded_certificate(with_pressure):
+    design, spec, q = with_pressure
+    case = design.case(spec.case)
+    assert q.beats and all(q.beats.values()), q.beats
+    assert q.robust and q.pressure_margins_ok and q.load_ok
+    assert q.worst['load_steady_error_m'] == 0.0
+    for model, r in q.nonlinear.items():                # the nonlinear plant, both valve models
+        assert r.worst['load_recovery_s'] <= case.load.recovery_s, model
+        assert r.worst['settling_time_s'] <= dict(case.table3)['settling_time_s'], model
+    rec = spec.extra['design']['certificate']
+    # the file's certificate is this computation on this set (grid + 2000 random plants, seed 0)
+    assert rec['plants'] == q.plants and rec['samples'] == DEFAULT_SAMPLES and rec['sample_seed'] == 0
+    for key in ('rise_time_s', 'settling_time_s', 'overshoot_pct', 'position_gm_db', 'position_pm_deg',
+                'pressure_gm_db', 'pressure_pm_deg', 'load_recovery_s'):
+        assert rec['worst'][key] == pytest.approx(q.worst[key], rel=1e-6, abs=1e-9), key

@@ -59,6 +59,16 @@ def run_dir(tmp_path_factory):
     return d / 'run'
 
 
+@pytest.fixture(scope='module')
+def pressure_run_dir(run_dir):
+    """small_pressure on the cylinders of ``run_dir`` (same seed, samples and scenario)."""
+    d = run_dir.parent
+    rc = main(['--controller', 'small_pressure', '--samples', '12', '--seed', '4', '--chunk', '5', '--workers', '1',
+               '--scenario', str(d / 'short.yaml'), '--no-progress', '--no-report', '--out', str(d / 'pressure')])
+    assert rc == 0
+    return d / 'pressure'
+
+
 @pytest.mark.slow
 def test_a_run_writes_samples_summary_and_report(run_dir):
     head, rows = read_samples_csv(run_dir / 'samples.csv')
@@ -84,6 +94,45 @@ def test_replay_gives_the_sample_again_with_its_time_series(run_dir, capsys):
     series = np.genfromtxt(run_dir / 'replay_7' / 'series.csv', delimiter=',', names=True)
     assert series.size == 800 and np.ptp(series['load_force']) == 100.0
     assert 'metrics equal the run' in capsys.readouterr().out
+
+
+@pytest.mark.slow
+def test_a_pressure_law_run_replays_with_its_transducer_errors(pressure_run_dir):
+    """The run's summary keeps its pressure ranges: the replayed sample has the transducer gains and
+    offsets of its samples.csv line, and its metrics equal the run's."""
+    head, rows = read_samples_csv(pressure_run_dir / 'samples.csv')
+    assert np.ptp(rows[:, head.index('pressure_offset_a')]) > 1e3
+    assert main(['replay', str(pressure_run_dir), '--sample', '3']) == 0
+    doc = json.loads((pressure_run_dir / 'replay_3' / 'replay.json').read_text())
+    assert doc['equals_run'] and all(doc['offline_equals_kernel'].values())
+
+
+@pytest.mark.slow
+def test_compare_holds_two_laws_on_the_same_cylinders(run_dir, pressure_run_dir, tmp_path, capsys):
+    from pneuservo_design.montecarlo.compare import compare_runs
+    text = compare_runs(run_dir, pressure_run_dir, by='load_mass', bins=3)
+    ha, ra = read_samples_csv(run_dir / 'samples.csv')
+    hb, rb = read_samples_csv(pressure_run_dir / 'samples.csv')
+    assert np.array_equal(ra[:, ha.index('load_mass')], rb[:, hb.index('load_mass')])   # the same cylinders
+    s = json.loads((run_dir / 'summary.json').read_text())
+    row = next(r for r in s['rows'] if r['row'] == 'load recovery')
+    a = ra[:, ha.index('load_recovery_s')] <= row['limit']
+    b = rb[:, hb.index('load_recovery_s')] <= row['limit']
+    assert (f'| load recovery | ≤ {row["limit"]:g} | {100 * a.mean():.2f} % | {100 * b.mean():.2f} % | '
+            f'{int(np.sum(a & ~b))} | {int(np.sum(b & ~a))} |') in text
+    assert text.count('\n| [') == 3 and '| load_mass | cylinders |' in text
+    # another seed draws other cylinders: refused, naming what differs
+    other = tmp_path / 'other'
+    other.mkdir()
+    for name in ('samples.csv', 'summary.json'):
+        (other / name).write_bytes((pressure_run_dir / name).read_bytes())
+    doc = json.loads((other / 'summary.json').read_text())
+    doc['job']['seed'] = 5
+    (other / 'summary.json').write_text(json.dumps(doc))
+    assert main(['compare', str(run_dir), str(other)]) == 2
+    assert 'job seed differs (4 vs 5)' in capsys.readouterr().err
+    assert main(['compare', str(run_dir), str(pressure_run_dir), '--by', 'spin']) == 2
+    assert "--by 'spin'" in capsys.readouterr().err
 
 
 @pytest.mark.slow

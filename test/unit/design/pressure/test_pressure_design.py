@@ -15,7 +15,7 @@ from pneuservo_design.freq import margins
 from pneuservo_design.judge.verify import verify
 from pneuservo_design.pressure.certificate import certify
 from pneuservo_design.pressure.config import parse_pressure
-from pneuservo_design.pressure.loop import Blocks, TwoLoopPlants, evaluate, phase_margins
+from pneuservo_design.pressure.loop import Blocks, Tracking, TwoLoopPlants, evaluate, phase_margins
 from pneuservo_design.pressure.search import dpf
 from pneuservo_sim.linear import linearize
 from pneuservo_sim.loop.controller_file import load_controller
@@ -50,15 +50,21 @@ def test_without_h_the_two_loop_evaluation_is_the_single_loop_verification(wide,
     evaluation residualises, loop.FAST_POLE_RAD_S: measured 1.7 ms and 0.012 points at most over
     the grid, 3e-5 s median)."""
     spec = load_controller('wide')
+    track = Tracking(wide.case.bounds, *wide.envelopes, wide.design.time_tolerance)
     ev = evaluate(TwoLoopPlants.from_params(wide.plants.params), Blocks.from_spec(spec), wide.omega,
                   2 * math.pi * settings.bandwidth_hz, horizon=wide.case.horizon, dt=wide.design.dt, force_n=100.0,
-                  band_m=2e-4)
+                  band_m=2e-4, tracking=track)
     v = verify(wide, control.tf(list(spec.K.num), list(spec.K.den)), control.tf(list(spec.F.num), list(spec.F.den)))
     for key, ours in (('gm_db', 'position_gm_db'), ('pm_deg', 'position_pm_deg'), ('rise_time_s', 'rise_time_s'),
                       ('settling_time_s', 'settling_time_s'), ('overshoot_pct', 'overshoot_pct')):
         tol = {'abs': 0.02} if key == 'overshoot_pct' else {'rel': 2e-3} if key.endswith(('db', 'deg')) else {'abs': 2e-3}
         assert ev.worst[ours] == pytest.approx(v['worst'][key], **tol), key
     assert ev.worst['load_recovery_s'] == pytest.approx(v['worst']['load_recovery_s'], abs=2e-3)
+    # the tracking bounds, plant by plant: the frequency check is the same computation on the same
+    # T (to rounding); the time check sees the same 2 ms step shift (measured 1.1e-3 of the step)
+    assert np.allclose(ev.per_plant['freq_violation_db'], v['per_plant']['freq_violation_db'], rtol=0, atol=1e-9)
+    assert np.allclose(ev.per_plant['time_violation'], v['per_plant']['time_violation'], rtol=0, atol=2e-3)
+    assert v['bounds']['time_worst'] > 0.01             # outside T_L/T_U: the check compares real excesses
 
 
 def test_the_committed_wide_pressure_law_is_certified_and_meets_the_goals(wide, settings):
@@ -73,6 +79,21 @@ def test_the_committed_wide_pressure_law_is_certified_and_meets_the_goals(wide, 
     recorded = spec.extra['design']['certificate']
     assert recorded['certified'] and recorded['plants'] == 2361
     assert recorded['worst']['load_recovery_s'] == pytest.approx(w['load_recovery_s'], abs=0.05)
+
+
+def test_small_pressure_keeps_what_small_meets_and_recovers_faster():
+    """Table 3's small rows ('–' overshoot: at most 0.1 %), its margins and the load goal, as the
+    position-only small law meets them; the load back in band faster than small's own recovery."""
+    d = load_design_config()
+    small = DesignCase(d, d.case('small'))
+    s = small.case.pressure
+    with_h = certify(small, load_controller('small_pressure'), s, samples=300, seed=5)
+    without = certify(small, load_controller('small'), s, samples=300, seed=5)
+    assert with_h.certified, with_h.misses
+    w = with_h.worst
+    assert w['rise_time_s'] <= 0.292 and w['settling_time_s'] <= 0.533 and w['overshoot_pct'] <= 0.1
+    assert w['position_gm_db'] >= 6.35 and w['position_pm_deg'] >= 53.2
+    assert w['load_recovery_s'] < 0.6 * without.worst['load_recovery_s'] <= 0.6 * 0.533
 
 
 @pytest.mark.parametrize('scale', [-1.0, 100.0])

@@ -4,7 +4,10 @@ import numpy as np
 import pytest
 import yaml
 from pneuservo_sim.analysis.metrics import step_segments
+from pneuservo_sim.loop.closed_loop import simulate
+from pneuservo_sim.loop.controller_file import load_controller
 from pneuservo_sim.loop.errors import ScenarioError
+from pneuservo_sim.loop.law import TwoDofLaw
 from pneuservo_sim.loop.scenario import load_scenario, run_offline
 
 from ....conftest import ROOT
@@ -13,9 +16,29 @@ from ....conftest import ROOT
 @pytest.mark.parametrize('name', ['demo', 'paper_small', 'small', 'qft_small', 'paper_wide', 'wide', 'qft_wide'])
 def test_shipped_scenarios_load(name):
     sc = load_scenario(ROOT / 'config' / 'scenarios' / f'{name}.yaml')
-    assert sc.mode == 'lockstep' and len(sc.runs) == 2
+    assert sc.mode == 'lockstep' and len(sc.runs) == (3 if name == 'demo' else 2)
     masses = [sc.plant_params(r).load_mass for r in sc.runs]
     assert masses[0] < masses[1]                       # load-mass change between runs
+
+
+def test_the_demo_runs_the_heavy_load_with_both_laws():
+    sc = load_scenario(ROOT / 'config' / 'scenarios' / 'demo.yaml')
+    heavy, again = sc.run('heavy'), sc.run('heavy_pressure')
+    assert sc.plant_params(heavy) == sc.plant_params(again)
+    assert not sc.controller_spec(heavy).uses_pressure and sc.controller_spec(again).uses_pressure
+    assert [c.rsplit('/', 1)[-1] for c in sc.controllers] == ['wide.yaml', 'wide_pressure.yaml']
+
+
+def test_a_run_with_its_own_controller_runs_that_law_offline(tmp_path):
+    p = _write(tmp_path, controller='small', runs=[{'name': 'a'}, {'name': 'b', 'controller': 'small_pressure'}],
+               disturbance={'type': 'step', 'time': 0.25, 'value': 100.0})
+    sc = load_scenario(p)
+    for run, name in (('a', 'small'), ('b', 'small_pressure')):
+        params = sc.plant_params(sc.run(run))
+        law = TwoDofLaw(load_controller(name), rate=sc.rate, valve_limit=params.valve_limit)
+        ref = simulate(params, law, sc.setpoint_profile(), sc.disturbance_profile(), sc.duration)
+        assert np.array_equal(run_offline(sc, sc.run(run)).u, ref.u), run
+    assert not np.array_equal(run_offline(sc, sc.run('a')).u, run_offline(sc, sc.run('b')).u)
 
 
 def _write(tmp_path, **doc):
@@ -37,6 +60,9 @@ def _write(tmp_path, **doc):
     ({'runs': [{'name': 'a'}, {'name': 'a'}]}, ['unique']),
     ({'runs': [{'name': 'x', 'plant': {'load_mass': -1.0}}]}, ['load_mass', '-1']),
     ({'runs': [{'name': 'bad name'}]}, ['bad name']),
+    ({'runs': [{'name': 'x', 'controller': 'nope'}]}, ['runs[0].controller', 'nope']),
+    ({'runs': [{'name': 'x', 'controller': 'wide'}]}, ["run 'x'", "case 'wide'", "scenario's case 'small'"]),
+    ({'runs': [{'name': 'x', 'control': 'wide'}]}, ['runs[0]', 'control']),
     ({'disturbance': {'type': 'step', 'time': 0.1, 'value': -3000.0}}, ['-3000', 'can hold at most', '2493.']),
 ])
 def test_bad_scenarios_name_the_problem(tmp_path, doc, words):
