@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from pneuservo_sim.loop.controller_file import ControllerSpec
 
@@ -26,6 +26,10 @@ from ..errors import DesignConfigError
 from ..timeresp import STEADY_ERROR_FLOOR_M
 from .nonlinear import NonlinearResult, run_nonlinear
 from .rows import beats_rows
+
+if TYPE_CHECKING:
+    from ..pressure.certificate import Certificate
+    from ..pressure.config import PressureSettings
 
 __all__ = ['TwoLoopQualification', 'qualify_two_loop', 'PRESSURE_KEYS']
 
@@ -39,8 +43,8 @@ class TwoLoopQualification:
 
     case: str
     parameter_set: str
-    certificate: Any               # pneuservo_design.pressure.certificate.Certificate
-    settings: Any                  # pneuservo_design.pressure.config.PressureSettings
+    certificate: Certificate
+    settings: PressureSettings
     samples: int
     seed: int
     worst: dict[str, float]
@@ -92,7 +96,7 @@ class TwoLoopQualification:
         return out
 
 
-def _nonlinear_plants(ctx: DesignCase, cert: Any) -> list:
+def _nonlinear_plants(ctx: DesignCase, cert: Certificate) -> list:
     """The box's corners plus, per row, the worst plant of each set at gain error 1 (as
     :func:`.qualify.nonlinear_plants` picks them for a position law)."""
     from .qualify import nonlinear_plants
