@@ -41,7 +41,7 @@ from ..hinf.refine_passes import refined_candidates
 from ..hinf.weights import printed_wm_check
 from ..judge.qualify import DEFAULT_SAMPLES, qualify
 from ..tracking.bounds import bound_dc_report
-from .output import ROWS, compare_rows, dump_json, fmt, print_qualification, summary_json, text_table
+from .output import ROWS, compare_rows, dump_json, fmt, position_law, print_qualification, summary_json, text_table
 from .pressure import COMMANDS as PRESSURE_COMMANDS
 from .pressure import add_parsers as add_pressure_parsers
 from .qft import COMMANDS as QFT_COMMANDS
@@ -196,7 +196,7 @@ def cmd_refine(args: argparse.Namespace) -> int:
 
     from ..hinf.refine_passes import refine_controller_file
     design = _with_set(load_design_config(args.design), args.set)
-    spec = load_controller(args.controller)
+    spec = position_law(load_controller(args.controller), 'refine')
     out = cli_support.refuse_existing(Path(args.out) / Path(spec.path).name, args.force, 'a controller file')
     doc = load_yaml(Path(spec.path))
     new, row, adopted = refine_controller_file(design, spec, doc, seed=args.seed, workers=args.workers,
@@ -216,7 +216,7 @@ def cmd_refine(args: argparse.Namespace) -> int:
 
 def cmd_report(args: argparse.Namespace) -> int:
     from ..judge.report import write_report
-    spec = load_controller(args.controller)
+    spec = position_law(load_controller(args.controller), 'report')
     design = _with_set(load_design_config(args.design), args.set)
     cli_support.refuse_existing(args.out, args.force, 'a folder that is not empty')
     path = write_report(spec, design, Path(args.out))

@@ -5,13 +5,17 @@ from __future__ import annotations
 import math
 from typing import Any
 
+from pneuservo_sim.loop.controller_file import ControllerSpec
+
 from pneuservo_sim import cli_support, numfmt
 
 from ..judge.qualify import Qualification
 from ..judge.rows import beats_rows as beats_table3
+from ..judge.two_loop import TwoLoopQualification
 from ..timeresp import STEADY_ERROR_FLOOR_M
 
-__all__ = ['ROWS', 'compare_rows', 'fmt', 'text_table', 'summary_json', 'dump_json', 'print_qualification']
+__all__ = ['ROWS', 'compare_rows', 'fmt', 'text_table', 'summary_json', 'dump_json', 'print_qualification',
+           'position_law']
 
 
 # Table 3 rows: key, label, better-is ('min' = smaller is better)
@@ -65,8 +69,35 @@ def _row_value(key: str, v: Any) -> str:
     return fmt(v)
 
 
-def print_qualification(q: Qualification, table3: dict[str, float], title: str) -> None:
+def _print_two_loop(q: TwoLoopQualification, table3: dict[str, float], title: str) -> None:
+    """A pressure-feedback law's judgement as text (both loops closed: judge/two_loop.py)."""
+    c = q.certificate
+    print(f'\n== {title}: {q.case} case, parameter set {q.parameter_set!r}, both loops closed: {c.plants} plants '
+          f'(grid + {c.samples} random, seed {c.seed}) at transducer gain errors {list(c.gain_errors)}')
+    rows = [['row', 'Table 3', 'worst', 'beats/meets']]
+    for key, label, _ in ROWS:
+        rows.append([label + (' (position path)' if key in ('gm_db', 'pm_deg') else ''), fmt(table3.get(key)),
+                     fmt(q.worst.get(key)), fmt(q.beats.get(key))])
+    m = q.settings.margins
+    rows.append(['GM at the pressure loop (dB)', f'>= {m["pressure_gm_db"]:g}', fmt(q.worst['pressure_gm_db']),
+                 fmt(q.worst['pressure_gm_db'] >= m['pressure_gm_db'])])
+    rows.append(['PM at the pressure loop (deg)', f'>= {m["pressure_pm_deg"]:g}', fmt(q.worst['pressure_pm_deg']),
+                 fmt(q.worst['pressure_pm_deg'] >= m['pressure_pm_deg'])])
+    print(text_table(rows))
+    fb, tb, time_ok = q.tracking_excess
+    print(f'bounds frequency {"met" if fb <= 1e-9 else "NOT met"} ({fb:+.3f} dB), time {"met" if time_ok else "NOT met"} '
+          f'({100 * tb:+.2f} % of the step); stable with both loops\' margins: '
+          f'{"certified" if q.robust else "NOT certified"}; certificate: '
+          f'{"certified" if c.certified else "NOT certified: " + "; ".join(c.misses)}; orders K {int(q.worst["order"])}, '
+          f'H {q.h_order}')
+
+
+def print_qualification(q: Qualification | TwoLoopQualification, table3: dict[str, float], title: str) -> None:
     """The verification of one controller as text: Table 3's rows, bounds, robust stability, load."""
+    if isinstance(q, TwoLoopQualification):
+        _print_two_loop(q, table3, title)
+        _print_load_and_nonlinear(q, q.settings.force_n, q.settings.band_m, q.settings.recovery_s)
+        return
     g, smp = q.grid, q.sample
     print(f'\n== {title}: {q.case} case, parameter set {q.parameter_set!r}: grid of {g["plants"]} plants'
           + (f' + random sample of {smp["plants"]} (seed {q.seed})' if smp else ''))
@@ -86,9 +117,14 @@ def print_qualification(q: Qualification, table3: dict[str, float], title: str) 
               f'W_m bounds the plants: {fmt(rs["wm_bounds_plants"])} (margin {rs["wm_margin_here"]:+.3g}), '
               f'||W_m T0|| = {rs["wm_t_inf"]:.3f}: robust stability {"certified" if rs["certified"] else "NOT certified"}')
     ls = g['load_step']
+    _print_load_and_nonlinear(q, ls['force_n'], ls['band_m'], ls['recovery_goal_s'])
+
+
+def _print_load_and_nonlinear(q: Qualification | TwoLoopQualification, force_n: float, band_m: float,
+                              goal_s: float) -> None:
     w = q.worst
-    print(f'load step {ls["force_n"]:g} N: peak {1e3 * w["load_peak_m"]:.3f} mm, back within {1e3 * ls["band_m"]:g} mm '
-          f'after {fmt(w["load_recovery_s"])} s (goal {ls["recovery_goal_s"]:g} s), steady-state error '
+    print(f'load step {force_n:g} N: peak {1e3 * w["load_peak_m"]:.3f} mm, back within {1e3 * band_m:g} mm '
+          f'after {fmt(w["load_recovery_s"])} s (goal {goal_s:g} s), steady-state error '
           f'{numfmt.sig(w["load_steady_error_m"], 2, floor=STEADY_ERROR_FLOOR_M)} m: '
           f'{"met" if q.load_ok else "NOT met"}')
     for model, r in q.nonlinear.items():
@@ -103,3 +139,14 @@ def print_qualification(q: Qualification, table3: dict[str, float], title: str) 
                 diff = f'{100 * (b_ - a_) / abs(a_):+.0f} %'
             tt.append([key, _row_value(key, a_), _row_value(key, b_), diff])
         print(text_table(tt))
+
+
+def position_law(spec: ControllerSpec, command: str) -> ControllerSpec:
+    """``spec``, refused (ValueError: exit 2) if it carries pressure feedback, which ``command``
+    does not model."""
+    if spec.uses_pressure:
+        raise ValueError(f'{spec.path}: a law with chamber-pressure feedback; {command} works on a position law: run it '
+                         f'on the base law (design.yaml cases.{spec.case}.pressure.base), then pneuservo-design '
+                         f'pressure --case {spec.case}; verify, table and compare judge this file with both loops '
+                         'closed')
+    return spec

@@ -20,7 +20,7 @@ from pneuservo_sim.loop.controller_file import load_controller
 from pneuservo_sim import cli_support
 
 from ..judge.rows import row_goal
-from .output import fmt, text_table
+from .output import fmt, position_law, text_table
 
 __all__ = ['add_parsers', 'cmd_qft', 'cmd_compare', 'COMMANDS']
 
@@ -48,7 +48,7 @@ def cmd_qft(args: argparse.Namespace) -> int:
     from ..qft.design import check_against_bounds, design_qft, qft_document, settings_of
     design = load_design_config(args.design)
     if args.check:
-        spec = load_controller(args.check)
+        spec = position_law(load_controller(args.check), 'qft --check')
         ctx = DesignCase(design, design.case(spec.case))
         bounds = case_bounds(ctx, settings_of(design, spec.case), progress=not args.no_progress)
         chk = check_against_bounds(bounds, spec.K.num, spec.K.den)

@@ -51,6 +51,24 @@ def test_verify_one_set_with_a_sample_of_the_given_size(tmp_path, capsys):
     assert "parameter set 'extended'" in text and 'specs (every Table 3 row met or beaten' in text and 'NOT met' in text
 
 
+def test_verify_judges_a_pressure_law_with_both_loops_closed(tmp_path, capsys):
+    out = tmp_path / 'v.json'
+    assert main(['verify', '--controller', 'small_pressure', '--samples', '20', '--json', str(out)]) == 0
+    text = capsys.readouterr().out
+    assert 'both loops closed' in text and 'GM at the pressure loop (dB)' in text and 'orders K 3, H 1' in text
+    doc = json.loads(out.read_text())['small_pressure']
+    assert doc['specs_met'] and doc['certificate']['certified'] and doc['orders'] == {'H': 1}
+    assert doc['plants'] == 325 + 20 and doc['worst']['gm_db'] == doc['worst']['position_gm_db']
+
+
+@pytest.mark.parametrize('command', ['refine', 'report'])
+def test_single_loop_commands_refuse_a_pressure_law_by_name(tmp_path, capsys, command):
+    assert main([command, '--controller', 'wide_pressure', '--out', str(tmp_path / 'x')]) == 2
+    err = capsys.readouterr().err
+    assert 'wide_pressure.yaml: a law with chamber-pressure feedback' in err and f'{command} works on a position' in err
+    assert 'Traceback' not in err and not (tmp_path / 'x').exists()
+
+
 @pytest.mark.slow
 def test_reduced_synthesis_writes_a_loadable_controller(tmp_path, capsys):
     y, j = tmp_path / 'small.yaml', tmp_path / 'c.json'
