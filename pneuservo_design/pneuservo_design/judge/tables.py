@@ -11,6 +11,7 @@ import dataclasses
 import math
 from typing import Any
 
+from pneuservo_sim.files import named_config
 from pneuservo_sim.loop.controller_file import load_controller
 from pneuservo_sim.plant_config import load_plant_config
 
@@ -21,7 +22,7 @@ from ..timeresp import STEADY_ERROR_FLOOR_M
 from .qualify import DEFAULT_SAMPLES, Qualification, qualify
 from .two_loop import TwoLoopQualification
 
-__all__ = ['readme_tables', 'bounds_cell', 'cell', 'CASES', 'ROWS', 'COLUMNS']
+__all__ = ['readme_tables', 'bounds_cell', 'cell', 'CASES', 'ROWS', 'COLUMNS', 'has_pressure_laws']
 
 CASES = ('small', 'wide')
 
@@ -84,8 +85,18 @@ def _checks(q: Qualification | TwoLoopQualification) -> dict[str, str]:
             'robust': f'{rs["wm_t_inf"]:.3f}' + _mark(q.robust), 'pressure': ''}
 
 
-#: the columns of a case after Table 3's: who, and the controller file (``{case}`` filled in)
+#: the columns of a case after Table 3's: who, and the controller file (``{case}`` filled in); the
+#: pressure column only where every case has its ``<case>_pressure.yaml``
 COLUMNS = (('paper', 'paper_{case}'), ('**ours**', '{case}'), ('**ours + P_L**', '{case}_pressure'))
+
+
+def has_pressure_laws() -> bool:
+    """Whether every case has a committed pressure-feedback law (``config/controllers/<case>_pressure.yaml``)."""
+    return all(named_config(f'{case}_pressure', 'controllers') is not None for case in CASES)
+
+
+def _columns() -> tuple[tuple[str, str], ...]:
+    return COLUMNS if has_pressure_laws() else COLUMNS[:2]
 
 
 def _pressure_goal(design: DesignConfig, case: str) -> str:
@@ -99,8 +110,8 @@ def _set_table(quals: dict[tuple[str, str], Qualification | TwoLoopQualification
                design: DesignConfig) -> list[str]:
     head = ['row']
     for case in CASES:
-        head += [f'{case}: Table 3'] + [who for who, _ in COLUMNS]
-    whos = [who for who, _ in COLUMNS]
+        head += [f'{case}: Table 3'] + [who for who, _ in _columns()]
+    whos = [who for who, _ in _columns()]
     lines = ['| ' + ' | '.join(head) + ' |', '|' + '---|' * len(head)]
     for key, label, decimals in ROWS:
         cells = [label]
@@ -111,8 +122,8 @@ def _set_table(quals: dict[tuple[str, str], Qualification | TwoLoopQualification
                 q = quals[(case, who)]
                 cells.append(cell(q.worst.get(key), decimals) + _mark(q.beats.get(key)))
         lines.append('| ' + ' | '.join(cells) + ' |')
-    for label, part in (('pressure loop GM (dB) / PM (deg) / order of H', 'pressure'),
-                        ('tracking bounds freq / time', 'bounds'),
+    parts = (('pressure loop GM (dB) / PM (deg) / order of H', 'pressure'),) if len(whos) > 2 else ()
+    for label, part in parts + (('tracking bounds freq / time', 'bounds'),
                         ('robust stability: ‖W_m T₀‖∞, or both loops\' margins', 'robust')):
         cells = [label]
         for case in CASES:
@@ -148,18 +159,19 @@ def readme_tables(design: DesignConfig, *, samples: int = DEFAULT_SAMPLES, seed:
         d = dataclasses.replace(design, parameter_set=set_name)
         quals: dict[tuple[str, str], Qualification | TwoLoopQualification] = {}
         for case in CASES:
-            for who, name in COLUMNS:
+            for who, name in _columns():
                 quals[(case, who)] = qualify(d, load_controller(name.format(case=case)), samples=samples, seed=seed,
                                              nonlinear=nonlinear and who != 'paper' and set_name == sets[0])
         n = {case: (quals[(case, '**ours**')].grid['plants'], samples) for case in CASES}
         out.append(f'Parameter set `{set_name}`{" (default)" if set_name == sets[0] else ""}: worst case over the '
                    f'grid and {samples} random plants (seed {seed}); grid {n["small"][0]} (small) / {n["wide"][0]} '
-                   f'(wide) plants. ✓/✗: meets or beats Table 3 (and the goal). {_PRESSURE_NOTE} {_FLOOR_NOTE}\n')
+                   f'(wide) plants. ✓/✗: meets or beats Table 3 (and the goal). '
+                   f'{_PRESSURE_NOTE + " " if has_pressure_laws() else ""}{_FLOOR_NOTE}\n')
         out += _set_table(quals, d)
         out.append('')
         if set_name == sets[0]:
-            ours_default = {name.format(case=case): quals[(case, who)] for case in CASES for who, name in COLUMNS
-                            if who != 'paper'}
+            ours_default = {name.format(case=case): quals[(case, who)] for case in CASES
+                            for who, name in _columns() if who != 'paper'}
     if nonlinear:
         out.append('Committed controllers on the nonlinear plant (10 mm step, then the 100 N load step for the '
                    "case's horizon, 3 s / 6 s), box corners plus the worst linear plants of each row, against their "

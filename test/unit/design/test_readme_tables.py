@@ -38,3 +38,15 @@ def test_readme_table3_comparison_is_the_commands_output(shared_qualify):
     produced = compare_table(load_design_config(), samples=DEFAULT_SAMPLES, seed=0)
     diff = printed_differences(_quoted('pneuservo-design compare'), produced)
     assert not diff, '\n'.join(diff)
+
+
+def test_a_workspace_without_pressure_laws_gets_the_four_columns(shared_qualify, monkeypatch):
+    """A user's workspace without <case>_pressure.yaml files: compare prints Table 3's four columns
+    per case, with no pressure column and no note about one."""
+    from pneuservo_design.judge import compare, tables
+    assert tables.has_pressure_laws()                       # this repository has both
+    monkeypatch.setattr(tables, 'has_pressure_laws', lambda: False)
+    monkeypatch.setattr(compare, 'has_pressure_laws', lambda: False)
+    text = compare.compare_table(load_design_config(), samples=DEFAULT_SAMPLES, seed=0)
+    head = next(line for line in text.splitlines() if line.startswith('| row'))
+    assert head.count('|') == 10 and 'P_L' not in text and 'pressure' not in text
