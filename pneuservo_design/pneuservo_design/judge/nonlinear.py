@@ -74,8 +74,7 @@ def run_nonlinear(spec: ControllerSpec, params: Sequence[PlantParams], *, horizo
     state = law.batch(len(plist))
     y = np.empty((len(plist), steps))
     x = plant.x
-    sensors = BatchPressureSensors([p.replace(pressure_noise_std=0.0) for p in plist], rate) if law.uses_pressure \
-        else None
+    sensors = BatchPressureSensors(plist, rate) if law.uses_pressure else None      # noise-free readings
     for k in range(steps):
         y[:, k] = x[:, 0]
         load_pressure = 0.0

@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 from pneuservo_sim.document import Document
 from pneuservo_sim.errors import ConfigError
-from pneuservo_sim.loop.controller_file import controller_path, load_controller
+from pneuservo_sim.loop.controller_file import ControllerSpec, controller_path, load_controller
 from pneuservo_sim.montecarlo.job import Job, McScenario, parse_scenario
 from pneuservo_sim.montecarlo.sampling import load_montecarlo_config, parse_montecarlo_config
 from pneuservo_sim.plant_config import load_plant_config
@@ -77,17 +77,18 @@ def job_document(job: Job, parameter_set: str, plant_config: str | None) -> dict
             'plant_config': plant_config, 'seed': job.seed, 'scenario': job.scenario.as_dict(),
             'montecarlo': {'sampler': cfg.sampler, 'valve_models': list(cfg.valve_models),
                            'ranges': {k: list(v) for k, v in cfg.ranges.items()}, 'source': cfg.source},
-            'controller_K': {'num': list(job.spec.K.num), 'den': list(job.spec.K.den)},
-            'controller_F': {'num': list(job.spec.F.num), 'den': list(job.spec.F.den)},
-            **({'controller_H': {'num': list(job.spec.H.num), 'den': list(job.spec.H.den)}} if job.spec.H else {})}
+            **_blocks(job.spec)}
     doc['montecarlo']['pressure_ranges'] = {k: list(v) for k, v in cfg.pressure_ranges.items()}
     return doc
 
 
-def _blocks(spec: Any) -> list[list[float]]:
-    """The coefficients of K, F (and H) as a run's summary holds them."""
-    out = [list(spec.K.num), list(spec.K.den), list(spec.F.num), list(spec.F.den)]
-    return out + ([list(spec.H.num), list(spec.H.den)] if spec.H else [])
+_BLOCK_KEYS = ('controller_K', 'controller_F', 'controller_H')
+
+
+def _blocks(spec: ControllerSpec) -> dict[str, dict[str, list[float]]]:
+    """The coefficients of K, F (and H, for a law with pressure feedback) as a run's summary holds them."""
+    blocks = zip(_BLOCK_KEYS, (spec.K, spec.F, spec.H))
+    return {key: {'num': list(tf.num), 'den': list(tf.den)} for key, tf in blocks if tf is not None}
 
 
 def job_from_document(doc: dict[str, Any], where: str) -> tuple[Job, DesignConfig]:
@@ -105,9 +106,7 @@ def job_from_document(doc: dict[str, Any], where: str) -> tuple[Job, DesignConfi
         sc = McScenario(**doc['scenario'])
     except (KeyError, TypeError) as exc:
         raise ConfigError(f'{where}: not a pneuservo-mc run summary (job section: {exc})') from None
-    h = doc.get('controller_H')         # a law with pressure feedback records H too
-    if _blocks(spec) != [doc['controller_K']['num'], doc['controller_K']['den'], doc['controller_F']['num'],
-                         doc['controller_F']['den']] + ([h['num'], h['den']] if h else []):
+    if {k: doc[k] for k in _BLOCK_KEYS if k in doc} != _blocks(spec):
         raise ConfigError(f'{where}: controller {doc["controller"]} has changed since the run; replay needs the '
                           'controller the run used')
     job = Job(spec, uset.nominal, dict(uset.bounds), mc, int(doc['seed']), sc, _envelope(design, doc['case'], sc),

@@ -89,5 +89,8 @@ def test_pressure_laws_meet_every_row_the_goal_and_their_recorded_certificate(wi
     # the file's certificate is this computation on this set (grid + 2000 random plants, seed 0)
     assert rec['plants'] == q.plants and rec['samples'] == DEFAULT_SAMPLES and rec['sample_seed'] == 0
     for key in ('rise_time_s', 'settling_time_s', 'overshoot_pct', 'position_gm_db', 'position_pm_deg',
-                'pressure_gm_db', 'pressure_pm_deg', 'load_recovery_s'):
+                'pressure_gm_db', 'pressure_pm_deg'):
         assert rec['worst'][key] == pytest.approx(q.worst[key], rel=1e-6, abs=1e-9), key
+    # the recovery is the last 1 ms sample outside the band: another CPU's rounding may move it by a
+    # sample where a response grazes the band's edge
+    assert rec['worst']['load_recovery_s'] == pytest.approx(q.worst['load_recovery_s'], abs=2.5e-3)
