@@ -6,7 +6,7 @@ ENV := ./env.sh
 PKGS := pneuservo_sim pneuservo_design pneuservo_ros
 SRC := $(shell find $(PKGS) config -type f -not -path '*/__pycache__/*' 2>/dev/null)
 
-.PHONY: all demo lint test test-fast test-portable bench faults design tables params frontier mc build clean
+.PHONY: all demo lint test test-fast test-portable test-tools bench faults design tables params frontier mc build kernels clean
 
 all: build
 
@@ -16,20 +16,34 @@ $(VENV)/.stamp: requirements.txt
 	@test -x $(VENV)/bin/python || $(PYTHON) -m venv $(VENV) || \
 	  { echo "error: could not create $(VENV); on Debian/Ubuntu install python3-venv" >&2; exit 1; }
 	$(VENV)/bin/python -m pip install -q -r requirements.txt
-	@command -v tcpdump >/dev/null || { if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null; then \
-	  echo "installing tcpdump (the network test captures DDS traffic with it)"; apt-get install -y -q tcpdump >/dev/null; \
-	  else echo "warning: tcpdump is missing and cannot be installed here (not root): the network test will fail" >&2; fi; }
 	@touch $@
 
-# colcon installs the three packages; then every numba kernel is compiled once into build/numba_cache
-# (about a minute on 2 cores), so that no node start, sil run or test pays for it.
+# colcon installs the three packages and their bytecode; then the numba kernels that the nodes, sil and
+# the metrics run (precompile's demo groups, about 20 s on 2 cores) are compiled into numba's cache
+# beside the installed modules (install/*/.../__pycache__), which serves every later process of the
+# install, with or without env.sh. The other groups compile on first use, or all at once below.
 install/.stamp: $(VENV)/.stamp $(SRC)
 	$(ENV) colcon --log-base build/colcon_log build --base-paths $(PKGS) \
 	  --build-base build/colcon --install-base install --event-handlers console_cohesion- summary-
-	$(ENV) python -m pneuservo_sim.precompile
+	@$(ENV) python -m compileall -q install >/dev/null
+	$(ENV) python -m pneuservo_sim.precompile demo
 	@touch $@
 
 build: install/.stamp
+
+# Every kernel group (the batch plant, the Monte Carlo lanes) in parallel processes, for the tests,
+# benches and runs that use them, so that none of them waits on a compile.
+install/.kernels: install/.stamp
+	$(ENV) python -m pneuservo_sim.precompile all
+	@touch $@
+
+kernels: install/.kernels
+
+# What only the tests need: tcpdump, with which the network test captures DDS traffic.
+test-tools:
+	@command -v tcpdump >/dev/null || { if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null; then \
+	  echo "installing tcpdump (the network test captures DDS traffic with it)"; apt-get install -y -q tcpdump >/dev/null; \
+	  else echo "warning: tcpdump is missing and cannot be installed here (not root): the network test will fail" >&2; fi; }
 
 # Ruff with the repo's own configuration (ruff.toml).
 lint: $(VENV)/.stamp
@@ -39,12 +53,12 @@ lint: $(VENV)/.stamp
 # the README's qualifications stay on one worker), then the integration tests one at a time, since
 # their nodes run at 1 kHz on the wall clock. Markers: pytest.ini.
 XDIST := -n auto --maxprocesses 4 --dist loadgroup
-test: build lint
+test: kernels test-tools lint
 	@rc=0; $(ENV) python -m pytest test/unit $(XDIST) || rc=$$?; \
 	$(ENV) python -m pytest test/integration || rc=$$?; exit $$rc
 
 # The edit-run loop: the unit tests without the slow ones (under 2 min).
-test-fast: build
+test-fast: kernels
 	$(ENV) python -m pytest test/unit -m 'not slow' $(XDIST)
 
 # The numeric tests (test/unit) on other code paths of the same machine, as another CPU would
@@ -54,7 +68,8 @@ test-fast: build
 # as the environment has them.
 PORTABLE_ENV := NUMBA_CPU_NAME=generic NUMBA_CACHE_DIR=$(CURDIR)/build/numba_cache_generic \
   NPY_DISABLE_CPU_FEATURES=X86_V3 OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
-test-portable: build
+test-portable: kernels
+	$(ENV) env $(PORTABLE_ENV) python -m pneuservo_sim.precompile all
 	@rc=0; $(ENV) env $(PORTABLE_ENV) python -m pytest test/unit $(XDIST) || rc=$$?; \
 	$(ENV) python -m pytest test/unit $(XDIST) || rc=$$?; exit $$rc
 
@@ -64,7 +79,7 @@ test-portable: build
 demo: build
 	$(ENV) sil --scenario config/scenarios/demo.yaml --out out/demo --force
 
-bench: build
+bench: kernels
 	$(ENV) python bench/plant_bench.py
 	$(ENV) python bench/design_bench.py
 	$(ENV) python bench/sil_bench.py
@@ -72,7 +87,7 @@ bench: build
 	$(ENV) python bench/mc_bench.py
 
 # The counted fault campaign (bench/faults.py): prints a table of case, tried, outcome.
-faults: build
+faults: kernels
 	$(ENV) python bench/faults.py
 
 # The full design run (a larger swarm than design.yaml's default, which `synthesize` and the bench
@@ -80,7 +95,7 @@ faults: build
 # config/controllers/{small,wide}.yaml (asked for: --out config/controllers --force), prints its time.
 DESIGN_PSO := --swarm 16 --iterations 80 --refine --no-progress --out config/controllers --force
 DESIGN_REFINE := --no-progress --out config/controllers --force
-design: build
+design: kernels
 	mkdir -p out/design
 	@start=$$(date +%s); \
 	$(ENV) pneuservo-design verify-paper --json out/design/verify_paper.json && \
@@ -99,12 +114,12 @@ params: build
 
 # The README's verification tables (pneuservo-design table) and Table 3's four columns
 # (pneuservo-design compare), as the README quotes them.
-tables: build
+tables: kernels
 	$(ENV) pneuservo-design table
 	$(ENV) pneuservo-design compare
 
 # Which of the design goal sets a global fixed-order search can meet together (10 + 17 min).
-frontier: build
+frontier: kernels
 	$(ENV) python bench/design_frontier.py --case small
 	$(ENV) python bench/design_frontier.py --case wide
 
@@ -112,7 +127,7 @@ frontier: build
 # plant (config/montecarlo.yaml), runs in out/mc/<controller>, then the table the README quotes.
 MC_CONTROLLERS := small paper_small qft_small small_pressure wide paper_wide qft_wide wide_pressure
 MC_SAMPLES ?= 10000
-mc: build
+mc: kernels
 	@for c in $(MC_CONTROLLERS); do \
 	  $(ENV) pneuservo-mc run --controller $$c --samples $(MC_SAMPLES) --seed 0 --out out/mc/$$c --force || exit 1; done
 	$(ENV) pneuservo-mc table $(addprefix out/mc/,$(MC_CONTROLLERS))

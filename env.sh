@@ -24,7 +24,8 @@ export FASTRTPS_DEFAULT_PROFILES_FILE="$_ps_root/config/fastdds.xml"
 export FASTDDS_DEFAULT_PROFILES_FILE="$_ps_root/config/fastdds.xml"
 export ROS_HOME="$_ps_root/build/ros_home"
 export ROS_LOG_DIR="$_ps_root/build/ros_log"
-export NUMBA_CACHE_DIR="$_ps_root/build/numba_cache"
+# numba caches its kernels beside the installed modules (install/*/.../__pycache__), the same
+# place with or without this file: NUMBA_CACHE_DIR is left as the caller has it.
 export MPLBACKEND=Agg
 export PYTHONUNBUFFERED=1
 
@@ -45,7 +46,7 @@ for _ps_lib in "$_ps_site"/ros_*.libs; do
 done
 export LD_LIBRARY_PATH="$_ps_ld${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
 export _ROS_WHEELS_BOOTSTRAP_COMPLETE=1
-mkdir -p "$ROS_HOME" "$ROS_LOG_DIR" "$NUMBA_CACHE_DIR" 2>/dev/null
+mkdir -p "$ROS_HOME" "$ROS_LOG_DIR" 2>/dev/null
 unset _ps_root _ps_venv _ps_pyver _ps_site _ps_ament _ps_py _ps_bin _ps_pkg _ps_ld _ps_lib
 
 # Used as a wrapper: run the command in this environment.

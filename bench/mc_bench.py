@@ -15,13 +15,18 @@
   600 samples on 1 and 2 workers with the chunk the old default fixed (256) and with the default
   (:func:`~pneuservo_sim.montecarlo.cluster.default_chunk`), in this one run. Goal: 2 workers
   >= 1.6x one. And the fixed cost of a run: N = 8 samples, one worker (goal <= 3 s).
+* The command in a new process, as a user meets it: 8 samples (goal <= 3 s); 600 samples on 1
+  and 2 workers (goal: 2 workers >= 1.6x one), and the one-worker command's chunks against the
+  same chunks in this process (goal: within 5 %).
 
 Every figure is printed with the work it stands for: samples completed with finite metrics.
+``--command`` prints only the new-process figures.
 """
 from __future__ import annotations
 
 import resource
 import time
+from pathlib import Path
 
 import numpy as np
 from pneuservo_design.montecarlo.job import build_job
@@ -127,24 +132,60 @@ def main() -> None:
     _command_cost()
 
 
-def _command_cost(runs: int = 3) -> None:
-    """The fixed cost as a user meets it: the command in a new process (its imports included), 8
-    samples on the default local cluster, no report; the samples it wrote are counted."""
+def _command(args: list[str], out: Path) -> tuple[float, int, dict]:
+    """Wall time of ``pneuservo-mc run ARGS --out OUT`` in a new process, the samples it wrote and its
+    summary's run block."""
+    import json
     import subprocess
+    t0 = time.perf_counter()
+    subprocess.run(['pneuservo-mc', 'run', '--controller', 'small', *args, '--out', str(out), '--no-progress'],
+                   check=True, capture_output=True)
+    wall = time.perf_counter() - t0
+    return wall, sum(1 for _ in open(out / 'samples.csv')) - 1, json.loads((out / 'summary.json').read_text())['run']
+
+
+def _command_cost(runs: int = 3) -> None:
+    """The fixed cost and the scaling as a user meets them: the command in a new process (its imports
+    included): 8 samples with the default workers, without and with the report; 600 samples of
+    montecarlo.yaml on 1 and on 2 workers, no report, alternating with the one-worker command's
+    chunks run in this process, against which that command is compared. The samples each wrote
+    are counted."""
     import tempfile
-    from pathlib import Path
-    walls, written = [], []
+    job, _ = build_job('small', seed=0)
+    run_in_process(job, [(0, 8)])                                                    # kernels loaded
     with tempfile.TemporaryDirectory() as tmp:
+        for label, extra in (('no report', ['--no-report']), ('with the report', [])):
+            walls, written = [], []
+            for i in range(runs):
+                w, n, _ = _command(['--samples', '8', *extra], Path(tmp) / f'8_{label[:2]}_{i}')
+                walls.append(w)
+                written.append(n)
+            print(f'Fixed cost, the command in a new process (pneuservo-mc run --samples 8, default workers, {label}): '
+                  f'{min(walls):.2f}-{max(walls):.2f} s over {runs} runs (goal <= 3 s without the report); '
+                  f'samples written {written}')
+        one, two, here = [], [], []
         for i in range(runs):
-            out = Path(tmp) / str(i)
+            one.append(_command(['--samples', '600', '--workers', '1', '--no-report'], Path(tmp) / f'1_{i}'))
+            two.append(_command(['--samples', '600', '--workers', '2', '--no-report'], Path(tmp) / f'2_{i}'))
+            chunks = job.sampler().indices(600, one[-1][2]['chunk'])
             t0 = time.perf_counter()
-            subprocess.run(['pneuservo-mc', 'run', '--controller', 'small', '--samples', '8', '--out', str(out),
-                            '--no-progress', '--no-report'], check=True, capture_output=True)
-            walls.append(time.perf_counter() - t0)
-            written.append(sum(1 for _ in open(out / 'samples.csv')) - 1)
-    print(f'Fixed cost, the command in a new process (pneuservo-mc run --samples 8 --no-report, default workers): '
-          f'{min(walls):.2f}-{max(walls):.2f} s over {runs} runs (goal <= 3 s); samples written {written}')
+            done = run_in_process(job, chunks)
+            here.append((time.perf_counter() - t0, sum(r.count for r in done)))
+    m1 = float(np.median([w for w, _, _ in one]))
+    m2 = float(np.median([w for w, _, _ in two]))
+    print(f'600 samples (montecarlo.yaml), each a new command, median of {runs}: 1 worker {m1:.1f} s '
+          f'({one[0][2]["chunks"]} tasks, {[n for _, n, _ in one]} written), 2 workers {m2:.1f} s '
+          f'({two[0][2]["chunks"]} tasks, {[n for _, n, _ in two]} written): {m1 / m2:.2f}x (goal >= 1.6x)')
+    c1 = float(np.median([r['wall_s'] for _, _, r in one]))
+    plain = float(np.median([t for t, _ in here]))
+    print(f'1 worker against in-process, 600 samples, medians of {runs} alternating: the chunks of the command '
+          f'{c1:.2f} s, the same {len(chunks)} chunks in this process {plain:.2f} s: {100 * (c1 / plain - 1):+.1f} % '
+          f'(goal within 5 %); {[n for _, n in here]} samples in-process')
 
 
 if __name__ == '__main__':
-    main()
+    import sys
+    if sys.argv[1:] == ['--command']:        # only the new-process figures
+        _command_cost()
+    else:
+        main()

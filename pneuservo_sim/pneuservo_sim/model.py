@@ -35,6 +35,7 @@ single plant with the same parameters bit for bit.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import numba
 import numpy as np
@@ -42,7 +43,7 @@ import numpy as np
 from .params import PlantParams
 
 __all__ = ['N_STATES', 'N_PARAMS', 'pack_params', 'derivative', 'advance', 'param_rows', 'params_at',
-           'hold_command', 'rk4_substep', 'orifice_flow', 'flow_function', 'calibrated_conductance']
+           'hold_command', 'rk4_substep', 'own_name', 'orifice_flow', 'flow_function', 'calibrated_conductance']
 
 N_STATES = 5
 # indices into the packed parameter vector
@@ -59,6 +60,19 @@ _jit = numba.njit(cache=True, nogil=True, error_model='numpy')
 # inlined at numba-IR level into every caller, so the lane kernels see one loop body LLVM can
 # vectorise and the single plant runs the very same operations
 _inline = numba.njit(inline='always', error_model='numpy')
+
+
+def own_name(func: Callable, orifice: bool, friction: bool) -> Callable:
+    """``func``, a kernel specialised by compile-time flags, under a qualified name of its own per
+    (valve model, friction), e.g. ``...run_orifice_friction``.
+
+    numba names a kernel's cache files by the qualified name, so every specialisation of one
+    closure shares one cache index. Two processes that save two of them at once (parallel
+    precompile groups, Dask workers on a cold cache) read that index, each pick the same free data
+    file and write it back: one entry is lost, or a key is left pointing at the other kernel's
+    data. A name of its own gives each specialisation its own index and data files."""
+    func.__qualname__ = f'{func.__qualname__}_{"orifice" if orifice else "linear"}{"_friction" if friction else ""}'
+    return func
 
 
 @_inline

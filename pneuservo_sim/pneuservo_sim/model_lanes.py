@@ -11,7 +11,19 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from .model import I_FC, I_FS, I_VALVE, _inline, _jit, advance, hold_command, param_rows, params_at, rk4_substep
+from .model import (
+    I_FC,
+    I_FS,
+    I_VALVE,
+    _inline,
+    _jit,
+    advance,
+    hold_command,
+    own_name,
+    param_rows,
+    params_at,
+    rk4_substep,
+)
 
 __all__ = ['lanes_supported', 'lane_chunks', 'to_lanes', 'from_lanes', 'lane_table', 'advance_chunks', 'advance_lanes',
            'advance_batch']
@@ -20,11 +32,10 @@ __all__ = ['lanes_supported', 'lane_chunks', 'to_lanes', 'from_lanes', 'lane_tab
 def _lanes_kernel(orifice: bool):  # noqa: ANN202 - returns a numba dispatcher
     """The plant-lane integrator for one valve model (a compile-time constant, so each kernel is one
     straight-line loop body that LLVM vectorises)."""
-    @_jit
     def lanes(ys: np.ndarray, vs: np.ndarray, pas: np.ndarray, pbs: np.ndarray, uvs: np.ndarray,
               us: np.ndarray, fls: np.ndarray, dt: float, nsub: int, c: np.ndarray) -> None:
         _lanes_body((ys, vs, pas, pbs, uvs), us, fls, dt, nsub, orifice, False, c)
-    return lanes
+    return _jit(own_name(lanes, orifice, False))
 
 
 @_inline

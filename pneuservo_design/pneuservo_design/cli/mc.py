@@ -4,8 +4,8 @@ machine or on a Dask cluster.
 ``pneuservo-mc run --controller C --samples N --seed S [--set default|extended] [--config FILE]
 [--scenario FILE] [--scheduler tcp://HOST:8786] [--workers K] [--chunk M] [--min-yield Y] --out DIR``
     Sample the case's uncertainty box and the nonlinearity ranges of ``config/montecarlo.yaml``,
-    run every sample's closed loop (:mod:`pneuservo_sim.montecarlo`) as chunks on Dask (a local
-    cluster of K processes by default, or the scheduler given) and write ``DIR/samples.csv``,
+    run every sample's closed loop (:mod:`pneuservo_sim.montecarlo`) as chunks, on K threads of
+    this process (default) or on the Dask cluster of the scheduler given, and write ``DIR/samples.csv``,
     ``DIR/summary.json`` (yield per spec row, quantiles, the 10 worst samples per row, the job)
     and ``DIR/report.md`` with PNGs.
 ``pneuservo-mc replay DIR --sample I [--out DIR2]``
@@ -46,20 +46,37 @@ def run_mc(controller: str, samples: int, seed: int, out: Path, *, parameter_set
            workers: int | None = None, chunk: int | None = None, progress: bool = True,
            report: bool = True, force: bool = False) -> dict[str, Any]:
     """One run (module notes); returns the summary written to ``out/summary.json``. Without a
-    ``chunk``, :func:`~pneuservo_sim.montecarlo.cluster.default_chunk` for the cluster's workers.
+    ``scheduler``, on ``workers`` threads here (:func:`~pneuservo_sim.montecarlo.cluster.local_workers`,
+    chunks of :func:`~pneuservo_sim.montecarlo.cluster.local_chunk`); with one, chunks of
+    :func:`~pneuservo_sim.montecarlo.cluster.default_chunk` for the cluster's workers.
     A folder that holds files already is refused unless ``force``."""
     cli_support.refuse_existing(out, force, 'a folder that is not empty (an earlier run?)')
-    from pneuservo_sim.montecarlo.cluster import connect_in_background, default_chunk, run_on_cluster, worker_count
-    pending = connect_in_background(scheduler, workers)       # the workers start while the job is built
+    from pneuservo_sim.montecarlo.cluster import (
+        connect_in_background,
+        default_chunk,
+        local_chunk,
+        local_workers,
+        run_here,
+        run_on_cluster,
+        worker_count,
+    )
+    # a cluster's workers are reached while the job is built; a local run goes to this process's threads
+    pending = None if scheduler is None else connect_in_background(scheduler)
     try:
         from ..montecarlo.job import build_job, case_rows
         job, design = build_job(controller, parameter_set=parameter_set, seed=seed, config=config, scenario=scenario)
         rows = case_rows(design, job)
         unit = job.sampler().unit(0, samples)       # drawn here, once, while the workers start
     except BaseException:
-        if pending.exception() is None:          # bad input: the cluster started for nothing
+        if pending is not None and pending.exception() is None:   # bad input: the cluster started for nothing
             _close(*pending.result())
         raise
+    if pending is None:
+        out.mkdir(parents=True, exist_ok=True)
+        threads = local_workers(samples, workers)
+        chunk = chunk or local_chunk(samples)
+        res = run_here(job, job.sampler().indices(samples, chunk), threads, progress=progress, unit=unit)
+        return _write(out, res, job, rows, samples, seed, chunk, 'local', parameter_set, report)
     client, cluster = pending.result()
     closing = None
     try:
@@ -84,9 +101,10 @@ def _close_in_background(client: Any, cluster: Any) -> Future:
         pool.shutdown(wait=False)
 
 
-def _write(out: Path, res: Any, job: Any, rows: Any, samples: int, seed: int, chunk: int, scheduler: str | None,
+def _write(out: Path, res: Any, job: Any, rows: Any, samples: int, seed: int, chunk: int, where: str,
            parameter_set: str, report: bool) -> dict[str, Any]:
-    """samples.csv, summary.json and (with ``report``) the report of a finished run; the summary."""
+    """samples.csv, summary.json and (with ``report``) the report of a finished run on ``where`` (a
+    scheduler's address, ``local`` or ``in-process``); the summary."""
     from ..montecarlo.job import job_document
     from ..montecarlo.summary import summarise, write_samples_csv
     write_samples_csv(res, out / 'samples.csv')
@@ -94,7 +112,7 @@ def _write(out: Path, res: Any, job: Any, rows: Any, samples: int, seed: int, ch
     plant_s = samples * job.scenario.duration_s
     summary = {'run': {'controller': job.spec.path, 'case': job.case, 'samples': samples, 'seed': seed,
                        'chunk': chunk, 'chunks': res.chunks, 'workers': res.workers,
-                       'cluster': scheduler or 'local', 'wall_s': res.wall_s, 'task_s': res.task_s,
+                       'cluster': where, 'wall_s': res.wall_s, 'task_s': res.task_s,
                        'samples_per_s': samples / res.wall_s, 'plant_s_per_s': plant_s / res.wall_s,
                        'mean_substeps': float(res.substeps.mean())},
                'samples': samples, **summary, 'job': job_document(job, parameter_set, None)}
@@ -160,10 +178,12 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument('--sample-scenario', '--scenario', dest='scenario', metavar='FILE',
                    help="what every sample runs: a YAML with the keys of montecarlo.yaml's scenario: (overrides them; "
                         'not a sil scenario file). --scenario is the older name')
-    r.add_argument('--scheduler', help='Dask scheduler address tcp://HOST:PORT (default: a local cluster)')
-    r.add_argument('--workers', type=cli_support.integer(1), help='local cluster workers (default: one per core)')
+    r.add_argument('--scheduler', help='Dask scheduler address tcp://HOST:PORT (default: this process)')
+    r.add_argument('--workers', type=cli_support.integer(1),
+                   help='threads of a local run (default: one per core, at most one per 100 samples)')
     r.add_argument('--chunk', type=cli_support.integer(1),
-                   help='samples per task (default: ceil(N / (4 x workers)), at most 256)')
+                   help='samples per task (default: ceil(N / K) locally, ceil(N / (4 x workers)) on a cluster; '
+                        'at most 256)')
     r.add_argument('--min-yield', type=cli_support.number(0.0, 1.0), default=0.0,
                    help='exit 1 if fewer samples than this share meet every row (default 0: no gate)')
     r.add_argument('--no-progress', action='store_true', help='no progress bar')

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 import time
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -32,10 +33,11 @@ from .kernel import PSENS, RunSpec, SampleInputs, run_lanes, run_samples
 if TYPE_CHECKING:
     from ..loop.law import TwoDofLaw
 
-__all__ = ['ChunkResult', 'substeps_for', 'run_chunk', 'run_in_process', 'run_params', 'RK4_REACH']
+__all__ = ['ChunkResult', 'substeps_for', 'run_chunk', 'run_in_process', 'run_params', 'block_size', 'RK4_REACH']
 
 RK4_REACH = 2.0         # h |lambda| allowed, below RK4's real-axis limit 2.785
-BLOCK = 256             # samples per kernel call (bounds the noise draws held: BLOCK x steps floats)
+BLOCK = 1024            # samples per kernel call, at most (block_size) ...
+DRAWS = 2 ** 23         # ... so that a block's noise draws (block x steps floats) stay within this many
 LANES = True            # the lane kernel (False: kernel.run_samples, the reference it equals bit for bit)
 
 
@@ -91,8 +93,22 @@ def _groups(packed: np.ndarray, nsub: np.ndarray) -> list[tuple[np.ndarray, bool
     return out
 
 
-def run_params(job: Job, plist: list[PlantParams]) -> tuple[np.ndarray, np.ndarray]:
-    """Sub-steps and metrics of the plants ``plist`` (the samples' own sensor seeds)."""
+def block_size(steps: int) -> int:
+    """Samples per kernel call for runs of ``steps`` periods: :data:`BLOCK`, fewer where their noise
+    draws would pass :data:`DRAWS` floats (64 MiB; a pressure law holds twice as many more), at
+    least 64. A call groups its plants by valve model and number of sub-steps, each group one lane
+    kernel run, and fuller groups run faster per sample (600 samples of montecarlo.yaml in one
+    task: 14.2 s with blocks of 256, 11.9 s with 1024); a sample's figures do not depend on it."""
+    return max(64, min(BLOCK, DRAWS // max(1, steps)))
+
+
+def run_params(job: Job, plist: list[PlantParams], threads: int = 1) -> tuple[np.ndarray, np.ndarray]:
+    """Sub-steps and metrics of the plants ``plist`` (the samples' own sensor seeds).
+
+    A block's lane groups (one valve model and one number of sub-steps each) are independent
+    kernel calls that release the GIL: with ``threads`` > 1 they run on that many threads, the
+    costliest first (lanes x sub-steps), so a local run keeps the block's groups as full as on one
+    thread and still uses every core. The numbers do not depend on it."""
     sc = job.scenario
     steps, dt = sc.steps, sc.dt
     nsub = np.array([substeps_for(p, dt, sc.substeps) for p in plist], dtype=np.int64)
@@ -101,36 +117,52 @@ def run_params(job: Job, plist: list[PlantParams]) -> tuple[np.ndarray, np.ndarr
     law = job.law(plist[0].valve_limit)        # the matrices; each sample's own valve limit goes in `limit`
     f = law.f
     spec = RunSpec(dt, steps, sc.n_load, sc.step_m, sc.force_n, sc.band_m, lo, hi)
-    for b in range(0, len(plist), BLOCK):
-        block = plist[b:b + BLOCK]
-        noise = np.zeros((len(block), steps))
-        xf0 = np.empty((len(block), f.order))
-        x0 = np.stack([equilibrium_state(p, 0.0) for p in block])
-        pnoise, psens, xh0 = _pressure_inputs(law, block, x0, steps, 1.0 / dt)
-        for j, p in enumerate(block):
-            if p.sensor_noise_std > 0.0:       # the draws of Potentiometer(p), in order
-                noise[j] = np.random.default_rng(p.sensor_seed).standard_normal(steps)
-            ym0 = measure_volts(0.0, p.sensor_gain, p.sensor_noise_std, p.sensor_quantisation, noise[j, 0]) \
-                / p.sensor_gain
-            xf0[j] = f.steady_state(law.sensor_gain * ym0)      # the controller's bumpless reset
-        packed = np.ascontiguousarray(np.stack([pack_params(p) for p in block]))
-        sensor = np.array([[p.sensor_gain, p.sensor_noise_std, p.sensor_quantisation, p.valve_limit] for p in block])
-        ns = nsub[b:b + BLOCK]
-        res = out[b:b + BLOCK]
-        for rows, friction in _groups(packed, ns):
-            o = np.empty((len(rows), len(METRICS)))
-            s = sensor[rows]
-            smp = SampleInputs(np.ascontiguousarray(xf0[rows]), np.ascontiguousarray(noise[rows].T),
-                               *(np.ascontiguousarray(s[:, j]) for j in range(4)), np.ascontiguousarray(xh0[rows]),
-                               np.ascontiguousarray(pnoise[:, :, rows]), np.ascontiguousarray(psens[:, rows]))
-            if LANES:
-                xl = model_lanes.to_lanes(x0[rows], 1)[0]
-                cl = model_lanes.lane_table(packed[rows], 1)[0]
-                run_lanes(xl, cl, (bool(packed[rows[0], I_VALVE]), friction), int(ns[rows[0]]), law.packed, smp,
-                          spec, o)
-            else:                                   # the reference path, one sample after the other
-                run_samples(packed[rows], ns[rows], x0[rows], law.packed, smp, spec, o)
-            res[rows] = o
+    size = block_size(steps)
+    pool = ThreadPoolExecutor(max_workers=threads, thread_name_prefix='pneuservo-mc') if threads > 1 else None
+    try:
+        for b in range(0, len(plist), size):
+            block = plist[b:b + size]
+            noise = np.zeros((len(block), steps))
+            xf0 = np.empty((len(block), f.order))
+            x0 = np.stack([equilibrium_state(p, 0.0) for p in block])
+            pnoise, psens, xh0 = _pressure_inputs(law, block, x0, steps, 1.0 / dt)
+            for j, p in enumerate(block):
+                if p.sensor_noise_std > 0.0:       # the draws of Potentiometer(p), in order
+                    noise[j] = np.random.default_rng(p.sensor_seed).standard_normal(steps)
+                ym0 = measure_volts(0.0, p.sensor_gain, p.sensor_noise_std, p.sensor_quantisation, noise[j, 0]) \
+                    / p.sensor_gain
+                xf0[j] = f.steady_state(law.sensor_gain * ym0)      # the controller's bumpless reset
+            packed = np.ascontiguousarray(np.stack([pack_params(p) for p in block]))
+            sensor = np.array([[p.sensor_gain, p.sensor_noise_std, p.sensor_quantisation, p.valve_limit]
+                               for p in block])
+            ns = nsub[b:b + size]
+            res = out[b:b + size]
+
+            def group(rows: np.ndarray, friction: bool) -> None:
+                o = np.empty((len(rows), len(METRICS)))
+                s = sensor[rows]
+                smp = SampleInputs(np.ascontiguousarray(xf0[rows]), np.ascontiguousarray(noise[rows].T),
+                                   *(np.ascontiguousarray(s[:, j]) for j in range(4)),
+                                   np.ascontiguousarray(xh0[rows]), np.ascontiguousarray(pnoise[:, :, rows]),
+                                   np.ascontiguousarray(psens[:, rows]))
+                if LANES:
+                    xl = model_lanes.to_lanes(x0[rows], 1)[0]
+                    cl = model_lanes.lane_table(packed[rows], 1)[0]
+                    run_lanes(xl, cl, (bool(packed[rows[0], I_VALVE]), friction), int(ns[rows[0]]), law.packed,
+                              smp, spec, o)
+                else:                                   # the reference path, one sample after the other
+                    run_samples(packed[rows], ns[rows], x0[rows], law.packed, smp, spec, o)
+                res[rows] = o                           # rows of their own: the groups do not overlap
+            groups = sorted(_groups(packed, ns), key=lambda g: -len(g[0]) * int(ns[g[0][0]]))
+            if pool is None:
+                for rows, friction in groups:
+                    group(rows, friction)
+            else:
+                for fut in [pool.submit(group, rows, friction) for rows, friction in groups]:
+                    fut.result()
+    finally:
+        if pool is not None:
+            pool.shutdown(wait=True, cancel_futures=True)
     if not len(job.envelope[0]):
         out[:, METRICS.index('envelope_violation_m')] = np.nan
     return nsub, out
@@ -157,13 +189,13 @@ def _pressure_inputs(law: TwoDofLaw, block: list[PlantParams], x0: np.ndarray, s
     return pnoise, psens, xh0
 
 
-def run_chunk(job: Job, start: int, count: int, unit: np.ndarray | None = None) -> ChunkResult:
+def run_chunk(job: Job, start: int, count: int, unit: np.ndarray | None = None, threads: int = 1) -> ChunkResult:
     """The Dask task: samples ``start .. start + count - 1`` of ``job`` (module notes), from their
     unit coordinates ``unit`` if the driver drew them (:meth:`~.sampling.Sampler.unit`, the same
-    numbers the task would draw)."""
+    numbers the task would draw); its lane groups on ``threads`` threads (:func:`run_params`)."""
     t0 = time.perf_counter()
     values, models, plist = job.sampler().draw(start, count, unit)
-    nsub, metrics = run_params(job, plist)
+    nsub, metrics = run_params(job, plist, threads)
     return ChunkResult(start, values, models, nsub, metrics, time.perf_counter() - t0)
 
 

@@ -1,5 +1,9 @@
-"""The chunks of a run on Dask distributed: an embedded :class:`~distributed.LocalCluster` on this
-machine by default, or the scheduler of a real cluster.
+"""Where the chunks of a run go: this process's threads for a local run (:func:`run_here`), or
+the scheduler of a Dask cluster (:func:`run_on_cluster`; :func:`connect` also starts an embedded
+:class:`~distributed.LocalCluster` of processes, which the tests and benches use to run the cluster
+path on one machine). A local run has no cluster to start: the kernel releases the GIL, so
+threads use every core, where worker processes first spend seconds importing (measured:
+docs/performance.md).
 
 One chunk is one task (:func:`.chunk.run_chunk`), the job passed with it. A
 worker lost mid-run costs only its tasks, which the scheduler runs again elsewhere; the results
@@ -26,13 +30,14 @@ if TYPE_CHECKING:
     from .chunk import ChunkResult
     from .job import Job
 
-__all__ = ['McResult', 'connect', 'connect_in_background', 'run_on_cluster', 'WORKER_PRELOAD', 'assemble',
-           'CONNECT_TIMEOUT_S', 'check_address', 'default_chunk',
-           'worker_count', 'TASKS_PER_WORKER', 'MAX_CHUNK']
+__all__ = ['McResult', 'connect', 'connect_in_background', 'run_on_cluster', 'run_here', 'WORKER_PRELOAD', 'assemble',
+           'CONNECT_TIMEOUT_S', 'check_address', 'default_chunk', 'local_workers', 'local_chunk',
+           'worker_count', 'TASKS_PER_WORKER', 'MAX_CHUNK', 'SAMPLES_PER_WORKER']
 
 CONNECT_TIMEOUT_S = 5.0
 TASKS_PER_WORKER = 4     # default chunking: at least this many tasks per worker ...
-MAX_CHUNK = 256          # ... of at most this many samples (one kernel block)
+MAX_CHUNK = 1024         # ... of at most this many samples (one kernel block, chunk.BLOCK)
+SAMPLES_PER_WORKER = 100  # a local run's default: one thread per this many samples (local_workers)
 # imported by every local worker as it starts, while this process builds the job: the kernel
 # modules (numba, ~0.5 s) then overlap with the driver's work. Loading the cached kernels there
 # too was measured slower (the worker became the longer path): 3.65 against 3.28 s.
@@ -131,6 +136,63 @@ def assemble(names: tuple[str, ...], n: int, results: Iterable[ChunkResult]) -> 
     return values, models, substeps, metrics, task
 
 
+def local_workers(samples: int, workers: int | None = None) -> int:
+    r"""Threads of a local run: ``workers`` if given, else one per core but at most
+    :math:`\lceil N / N_w \rceil` for ``N`` samples, :math:`N_w` = :data:`SAMPLES_PER_WORKER`
+    (a few samples are done before a second thread would be busy)."""
+    if workers:
+        return workers
+    return max(1, min(os.cpu_count() or 1, -(-samples // SAMPLES_PER_WORKER)))
+
+
+def local_chunk(samples: int) -> int:
+    """Samples per task of a local run: all of them, at most :data:`MAX_CHUNK`. A local run's threads
+    share each task's lane groups (:func:`~.chunk.run_params`), so a task need not be split for
+    them, and the larger the task, the fuller each group (:func:`~.chunk.block_size`)."""
+    return max(1, min(MAX_CHUNK, samples))
+
+
+def _progress(job: Job, n: int, results: Iterable[ChunkResult], progress: bool) -> list[ChunkResult]:
+    """Collect the chunk results as they come, with a progress bar (samples, samples/s and
+    closed-loop plant-s/s)."""
+    bar = None
+    if progress:
+        from tqdm import tqdm
+        bar = tqdm(total=n, unit='sample', desc='pneuservo-mc', smoothing=0.1)
+    done: list[ChunkResult] = []
+    t0 = time.perf_counter()
+    try:
+        for r in results:
+            done.append(r)
+            if bar is not None:
+                bar.update(r.count)
+                bar.set_postfix_str(f'{job.scenario.duration_s * bar.n / (time.perf_counter() - t0):.0f} plant-s/s')
+    finally:
+        if bar is not None:
+            bar.close()
+    return done
+
+
+def _result(job: Job, done: list[ChunkResult], n: int, wall: float, chunks: int, workers: int) -> McResult:
+    values, models, substeps, metrics, task = assemble(job.sampler().names, n, done)
+    return McResult(job.sampler().names, values, models, substeps, metrics, wall, task, chunks, workers)
+
+
+def run_here(job: Job, chunks: list[tuple[int, int]], workers: int = 1, progress: bool = True,
+             unit: np.ndarray | None = None) -> McResult:
+    """``chunks`` of ``job`` in this process, one after the other, each chunk's lane groups on
+    ``workers`` threads (:func:`~.chunk.run_params`): a local run, with no cluster to start. The
+    kernel releases the GIL and is all but the whole of a task (the Python around it: under 2 %),
+    so the threads use every core; the tasks are those of :func:`run_on_cluster`, and so are the
+    numbers."""
+    from .chunk import run_chunk
+    n = sum(c for _, c in chunks)
+    t0 = time.perf_counter()
+    done = _progress(job, n, (run_chunk(job, s, c, None if unit is None else unit[s:s + c], workers)
+                              for s, c in chunks), progress)
+    return _result(job, done, n, time.perf_counter() - t0, len(chunks), workers)
+
+
 def run_on_cluster(client: Any, job: Job, chunks: list[tuple[int, int]], progress: bool = True,
                    unit: np.ndarray | None = None) -> McResult:
     """Run ``chunks`` of ``job`` as tasks on ``client``'s cluster and wait for all of them, with a
@@ -139,7 +201,6 @@ def run_on_cluster(client: Any, job: Job, chunks: list[tuple[int, int]], progres
     rows, and the workers need not load the sampler (scipy.stats: ~0.7 s each)."""
     from distributed import as_completed
     n = sum(c for _, c in chunks)
-    names = job.sampler().names
     t0 = time.perf_counter()
     token = uuid.uuid4().hex[:8]
     # the job goes with every task (tens of kB), not scattered: a task that is run again after
@@ -147,28 +208,16 @@ def run_on_cluster(client: Any, job: Job, chunks: list[tuple[int, int]], progres
     from .chunk import run_chunk
     futures = [client.submit(run_chunk, job, s, c, None if unit is None else unit[s:s + c],
                              key=f'pneuservo-mc-{token}-{s}', pure=False) for s, c in chunks]
-    bar = None
-    if progress:
-        from tqdm import tqdm
-        bar = tqdm(total=n, unit='sample', desc='pneuservo-mc', smoothing=0.1)
-    done: list[ChunkResult] = []
-    try:
+
+    def results() -> Iterable[ChunkResult]:
         for fut in as_completed(futures, loop=client.loop):
             try:
-                r = fut.result()
+                yield fut.result()
             except Exception as exc:  # noqa: BLE001 - a task raised, or was lost too often (KilledWorker)
                 raise MonteCarloError(f'chunk {fut.key}: {type(exc).__name__}: {exc}') from None
-            done.append(r)
-            if bar is not None:
-                bar.update(r.count)
-                el = time.perf_counter() - t0
-                bar.set_postfix_str(f'{job.scenario.duration_s * bar.n / el:.0f} plant-s/s')
+    try:
+        done = _progress(job, n, results(), progress)
     finally:
-        if bar is not None:
-            bar.close()
         for f in futures:
             f.release()
-    wall = time.perf_counter() - t0
-    values, models, substeps, metrics, task = assemble(names, n, done)
-    workers = worker_count(client)
-    return McResult(names, values, models, substeps, metrics, wall, task, len(chunks), workers)
+    return _result(job, done, n, time.perf_counter() - t0, len(chunks), worker_count(client))

@@ -56,7 +56,7 @@ from ..analysis.folds import (
     fold_tail,
 )
 from ..loop.law_kernel import LawWork, law_lanes, law_matrices, law_step, law_work, work_size
-from ..model import I_HALF, _inline, advance
+from ..model import I_HALF, _inline, advance, own_name
 from ..model_lanes import _lanes_body
 from ..sensor import measure_inline, transducer_inline
 from .job import METRICS
@@ -263,8 +263,8 @@ def run_lanes(xl: np.ndarray, cl: np.ndarray, kind: tuple[bool, bool], substeps:
 
 
 def _lanes_loop(orifice: bool, friction: bool):  # noqa: ANN202 - returns a numba dispatcher
-    """The closed-loop lane kernel for one valve model (:func:`run_lanes`)."""
-    @numba.njit(cache=True, nogil=True, error_model='numpy')
+    """The closed-loop lane kernel for one valve model and friction flag (:func:`run_lanes`), under a
+    name of its own (:func:`~pneuservo_sim.model.own_name`)."""
     def run(xl: np.ndarray, cl: np.ndarray, substeps: int, packed: np.ndarray, smp: SampleInputs, spec: RunSpec,
             out: np.ndarray) -> None:
         n = out.shape[0]
@@ -299,7 +299,7 @@ def _lanes_loop(orifice: bool, friction: bool):  # noqa: ANN202 - returns a numb
             _diverged(acc, xs)
         for i in range(n):
             _finish(acc, i, spec, out[i])
-    return run
+    return numba.njit(cache=True, nogil=True, error_model='numpy')(own_name(run, orifice, friction))
 
 
 _KERNELS = {(o, f): _lanes_loop(o, f) for o in (False, True) for f in (False, True)}

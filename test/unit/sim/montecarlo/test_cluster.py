@@ -1,6 +1,7 @@
-"""The Dask path: a LocalCluster gives every sample the same numbers as the in-process loop,
-whatever the number of workers and the chunk size; its workers load no design tools; an
-unreachable or malformed scheduler address is a clear error, and quickly."""
+"""Where the chunks run: a local run's threads and the Dask path's LocalCluster give every sample
+the same numbers as the in-process loop, whatever the number of workers and the chunk size; the
+Dask workers load no design tools; an unreachable or malformed scheduler address is a clear
+error, and quickly; the default chunking gives every worker work."""
 from __future__ import annotations
 
 import time
@@ -9,7 +10,15 @@ import numpy as np
 import pytest
 from pneuservo_sim.errors import SchedulerError
 from pneuservo_sim.montecarlo.chunk import run_in_process
-from pneuservo_sim.montecarlo.cluster import assemble, check_address, connect, run_on_cluster
+from pneuservo_sim.montecarlo.cluster import (
+    assemble,
+    check_address,
+    connect,
+    local_chunk,
+    local_workers,
+    run_here,
+    run_on_cluster,
+)
 from pneuservo_sim.montecarlo.job import McScenario
 from pneuservo_sim.montecarlo.sampling import load_montecarlo_config
 
@@ -53,6 +62,33 @@ def test_local_cluster_equals_the_in_process_loop(job, reference, workers, chunk
     assert np.isfinite(res.metric('iae_m_s')).all()
 
 
+@pytest.mark.determinism
+@pytest.mark.parametrize('threads, chunk', [(1, 20), (2, 3), (2, 7)])
+def test_a_local_run_on_threads_equals_the_in_process_loop(job, reference, threads, chunk):
+    """Exact equality: the threads run the same compiled kernel on the same samples, in whatever
+    order the tasks end; the results are put in place by sample index."""
+    res = run_here(job, job.sampler().indices(N, chunk), threads, progress=False, unit=job.sampler().unit(0, N))
+    values, models, substeps, metrics, _ = reference
+    assert res.workers == threads and res.chunks == -(-N // chunk)
+    assert np.array_equal(res.metrics, metrics, equal_nan=True)
+    assert np.array_equal(res.values, values) and res.models == models
+    assert np.array_equal(res.substeps, substeps)
+
+
+@pytest.mark.parametrize('n, chunk, tasks', [(600, 600, 1), (3000, 1024, 3), (1, 1, 1)])
+def test_a_local_run_takes_its_samples_in_tasks_as_large_as_a_kernel_block(n, chunk, tasks):
+    from pneuservo_sim.montecarlo.cluster import MAX_CHUNK
+    c = local_chunk(n)
+    assert (c, -(-n // c)) == (chunk, tasks) and c <= MAX_CHUNK
+
+
+@pytest.mark.parametrize('n, asked, threads', [(8, None, 1), (100, None, 1), (101, None, 2), (10_000, None, 2),
+                                               (8, 2, 2), (10_000, 1, 1)])
+def test_a_local_run_takes_a_thread_per_100_samples_up_to_the_cores(n, asked, threads, monkeypatch):
+    monkeypatch.setattr('os.cpu_count', lambda: 2)
+    assert local_workers(n, asked) == threads
+
+
 @pytest.mark.slow
 def test_an_unreachable_scheduler_fails_within_10_s():
     address = f'tcp://127.0.0.1:{free_port()}'            # nobody listens there
@@ -68,7 +104,7 @@ def test_a_malformed_scheduler_address_is_named(address):
         check_address(address)
 
 
-@pytest.mark.parametrize('n, workers, chunk, tasks', [(600, 2, 75, 8), (600, 1, 150, 4), (10_000, 2, 256, 40),
+@pytest.mark.parametrize('n, workers, chunk, tasks', [(600, 2, 75, 8), (600, 1, 150, 4), (10_000, 2, 1024, 10),
                                                       (3, 2, 1, 3), (1, 8, 1, 1), (600, 0, 150, 4)])
 def test_default_chunking_gives_every_worker_work(n, workers, chunk, tasks):
     from pneuservo_sim.montecarlo.cluster import MAX_CHUNK, TASKS_PER_WORKER, default_chunk
