@@ -8,9 +8,10 @@ their users pass, so one group can be compiled without the others:
 ========================  =====================================================================
 group                     kernels, and who runs them
 ========================  =====================================================================
-``plant``                 the single plant (:func:`~.model.advance`, :func:`~.model.derivative`,
-                          the orifice flow): the plant node, ``sil``, the offline loop, the
-                          design's linearisation
+``plant``                 the single plant (:func:`~.model.advance`, the orifice flow): the
+                          plant node, ``sil``, the offline loop
+``linear``                the right-hand side alone (:func:`~.model.derivative`): the
+                          linearisation of the design tools
 ``loop``                  the scalar 2-DOF law, the potentiometer, the pressure transducers,
                           the step and load metrics: the controller node, ``sil``, the metrics
 ``batch-linear``,         the batch plant's SIMD lane kernel of each valve model, then its
@@ -59,16 +60,20 @@ def _variants() -> list[PlantParams]:
 
 
 def _plant() -> None:
-    import numpy as np
-
     from . import model
     from .plant import Plant
     for p in _variants():                        # one kernel: valve model and friction are run-time flags here
         Plant(p).step(0.1, 0.0, 1e-3)
+    model.orifice_flow(1e-8, 6e5, 3e5, 0.3, 0.999)
+
+
+def _linear() -> None:
+    import numpy as np
+
+    from . import model
     nominal = _variants()[0]
     x = np.array([0.0, 0.0, nominal.chamber_pressure, nominal.chamber_pressure, 0.0])
     model.derivative(x, 0.0, 0.0, model.pack_params(nominal))          # the linearisation's Jacobian
-    model.orifice_flow(1e-8, 6e5, 3e5, 0.3, 0.999)
 
 
 def _loop() -> None:
@@ -138,6 +143,7 @@ GROUPS: dict[str, Callable[[], None]] = {
     'mc-linear-friction': _mc(False, True),
     'mc-linear': _mc(False),
     'mc-rows': _mc(None),
+    'linear': _linear,
     'batch': _batch,
 }
 #: what ``make demo`` runs: the nodes, the offline loop and the metrics
