@@ -4,9 +4,13 @@ with ``record:=true``, the recorder.
     ros2 launch pneuservo_ros pneuservo.launch.py                      # real time at 1 kHz until Ctrl-C
     ros2 launch pneuservo_ros pneuservo.launch.py duration:=6.0 record:=true bag:=run1
     ros2 launch pneuservo_ros pneuservo.launch.py mode:=lockstep controller:=small duration:=5.0 record:=true
+    ros2 launch pneuservo_ros pneuservo.launch.py setpoint:=external   # the setpoint is yours: ros2 topic pub
 
 The arguments are those of a scenario (config/scenarios/*.yaml): mode, rate, controller, namespace,
-the setpoint and disturbance profiles, duration. Each node starts from its parameter file in
+the setpoint and disturbance profiles, duration. With ``setpoint:=external`` no setpoint node
+runs: the controller takes the latest setpoint any node publishes (``ros2 topic pub``, rqt,
+Foxglove; ``setpoint_source: latest``) and holds the piston where it is until the first one.
+Each node starts from its parameter file in
 share/pneuservo_ros/config and gets these on top, the way ``sil`` sets them: in lockstep every
 node uses simulated time (``/clock`` from the plant); in real time the plant's clock starts once
 the controller is connected and the profiles start at the plant's first state.
@@ -26,6 +30,7 @@ from launch_ros.parameter_descriptions import ParameterValue
 from launch_ros.substitutions import FindPackageShare
 
 MODES = ('lockstep', 'realtime')
+SETPOINTS = ('profile', 'external')
 # (name, default, description) of every launch argument
 ARGUMENTS = (
     ('mode', 'realtime', 'lockstep: the plant owns /clock; realtime: wall clock at rate'),
@@ -33,6 +38,8 @@ ARGUMENTS = (
     ('signal_rate', '100.0', 'real time: setpoint and load-force sample rate, Hz (lockstep: rate)'),
     ('controller', 'wide', 'controller YAML: a name in config/controllers or a path'),
     ('namespace', 'pneuservo', 'namespace of the loop'),
+    ('setpoint', 'profile', 'profile: the setpoint node plays setpoint_profile; external: no setpoint node, the '
+                            'controller takes the latest setpoint published by anyone (e.g. ros2 topic pub)'),
     ('setpoint_profile', '{type: steps, times: [1.0, 3.0], values: [0.01, -0.01]}', 'setpoint profile (YAML mapping, m)'),
     ('disturbance_profile', '{type: constant, value: 0.0}', 'load-force profile (YAML mapping, N)'),
     ('duration', '0.0', 'simulated seconds, then the plant stops stepping (0: no end)'),
@@ -62,9 +69,12 @@ def generate_launch_description() -> LaunchDescription:
                                     LaunchConfiguration('signal_rate'), "'"])
     clock_every = LaunchConfiguration('clock_every')
     signals = {**common, 'rate': signal_rate, 'lead': PythonExpression(['2 * ', clock_every])}
+    choices = {'mode': list(MODES), 'setpoint': list(SETPOINTS)}
     arguments = [DeclareLaunchArgument(name, default_value=default, description=text,
-                                       **({'choices': list(MODES)} if name == 'mode' else {}))
+                                       **({'choices': choices[name]} if name in choices else {}))
                  for name, default, text in ARGUMENTS]
+    setpoint = LaunchConfiguration('setpoint')
+    profile = PythonExpression(["'", setpoint, "' != 'external'"])
     plant = Node(package='pneuservo_ros', executable='plant', name='plant', namespace=namespace, output='screen',
                  parameters=[node_file('plant'), {**common, 'duration': duration, 'wait_for_loop': True,
                                                   'clock_every': clock_every, 'exit_after_duration': True,
@@ -76,9 +86,11 @@ def generate_launch_description() -> LaunchDescription:
         plant,
         Node(package='pneuservo_ros', executable='controller', name='controller', namespace=namespace,
              output='screen',
-             parameters=[node_file('controller'), {**common, 'controller': LaunchConfiguration('controller'),
-                                                   'duration': duration}]),
+             parameters=[node_file('controller'), {
+                 **common, 'controller': LaunchConfiguration('controller'), 'duration': duration,
+                 'setpoint_source': PythonExpression(["'latest' if '", setpoint, "' == 'external' else 'topic'"])}]),
         Node(package='pneuservo_ros', executable='setpoint', name='setpoint', namespace=namespace, output='screen',
+             condition=IfCondition(profile),
              parameters=[node_file('setpoint'), {
                  **signals, 'start_on': start_on, 'duration': duration,
                  'profile': ParameterValue(LaunchConfiguration('setpoint_profile'), value_type=str)}]),

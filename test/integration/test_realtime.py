@@ -14,6 +14,14 @@ from .procs import NS, call_service, exe, machine_note, ros_args, spin_until, wa
 pytestmark = pytest.mark.realtime
 
 
+def _finished(status: Path) -> bool:
+    """Whether the plant's status file says its run finished (not yet written, or mid-write: no)."""
+    try:
+        return json.loads(status.read_text()).get('finished', False)
+    except (OSError, ValueError):
+        return False
+
+
 def _get_parameter(node, ex, fqn: str, name: str):
     from rcl_interfaces.srv import GetParameters
     reply = call_service(node, ex, GetParameters, f'{fqn}/get_parameters', GetParameters.Request(names=[name]))
@@ -37,13 +45,8 @@ def test_realtime_loop_at_1khz_applies_commands_reaches_the_setpoint_and_answers
     assert rate.double_value == 1000.0
     assert _get_parameter(node, ex, f'{NS}/controller', 'controller').string_value == 'small'
 
-    def finished() -> bool:
-        try:
-            return json.loads(status.read_text()).get('finished', False)
-        except (OSError, ValueError):
-            return False
     # a light poll (no spinning, no forks) so the test itself does not load the 2 cores
-    assert wait_until(finished, 90.0, interval=0.5), plant.output() + machine_note()
+    assert wait_until(lambda: _finished(status), 90.0, interval=0.5), plant.output() + machine_note()
     doc = json.loads(status.read_text())
     t, counts = doc['timing'], doc['counts']
     assert doc['steps'] == 5000
@@ -131,3 +134,29 @@ def test_late_recorder_and_echo_see_live_data_only(spawn, probe, tmp_path):
     assert len(js) >= 0.8 * span * rate, (len(js), span, machine_note())   # and the loop ran at about its rate
     assert max(b - a for a, b in zip(js, js[1:])) < 20 / rate, machine_note()
     assert Path(plant.log).exists()
+
+
+def test_a_one_shot_setpoint_from_outside_moves_the_piston_of_the_launched_loop(spawn, probe, tmp_path):
+    """The README's quick start with ``setpoint:=external``: plant and controller as the launch
+    starts them (no setpoint node, the controller's ``setpoint_source: latest``), then one
+    setpoint published once with default QoS (reliable, volatile) and stamp 0, as
+    ``ros2 topic pub --once`` does after its subscriber matched. The piston arrives and stays."""
+    from sensor_msgs.msg import JointState
+    node, ex = probe
+    status = tmp_path / 'plant.json'
+    rt = ('mode:=realtime', 'rate:=1000.0')
+    ctl = spawn(exe('controller'), *ros_args(*rt, 'controller:=small', 'setpoint_source:=latest'))
+    plant = spawn(exe('plant'), *ros_args(*rt, 'duration:=4.0', 'load_force_source:=none', 'wait_for_loop:=true',
+                                          f'status_file:={status}'))
+    pub = node.create_publisher(JointState, c.SETPOINT, 10)
+    assert spin_until(ex, lambda: pub.get_subscription_count() >= 1, 30.0), ctl.output()
+    msg = JointState()
+    msg.position = [0.01]
+    pub.publish(msg)
+
+    assert wait_until(lambda: _finished(status), 90.0, interval=0.5), plant.output() + machine_note()
+    doc = json.loads(status.read_text())
+    assert abs(doc['position_m'] - 0.01) < 2e-4, (doc['position_m'], machine_note())
+    for p in (plant, ctl):
+        assert p.stop() == 0, p.output()
+        assert 'Traceback' not in p.output()

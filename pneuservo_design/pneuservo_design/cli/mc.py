@@ -233,7 +233,8 @@ def _command(a: argparse.Namespace) -> int:
                      progress=not a.no_progress, report=not a.no_report, force=a.force)
     from ..montecarlo.report import yield_table
     r = summary['run']
-    print(f'{r["samples"]} samples of {Path(r["controller"]).stem} in {r["wall_s"]:.1f} s on {r["workers"]} workers '
+    workers = f'{r["workers"]} worker' + ('s' if r['workers'] != 1 else '')
+    print(f'{r["samples"]} samples of {Path(r["controller"]).stem} in {r["wall_s"]:.1f} s on {workers} '
           f'({r["samples_per_s"]:.1f} samples/s, {r["plant_s_per_s"]:.0f} plant-s/s); all rows met by '
           f'{100 * summary["yield_all_rows"]:.2f} %')
     print('\n'.join(yield_table(summary)))
