@@ -11,9 +11,9 @@
 * Cluster overhead: one worker against the plain in-process loop on the same chunks. Goal: <= 10 %.
 * Peak RSS per worker after N = 1e3 and N = 1e5 samples (0.2 s each, so the large run is short):
   flat.
-* Default options, as a user runs it (``run_mc``: cluster start, job, run, files; no report):
-  600 samples on 1 and 2 workers with the chunk the old default fixed (256) and with the default
-  (:func:`~pneuservo_sim.montecarlo.cluster.default_chunk`), in this one run. Goal: 2 workers
+* Default options, as a user runs it (``run_mc`` on this process's threads: job, run, files; no
+  report): 600 samples on 1 and 2 workers with chunks of 256 and with the default
+  (:func:`~pneuservo_sim.montecarlo.cluster.local_chunk`), in this one run. Goal: 2 workers
   >= 1.6x one. And the fixed cost of a run: N = 8 samples, one worker (goal <= 3 s).
 * The command in a new process, as a user meets it: 8 samples (goal <= 3 s); 600 samples on 1
   and 2 workers (goal: 2 workers >= 1.6x one), and the one-worker command's chunks against the
@@ -82,11 +82,11 @@ def _default_options() -> None:
             s = run_mc('small', n, 0, out, workers=workers, chunk=chunk, progress=False, report=False)
             written = sum(1 for _ in open(out / 'samples.csv')) - 1
             return time.perf_counter() - t0, s['run']['wall_s'], s['run']['chunks'], written
-        for label, chunk in (('chunk 256 (the old default)', 256), ('default chunk', None)):
+        for label, chunk in (('chunk 256', 256), ('default chunk', None)):
             (t1, r1, c1, n1), (t2, r2, c2, n2) = wall(600, 1, chunk), wall(600, 2, chunk)
-            print(f'Default options, 600 samples, {label}: the chunks (cluster up, results in) 1 worker {r1:.1f} s '
+            print(f'Default options, 600 samples, {label}: the chunks 1 worker {r1:.1f} s '
                   f'({c1} tasks, {n1} samples written), 2 workers {r2:.1f} s ({c2} tasks, {n2} written): '
-                  f'{r1 / r2:.2f}x (goal >= 1.6x); the whole call (cluster start, job, files) {t1:.1f} s and '
+                  f'{r1 / r2:.2f}x (goal >= 1.6x); the whole call (job, run, files) {t1:.1f} s and '
                   f'{t2:.1f} s: {t1 / t2:.2f}x')
         t, r, c, n = wall(8, 1, None)
         print(f'Fixed cost of a local run: {n} samples, 1 worker, no report: {t:.2f} s, of it the chunks {r:.2f} s '

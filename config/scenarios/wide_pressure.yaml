@@ -1,6 +1,6 @@
 # wide_pressure controller (the wide position law plus chamber-pressure feedback): a 10 mm step,
 # then a 100 N load-force step while holding, at 0.1, 30 and 100 kg with both valve models.
-# Lockstep. The load goal (issue 28): back within 0.2 mm (2 % of the step) in <= 1.3 s.
+# Lockstep. The case's load goal: back within 0.2 mm (2 % of the step) in <= 1.3 s.
 name: wide_pressure
 description: wide position law plus pressure feedback, 10 mm step and a 100 N load step, 0.1-100 kg, both valves
 controller: wide_pressure

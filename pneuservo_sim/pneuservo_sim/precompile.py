@@ -42,6 +42,7 @@ import subprocess
 import sys
 import time
 from collections.abc import Callable, Iterable, Sequence
+from concurrent.futures import ThreadPoolExecutor, as_completed
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
@@ -202,30 +203,23 @@ def precompile(groups: Sequence[str] = tuple(GROUPS), jobs: int | None = None,
         if g not in GROUPS:
             raise ValueError(f'precompile group {g!r}: expected one of {", ".join(GROUPS)}')
     jobs = max(1, jobs or os.cpu_count() or 1)
-    todo = [g for g in GROUPS if g in set(groups)][::-1]        # GROUPS' order (module notes)
-    running: list[tuple[str, float, subprocess.Popen]] = []
+    order = [g for g in GROUPS if g in set(groups)]             # GROUPS' order (module notes)
+
+    def run(g: str) -> tuple[str, float, subprocess.CompletedProcess]:
+        t0 = time.perf_counter()
+        r = subprocess.run([sys.executable, '-m', 'pneuservo_sim.precompile', '--in-process', g], env=env,
+                           capture_output=True, text=True)
+        return g, time.perf_counter() - t0, r
     took: dict[str, float] = {}
-    while todo or running:
-        while todo and len(running) < jobs:
-            g = todo.pop()
-            cmd = [sys.executable, '-m', 'pneuservo_sim.precompile', '--in-process', g]
-            running.append((g, time.perf_counter(), subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE,
-                                                                     stderr=subprocess.STDOUT, text=True)))
-        g, t0, proc = running[0]
-        for item in running:                 # the first to end
-            if item[2].poll() is not None:
-                g, t0, proc = item
-                break
-        else:
-            time.sleep(0.05)
-            continue
-        running.remove((g, t0, proc))
-        out = proc.communicate()[0]
-        if proc.returncode != 0:
-            for _, _, p in running:
-                p.kill()
-            raise RuntimeError(f'precompile group {g!r} exited {proc.returncode}:\n{out[-4000:]}')
-        took[g] = time.perf_counter() - t0
+    with ThreadPoolExecutor(max_workers=jobs) as pool:      # a thread waits on each group's process
+        futures = [pool.submit(run, g) for g in order]
+        for fut in as_completed(futures):
+            g, seconds, r = fut.result()
+            if r.returncode != 0:
+                for f in futures:
+                    f.cancel()
+                raise RuntimeError(f'precompile group {g!r} exited {r.returncode}:\n{(r.stdout + r.stderr)[-4000:]}')
+            took[g] = seconds
     return {g: took[g] for g in groups if g in took}
 
 

@@ -104,7 +104,7 @@ def _close_in_background(client: Any, cluster: Any) -> Future:
 def _write(out: Path, res: Any, job: Any, rows: Any, samples: int, seed: int, chunk: int, where: str,
            parameter_set: str, report: bool) -> dict[str, Any]:
     """samples.csv, summary.json and (with ``report``) the report of a finished run on ``where`` (a
-    scheduler's address, ``local`` or ``in-process``); the summary."""
+    scheduler's address, or ``local``); the summary."""
     from ..montecarlo.job import job_document
     from ..montecarlo.summary import summarise, write_samples_csv
     write_samples_csv(res, out / 'samples.csv')
@@ -182,8 +182,7 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument('--workers', type=cli_support.integer(1),
                    help='threads of a local run (default: one per core, at most one per 100 samples)')
     r.add_argument('--chunk', type=cli_support.integer(1),
-                   help='samples per task (default: ceil(N / K) locally, ceil(N / (4 x workers)) on a cluster; '
-                        'at most 256)')
+                   help='samples per task (default: N locally, ceil(N / (4 x workers)) on a cluster; at most 1024)')
     r.add_argument('--min-yield', type=cli_support.number(0.0, 1.0), default=0.0,
                    help='exit 1 if fewer samples than this share meet every row (default 0: no gate)')
     r.add_argument('--no-progress', action='store_true', help='no progress bar')

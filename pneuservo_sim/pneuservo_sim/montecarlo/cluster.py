@@ -183,8 +183,8 @@ def run_here(job: Job, chunks: list[tuple[int, int]], workers: int = 1, progress
     """``chunks`` of ``job`` in this process, one after the other, each chunk's lane groups on
     ``workers`` threads (:func:`~.chunk.run_params`): a local run, with no cluster to start. The
     kernel releases the GIL and is all but the whole of a task (the Python around it: under 2 %),
-    so the threads use every core; the tasks are those of :func:`run_on_cluster`, and so are the
-    numbers."""
+    so the threads use every core; each task is :func:`run_on_cluster`'s task function, and the
+    numbers are its numbers."""
     from .chunk import run_chunk
     n = sum(c for _, c in chunks)
     t0 = time.perf_counter()
