@@ -10,12 +10,13 @@ Run it through ``./env.sh`` (DDS stays on this machine: ``sil_bench`` starts ROS
 """
 from __future__ import annotations
 
-import argparse
 import os
 import subprocess
 import sys
 from itertools import zip_longest
 from pathlib import Path
+
+from pneuservo_sim import cli_support
 
 ROOT = Path(__file__).resolve().parents[1]
 PKGS = ('pneuservo_sim', 'pneuservo_design', 'pneuservo_ros')
@@ -53,7 +54,7 @@ def run(tree: Path, bench: str) -> list[str]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog='bench/ab.py', description=__doc__.splitlines()[0])
+    ap = cli_support.parser('bench/ab.py', __doc__)
     ap.add_argument('rev', help='the revision before the change (e.g. HEAD~3 or a commit)')
     ap.add_argument('bench', nargs='*', default=list(DEFAULT), help=f'bench scripts (default {" ".join(DEFAULT)})')
     ap.add_argument('--rounds', type=int, default=2, help='alternations per script (default 2)')

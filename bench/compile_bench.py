@@ -9,7 +9,6 @@ process at a time as well. Nothing of the project's own cache is touched.
 """
 from __future__ import annotations
 
-import argparse
 import os
 import subprocess
 import sys
@@ -18,6 +17,8 @@ import time
 from pathlib import Path
 
 from pneuservo_sim.precompile import DEMO, GROUPS
+
+from pneuservo_sim import cli_support
 
 
 def _objects(cache: Path) -> int:
@@ -39,7 +40,7 @@ def _run(args: list[str]) -> tuple[float, int]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog='bench/compile_bench.py', description=__doc__.splitlines()[0])
+    ap = cli_support.parser('bench/compile_bench.py', __doc__)
     ap.add_argument('--groups', nargs='*', default=list(GROUPS), help='groups timed alone (default: every group)')
     ap.add_argument('--jobs', type=int, default=os.cpu_count() or 1, help='processes for the whole precompile')
     ap.add_argument('--serial', action='store_true', help='also time all groups one process at a time')

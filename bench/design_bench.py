@@ -14,6 +14,8 @@ from pneuservo_design.hinf.pipeline import design_case, evaluate_weights, tradeo
 from pneuservo_design.pso import default_workers
 from pneuservo_design.qft.design import design_qft
 
+from pneuservo_sim import cli_support
+
 
 def _full(design, case: str, workers: int) -> tuple[float, float, int]:
     t0 = time.perf_counter()
@@ -23,6 +25,7 @@ def _full(design, case: str, workers: int) -> tuple[float, float, int]:
 
 
 def main() -> None:
+    cli_support.parser('bench/design_bench.py', __doc__).parse_args()
     design = load_design_config()
     for case in ('small', 'wide'):
         ctx = DesignCase(design, design.case(case))

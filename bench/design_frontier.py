@@ -18,7 +18,6 @@ Usage: ``./env.sh python bench/design_frontier.py [--case small|wide] [--iterati
 """
 from __future__ import annotations
 
-import argparse
 import math
 import time
 
@@ -31,6 +30,8 @@ from pneuservo_design.hinf.refine import GoalEvaluator, Goals, objective
 from pneuservo_design.judge.verify import verify
 from pneuservo_design.pso import default_workers, process_pool
 from pneuservo_design.tracking.prefilter import prefilter_tf
+
+from pneuservo_sim import cli_support
 
 _W: dict = {}
 
@@ -73,7 +74,7 @@ def _cost(x: np.ndarray) -> float:
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.split('\n')[0])
+    ap = cli_support.parser('bench/design_frontier.py', __doc__)
     ap.add_argument('--case', choices=('small', 'wide'), default='small')
     ap.add_argument('--iterations', type=int, default=80)
     ap.add_argument('--popsize', type=int, default=15)

@@ -34,6 +34,8 @@ import numpy as np
 import yaml
 from pneuservo_sim.loop import contract as c
 
+from pneuservo_sim import cli_support
+
 ROOT = Path(__file__).resolve().parents[1]
 NS = c.NAMESPACE
 ROWS: list[tuple[str, int, str]] = []
@@ -409,8 +411,14 @@ def recorder_kills(tmp: Path, kills: int = 20) -> None:
         f'is the tail a kill may lose, at most one flush interval): {", ".join(f"{x:+.0f}" for x in lost)}')
 
 
+CAMPAIGNS = ('loss', 'params', 'files', 'bags', 'recorder')
+
+
 def main() -> None:
-    only = set(sys.argv[1:])
+    ap = cli_support.parser('bench/faults.py', __doc__)
+    ap.add_argument('campaigns', nargs='*', choices=CAMPAIGNS, metavar='CAMPAIGN',
+                    help=f'run only these ({", ".join(CAMPAIGNS)}; default all)')
+    only = set(ap.parse_args().campaigns)
     with tempfile.TemporaryDirectory(prefix='pneuservo_faults_') as d:
         tmp = Path(d)
         steps: list[tuple[str, Callable[[], None]]] = [

@@ -36,6 +36,8 @@ from pneuservo_sim.montecarlo.job import McScenario
 from pneuservo_sim.montecarlo.sampling import MonteCarloConfig, load_montecarlo_config
 from pneuservo_sim.plant import BatchPlant
 
+from pneuservo_sim import cli_support
+
 
 def _job(config: MonteCarloConfig, scenario: McScenario | None = None):
     job, _ = build_job('small', seed=0)
@@ -184,8 +186,9 @@ def _command_cost(runs: int = 3) -> None:
 
 
 if __name__ == '__main__':
-    import sys
-    if sys.argv[1:] == ['--command']:        # only the new-process figures
+    ap = cli_support.parser('bench/mc_bench.py', __doc__)
+    ap.add_argument('--command', action='store_true', help='only the new-process figures (pneuservo-mc run as a command)')
+    if ap.parse_args().command:
         _command_cost()
     else:
         main()

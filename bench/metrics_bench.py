@@ -11,7 +11,6 @@ Goal: bulk >= 1 M msgs/s and >= 10x the per-message path.
 """
 from __future__ import annotations
 
-import argparse
 import shutil
 import tempfile
 import time
@@ -19,6 +18,8 @@ from pathlib import Path
 
 import numpy as np
 from pneuservo_sim.loop import contract as c
+
+from pneuservo_sim import cli_support
 
 NS = c.NAMESPACE
 
@@ -86,7 +87,7 @@ def write_bag(path: Path, minutes: float) -> int:
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = cli_support.parser('bench/metrics_bench.py', __doc__)
     ap.add_argument('--minutes', type=float, default=60.0)
     ap.add_argument('--sample', type=int, default=300_000)
     ap.add_argument('--keep', help='write the bag here and keep it')

@@ -14,6 +14,8 @@ from pneuservo_sim.plant import BatchPlant, Plant
 from pneuservo_sim.plant_config import load_plant_config
 from pneuservo_sim.uncertainty import uncertainty_set
 
+from pneuservo_sim import cli_support
+
 
 def _rate(fn, steps: int) -> float:
     fn(10)                       # warm-up: JIT compile / cache load
@@ -23,6 +25,7 @@ def _rate(fn, steps: int) -> float:
 
 
 def main() -> None:
+    cli_support.parser('bench/plant_bench.py', __doc__).parse_args()
     cfg = load_plant_config()
     dt = 1e-3
     for valve in ('linear', 'orifice'):

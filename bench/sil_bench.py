@@ -31,6 +31,8 @@ from pathlib import Path
 
 from pneuservo_sim.loop.contract import NAMESPACE
 
+from pneuservo_sim import cli_support
+
 ROOT = Path(__file__).resolve().parents[1]
 N_PINGS = 5000
 
@@ -192,7 +194,6 @@ if __name__ == '__main__':
     if len(sys.argv) == 3 and sys.argv[1] == '--role':
         pingpong_role(sys.argv[2], N_PINGS)
     else:
-        import argparse
-        ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+        ap = cli_support.parser('bench/sil_bench.py', __doc__)
         ap.add_argument('--realtime-rate', type=float, default=1000.0, help='rate of the real-time row, Hz')
         main(ap.parse_args().realtime_rate)

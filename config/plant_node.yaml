@@ -12,7 +12,7 @@
     exit_after_duration: false  # a bool, read-only: with a duration: once finished, linger 0.5 s (the last messages reach the recorder), then exit 0; the launch file sets it, so that the launch ends by itself
     plant_config: ""            # a string, read-only: plant YAML (empty: config/plant.yaml of the install)
     plant: ""                   # a string, read-only: YAML mapping of plant parameter overrides, e.g. "{supply_pressure: 6e5}"
-    load_mass: 0.0              # a double in [0, 1000]: load mass, kg (0: the config/override value); may change while running
+    load_mass: 0.0              # a double in [0, 1000]: load mass, kg (0: the value of plant_config and plant); may change while running
     initial_position: 0.0       # a double in [-0.5, 0.5], read-only: piston position at start, m (0 = mid-stroke)
     watchdog_timeout: 0.1       # a double in [0.001, 60]: realtime: no command for this long -> valve neutral; lockstep: waiting this long (wall) for a command -> error diagnostic, s
     load_force_source: "topic"  # one of topic, none, read-only: topic: F_L from load_force (lockstep waits for it); none: F_L = 0

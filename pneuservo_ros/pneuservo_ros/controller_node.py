@@ -71,7 +71,8 @@ class ControllerNode(Node):
             # the law runs on each feedback sample; this wall timer only watches for stale feedback
             self.create_timer(self.p['feedback_timeout'] / 2, self._check_stale,
                               clock=Clock(clock_type=ClockType.STEADY_TIME))
-        self.diag.show(self.core.status)
+        self._shown = self.core.status
+        self.diag.show(self._shown)
         self.get_logger().info(
             f'{self.mode} at {law.rate:g} Hz in {self.get_namespace()}: controller {spec.name} ({spec.path}, case '
             f'{spec.case}, K order {spec.K.order}, F order {spec.F.order}'
@@ -117,7 +118,9 @@ class ControllerNode(Node):
             self.diag.publish(stamp=msg.header.stamp, fill=self._diag_values)
         if self.core.events:
             log_events(self, self.core.events)
-            self.diag.show(self.core.status)
+        if self.core.status is not self._shown:
+            self._shown = self.core.status
+            self.diag.show(self._shown)
 
     # -- figures -----------------------------------------------------------------------------------
     def latency(self) -> dict[str, float | int]:
@@ -133,6 +136,10 @@ class ControllerNode(Node):
             f', latency compute p50/p99 {1e6 * lat["compute_latency_p50_s"]:.0f}/'
             f'{1e6 * lat["compute_latency_p99_s"]:.0f} us, feedback stamp to command p50/p99 '
             f'{1e6 * lat["feedback_latency_p50_s"]:.0f}/{1e6 * lat["feedback_latency_p99_s"]:.0f} us' if lat else '')
+
+    def run_warning(self) -> str | None:
+        """The WARN at stop of a degraded real-time run (:meth:`ControllerCore.run_warning`)."""
+        return self.core.run_warning()
 
     def destroy_node(self) -> None:
         write_status(self.p['status_file'], {'counts': self.core.counts, 'latency': self.latency(), 'mode': self.mode})

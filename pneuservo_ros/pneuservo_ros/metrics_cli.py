@@ -16,6 +16,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 from pneuservo_sim.analysis.envelope import Envelope, case_envelope
 from pneuservo_sim.analysis.errors import BagError
 from pneuservo_sim.analysis.result import MetricsDocument, report_markdown
@@ -25,7 +26,9 @@ from pneuservo_sim.loop import contract as c
 
 from pneuservo_sim import cli_support
 
-__all__ = ['main', 'analyse', 'write_plots']
+__all__ = ['main', 'analyse', 'write_plots', 'TIME_LABEL']
+
+TIME_LABEL = "time since the run's first message, s"
 
 
 
@@ -67,12 +70,17 @@ def write_plots(sig: RunSignals, m: dict[str, Any], envelope: Envelope | None, o
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
     out.mkdir(parents=True, exist_ok=True)
-    t = sig.t[c.JOINT_STATE]
+    t = sig.since_start(c.JOINT_STATE)
     y = sig.values[c.JOINT_STATE]['position']
     paths = []
     fig, ax = plt.subplots(4, 1, figsize=(10, 10), sharex=True)
     ax[0].plot(t, 1e3 * y, label='position (measured)')
-    ax[0].step(sig.t[c.SETPOINT], 1e3 * sig.values[c.SETPOINT]['position'], where='post', label='setpoint')
+    # the setpoint as the loop holds it, from the first feedback (its value before any setpoint)
+    # to the last: one message (a `ros2 topic pub --once`) is a step, not a lone point
+    ts, rs = sig.since_start(c.SETPOINT), sig.values[c.SETPOINT]['position']
+    ends = [float(min(t[0], ts[0]))], [float(max(t[-1], ts[-1]))]
+    ax[0].step(np.concatenate([ends[0], ts, ends[1]]), 1e3 * np.concatenate([[y[0]], rs, [rs[-1]]]), where='post',
+               label='setpoint')
     if envelope is not None:
         ends = [s['t_start_s'] for s in m['steps'][1:]] + [float(t[-1]) + 1.0]
         for s, end in zip(m['steps'], ends):
@@ -82,18 +90,22 @@ def write_plots(sig: RunSignals, m: dict[str, Any], envelope: Envelope | None, o
     ax[0].set_ylabel('mm')
     ax[0].legend(loc='upper right')
     if c.VALVE_COMMAND in sig.t:
-        ax[1].plot(sig.t[c.VALVE_COMMAND], sig.values[c.VALVE_COMMAND]['u'])
+        ax[1].plot(sig.since_start(c.VALVE_COMMAND), sig.values[c.VALVE_COMMAND]['u'])
+    for i, key in ((1, c.VALVE_COMMAND), (2, c.PRESSURE_A), (3, c.LOAD_FORCE)):
+        if key not in sig.t:
+            ax[i].text(0.5, 0.5, f'no messages on {sig.topics.get(key, key)}', transform=ax[i].transAxes,
+                       ha='center', va='center', color='0.4')
     ax[1].set_ylabel('valve command V')
     for key, label in ((c.PRESSURE_A, 'P_a'), (c.PRESSURE_B, 'P_b')):
         if key in sig.t:
-            ax[2].plot(sig.t[key], 1e-5 * sig.values[key]['pressure'], label=label)
+            ax[2].plot(sig.since_start(key), 1e-5 * sig.values[key]['pressure'], label=label)
     ax[2].set_ylabel('bar (abs)')
     if ax[2].get_legend_handles_labels()[0]:
         ax[2].legend(loc='upper right')
     if c.LOAD_FORCE in sig.t:
-        ax[3].step(sig.t[c.LOAD_FORCE], sig.values[c.LOAD_FORCE]['force'], where='post')
+        ax[3].step(sig.since_start(c.LOAD_FORCE), sig.values[c.LOAD_FORCE]['force'], where='post')
     ax[3].set_ylabel('load force N')
-    ax[3].set_xlabel('time s')
+    ax[3].set_xlabel(TIME_LABEL)
     fig.suptitle(title or 'run overview')
     fig.tight_layout()
     p = out / 'overview.png'

@@ -6,10 +6,11 @@ node and the tables of ``docs/nodes.md`` between ``<!-- params:begin -->`` and `
 """
 from __future__ import annotations
 
-import argparse
 import sys
 from collections.abc import Sequence
 from pathlib import Path
+
+from pneuservo_sim import cli_support
 
 from .params import NODES, node_file_text, readme_table
 
@@ -36,7 +37,7 @@ def expected_files(root: Path) -> dict[Path, str]:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog='python -m pneuservo_ros.param_files', description=__doc__)
+    ap = cli_support.parser('python -m pneuservo_ros.param_files', __doc__)
     ap.add_argument('--write', action='store_true', help='rewrite the files (default: check them)')
     ap.add_argument('--check', action='store_true', help='exit 1 if a file differs (the default)')
     ap.add_argument('--root', default='.', help='the repository (default: .)')

@@ -21,13 +21,18 @@ from typing import Any
 
 from pneuservo_sim import cli_support
 
-__all__ = ['ParamSpec', 'NODES', 'load_schema', 'declare_params', 'help_text', 'mapping_param', 'StartupError',
+__all__ = ['ParamSpec', 'NODES', 'NODE_EXIT_CODES', 'load_schema', 'declare_params', 'help_text', 'mapping_param', 'StartupError',
            'node_file_text', 'readme_table']
 
 NODES = ('plant', 'controller', 'setpoint', 'disturbance', 'recorder', 'player', 'relay')
 _SCHEMA_FILE = {'setpoint': 'signal', 'disturbance': 'signal'}
 _TYPES: dict[str, type] = {'double': float, 'integer': int, 'bool': bool, 'string': str, 'string_array': list}
 _TYPE_NAMES = {float: 'double', int: 'integer', bool: 'bool', str: 'string', list: 'string array'}
+
+
+NODE_EXIT_CODES = ('exit codes: 0 stopped (Ctrl-C or SIGTERM, or the end of a run with exit_after_duration), 2 an '
+                   'invalid start-up parameter or file (the message names it). An invalid update while running is '
+                   'refused with a reason and a WARN; the node keeps running.')
 
 
 class StartupError(ValueError):
@@ -171,7 +176,7 @@ def help_text(executable: str, summary: str, specs: list[ParamSpec]) -> str:
         lines.append(f'  {r[0]:<{widths[0]}}  {r[1]:<{widths[1]}}  {r[2]:<{widths[2]}}  {r[3]}')
         lines.append(f'      {r[4]}')
     lines.append('')
-    lines.append('Invalid start-up values exit with code 2 and a message; invalid updates are refused with a reason.')
+    lines.append(NODE_EXIT_CODES)
     return '\n'.join(lines)
 
 
@@ -191,7 +196,10 @@ def declare_params(node: Any, specs: list[ParamSpec],
     checks raise a traceback); an invalid one raises :class:`StartupError` naming it. At run
     time an update that fails validation, touches a read-only parameter or is refused by
     ``on_change`` (``{name: value}`` -> error text or ``None``) is rejected with that reason,
-    logged as a WARN, and every parameter keeps its old value.
+    and every parameter keeps its old value. Each refusal is logged once as a WARN naming the
+    parameter, the value and the reason: also those rclpy refuses by descriptor before any
+    set-parameters callback runs (read-only, wrong type, out of range), which the pre-set
+    callback sees first.
 
     Returns
     -------
@@ -218,34 +226,50 @@ def declare_params(node: Any, specs: list[ParamSpec],
             raise StartupError(f'parameter {err}')
         values[s.name] = s.coerce(v)
 
-    def _refuse(reason: str) -> Any:
-        node.get_logger().warning(f'refused parameter update: {reason}')
-        return SetParametersResult(successful=False, reason=reason)
+    def _problem(p: Any) -> str | None:
+        """Why an update of ``p`` is refused (None: it is not), whoever refuses it."""
+        spec = by_name.get(p.name)
+        if spec is None:
+            return None if node.has_parameter(p.name) else f'{p.name} is not a parameter of this node'
+        if spec.read_only:
+            return f'{p.name} is read-only (fixed at start-up)'
+        if p.type_ == Parameter.Type.NOT_SET:
+            return f'{p.name} cannot be undeclared'
+        return spec.validate(p.value)
+
+    def _warn(p: Any, reason: str) -> None:
+        value = p.value if p.type_ != Parameter.Type.NOT_SET else None
+        node.get_logger().warning(f'refused parameter update {p.name}={value!r}: {reason}')
+
+    def _pre_set(params: list[Any]) -> list[Any]:
+        # the one place every update passes before rclpy's own checks (read-only, type, range by
+        # descriptor), which refuse without a word: each refusal is logged here, once
+        for p in params:
+            reason = _problem(p)
+            if reason:
+                _warn(p, reason)
+        return [_coerced(by_name[p.name], p) if p.name in by_name else p for p in params]
 
     def _callback(params: list[Any]) -> Any:
         new: dict[str, Any] = {}
         for p in params:
-            spec = by_name.get(p.name)
-            if spec is None:
+            if p.name not in by_name:
                 continue  # use_sim_time and other rclpy-owned parameters
-            if spec.read_only:
-                return _refuse(f'{p.name} is read-only (fixed at start-up)')
-            if p.type_ == Parameter.Type.NOT_SET:
-                return _refuse(f'{p.name} cannot be undeclared')
-            err = spec.validate(p.value)
-            if err:
-                return _refuse(err)
-            new[p.name] = spec.coerce(p.value)
+            reason = _problem(p)
+            if reason:                      # logged by _pre_set
+                return SetParametersResult(successful=False, reason=reason)
+            new[p.name] = by_name[p.name].coerce(p.value)
         err = on_change(new) if new and on_change is not None else None
         if err:
-            return _refuse(err)
+            node.get_logger().warning('refused parameter update '
+                                      + ', '.join(f'{k}={v!r}' for k, v in new.items()) + f': {err}')
+            return SetParametersResult(successful=False, reason=err)
         values.update(new)
         if new:
             node.get_logger().info('parameters set: ' + ', '.join(f'{k}={v!r}' for k, v in new.items()))
         return SetParametersResult(successful=True)
 
-    node.add_pre_set_parameters_callback(
-        lambda params: [_coerced(by_name[p.name], p) if p.name in by_name else p for p in params])
+    node.add_pre_set_parameters_callback(_pre_set)
     node.add_on_set_parameters_callback(_callback)
     return values
 

@@ -146,6 +146,10 @@ class PlantNode(Node):
     def stop_summary(self) -> str:
         return self.core.summary()
 
+    def run_warning(self) -> str | None:
+        """The WARN at stop of a degraded real-time run (:meth:`PlantCore.run_warning`)."""
+        return self.core.run_warning()
+
     def _finish(self) -> None:
         self._wall_run = time.monotonic() - self._wall_start
         self.diag.values.update(self.core.values())

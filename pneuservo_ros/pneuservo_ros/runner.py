@@ -71,7 +71,8 @@ def run_node(factory: Callable[[], Node], args: list[str] | None = None,
     ``executor.spin()`` for nodes that pace themselves; it runs while :func:`running`. A node that
     cannot start (bad parameter, bad file: :class:`ValueError`, :class:`OSError`) logs one ERROR
     line through the logger named ``name`` and returns exit code 2. The node logs INFO when it
-    stops, with its ``stop_summary()`` if it has one.
+    stops, with its ``stop_summary()`` if it has one, and a WARN with ``run_warning()`` if that
+    gives a text (a degraded real-time run).
     """
     import signal
     import sys
@@ -117,6 +118,10 @@ def run_node(factory: Callable[[], Node], args: list[str] | None = None,
             if code == 0:
                 summary = getattr(node, 'stop_summary', None)
                 node.get_logger().info('stopping' + (f': {summary()}' if summary is not None else ''))
+                warning = getattr(node, 'run_warning', None)
+                text = warning() if warning is not None else None
+                if text:
+                    node.get_logger().warning(text)
             node.destroy_node()
         rclpy.try_shutdown()
     return code

@@ -38,13 +38,23 @@ EXIT_CODES = ('exit codes: 0 done (every spec met, where the command judges spec
               'computation that failed, 2 bad input (the message names the value and what was expected)')
 
 
+class _Parser(argparse.ArgumentParser):
+    """An ``ArgumentParser`` whose ``--help`` ends with :data:`EXIT_CODES`; its sub-commands'
+    parsers are of this class too (argparse makes them of the parent's class), so
+    ``pneuservo-sim closed-loop --help`` states them as ``pneuservo-sim --help`` does."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        epilog = kwargs.pop('epilog', None) or ''
+        kwargs['epilog'] = epilog if EXIT_CODES in epilog else f'{epilog}\n\n{EXIT_CODES}'.lstrip()
+        kwargs.setdefault('formatter_class', argparse.RawDescriptionHelpFormatter)
+        super().__init__(*args, **kwargs)
+
+
 def parser(prog: str, description: str, **kwargs: Any) -> argparse.ArgumentParser:
     """An ``ArgumentParser`` whose ``--help`` starts with the first paragraph of ``description`` (a
-    module docstring will do: :func:`plain_summary`) and ends with :data:`EXIT_CODES`."""
-    epilog = kwargs.pop('epilog', None)
-    return argparse.ArgumentParser(prog=prog, description=textwrap.fill(plain_summary(description), 100),
-                                   epilog=f'{epilog}\n\n{EXIT_CODES}' if epilog else EXIT_CODES,
-                                   formatter_class=argparse.RawDescriptionHelpFormatter, **kwargs)
+    module docstring will do: :func:`plain_summary`) and ends with :data:`EXIT_CODES`, as does
+    the ``--help`` of each of its sub-commands."""
+    return _Parser(prog=prog, description=textwrap.fill(plain_summary(description), 100), **kwargs)
 
 
 def plain_summary(doc: str) -> str:

@@ -45,6 +45,8 @@ from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import ThreadPoolExecutor, as_completed
 from typing import TYPE_CHECKING
 
+from . import cli_support
+
 if TYPE_CHECKING:
     from .loop.controller_file import ControllerSpec
     from .params import PlantParams
@@ -230,10 +232,10 @@ def cache_dir() -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog='python -m pneuservo_sim.precompile',
-                                 description='Compile numba kernel groups into the cache, in parallel processes.',
-                                 epilog='groups: ' + ', '.join(GROUPS) + f'; demo = {" ".join(DEMO)}. '
-                                        'Exit codes: 0 compiled, 1 a group failed, 2 bad arguments.')
+    ap = cli_support.parser('python -m pneuservo_sim.precompile',
+                            'Compile numba kernel groups into the cache, in parallel processes.',
+                            epilog='groups: ' + ', '.join(GROUPS) + f'; demo = {" ".join(DEMO)}. A group that '
+                                   'fails to compile exits 1.')
     ap.add_argument('groups', nargs='*', metavar='GROUP', help='groups to compile, "demo" or "all" (default all)')
     ap.add_argument('--jobs', type=int, default=None, help='processes at once (default: one per core)')
     ap.add_argument('--in-process', action='store_true', help=argparse.SUPPRESS)

@@ -152,6 +152,11 @@ def test_real_time_loss_and_delay_keep_the_loop_running_and_show_in_the_metrics(
     assert m['command_age_p50_s'] >= delay / rate, m['command_age_p50_s']
     assert -0.025 <= m['position_min_m'] and m['position_max_m'] <= 0.025
     assert len(m['steps']) == 1 and m['steps'][0]['to'] == pytest.approx(0.01)
+    # a degraded run says so: the plant's WARN at stop with its figures, and the bag's verdict
+    plant_log = (tmp_path / 'o' / 'a' / 'logs' / 'plant.log').read_text()
+    warned = [ln for ln in plant_log.splitlines() if 'degraded run: a new valve command in' in ln]
+    assert len(warned) == 1 and 'WARN' in warned[0], plant_log[-3000:]
+    assert m['degraded'] and any(n.startswith('WARNING: degraded run') for n in m['notes']), m['notes']
 
 
 def test_recorder_killed_at_random_moments_keeps_everything_flushed(spawn, probe, tmp_path):

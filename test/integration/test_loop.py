@@ -156,7 +156,7 @@ def _set(node, ex, target: str, name: str, value):
      '{type: step, time: 0.1, value: 0.004}'),
     ('disturbance', 'profile', ['{type: sine, amplitude: 1.0}', 'not: [valid'], '{type: constant, value: 3.0}'),
 ])
-def test_invalid_parameter_updates_are_refused_with_a_reason(spawn, probe, target, name, bad, good):
+def test_invalid_parameter_updates_are_refused_with_a_reason_and_a_warn(spawn, probe, target, name, bad, good):
     node, ex = probe
     extra = ('controller:=paper_small',) if target == 'controller' else ()
     proc = spawn(exe(target), *ros_args('mode:=realtime', 'rate:=100.0', *extra))
@@ -171,6 +171,11 @@ def test_invalid_parameter_updates_are_refused_with_a_reason(spawn, probe, targe
         assert res.successful, res.reason
         assert _get(node, ex, target, name) == good
     assert proc.stop() == 0, proc.output()
+    # one WARN per refusal, naming the parameter and the value, also those rclpy refuses by its
+    # descriptor (read-only, wrong type, out of range) before any callback of the node runs
+    warned = [ln for ln in proc.output().splitlines() if f'refused parameter update {name}=' in ln]
+    assert len(warned) == len(bad) and all('WARN' in ln for ln in warned), proc.output()
+    assert all(repr(v) in ln or str(v) in ln for v, ln in zip(bad, warned)), warned
 
 
 def test_invalid_start_up_parameters_stop_the_node_with_a_message(spawn):

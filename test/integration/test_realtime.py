@@ -136,27 +136,55 @@ def test_late_recorder_and_echo_see_live_data_only(spawn, probe, tmp_path):
     assert Path(plant.log).exists()
 
 
-def test_a_one_shot_setpoint_from_outside_moves_the_piston_of_the_launched_loop(spawn, probe, tmp_path):
-    """The README's quick start with ``setpoint:=external``: plant and controller as the launch
-    starts them (no setpoint node, the controller's ``setpoint_source: latest``), then one
+def test_the_quick_start_a_one_shot_setpoint_moves_the_piston_and_the_bag_shows_one_step(spawn, probe, tmp_path):
+    """The README's quick start with ``setpoint:=external``: plant, controller and recorder as the
+    launch starts them (no setpoint node, the controller's ``setpoint_source: latest``), then one
     setpoint published once with default QoS (reliable, volatile) and stamp 0, as
-    ``ros2 topic pub --once`` does after its subscriber matched. The piston arrives and stays."""
+    ``ros2 topic pub --once`` does, once the run is going. The piston arrives and stays; the
+    plant's /diagnostics leave "waiting" at the first command; ``pneuservo-metrics`` of the bag
+    finds one step, at the time the setpoint was received (not at stamp 0), with times from the
+    run's first message, and plots the run."""
+    import subprocess
+
+    from diagnostic_msgs.msg import DiagnosticArray
     from sensor_msgs.msg import JointState
     node, ex = probe
-    status = tmp_path / 'plant.json'
+    status, bag = tmp_path / 'plant.json', tmp_path / 'run1'
     rt = ('mode:=realtime', 'rate:=1000.0')
+    rec = spawn(exe('recorder'), *ros_args(f'output:={bag}'))
     ctl = spawn(exe('controller'), *ros_args(*rt, 'controller:=small', 'setpoint_source:=latest'))
     plant = spawn(exe('plant'), *ros_args(*rt, 'duration:=4.0', 'load_force_source:=none', 'wait_for_loop:=true',
                                           f'status_file:={status}'))
+    diag: list[tuple[int, str]] = []
+    node.create_subscription(DiagnosticArray, c.DIAGNOSTICS, lambda m: diag.extend(
+        (s.level[0] if isinstance(s.level, bytes) else s.level, s.message) for s in m.status if s.name.endswith('/plant')), 50)
+    states: list[float] = []
+    node.create_subscription(JointState, c.JOINT_STATE, lambda m: states.append(m.position[0]), 10)
     pub = node.create_publisher(JointState, c.SETPOINT, 10)
-    assert spin_until(ex, lambda: pub.get_subscription_count() >= 1, 30.0), ctl.output()
+    assert spin_until(ex, lambda: pub.get_subscription_count() >= 2 and len(states) > 500, 60.0), \
+        ctl.output() + plant.output() + rec.output()
     msg = JointState()
     msg.position = [0.01]
     pub.publish(msg)
 
-    assert wait_until(lambda: _finished(status), 90.0, interval=0.5), plant.output() + machine_note()
+    assert spin_until(ex, lambda: _finished(status), 90.0), plant.output() + machine_note()
     doc = json.loads(status.read_text())
     assert abs(doc['position_m'] - 0.01) < 2e-4, (doc['position_m'], machine_note())
-    for p in (plant, ctl):
+    for p in (plant, ctl, rec):
         assert p.stop() == 0, p.output()
         assert 'Traceback' not in p.output()
+    texts = [t for _, t in diag]
+    assert any(t.startswith('realtime: running') for t in texts), texts
+    first = next(i for i, t in enumerate(texts) if not t.startswith(('realtime: waiting', 'starting')))
+    assert not [t for t in texts[first:] if 'waiting for the first valve command' in t], texts
+
+    out = tmp_path / 'metrics.json'
+    r = subprocess.run([exe('pneuservo-metrics'), str(bag), '--case', 'small', '--json', str(out), '--plots',
+                        str(tmp_path / 'plots')], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    m = json.loads(out.read_text())['metrics']
+    step, = m['steps']
+    assert (step['from'], step['to']) == (0.0, 0.01) and step['rise_time_s'] is not None, step
+    assert 0.3 < step['t_start_s'] < m['duration_s'] and m['clock'] == 'wall' and m['time_origin_s'] > 1e9
+    assert m['stamps_off_clock'] == {c.SETPOINT: 1} and "stamped off the run's clock" in r.stderr
+    assert (tmp_path / 'plots' / 'overview.png').stat().st_size > 10_000

@@ -67,3 +67,76 @@ def test_no_lab_notes(page):
     text = page.read_text().lower()
     found = [w for w in LAB_NOTES if w in text]
     assert not found, f'{page.name}: lab notes ({found}); history goes to CHANGELOG.md'
+
+
+# a repository path as the docs name it: from a top-level folder, not inside another path
+# (install/pneuservo_sim/... is an install path, out/... what a run writes)
+TOP = ('pneuservo_sim', 'pneuservo_design', 'pneuservo_ros', 'config', 'test', 'bench', 'docs', '.ci')
+REPO_PATH = re.compile(r'(?<![\w./<>{}-])((?:' + '|'.join(re.escape(t) for t in TOP) + r')/[\w./*<>{},-]*)')
+
+
+def _expand(path: str) -> list[str]:
+    """``a/{b,c}.py`` -> ``a/b.py``, ``a/c.py``; ``<name>`` and ``*`` become glob wildcards."""
+    m = re.search(r'\{([^{}]*)\}', path)
+    if m:
+        return [q for alt in m.group(1).split(',') for q in _expand(path[:m.start()] + alt + path[m.end():])]
+    return [re.sub(r'<[^<>]*>', '*', path)]
+
+
+def _resolves(path: str) -> bool:
+    """On disk from the repository root, or as a package path (``pneuservo_sim/loop/x.py`` is
+    ``pneuservo_sim/pneuservo_sim/loop/x.py``)."""
+    path = path.rstrip('/')
+    candidates = [path]
+    pkg, _, rest = path.partition('/')
+    if pkg.startswith('pneuservo_') and rest:
+        candidates.append(f'{pkg}/{pkg}/{rest}')
+    return any(list(ROOT.glob(c)) if '*' in c else (ROOT / c).exists() for c in candidates)
+
+
+def _named_paths(text: str) -> set[str]:
+    found = set()
+    for m in REPO_PATH.finditer(text):
+        p = m.group(1).rstrip('.,;:')
+        if p.count('{') != p.count('}'):       # a brace list cut by the pattern: take the rest of the line
+            line_end = text.find('\n', m.start())
+            p = re.match(r'[^\s`)]*', text[m.start():line_end]).group(0).rstrip('.,;:')
+        if '/' in p.rstrip('/'):
+            found.add(p)
+    return found
+
+
+@pytest.mark.parametrize('page', [README, *DOCS], ids=lambda p: p.name)
+def test_every_repository_path_the_docs_name_exists(page):
+    """Backticked or not, in prose or code blocks: a path that moved or went is named nowhere."""
+    missing = sorted(p for p in _named_paths(page.read_text()) if not all(_resolves(q) for q in _expand(p)))
+    assert not missing, f'{page.name} names paths that are not in the repository: {missing}'
+
+
+def test_the_path_check_catches_a_moved_file():
+    assert _named_paths('see `pneuservo_sim/loop/plant_core.py` and install/pneuservo_sim/lib/x') == \
+        {'pneuservo_sim/loop/plant_core.py'}
+    assert _resolves('pneuservo_sim/loop/plant_core.py') and not _resolves('pneuservo_design/limits.py')
+    assert _expand('config/controllers/qft_{small,wide}.yaml') == ['config/controllers/qft_small.yaml',
+                                                                   'config/controllers/qft_wide.yaml']
+
+
+@pytest.mark.parametrize('page', [README, *DOCS], ids=lambda p: p.name)
+def test_no_path_outside_the_repository(page):
+    """A user's clone has no ../shared: the paper is cited, the test bags named by what they are."""
+    named = re.findall(r'(?<![\w.])((?:\.\./)+[\w./-]*)', page.read_text())
+    outside = [p for p in named if not (page.parent / p).resolve().is_relative_to(ROOT)]
+    assert not outside, f'{page.name} names paths outside the repository: {outside}'
+
+
+def test_the_running_page_names_every_shipped_scenario_and_every_launch_argument():
+    import ast
+    text = (ROOT / 'docs' / 'running.md').read_text()
+    named = set(re.findall(r'`([\w.]+)`', text))
+    scenarios = {p.stem for p in (ROOT / 'config' / 'scenarios').glob('*.yaml')}
+    assert scenarios and not scenarios - named, f'scenarios docs/running.md does not name: {scenarios - named}'
+    launch = (ROOT / 'pneuservo_ros' / 'launch' / 'pneuservo.launch.py').read_text()
+    args = next(ast.literal_eval(n.value) for n in ast.parse(launch).body
+                if isinstance(n, ast.Assign) and getattr(n.targets[0], 'id', '') == 'ARGUMENTS')
+    missing = {a[0] for a in args} - named
+    assert len(args) > 10 and not missing, f'launch arguments docs/running.md does not name: {missing}'

@@ -179,7 +179,7 @@ def cmd_limits(args: argparse.Namespace) -> int:
         p0 = plants.params[any_i]
         print(f'\n== {case} case, parameter set {ctx.uncertainty.parameter_set!r}: {load.force_n:g} N load step, '
               f'band {1e3 * load.band_m:g} mm, goal {load.recovery_s:g} s; any controller with ||W_m T0|| <= 1 '
-              '(first-order estimate, pneuservo_design/limits.py)')
+              '(first-order estimate, pneuservo_design/judge/limits.py)')
         print(text_table(rows))
         print(f'worst: recovery >= {b.worst_s:.3f} s about the design nominal; >= {any_s:.3f} s with the best nominal of '
               f'the grid (M {p0.load_mass:.4g} kg, V_o {p0.volume_mid:.3g} m^3, P_i {p0.chamber_pressure:.3g} Pa): '

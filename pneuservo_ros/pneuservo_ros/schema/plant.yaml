@@ -55,7 +55,7 @@ plant:
   load_mass:
     type: double
     default_value: 0.0
-    description: "load mass, kg (0: the config/override value); may change while running"
+    description: "load mass, kg (0: the value of plant_config and plant); may change while running"
     validation: {bounds<>: [0.0, 1000.0]}
   initial_position:
     type: double

@@ -56,6 +56,8 @@ class RunMetrics(TypedDict, total=False):
     """Per-step, per-disturbance and per-run metrics of one run (SI units; null where not reached)."""
 
     samples: int
+    time_origin_s: float
+    clock: str
     t_start_s: float
     duration_s: float
     steps: list[Step]
@@ -78,9 +80,12 @@ class RunMetrics(TypedDict, total=False):
     command_age_p50_s: float | None
     command_age_p99_s: float | None
     command_age_max_s: float | None
+    state_periods_missing: int
+    degraded: bool
     envelope_case: str
     all_steps_inside_envelope: bool
     counts: dict[str, int]
+    stamps_off_clock: dict[str, int]
     missing_topics: list[str]
     notes: list[str]
     decoded: dict[str, int]
@@ -151,7 +156,9 @@ def report_markdown(doc: MetricsDocument, title: str = '') -> str:
     lines = [f'# {title or "Run"}: metrics from `{doc["bag"]}`', '']
     if doc.get('controller'):
         lines.append(f'Controller `{doc["controller"]}`, case `{doc["case"]}`.')
-    lines += [f'{m["samples"]} feedback samples over {m["duration_s"]:.3f} s. Decoded: {m["decoded"]}.', '']
+    origin = (f'{m["clock"]}-clock stamp {m["time_origin_s"]:.6f} s' if 'clock' in m else 'its stamp')
+    lines += [f'{m["samples"]} feedback samples over {m["duration_s"]:.3f} s. Times are in s since the run\'s first '
+              f'message ({origin}). Decoded: {m["decoded"]}.', '']
     lines += step_table([((), m['steps'])])
     if m['disturbances']:
         lines += [''] + disturbance_table([((), m['disturbances'])])
@@ -166,7 +173,9 @@ def report_markdown(doc: MetricsDocument, title: str = '') -> str:
                   f'({fmt(m["command_missing_fraction"], ".1f", 100)} %), longest gap '
                   f'{fmt(m["command_gap_max_s"], ".1f", 1e3)} ms; age on arrival at the recorder p50 '
                   f'{fmt(m["command_age_p50_s"], ".1f", 1e3)} ms, p99 {fmt(m["command_age_p99_s"], ".1f", 1e3)} ms, '
-                  f'max {fmt(m["command_age_max_s"], ".1f", 1e3)} ms.']
+                  f'max {fmt(m["command_age_max_s"], ".1f", 1e3)} ms. Periods without a plant state '
+                  f'(its missed deadlines): {m.get("state_periods_missing", 0)}. '
+                  + ('**Degraded run** (see the notes).' if m.get('degraded') else 'Not degraded.')]
     if m['missing_topics'] or m['notes']:
         lines += ['', '## Notes', ''] + [f'- missing: `{t}`' for t in m['missing_topics']] + [f'- {n}' for n in m['notes']]
     if doc.get('plots'):

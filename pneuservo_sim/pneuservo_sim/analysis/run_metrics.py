@@ -13,6 +13,9 @@ with the one step-metric implementation of :mod:`.metrics`:
   and, when the stamps are wall-clock times (real time), the age of each command when the
   recorder received it, which is what a delaying link adds.
 
+Every time is in s since the run's first message (``t = 0``; :attr:`.signals.RunSignals.origin`,
+whose stamp is ``time_origin_s``), in lockstep and real time alike.
+
 The result is a :class:`.result.RunMetrics`, the ``metrics`` of the README's JSON document.
 """
 from __future__ import annotations
@@ -23,6 +26,7 @@ from typing import Any
 import numpy as np
 
 from ..loop import contract as c
+from ..loop.health import DEGRADED_FRACTION, Tally, degraded_text
 from .envelope import Envelope, check_step
 from .errors import MetricsError
 from .metrics import control_effort, step_segments, tracking_errors
@@ -67,13 +71,13 @@ def _disturbance_events(t: np.ndarray, y: np.ndarray, r: np.ndarray, tf: np.ndar
 
 
 def command_link(t_cmd: np.ndarray, received: np.ndarray | None, period: float,
-                 window: tuple[float, float] | None = None) -> dict[str, Any]:
+                 window: tuple[float, float] | None = None, wall_clock: bool | None = None) -> dict[str, Any]:
     r"""What the link between controller and plant did to the commands.
 
     With command stamps :math:`t_i` (sorted) at control period :math:`T`, the periods that had no
     command are :math:`\sum_i \max(0, \operatorname{round}((t_{i+1} - t_i)/T) - 1)`, out of
     :math:`\operatorname{round}((t_n - t_0)/T) + 1` expected. If the stamps are wall-clock times
-    (after the year 2001, i.e. a real-time run) the age of a command on arrival at the recorder
+    (a real-time run) the age of a command on arrival at the recorder
     is :math:`a_i = t^{rx}_i - t_i`; in lockstep the stamps are simulated time and no age is given.
 
     Parameters
@@ -90,6 +94,8 @@ def command_link(t_cmd: np.ndarray, received: np.ndarray | None, period: float,
         the controller sends only its stale-feedback 0 V, every half ``feedback_timeout``, which
         is not the link losing commands (counted as such, it made a loss-free 200 Hz run show
         14 % of its periods without a command).
+    wall_clock : bool, optional
+        Whether the stamps are wall-clock times; by default, whether they are after the year 2001.
 
     Returns
     -------
@@ -114,10 +120,27 @@ def command_link(t_cmd: np.ndarray, received: np.ndarray | None, period: float,
     expected = int(np.rint((t[-1] - t[0]) / period)) + 1
     out.update({'command_periods_expected': expected, 'command_periods_missing': missing,
                 'command_missing_fraction': missing / expected, 'command_gap_max_s': float(gaps.max())})
-    if received is not None and np.size(received) == np.size(t_cmd) and float(np.min(t_cmd)) > 1e9:
+    if wall_clock is None:
+        wall_clock = float(np.min(t_cmd)) > 1e9
+    if received is not None and np.size(received) == np.size(t_cmd) and wall_clock:
         age = np.asarray(received, dtype=float) - np.asarray(t_cmd, dtype=float)
         out.update({'command_age_p50_s': float(np.percentile(age, 50)),
                     'command_age_p99_s': float(np.percentile(age, 99)), 'command_age_max_s': float(age.max())})
+    return out
+
+
+def _health(link: dict[str, Any], t_state: np.ndarray, period: float) -> dict[str, Any]:
+    """The verdict of :mod:`..loop.health` from the bag: periods without a state (the plant's
+    missed deadlines: its stamps skip them) and periods without a command, against
+    :data:`~..loop.health.DEGRADED_FRACTION`; a WARNING note with the figures when degraded."""
+    late = int(np.maximum(np.rint(np.diff(t_state) / period) - 1, 0).sum()) if t_state.size > 1 else 0
+    tally = Tally(link['command_periods_expected'], link['command_periods_missing'], late)
+    out: dict[str, Any] = {'state_periods_missing': late, 'degraded': tally.degraded()}
+    if out['degraded']:
+        n = max(tally.periods, 1)
+        out['degraded_note'] = (f'WARNING: degraded run: {degraded_text("valve command", tally, deadlines=False)}, '
+                                f'{late} periods without a plant state ({100 * late / n:.1f} %: the plant\'s missed '
+                                f'deadlines); a run is degraded above {100 * DEGRADED_FRACTION:g} %')
     return out
 
 
@@ -142,18 +165,19 @@ def run_metrics(sig: RunSignals, valve_limit: float = 10.0, half_stroke: float =
         why = ''.join(f'; {n}' for n in sig.notes if 'expected' in n)
         raise MetricsError(f'{what}: the bag has no usable messages on {", ".join(missing_req)} (it holds: '
                            f'{present}){why}; use --namespace or --topic NAME=TOPIC if they are named differently')
-    t = sig.t[c.JOINT_STATE]
+    rt = {k: sig.since_start(k) for k in sig.t}               # every time since the run's first message
+    t = rt[c.JOINT_STATE]
     y = sig.values[c.JOINT_STATE]['position']
     if t.size < 2:
         raise MetricsError(f'only {t.size} {c.JOINT_STATE} sample(s) in the bag')
     keep = np.concatenate([[True], np.diff(t) > 0])          # duplicates (e.g. a replayed tail)
     t, y = t[keep], y[keep]
-    r = _hold(sig.t[c.SETPOINT], sig.values[c.SETPOINT]['position'], t, float(y[0]))
+    r = _hold(rt[c.SETPOINT], sig.values[c.SETPOINT]['position'], t, float(y[0]))
     load_changes = None
-    if c.LOAD_FORCE in sig.t:
+    if c.LOAD_FORCE in rt:
         f = sig.values[c.LOAD_FORCE]['force']
-        load_changes = sig.t[c.LOAD_FORCE][np.flatnonzero(np.abs(np.diff(f)) > force_step) + 1]
-    ts, rs = sig.t[c.SETPOINT], sig.values[c.SETPOINT]['position']
+        load_changes = rt[c.LOAD_FORCE][np.flatnonzero(np.abs(np.diff(f)) > force_step) + 1]
+    ts, rs = rt[c.SETPOINT], sig.values[c.SETPOINT]['position']
     commanded = ts[np.flatnonzero(np.abs(np.diff(rs)) > min_step) + 1]    # the setpoint's own stamps of its steps
     # a load change ends a step's window
     steps = step_segments(t, r, y, min_step, breaks=load_changes, step_times=commanded)
@@ -162,15 +186,22 @@ def run_metrics(sig: RunSignals, valve_limit: float = 10.0, half_stroke: float =
             end = t.size if s['t_end_s'] >= t[-1] else int(np.searchsorted(t, s['t_end_s'] - 1e-9))
             i0 = int(np.searchsorted(t, s['t_start_s'] - 1e-9))
             s['envelope'] = check_step(t[i0:end], y[i0:end], envelope, s['t_start_s'], s['from'], s['to'])
-    out: dict[str, Any] = {'samples': int(t.size), 't_start_s': float(t[0]), 'duration_s': float(t[-1] - t[0]),
+    out: dict[str, Any] = {'samples': int(t.size), 'time_origin_s': sig.origin,
+                           'clock': 'wall' if sig.wall_clock else 'simulated',
+                           't_start_s': float(t[0]), 'duration_s': float(t[-1] - t[0]),
                            'steps': [_finite_or_none(s) for s in steps], 'counts': sig.counts,
-                           'missing_topics': sig.missing, 'notes': sig.notes, 'decoded': sig.decode}
+                           'stamps_off_clock': dict(sig.stamps_off_clock), 'missing_topics': sig.missing, 'notes': sig.notes,
+                           'decoded': sig.decode}
     out.update(tracking_errors(t, r, y))
     if c.VALVE_COMMAND in sig.t:
         out.update(control_effort(sig.values[c.VALVE_COMMAND]['u'], valve_limit))
         period = float(np.median(np.diff(t)))                 # the plant's period: one state per period
-        out.update(command_link(sig.t[c.VALVE_COMMAND], sig.received.get(c.VALVE_COMMAND), period,
-                                window=(float(t[0]), float(t[-1]))))
+        rx = sig.received.get(c.VALVE_COMMAND)
+        out.update(command_link(rt[c.VALVE_COMMAND], None if rx is None else rx - sig.origin, period,
+                                window=(float(t[0]), float(t[-1])), wall_clock=sig.wall_clock))
+        out.update(_health(out, t, period))
+    if 'degraded_note' in out:
+        out['notes'] = [*out['notes'], out.pop('degraded_note')]
     pa = sig.values.get(c.PRESSURE_A, {}).get('pressure')
     pb = sig.values.get(c.PRESSURE_B, {}).get('pressure')
     if pa is not None and pb is not None:
@@ -179,8 +210,8 @@ def run_metrics(sig: RunSignals, valve_limit: float = 10.0, half_stroke: float =
     out['position_min_m'] = float(y.min())
     out['position_max_m'] = float(y.max())
     out['disturbances'] = []
-    if c.LOAD_FORCE in sig.t:
-        out['disturbances'] = _disturbance_events(t, y, r, sig.t[c.LOAD_FORCE], sig.values[c.LOAD_FORCE]['force'],
+    if c.LOAD_FORCE in rt:
+        out['disturbances'] = _disturbance_events(t, y, r, rt[c.LOAD_FORCE], sig.values[c.LOAD_FORCE]['force'],
                                                   steps, half_stroke, force_step)
     if envelope is not None:
         out['envelope_case'] = envelope.case

@@ -10,7 +10,10 @@ same command again; the law does not step twice.
 Real time: the law steps once per feedback sample, with the latest setpoint. Feedback older than
 ``feedback_timeout`` (wall, injected clock) gives the safe output 0 V (valve neutral); when it
 comes back, and at the first feedback, the law is reset bumplessly at the measured position
-(:meth:`~.law.TwoDofLaw.reset`), so the command resumes from 0 V without a jump.
+(:meth:`~.law.TwoDofLaw.reset`), so the command resumes from 0 V without a jump. The feedback
+stamps count the periods: :class:`~.health.Health` judges each second of them (a period without
+a feedback sample is one the plant missed or the link lost), and the status says "running" with
+the figures, or "degraded"; :meth:`ControllerCore.run_warning` is the end-of-run WARN.
 
 With ``latest_setpoints`` a lockstep period takes the latest setpoint received instead, whatever
 its stamp, and never waits for one: what a setpoint from ``ros2 topic pub`` (unstamped,
@@ -34,6 +37,7 @@ import time
 from collections.abc import Callable
 from typing import NamedTuple
 
+from .health import Health
 from .law import TwoDofLaw
 from .lockstep import HeldStream, period_index
 from .pacing import WindowStats
@@ -98,6 +102,7 @@ class ControllerCore:
         self.status = (OK, f'{mode}: waiting for feedback')
         self.events: list[tuple[str, str]] = []
         self.feedback_interval = WindowStats(1000)
+        self.health = Health('feedback sample', max(1, int(round(law.rate))), deadlines=False)
         self._setpoints = HeldStream()
         self._setpoint: float | None = None      # real time: the latest valid setpoint
         self._pending: list[tuple[int, float, int]] = []   # lockstep: (period, y, stamp) waiting for a setpoint
@@ -251,6 +256,9 @@ class ControllerCore:
         if self._y_stamp_ns is not None and stamp_ns > self._y_stamp_ns:
             self.feedback_interval.add((stamp_ns - self._y_stamp_ns) * 1e-9)
             self._check_rate()
+            periods = max(1, round((stamp_ns - self._y_stamp_ns) / self.period_ns))
+            if self.health.add(periods, periods - 1):
+                self.status = self.health.status()
         self._y_stamp_ns = stamp_ns
         if self._first_stamp_ns is None:
             self._first_stamp_ns = stamp_ns
@@ -265,10 +273,12 @@ class ControllerCore:
         n = self.feedback_interval.count
         if self._rate_warned or n < RATE_CHECK_SAMPLES or n % RATE_CHECK_SAMPLES:
             return
-        (median,) = self.feedback_interval.quantiles((0.5,))
-        if abs(median * self.law.rate - 1.0) > 0.1:
+        # the lower quartile, not the median: a loaded plant that misses deadlines stretches many
+        # intervals (a median of 1.22 ms was seen at 1 kHz), a plant at another rate all of them
+        (typical,) = self.feedback_interval.quantiles((0.25,))
+        if abs(typical * self.law.rate - 1.0) > 0.1:
             self._rate_warned = True
-            self.events.append((WARN, f'feedback arrives every {1e3 * median:.3f} ms (median) but the law is '
+            self.events.append((WARN, f'feedback arrives every {1e3 * typical:.3f} ms (lower quartile) but the law is '
                                       f'discretised at {self.law.rate:g} Hz ({1e3 / self.law.rate:.3f} ms): set '
                                       'the controller rate to the plant rate'))
 
@@ -303,6 +313,10 @@ class ControllerCore:
     def _out(self, *cmds: Command) -> list[Command]:
         self.counts['commands'] += len(cmds)
         return list(cmds)
+
+    def run_warning(self) -> str | None:
+        """Real time: the WARN text of a degraded run, with its figures (None if healthy or lockstep)."""
+        return self.health.run_warning() if self.mode == 'realtime' else None
 
     def summary(self) -> str:
         """One line for the log at stop."""

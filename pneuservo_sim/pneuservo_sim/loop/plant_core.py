@@ -14,7 +14,10 @@ Real time: :meth:`PlantCore.tick` steps once per period with the latest command 
 hold); no command for ``watchdog_timeout`` puts the valve to neutral (0 V) until commands come
 back. The watchdog arms at the first command: until then the valve is neutral and the status
 says the plant waits for one (a plant started before its controller is a normal start, not an
-error). The :class:`~.pacing.Pacer` accounts the deadlines in bounded memory.
+error). The :class:`~.pacing.Pacer` accounts the deadlines in bounded memory. From the first
+command on, :class:`~.health.Health` judges each second of periods (a new command, the deadline
+met): the status says "running" with the figures, or "degraded", and :meth:`PlantCore.run_warning`
+gives the end-of-run WARN of a degraded run.
 """
 from __future__ import annotations
 
@@ -26,12 +29,14 @@ from typing import NamedTuple
 from ..params import PlantParams
 from ..plant import Plant, PlantState
 from ..sensor import Potentiometer, PressureSensors
+from .health import Health
 from .lockstep import HeldStream, period_index
 from .pacing import SPIN_MARGIN, Pacer
 
 __all__ = ['PlantSample', 'PlantCore', 'OK', 'WARN', 'ERROR']
 
 OK, WARN, ERROR = 'ok', 'warn', 'error'     # status levels (the node maps them to DiagnosticStatus)
+WAITING = (OK, 'realtime: waiting for the first valve command (valve neutral)')
 
 
 class PlantSample(NamedTuple):
@@ -120,6 +125,8 @@ class PlantCore:
         self._forces = HeldStream(0.0)
         self._cmd_new = False
         self._first_cmd_tick: int | None = None
+        self.health = Health('valve command', max(1, int(round(rate))))
+        self._missed_seen = 0
         self._last_cmd_wall = self._wait_since = clock()
 
     # -- state ---------------------------------------------------------------------------------
@@ -141,7 +148,8 @@ class PlantCore:
         self._last_cmd_wall = self._wait_since = self.clock()    # the watchdog counts from the start
         if self.pacer is not None:
             self.pacer.start()
-        self.status = (OK, f'{self.mode}: running')
+        self.status = WAITING if self.mode == 'realtime' and not self.counts['commands_received'] else \
+            (OK, f'{self.mode}: running')
         return self.sample(stamp_ns)
 
     # -- inputs --------------------------------------------------------------------------------
@@ -220,7 +228,7 @@ class PlantCore:
         """One real-time period with the held command (the pacer has accounted its deadline)."""
         silent = self.clock() - self._last_cmd_wall
         if self.counts['commands_received'] == 0:      # not armed yet: neutral, and no error
-            self.status = (OK, 'realtime: running, waiting for the first valve command (valve neutral)')
+            self.status = WAITING
             u = 0.0
         elif silent > self.watchdog_timeout:
             if not self.watchdog_tripped:
@@ -236,11 +244,19 @@ class PlantCore:
                 self.status = (OK, 'realtime: commands back')
                 self.events.append((OK, 'valve commands back: watchdog cleared'))
             u = self._u
-        if self._cmd_new:
+        got = self._cmd_new
+        if got:
             self.counts['periods_with_command'] += 1
             self._cmd_new = False
             if self._first_cmd_tick is None:
                 self._first_cmd_tick = self.k
+        if self._first_cmd_tick is not None:
+            missed = self.pacer.missed if self.pacer is not None else 0
+            late, self._missed_seen = missed - self._missed_seen, missed
+            if self._first_cmd_tick == self.k:
+                late = 0                                  # the deadlines before the first command are not the run's
+            if (self.health.add(1, 0 if got else 1, late) or self._first_cmd_tick == self.k) and not self.watchdog_tripped:
+                self.status = self.health.status()
         s = self.plant.step(u, self._fl, self.dt)
         self.k += 1
         self._check_end()
@@ -269,6 +285,10 @@ class PlantCore:
             out['first_command_step'] = self._first_cmd_tick
             out['command_fraction'] = self.counts['periods_with_command'] / periods if periods > 0 else 1.0
         return out
+
+    def run_warning(self) -> str | None:
+        """Real time: the WARN text of a degraded run, with its figures (None if healthy or lockstep)."""
+        return self.health.run_warning() if self.mode == 'realtime' else None
 
     def all_counts(self) -> dict[str, int]:
         """The counters, with the missed deadlines from the pacer (real time)."""

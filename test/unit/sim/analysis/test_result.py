@@ -30,7 +30,8 @@ def test_an_analysis_fills_only_declared_keys_and_every_run_key(tmp_path):
     # every key but those of the topics this bag lacks (valve_command, the pressures)
     need_u = {'u_peak', 'u_rms', 'saturated_fraction', 'commands', 'command_periods_expected',
               'command_periods_missing', 'command_missing_fraction', 'command_gap_max_s', 'command_age_p50_s',
-              'command_age_p99_s', 'command_age_max_s', 'pressure_min_pa', 'pressure_max_pa'}
+              'command_age_p99_s', 'command_age_max_s', 'pressure_min_pa', 'pressure_max_pa',
+              'state_periods_missing', 'degraded'}
     assert set(m) == _keys(r.RunMetrics) - need_u
     assert m['steps'] and all(set(s) <= _keys(r.Step) for s in m['steps'])
     assert all(set(s['envelope']) <= _keys(r.EnvelopeCheck) for s in m['steps'])
@@ -41,5 +42,5 @@ def test_the_docs_json_schema_names_exactly_the_declared_keys():
     text = (ROOT / 'docs' / 'metrics.md').read_text()
     block = text.split('JSON (`--json`', 1)[1].split('```text', 1)[1].split('```', 1)[0]
     named = set(re.findall(r'"([a-z_0-9]+)"', block))
-    values = {'small', 'wide', 'above', 'below', 'bulk', 'per_message'}     # values, not keys
+    values = {'small', 'wide', 'above', 'below', 'bulk', 'per_message', 'wall', 'simulated'}   # values, not keys
     assert named - values == _document_keys()

@@ -166,6 +166,9 @@ def test_command_link_counts_lost_periods_and_the_age_of_late_commands(tmp_path,
     assert m['command_periods_missing'] == len(lost)
     assert m['command_missing_fraction'] == pytest.approx(len(lost) / n)
     assert m['command_gap_max_s'] == pytest.approx(5 * dt, abs=1e-6)          # 199 -> 204
+    assert m['state_periods_missing'] == 0 and m['degraded']                   # 11 % without a command
+    warned = [x for x in m['notes'] if x.startswith('WARNING: degraded run: a new valve command in 89.0 % of 400')]
+    assert len(warned) == 1, m['notes']
     if t_base:
         assert m['command_age_p50_s'] == pytest.approx(age, abs=1e-6) == m['command_age_max_s']
     else:
@@ -401,3 +404,102 @@ def test_a_split_bag_gives_the_metrics_of_the_whole_run(tmp_path):
         m.pop('decoded')
         m['notes'] = [n for n in m['notes'] if 'not decoded' not in n]
     assert got == whole
+
+
+@pytest.mark.parametrize('t_base', [0.0, 1.79790957e9])   # lockstep (simulated time) / real time (wall clock)
+def test_a_setpoint_stamped_0_is_timed_by_its_receive_time_or_dropped_never_a_step_at_0(tmp_path, t_base):
+    """What ``ros2 topic pub --once .../setpoint "{position: [0.01]}"`` records: a message with stamp
+    0 ("unset"), received 0.8 s into the run. In real time it becomes one step at its receive time
+    (never a step at 0 that the next setpoint undoes); in simulated time, where the receive time
+    is no clock, it is not used. A WARNING counts it, and every time counts from the run's first
+    message. A lockstep run's legitimate stamp 0 (its first messages) is kept."""
+    from pneuservo_sim.analysis.writer import TYPESTORE
+    from rosbags.rosbag2 import Writer
+    dt, n, t_pub, amp, tau, latency = 1e-3, 3000, 0.8, 0.01, 0.1, 2e-4
+    w = Writer(tmp_path / 'bag', version=9)
+    w.open()
+    cj = w.add_connection(f'{NS}/{c.JOINT_STATE}', 'sensor_msgs/msg/JointState', typestore=TYPESTORE)
+    cs = w.add_connection(f'{NS}/{c.SETPOINT}', 'sensor_msgs/msg/JointState', typestore=TYPESTORE)
+    ns = lambda x: int(round(x * 1e9))      # noqa: E731
+    first = t_base if not t_base else t_base + 0.0005 - latency          # lockstep: the run's own stamp 0
+    w.write(cs, ns(t_base + 0.0005), _js(first, 0.0))                     # the first message: t = 0
+    for k in range(n):
+        tk = k * dt
+        if k == 500:                                                        # the loop's own, held
+            w.write(cs, ns(t_base + tk + latency), _js(t_base + tk, 0.0))
+        if tk <= t_pub < tk + dt:
+            w.write(cs, ns(t_base + t_pub), _js(0.0, amp))                  # stamp 0, sent at t_pub
+        y = amp * (1 - math.exp(-(tk - t_pub) / tau)) if tk >= t_pub and t_base else 0.0
+        w.write(cj, ns(t_base + tk + latency), _js(t_base + tk + 0.001, y))
+    w.close()
+    m = analyse(tmp_path / 'bag')['metrics']
+    assert m['time_origin_s'] == pytest.approx(first, abs=1e-6)
+    assert m['clock'] == ('wall' if t_base else 'simulated')
+    assert m['stamps_off_clock'] == {c.SETPOINT: 1}
+    warned = [x for x in m['notes'] if x.startswith('WARNING') and 'stamp 0' in x]
+    assert len(warned) == 1 and f'{NS}/{c.SETPOINT}: 1 message(s)' in warned[0], m['notes']
+    if not t_base:
+        assert m['steps'] == [] and 'not used' in warned[0]                # no phantom step
+        return
+    assert m['t_start_s'] == pytest.approx(0.001 - 0.0005 + latency, abs=1e-6)
+    step, = m['steps']                                    # one step, 0 -> 10 mm, where it was received
+    assert (step['from'], step['to']) == (0.0, amp) and 'timed by when the recorder received' in warned[0]
+    expected = t_pub - (latency - 0.001) - (0.0005 - latency)         # receive time on the feedback's clock
+    assert step['t_start_s'] == pytest.approx(expected, abs=1e-6)
+    assert step['rise_time_s'] > 0 and step['complete']
+
+
+def test_lockstep_stamps_are_kept_however_late_the_recorder_receives_them(tmp_path):
+    """In lockstep the recorder lags the loop (its clock read 0.08 s at commands stamped 0): the
+    stamps are kept, stamp 0 included, when nothing later was received before them."""
+    from pneuservo_sim.analysis.writer import TYPESTORE
+    from rosbags.rosbag2 import Writer
+    w = Writer(tmp_path / 'bag', version=9)
+    w.open()
+    cj = w.add_connection(f'{NS}/{c.JOINT_STATE}', 'sensor_msgs/msg/JointState', typestore=TYPESTORE)
+    cs = w.add_connection(f'{NS}/{c.SETPOINT}', 'sensor_msgs/msg/JointState', typestore=TYPESTORE)
+    cu = w.add_connection(f'{NS}/{c.VALVE_COMMAND}', 'sensor_msgs/msg/JointState', typestore=TYPESTORE)
+    w.write(cs, 0, _js(0.0, 0.0))
+    for k in range(2000):
+        tk = k * 1e-3
+        w.write(cj, int(round(max(tk - 0.05, 0.0) * 1e9)), _js(tk, 0.0))           # received late, or early
+        w.write(cu, int(round((tk + 0.08) * 1e9)), _js(tk, 0.0, name='valve', effort=0.0))
+    w.close()
+    m = analyse(tmp_path / 'bag')['metrics']
+    assert m['stamps_off_clock'] == {} and m['clock'] == 'simulated' and m['time_origin_s'] == 0.0
+    assert m['commands'] == 2000 and m['command_periods_missing'] == 0
+
+
+def test_stamps_on_the_run_clock_are_kept_however_late_the_recorder_gets_them(tmp_path):
+    """Lockstep stamps start at 0 and real-time setpoints lag the feedback by up to a few periods:
+    no message is re-timed and the times are the stamps, less the first one."""
+    t, y, r = first_order()
+    m = analyse(write_bag(tmp_path / 'sim', t, y, r))['metrics']
+    assert m['stamps_off_clock'] == {} and m['time_origin_s'] == 0.0 and m['t_start_s'] == 0.0
+    assert m['steps'][0]['t_start_s'] == pytest.approx(0.5)
+    assert not [x for x in m['notes'] if 'off the run' in x]
+
+
+def test_a_bag_whose_plant_states_skip_periods_is_degraded_and_one_that_does_not_is_not(tmp_path):
+    """The plant's missed deadlines show in the bag as skipped state stamps: 2 % of them make the
+    run degraded (the nodes' threshold, 1 %), with every command there."""
+    from pneuservo_sim.analysis.writer import TYPESTORE
+    from rosbags.rosbag2 import Writer
+    dt, n = 1e-3, 1000
+    for name, skip in (('clean', set()), ('late', set(range(50, n, 50)))):
+        w = Writer(tmp_path / name, version=9)
+        w.open()
+        cj = w.add_connection(f'{NS}/{c.JOINT_STATE}', 'sensor_msgs/msg/JointState', typestore=TYPESTORE)
+        cs = w.add_connection(f'{NS}/{c.SETPOINT}', 'sensor_msgs/msg/JointState', typestore=TYPESTORE)
+        cu = w.add_connection(f'{NS}/{c.VALVE_COMMAND}', 'sensor_msgs/msg/JointState', typestore=TYPESTORE)
+        for k in range(n):
+            tk = 1.8e9 + k * dt
+            ns = int(round(tk * 1e9))
+            if k not in skip:
+                w.write(cj, ns, _js(tk, 0.0))
+            w.write(cs, ns, _js(tk, 0.0))
+            w.write(cu, ns + 100_000, _js(tk, 0.0, name='valve', effort=0.0))
+        w.close()
+        m = analyse(tmp_path / name)['metrics']
+        assert m['state_periods_missing'] == len(skip) and m['degraded'] is bool(skip)
+        assert any('degraded run' in x for x in m['notes']) is bool(skip)

@@ -125,3 +125,20 @@ def test_realtime_warns_once_when_feedback_arrives_at_another_rate():
 def test_bad_mode_is_refused():
     with pytest.raises(ValueError, match="mode: expected 'lockstep' or 'realtime', got 'rt'"):
         ControllerCore(_law(), mode='rt')
+
+
+def test_realtime_status_counts_the_feedback_periods_and_a_gappy_run_is_degraded():
+    """The feedback stamps count the periods: every 25th sample lost (4 %) is a degraded second
+    and a degraded run; with all of them the status is running, with the figures."""
+    core = ControllerCore(_law(), mode='realtime', clock=FakeClock())
+    assert 'waiting for feedback' in core.status[1]
+    for i in range(1001):
+        core.feedback(0.0, i * T_NS)
+    assert core.status[0] == 'ok' and 'a new feedback sample in 100.0 % of 1000 periods' in core.status[1]
+    assert core.run_warning() is None
+    for i in range(1001, 2002):
+        if i % 25:
+            core.feedback(0.0, i * T_NS)
+    assert core.status[0] == 'warn' and 'degraded: a new feedback sample in 96.0 %' in core.status[1]
+    assert core.run_warning().startswith('degraded run: a new feedback sample in 98.0 % of 2001 periods')
+    assert 'deadline' not in core.run_warning()

@@ -127,3 +127,45 @@ def test_realtime_statistics_use_bounded_memory(nominal, clock):
     t = core.timing()
     assert t['period_error_n'] == 25_000 and t['period_error_max_s'] == pytest.approx(1e-5)
     assert t['period_error_p99_s'] == pytest.approx(1e-5)
+
+
+def test_realtime_status_tells_running_with_figures_then_degraded_and_the_run_warns(nominal, clock):
+    """After the first command the status leaves "waiting" (it used to stay there all run), shows
+    the last second's figures, turns WARN when more than 1 % of a second's periods lack a
+    command, and the run's end gives a WARN text with the run's figures."""
+    core = _core(nominal, clock, mode='realtime', rate=1000.0)
+    core.start(0)
+    core.tick(1)
+    assert 'waiting for the first valve command' in core.status[1]
+    core.command(0.0, 0)
+    core.tick(1)
+    assert core.status[0] == OK and core.status[1].startswith('realtime: running')
+    for _ in range(999):
+        core.command(0.0, 0)
+        core.tick(1)
+    assert core.status[0] == OK and 'a new valve command in 100.0 % of 1000 periods' in core.status[1]
+    assert core.run_warning() is None
+    for i in range(1000):                              # every 20th period without a command
+        if i % 20:
+            core.command(0.0, 0)
+        core.tick(1)
+    assert core.status[0] == 'warn' and 'degraded: a new valve command in 95.0 % of 1000 periods' in core.status[1]
+    assert core.run_warning().startswith('degraded run: a new valve command in 97.5 % of 2000 periods, 0 deadlines')
+    assert not core.watchdog_tripped
+
+
+def test_missed_deadlines_after_the_first_command_make_a_degraded_run(nominal, clock):
+    core = _core(nominal, clock, mode='realtime')
+    core.start(0)
+    pacer = core.pacer
+    clock.t = pacer.next + 0.0105                      # before the first command: not the run's
+    pacer.tick()
+    core.tick(1)
+    for i in range(1000):
+        clock.t = pacer.next + (3.5e-3 if i in (100, 500, 900, 901) else 0.0)   # 3 deadlines skipped each
+        pacer.tick()
+        core.command(0.0, 0)
+        core.tick(1)
+    assert pacer.missed == 10 + 12
+    assert core.status[0] == 'warn' and '12 deadlines missed (1.2 %)' in core.status[1]
+    assert '12 deadlines missed' in core.run_warning()
