@@ -77,9 +77,11 @@ test-portable: kernels
 
 # The demo: config/scenarios/demo.yaml over ROS 2 topics in lockstep (plant, controller, setpoint,
 # disturbance and recorder as processes), bags + metrics + report in out/demo (the demo's own
-# folder: a second `make demo` replaces it, --force).
+# folder: a second `make demo` replaces it, --force); then friction.yaml, a cylinder with static
+# friction with and without the rest band, in out/demo/friction.
 demo: build
 	$(ENV) sil --scenario config/scenarios/demo.yaml --out out/demo --force
+	$(ENV) sil --scenario config/scenarios/friction.yaml --out out/demo/friction --force
 
 bench: kernels
 	$(ENV) python bench/plant_bench.py
@@ -108,6 +110,7 @@ design: kernels
 	$(ENV) pneuservo-design refine --controller config/controllers/wide.yaml $(DESIGN_REFINE) && \
 	$(ENV) pneuservo-design report --controller config/controllers/small.yaml --out out/design/report_small --force && \
 	$(ENV) pneuservo-design report --controller config/controllers/wide.yaml --out out/design/report_wide --force && \
+	$(ENV) pneuservo-design rest-band --controller small_pressure $(DESIGN_REFINE) && \
 	echo "make design: done in $$(( $$(date +%s) - start )) s"
 
 # config/<node>_node.yaml and the README's parameter tables, generated from pneuservo_ros/schema/*.yaml.
@@ -126,13 +129,21 @@ frontier: kernels
 	$(ENV) python bench/design_frontier.py --case wide
 
 # The README's Monte Carlo results: every committed controller, 10 000 samples each on the nonlinear
-# plant (config/montecarlo.yaml), runs in out/mc/<controller>, then the table the README quotes.
-MC_CONTROLLERS := small paper_small qft_small small_pressure wide paper_wide qft_wide wide_pressure
+# plant (config/montecarlo.yaml), runs in out/mc/<controller>, then the table the README quotes; then
+# the small and wide laws on the standard_seals box (out/mc/standard_seals/<controller>) and the
+# restart jumps of friction-limits against the small laws' runs.
+MC_CONTROLLERS := small paper_small qft_small small_pressure small_pressure_rest wide paper_wide qft_wide wide_pressure
+MC_SEALS := small small_pressure small_pressure_rest wide wide_pressure
 MC_SAMPLES ?= 10000
 mc: kernels
 	@for c in $(MC_CONTROLLERS); do \
 	  $(ENV) pneuservo-mc run --controller $$c --samples $(MC_SAMPLES) --seed 0 --out out/mc/$$c --force || exit 1; done
+	@for c in $(MC_SEALS); do \
+	  $(ENV) pneuservo-mc run --controller $$c --samples $(MC_SAMPLES) --seed 0 --box standard_seals \
+	    --out out/mc/standard_seals/$$c --force --no-progress || exit 1; done
 	$(ENV) pneuservo-mc table $(addprefix out/mc/,$(MC_CONTROLLERS))
+	$(ENV) pneuservo-mc table --no-linear $(addprefix out/mc/standard_seals/,$(MC_SEALS))
+	$(ENV) pneuservo-design friction-limits --run out/mc/small --run out/mc/small_pressure --run out/mc/small_pressure_rest
 
 clean:
 	rm -rf build install log out

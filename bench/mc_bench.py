@@ -3,8 +3,9 @@
 * Throughput, closed-loop plant-seconds per wall-second at 1 kHz (small case, the committed
   ``small`` controller, 10 mm step then 100 N for 3 s + 3 s), on a LocalCluster of 2 workers:
   the case's box with the linear valve, with the orifice valve, and with every nonlinearity of
-  ``config/montecarlo.yaml`` (friction, valve lag, supply pressure, sensor noise and counts).
-  Goal: >= 5000 plant-s/s with the linear valve.
+  ``config/montecarlo.yaml`` (friction, valve lag, supply pressure, sensor noise and counts), with
+  its sticking friction model and with the smooth one on the same samples. Goals: >= 5000 plant-s/s
+  with the linear valve; the sticking model within 2x of the smooth one.
 * Against the batch plant alone (``BatchPlant.step`` on the same plants, a fixed command, no law,
   numba on both cores). Goal: within 20 %.
 * Scaling 1 -> 2 workers on the same chunks. Goal: >= 1.7x.
@@ -20,10 +21,11 @@
   same chunks in this process (goal: within 5 %).
 
 Every figure is printed with the work it stands for: samples completed with finite metrics.
-``--command`` prints only the new-process figures.
+``--command`` prints only the new-process figures, ``--throughput`` only the throughput rows.
 """
 from __future__ import annotations
 
+import dataclasses
 import resource
 import time
 from pathlib import Path
@@ -95,14 +97,14 @@ def _default_options() -> None:
               f'(goal <= 3 s)')
 
 
-def main() -> None:
-    _default_options()
-    n, chunk = 4096, 256
+def _throughput(n: int = 4096, chunk: int = 256) -> dict[str, MonteCarloConfig]:
     rows = []
     box = {m: _job(MonteCarloConfig(valve_models=(m,))) for m in ('linear', 'orifice')}
-    full = _job(load_montecarlo_config())
+    cfg = load_montecarlo_config()
+    stick, smooth = (_job(dataclasses.replace(cfg, friction_model=m)) for m in ('stick', 'smooth'))
     for label, job, nn in (('box, linear valve', box['linear'], n), ('box, orifice valve', box['orifice'], n),
-                           ('montecarlo.yaml (all nonlinearities)', full, 1024)):
+                           ('montecarlo.yaml, sticking friction', stick, 1024),
+                           ('montecarlo.yaml, smooth friction', smooth, 1024)):
         res, _ = _cluster_run(job, nn, chunk if nn == n else 128, 2)
         rate = nn * job.scenario.duration_s / res.wall_s
         alone = _batch_alone(job, 1024)
@@ -113,6 +115,15 @@ def main() -> None:
         per = f' (per sub-step {rate * ns / 10 / alone:.2f})' if ns > 10 else ''
         print(f'  {label:38s} {rate:7.0f} plant-s/s{goal}; batch plant alone (10 sub-steps) {alone:7.0f} plant-s/s '
               f'-> {rate / alone:5.2f} of it{per} (goal >= 0.80); {done}/{nn} samples finite, {ns:.1f} sub-steps mean')
+    print(f'  sticking against smooth friction on the same {rows[2][4]} samples: {rows[2][1] / rows[3][1]:.2f}x the '
+          'throughput (goal >= 0.5)')
+    return box
+
+
+def main() -> None:
+    _default_options()
+    n, chunk = 4096, 256
+    box = _throughput(n, chunk)
     job = box['linear']
     one, _ = _cluster_run(job, n, chunk, 1)
     two, _ = _cluster_run(job, n, chunk, 2)
@@ -188,7 +199,11 @@ def _command_cost(runs: int = 3) -> None:
 if __name__ == '__main__':
     ap = cli_support.parser('bench/mc_bench.py', __doc__)
     ap.add_argument('--command', action='store_true', help='only the new-process figures (pneuservo-mc run as a command)')
-    if ap.parse_args().command:
+    ap.add_argument('--throughput', action='store_true', help='only the closed-loop throughput rows')
+    args = ap.parse_args()
+    if args.command:
         _command_cost()
+    elif args.throughput:
+        _throughput()
     else:
         main()

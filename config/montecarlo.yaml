@@ -4,6 +4,8 @@
 # (pneuservo_sim/params.py), except supply_pressure_rel (relative to the nominal supply pressure).
 sampler: sobol                # sobol (scrambled, scipy.stats.qmc) | lhs (Latin hypercube)
 valve_models: [linear, orifice]   # drawn with equal probability per sample
+friction_model: stick         # every sample's (plant.yaml): stick (a piston stays still below the breakaway) | smooth
+# The default box (pneuservo-mc run without --box): light seals.
 ranges:
   coulomb_friction: [0.0, 20.0]        # N
   static_friction: [0.0, 30.0]         # N (Stribeck peak; the plant clamps it to >= Coulomb)
@@ -11,6 +13,14 @@ ranges:
   supply_pressure_rel: [-0.1, 0.1]     # +-10 % of the nominal supply pressure
   sensor_noise_std: [0.0, 2.0e-3]      # V
   sensor_quantisation: [0.0, 1.0e-3]   # V per count
+# Named boxes (pneuservo-mc run --box NAME): ranges that replace those above, the other dimensions
+# and so the other parameters of each cylinder unchanged.
+boxes:
+  # Standard sealed cylinders: Coulomb friction up to 2 % of the full force A_P (P_s - P_atm)
+  # (2493 N for plant.yaml's cylinder, so 50 N), the breakaway up to 1.5 times that.
+  standard_seals:
+    coulomb_friction: [0.0, 50.0]      # N
+    static_friction: [0.0, 75.0]       # N
 # The chamber pressure transducers' errors, sampled only for a controller that reads the pressures
 # (a position-only run keeps its samples): gain +-1 % and offset +-0.5 % of the 10 bar full scale
 # per transducer, so the load pressure P_a - P_b carries up to 10 kPa of offset and 2 % of gain error.

@@ -42,9 +42,11 @@ parameters:
   valve_leakage: 0.0            # conductance of each closed edge, as a fraction of full opening
   # Friction beyond the viscous term (0 = off, as in the paper).
   coulomb_friction: 0.0         # F_c, N
-  static_friction: 0.0          # F_s >= F_c, N (Stribeck peak)
+  static_friction: 0.0          # F_s >= F_c, N (Stribeck peak; the breakaway force)
   stribeck_velocity: 0.01       # v_s, m/s
-  friction_smoothing_velocity: 0.001   # velocity that regularises sign(v) as tanh(v / v_reg), m/s
+  friction_model: stick         # stick (stick/slip: a piston stays still below the breakaway) | smooth (tanh, creeps)
+  stick_velocity: 1.0e-4        # stick: |v| below which the piston is held (the stick band), m/s
+  friction_smoothing_velocity: 0.001   # smooth: velocity that regularises sign(v) as tanh(v / v_reg), m/s
   # Potentiometer read-out
   sensor_noise_std: 0.0         # V, white Gaussian, seeded
   sensor_quantisation: 0.0      # V per count; 0 = none

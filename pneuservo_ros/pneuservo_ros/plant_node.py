@@ -75,7 +75,10 @@ class PlantNode(Node):
         self._exit_at = math.inf                  # exit_after_duration: wall time to stop at
         self.get_logger().info(
             f'{self.mode} at {rate:g} Hz in {self.get_namespace()}: plant config {self._cfg.source}, load mass '
-            f'{params.load_mass:g} kg, valve {params.valve_model}, {self.p["substeps"]} RK4 sub-steps, watchdog '
+            f'{params.load_mass:g} kg, valve {params.valve_model}'
+            + (f', {params.friction_model} friction F_c {params.coulomb_friction:g} N, F_s {params.static_friction:g} N'
+               if params.coulomb_friction > 0.0 or params.static_friction > 0.0 else '')
+            + f', {self.p["substeps"]} RK4 sub-steps, watchdog '
             f'{self.p["watchdog_timeout"]:g} s, load force from {self.p["load_force_source"]}'
             + (f', /clock every {self.p["clock_every"]} period(s)' if self.mode == 'lockstep' else
                f', deadline loop busy-waits the last {1e6 * self.core.pacer.margin:.0f} us of each period')

@@ -15,8 +15,19 @@ Equations (seed paper numbering; our reading where the OCR'd text is garbled):
 
   with ``m_a``, ``m_b`` the mass flows *into* each chamber (eq 2's leading minus is an OCR sign
   slip: with it eq 8 would not follow from eq 6).
-* load (9): :math:`M \\dot v = A (P_a - P_b) - F_L - F_f(v)`, with
-  :math:`F_f = f v + F_c \\tanh(v/v_r) + (F_s - F_c) e^{-(v/v_s)^2} \\tanh(v/v_r)`.
+* load (9): :math:`M \\dot v = F_a - F_f`, :math:`F_a = A (P_a - P_b) - F_L` the applied force.
+  Friction beyond the viscous term :math:`f v` follows one of two models (``friction_model``):
+
+  - ``smooth``: :math:`F_f = f v + (F_c + (F_s - F_c) e^{-(v/v_s)^2}) \\tanh(v/v_r)`. Under an
+    applied force below the breakaway the piston creeps at :math:`v \\approx v_r F_a/F_s`.
+  - ``stick`` (Karnopp's stick/slip switching model): sliding, :math:`|v| \\ge \\eta`,
+    :math:`F_f = f v + (F_c + (F_s - F_c) e^{-(v/v_s)^2}) \\operatorname{sgn} v` (the Stribeck curve);
+    inside the stick band :math:`|v| < \\eta` friction holds the applied force up to the
+    breakaway :math:`F_b` (:math:`F_s`, or :math:`F_c` without a Stribeck peak),
+    :math:`F_f = \\operatorname{clamp}(F_a, -F_b, F_b)`, so :math:`\\dot v = 0` there. After every
+    sub-step a piston whose velocity entered the band or changed sign while
+    :math:`|F_a| \\le F_b` is stopped (:math:`v = 0`): it then stays where it is, not a nanometre
+    of creep, until :math:`|F_a|` exceeds :math:`F_b`.
 * valve, linear (10)-(11): :math:`\\dot m_a = K u`, :math:`\\dot m_b = -K u`; a chamber is not
   filled above ``P_s`` nor emptied below atmosphere (the real valve cannot), else unchanged.
 * valve, orifice (ISO 6358): each edge passes
@@ -52,7 +63,9 @@ N_STATES = 5
 # which are the bottleneck of the SIMD lane kernels.
 I_A, I_HALF, I_RT, I_N, I_V0, I_INV_M, I_F, I_K, I_PS, I_PATM, I_UMAX, I_INV_TAU = range(12)
 I_VALVE, I_CRHO, I_B, I_RLAM, I_LEAK, I_FC, I_FS, I_VS, I_VREG, I_INV_B, I_LAM_SLOPE, I_INV_UMAX = range(12, 24)
-N_PARAMS = 24
+# I_STICK: the stick band eta (m/s) of the stick/slip model, 0 for the smooth model
+I_STICK = 24
+N_PARAMS = 25
 
 # error_model='numpy': no Python ZeroDivision checks around the float divisions (volumes and mass
 # are validated > 0, so they cannot be zero).
@@ -120,7 +133,7 @@ def param_rows(c: np.ndarray):  # noqa: ANN201 - a numba tuple of N_PARAMS rows
     """The rows of a parameter table ``c`` (N_PARAMS, L), one 1-D array over plants each (indexed
     from 0 in the lane loop: 2-D indexing there defeats LLVM's vectoriser)."""
     return (c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8], c[9], c[10], c[11],
-            c[12], c[13], c[14], c[15], c[16], c[17], c[18], c[19], c[20], c[21], c[22], c[23])
+            c[12], c[13], c[14], c[15], c[16], c[17], c[18], c[19], c[20], c[21], c[22], c[23], c[24])
 
 
 @_inline
@@ -128,22 +141,37 @@ def params_at(r, i: int):  # noqa: ANN001, ANN201 - numba tuples
     """Plant ``i``'s packed parameters, a tuple indexed by the ``I_*`` constants, from :func:`param_rows`."""
     return (r[0][i], r[1][i], r[2][i], r[3][i], r[4][i], r[5][i], r[6][i], r[7][i], r[8][i], r[9][i], r[10][i],
             r[11][i], r[12][i], r[13][i], r[14][i], r[15][i], r[16][i], r[17][i], r[18][i], r[19][i], r[20][i],
-            r[21][i], r[22][i], r[23][i])
+            r[21][i], r[22][i], r[23][i], r[24][i])
 
 
 @_inline
-def _friction(v: float, q, friction: bool) -> float:  # noqa: ANN001 - q: params_at's tuple
-    """Eq 9's friction force :math:`F_f(v)`; with ``friction`` false only the viscous term (a
-    compile-time constant in the lane kernels; with it the Coulomb/Stribeck terms are selected
-    per plant, so a plant without them gets :math:`f v` exactly)."""
+def _breakaway(q) -> float:  # noqa: ANN001 - q: params_at's tuple
+    """The largest force friction holds at rest: :math:`F_s`, or :math:`F_c` without a Stribeck peak."""
+    return q[I_FS] if q[I_FS] > 0.0 else q[I_FC]
+
+
+@_inline
+def _friction(v: float, fa: float, q, friction: bool) -> float:  # noqa: ANN001 - q: params_at's tuple
+    """Eq 9's friction force at velocity ``v`` and applied force ``fa`` (module notes); with
+    ``friction`` false only the viscous term (a compile-time constant in the lane kernels; with it
+    the Coulomb/Stribeck terms and the model are selected per plant, so a plant without them gets
+    :math:`f v` exactly, and a smooth one today's expression)."""
     fc, fs = q[I_FC], q[I_FS]
     ff = q[I_F] * v
     if friction:
+        z = v / q[I_VS]
+        peak = (fs - fc) * math.exp(-z * z)
         sgn = math.tanh(v / q[I_VREG])
         ffc = ff + fc * sgn
-        z = v / q[I_VS]
-        ffs = ffc + (fs - fc) * math.exp(-z * z) * sgn
-        ff = (ffs if fs > 0.0 else ffc) if (fc > 0.0 or fs > 0.0) else ff
+        smooth = (ffc + peak * sgn) if fs > 0.0 else ffc
+        eta = q[I_STICK]
+        sign = 1.0 if v > 0.0 else -1.0
+        slide = ff + sign * ((fc + peak) if fs > 0.0 else fc)
+        brk = _breakaway(q)
+        held = min(max(fa, -brk), brk)
+        stick = held if abs(v) < eta else slide
+        coulomb = stick if eta > 0.0 else smooth
+        ff = coulomb if (fc > 0.0 or fs > 0.0) else ff
     return ff
 
 
@@ -178,7 +206,8 @@ def _rhs(s, u: float, fl: float, q, orifice: bool, friction: bool):  # noqa: ANN
     n, rt = q[I_N], q[I_RT]
     dpa = n * (rt * ma - pa * a * v) / va
     dpb = n * (rt * mb + pb * a * v) / vb
-    force = a * (pa - pb) - fl - _friction(v, q, friction)
+    fa = a * (pa - pb) - fl
+    force = fa - _friction(v, fa, q, friction)
     stop = (y >= half and v >= 0.0 and force > 0.0) or (y <= -half and v <= 0.0 and force < 0.0)
     force = 0.0 if stop else force          # resting against a stop: the stop takes the load
     return v, force * q[I_INV_M], dpa, dpb, (u - uv) * q[I_INV_TAU]
@@ -192,7 +221,8 @@ def _axpy(s, c: float, k):  # noqa: ANN001, ANN202 - numba tuples
 @_inline
 def rk4_substep(s, u: float, fl: float, h: float, q, orifice: bool, friction: bool):  # noqa: ANN001, ANN201
     """One RK4 sub-step of length ``h`` from state ``s`` with ``u`` and ``fl`` held, then the piston
-    projected onto the stroke (inelastic end stops): the one integrator step of every plant."""
+    projected onto the stroke (inelastic end stops) and, with the stick/slip model, stopped if it
+    came to rest (module notes): the one integrator step of every plant."""
     k1 = _rhs(s, u, fl, q, orifice, friction)
     k2 = _rhs(_axpy(s, 0.5 * h, k1), u, fl, q, orifice, friction)
     k3 = _rhs(_axpy(s, 0.5 * h, k2), u, fl, q, orifice, friction)
@@ -207,6 +237,11 @@ def rk4_substep(s, u: float, fl: float, h: float, q, orifice: bool, friction: bo
     over = y > half
     under = y < -half
     v = min(v, 0.0) if over else (max(v, 0.0) if under else v)
+    if friction:
+        eta = q[I_STICK]
+        held = abs(q[I_A] * (pa - pb) - fl) <= _breakaway(q)
+        rest = eta > 0.0 and (q[I_FC] > 0.0 or q[I_FS] > 0.0) and held and (abs(v) < eta or v * s[1] < 0.0)
+        v = 0.0 if rest else v
     return (half if over else (-half if under else y)), v, pa, pb, uv
 
 
@@ -292,4 +327,5 @@ def pack_params(params: PlantParams) -> np.ndarray:
     p[I_INV_B] = 1.0 / (1.0 - params.critical_pressure_ratio)
     p[I_LAM_SLOPE] = _laminar_slope(params.critical_pressure_ratio, params.laminar_pressure_ratio, p[I_INV_B])
     p[I_INV_UMAX] = 1.0 / params.valve_limit
+    p[I_STICK] = params.stick_velocity if params.friction_model == 'stick' else 0.0
     return p

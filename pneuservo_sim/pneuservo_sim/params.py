@@ -13,9 +13,13 @@ from typing import Any
 from .document import check_number
 from .errors import ParameterError
 
-__all__ = ['PlantParams', 'ParamRange', 'VALVE_MODELS', 'DEFAULT_PARAMETER_SET']
+__all__ = ['PlantParams', 'ParamRange', 'VALVE_MODELS', 'FRICTION_MODELS', 'DEFAULT_PARAMETER_SET']
 
 VALVE_MODELS = ('linear', 'orifice')
+# smooth: sign(v) regularised as tanh(v / friction_smoothing_velocity), a piston creeps under any
+# force; stick: Karnopp's stick/slip switching model, a piston stays still below the breakaway
+FRICTION_MODELS = ('stick', 'smooth')
+_CHOICES = {'valve_model': VALVE_MODELS, 'friction_model': FRICTION_MODELS}
 
 # The reading of Table 1 that reproduces the paper: only the values it prints (see plant.yaml).
 DEFAULT_PARAMETER_SET = 'printed'
@@ -84,6 +88,8 @@ class PlantParams:
     static_friction: float = _p(0.0, lo_incl=True)
     stribeck_velocity: float = _p(0.01)
     friction_smoothing_velocity: float = _p(0.001)
+    friction_model: str = 'stick'
+    stick_velocity: float = _p(1.0e-4)
     sensor_noise_std: float = _p(0.0, lo_incl=True)
     sensor_quantisation: float = _p(0.0, lo_incl=True)
     sensor_seed: int = _p(0, 0.0, 2.0 ** 63, lo_incl=True, integer=True)
@@ -98,13 +104,14 @@ class PlantParams:
 
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):
-            if f.name == 'valve_model':
+            if f.name in _CHOICES:
                 continue
             value = _number(f.name, getattr(self, f.name), integer=_spec(f.name)[3])
             _check_range(f.name, value)
             object.__setattr__(self, f.name, value)
-        if self.valve_model not in VALVE_MODELS:
-            raise ParameterError(f'valve_model: {self.valve_model!r} is not one of {VALVE_MODELS}')
+        for key, choices in _CHOICES.items():
+            if getattr(self, key) not in choices:
+                raise ParameterError(f'{key}: {getattr(self, key)!r} is not one of {choices}')
         swept = self.piston_area * self.stroke / 2.0
         if self.volume_mid <= swept:
             raise ParameterError(

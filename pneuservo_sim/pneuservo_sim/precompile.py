@@ -31,13 +31,23 @@ one of its own), else the ``__pycache__`` folder beside each installed module, s
 ``make`` fills serves every later process of that install, started through ``env.sh`` or after
 ``source install/setup.bash``; a read-only install falls back to the user's cache folder.
 
+**A stale cache.** numba checks a cached kernel against its own source file only: a kernel of
+``model_lanes.py`` that inlined ``model.py``'s right-hand side would be loaded unchanged after
+``model.py`` changed (a new parameter, a new term), and run the old arithmetic on the new
+parameter layout. So the cache carries the sha256 of every kernel module of the package
+(:func:`kernel_sources`, the modules that import numba) in :data:`FINGERPRINT`; when it differs,
+this command drops the package's cached kernels before it compiles. ``make`` runs it after every
+build.
+
 Run as ``python -m pneuservo_sim.precompile [GROUP ...] [--jobs N]``; it prints each group's time
 and the whole wall time.
 """
 from __future__ import annotations
 
 import argparse
+import hashlib
 import os
+import re
 import subprocess
 import sys
 import time
@@ -51,7 +61,12 @@ if TYPE_CHECKING:
     from .loop.controller_file import ControllerSpec
     from .params import PlantParams
 
-__all__ = ['GROUPS', 'DEMO', 'compile_group', 'precompile', 'montecarlo_kernels', 'cache_dir', 'main']
+__all__ = ['GROUPS', 'DEMO', 'compile_group', 'precompile', 'montecarlo_kernels', 'cache_dir', 'kernel_sources',
+           'drop_stale_cache', 'FINGERPRINT', 'main']
+
+#: the file, in :func:`cache_dir`, that holds the sha256 of the kernel sources the cache was built from
+FINGERPRINT = 'pneuservo_kernels.sha256'
+_PACKAGE = os.path.dirname(os.path.abspath(__file__))
 
 
 def _variants() -> list[PlantParams]:
@@ -228,7 +243,71 @@ def precompile(groups: Sequence[str] = tuple(GROUPS), jobs: int | None = None,
 def cache_dir() -> str:
     """Where numba keeps this package's cache (module notes)."""
     env = os.environ.get('NUMBA_CACHE_DIR')
-    return env or os.path.join(os.path.dirname(os.path.abspath(__file__)), '__pycache__')
+    return env or os.path.join(_PACKAGE, '__pycache__')
+
+
+def kernel_sources() -> list[str]:
+    """The package's modules that define numba kernels (they import numba), sorted."""
+    out = []
+    for root, dirs, files in os.walk(_PACKAGE):
+        dirs[:] = sorted(d for d in dirs if d != '__pycache__')
+        for f in sorted(files):
+            path = os.path.join(root, f)
+            if f.endswith('.py'):
+                with open(path, encoding='utf-8') as fh:
+                    text = fh.read()
+                if re.search(r'^(import|from) numba\b', text, re.M):
+                    out.append(path)
+    return out
+
+
+def _fingerprint() -> str:
+    h = hashlib.sha256()
+    for path in kernel_sources():
+        h.update(os.path.relpath(path, _PACKAGE).encode())
+        with open(path, 'rb') as fh:
+            h.update(fh.read())
+    return h.hexdigest()
+
+
+def _cached_kernels() -> list[str]:
+    """This package's numba cache files: in its ``__pycache__`` folders, or under ``NUMBA_CACHE_DIR``
+    in the folders numba names after this package's path."""
+    env = os.environ.get('NUMBA_CACHE_DIR')
+    root = env or _PACKAGE
+    out = []
+    for d, _, files in os.walk(root):
+        if (env and 'pneuservo_sim' not in os.path.relpath(d, root)) or (not env and '__pycache__' not in d):
+            continue
+        out += [os.path.join(d, f) for f in files if f.endswith(('.nbi', '.nbc'))]
+    return out
+
+
+def drop_stale_cache() -> int:
+    """Drop the package's cached kernels if the kernel sources changed since the cache was built
+    (module notes) and record the sources' fingerprint; returns how many files were dropped."""
+    mark = os.path.join(cache_dir(), FINGERPRINT)
+    now = _fingerprint()
+    try:
+        with open(mark, encoding='ascii') as fh:
+            before = fh.read().strip()
+    except OSError:
+        before = None
+    dropped = 0
+    if before != now:
+        for path in _cached_kernels():
+            try:
+                os.remove(path)
+                dropped += 1
+            except OSError:
+                pass
+        try:
+            os.makedirs(os.path.dirname(mark), exist_ok=True)
+            with open(mark, 'w', encoding='ascii') as fh:
+                fh.write(now + '\n')
+        except OSError:            # a read-only install: numba falls back to the user's cache
+            pass
+    return dropped
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -253,6 +332,10 @@ def main(argv: list[str] | None = None) -> int:
             compile_group(g)
         return 0
     t0 = time.perf_counter()
+    dropped = drop_stale_cache()
+    if dropped:
+        print(f'pneuservo_sim.precompile: the kernel sources changed since the cache was built: dropped '
+              f'{dropped} cached files')
     try:
         took = precompile(names, a.jobs)
     except RuntimeError as exc:

@@ -447,3 +447,34 @@ def test_a_pressure_feedback_controller_over_ros_equals_its_offline_run(pressure
     diffs = offline_differences(read_run(out / 'a' / 'bag', NS), ref)
     assert all(d <= TOLERANCE for d in diffs.values()), diffs
     assert np.ptp(ref.pressure_a) > 1e3                     # the pressures moved (and were read)
+
+
+@pytest.fixture(scope='module')
+def friction_sil_run(tmp_path_factory):
+    """The demo's frictional scenario (config/scenarios/friction.yaml) over ROS, both runs."""
+    from ..conftest import _domains
+    tmp = tmp_path_factory.mktemp('sil_friction')
+    sc = Path(__file__).resolve().parents[2] / 'config' / 'scenarios' / 'friction.yaml'
+    out = tmp / 'out'
+    return sc, out, _sil(sc, out, 1 + next(_domains) % 101)
+
+
+@pytest.mark.determinism
+def test_the_demos_frictional_run_comes_to_rest_and_equals_its_offline_run(friction_sil_run):
+    """make demo's cylinder with static friction: with the rest band the piston rests after each
+    move (its measured position does not change over the last second), without it the piston
+    hunts; both bags equal the offline loop."""
+    from pneuservo_sim.analysis.offline_match import TOLERANCE, offline_differences
+    from pneuservo_sim.analysis.signals import read_run
+    from pneuservo_sim.loop.scenario import load_scenario, run_offline
+    sc_path, out, proc = friction_sil_run
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    sc = load_scenario(sc_path)
+    span = {}
+    for name in ('rest_band', 'no_band'):
+        ref = run_offline(sc, sc.run(name))
+        diffs = offline_differences(read_run(out / name / 'bag', NS), ref)
+        assert set(diffs) >= {'measured position', 'command'} and all(d <= TOLERANCE for d in diffs.values()), diffs
+        tail = ref.t > sc.duration - 1.0
+        span[name] = float(np.ptp(ref.measured[tail]))
+    assert span['rest_band'] == 0.0 and span['no_band'] > 1e-4, span

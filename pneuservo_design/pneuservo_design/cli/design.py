@@ -13,6 +13,8 @@ Table 3 row not met or robust stability not certified)
 ``pneuservo-design compare [--samples N]``  (Table 3's four columns, markdown)
 ``pneuservo-design pressure --case wide [--out DIR]`` / ``--check CONTROLLER``  (chamber-pressure feedback,
 see cli/pressure.py)
+``pneuservo-design rest-band --controller C [--screen N] [--confirm N] [--seed S] [--out DIR]``  (the law's
+rest band, ranked on the Monte Carlo cylinders, see cli/rest_band.py)
 
 ``--set`` names a parameter set of plant.yaml (``printed``, the default, or ``extended``);
 ``--samples`` is the size of the seeded random sample verified besides the grid.
@@ -46,6 +48,8 @@ from .pressure import COMMANDS as PRESSURE_COMMANDS
 from .pressure import add_parsers as add_pressure_parsers
 from .qft import COMMANDS as QFT_COMMANDS
 from .qft import add_parsers as add_qft_parsers
+from .rest_band import COMMANDS as REST_COMMANDS
+from .rest_band import add_parsers as add_rest_parsers
 
 __all__ = ['main']
 
@@ -284,6 +288,7 @@ def build_parser() -> argparse.ArgumentParser:
     lim.add_argument('--json', help='write the results as JSON here')
     add_qft_parsers(sub, _add_samples)
     add_pressure_parsers(sub, _add_samples)
+    add_rest_parsers(sub, _add_samples)
     return p
 
 
@@ -302,7 +307,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     commands = {'verify-paper': cmd_verify_paper, 'verify': cmd_verify, 'table': cmd_table,
                 'synthesize': cmd_synthesize, 'report': cmd_report,
-                'limits': cmd_limits, 'refine': cmd_refine, **QFT_COMMANDS, **PRESSURE_COMMANDS}
+                'limits': cmd_limits, 'refine': cmd_refine, **QFT_COMMANDS, **PRESSURE_COMMANDS, **REST_COMMANDS}
 
     def command() -> int | None:
         if getattr(args, 'set', None) is not None:

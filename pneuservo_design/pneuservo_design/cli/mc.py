@@ -2,8 +2,9 @@
 machine or on a Dask cluster.
 
 ``pneuservo-mc run --controller C --samples N --seed S [--set default|extended] [--config FILE]
-[--scenario FILE] [--scheduler tcp://HOST:8786] [--workers K] [--chunk M] [--min-yield Y] --out DIR``
-    Sample the case's uncertainty box and the nonlinearity ranges of ``config/montecarlo.yaml``,
+[--box NAME] [--scenario FILE] [--scheduler tcp://HOST:8786] [--workers K] [--chunk M] [--min-yield Y] --out DIR``
+    Sample the case's uncertainty box and the nonlinearity ranges of ``config/montecarlo.yaml``
+    (its ``ranges``, or those of its box NAME, e.g. ``standard_seals``) with its friction model,
     run every sample's closed loop (:mod:`pneuservo_sim.montecarlo`) as chunks, on K threads of
     this process (default) or on the Dask cluster of the scheduler given, and write ``DIR/samples.csv``,
     ``DIR/summary.json`` (yield per spec row, quantiles, the 10 worst samples per row, the job)
@@ -44,7 +45,7 @@ def _close(client: Any, cluster: Any) -> None:
 def run_mc(controller: str, samples: int, seed: int, out: Path, *, parameter_set: str = 'default',
            config: str | None = None, scenario: str | None = None, scheduler: str | None = None,
            workers: int | None = None, chunk: int | None = None, progress: bool = True,
-           report: bool = True, force: bool = False) -> dict[str, Any]:
+           report: bool = True, force: bool = False, box: str | None = None) -> dict[str, Any]:
     """One run (module notes); returns the summary written to ``out/summary.json``. Without a
     ``scheduler``, on ``workers`` threads here (:func:`~pneuservo_sim.montecarlo.cluster.local_workers`,
     chunks of :func:`~pneuservo_sim.montecarlo.cluster.local_chunk`); with one, chunks of
@@ -64,7 +65,8 @@ def run_mc(controller: str, samples: int, seed: int, out: Path, *, parameter_set
     pending = None if scheduler is None else connect_in_background(scheduler)
     try:
         from ..montecarlo.job import build_job, case_rows
-        job, design = build_job(controller, parameter_set=parameter_set, seed=seed, config=config, scenario=scenario)
+        job, design = build_job(controller, parameter_set=parameter_set, seed=seed, config=config, scenario=scenario,
+                                box=box)
         rows = case_rows(design, job)
         unit = job.sampler().unit(0, samples)       # drawn here, once, while the workers start
     except BaseException:
@@ -143,8 +145,11 @@ def runs_table(dirs: Sequence[str | Path], linear: bool = True) -> str:
             grid = dict(q.worst)
             grid['envelope_violation_m'] = 0.0 if q.bounds_ok else None
         run = summary['run']
+        goal = summary.get('yield_goal')
+        goal_text = '–' if goal is None else f'{100 * goal:.2f} %'
         out.append(f'**{Path(job.spec.path).stem}** ({job.case}): {run["samples"]} samples, seed {run["seed"]}, '
-                   f'{run["workers"]} workers, {run["wall_s"]:.0f} s; all rows met by '
+                   f'box `{job.config.box}`, {job.config.friction_model} friction, {run["workers"]} workers, '
+                   f'{run["wall_s"]:.0f} s; the goal rows (table, load, at rest) met by {goal_text}, all rows by '
                    f'{100 * summary["yield_all_rows"]:.2f} %.\n')
         out.append('| row | limit | linear grid, worst | Monte Carlo yield | median | Monte Carlo worst (sample) |')
         out.append('|---|---|---|---|---|---|')
@@ -175,6 +180,7 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument('--seed', type=cli_support.integer(0), default=0, help='sampler seed (default 0)')
     r.add_argument('--set', default='default', help="plant.yaml's parameter set: default (printed) or extended")
     r.add_argument('--config', help='Monte Carlo config (default config/montecarlo.yaml)')
+    r.add_argument('--box', metavar='NAME', help="the config's box to sample: one of its boxes (default: its ranges)")
     r.add_argument('--sample-scenario', '--scenario', dest='scenario', metavar='FILE',
                    help="what every sample runs: a YAML with the keys of montecarlo.yaml's scenario: (overrides them; "
                         'not a sil scenario file). --scenario is the older name')
@@ -229,13 +235,13 @@ def _command(a: argparse.Namespace) -> int:
         return cli_support.OK
     summary = run_mc(a.controller, a.samples, a.seed, Path(a.out), parameter_set=a.set, config=a.config,
                      scenario=a.scenario, scheduler=a.scheduler, workers=a.workers, chunk=a.chunk,
-                     progress=not a.no_progress, report=not a.no_report, force=a.force)
+                     progress=not a.no_progress, report=not a.no_report, force=a.force, box=a.box)
     from ..montecarlo.report import yield_table
     r = summary['run']
     workers = f'{r["workers"]} worker' + ('s' if r['workers'] != 1 else '')
     print(f'{r["samples"]} samples of {Path(r["controller"]).stem} in {r["wall_s"]:.1f} s on {workers} '
-          f'({r["samples_per_s"]:.1f} samples/s, {r["plant_s_per_s"]:.0f} plant-s/s); all rows met by '
-          f'{100 * summary["yield_all_rows"]:.2f} %')
+          f'({r["samples_per_s"]:.1f} samples/s, {r["plant_s_per_s"]:.0f} plant-s/s); the goal rows (table, load, '
+          f'at rest) met by {100 * summary["yield_goal"]:.2f} %, all rows by {100 * summary["yield_all_rows"]:.2f} %')
     print('\n'.join(yield_table(summary)))
     print(f'wrote {a.out}/samples.csv, summary.json' + ('' if a.no_report else ', report.md'))
     if summary['yield_all_rows'] < a.min_yield:

@@ -83,8 +83,11 @@ def compare_runs(dir_a: str | Path, dir_b: str | Path, *, by: str | None = None,
         va, vb = ra[:, ha.index(r['metric'])], rb[:, hb.index(r['metric'])]
         met[r['row']] = (_meets(va, r['limit'], r['at_least']), _meets(vb, r['limit'], r['at_least']))
     n = len(ra)
+    # a run from before the stick/slip model had the smooth one
+    fa, fb = ((s['job'].get('montecarlo') or {}).get('friction_model', 'smooth') for s in (sa, sb))
+    models = f'{fa} friction' if fa == fb else f'{name_a} with {fa} friction, {name_b} with {fb} friction'
     out = [f'**{name_a}** against **{name_b}** on the same {n} cylinders (case {sa["job"]["case"]}, seed '
-           f'{sa["job"]["seed"]}; the spec rows of {name_a}).\n',
+           f'{sa["job"]["seed"]}, {models}; the spec rows of {name_a}).\n',
            f'| row | limit | {name_a} yield | {name_b} yield | met by {name_a} only | met by {name_b} only |',
            '|---|---|---|---|---|---|']
     for r in spec:

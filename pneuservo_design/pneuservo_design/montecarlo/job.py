@@ -8,6 +8,7 @@ envelope comes from the case's T_L/T_U (eqs 27-30).
 """
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 from typing import Any
 
@@ -16,7 +17,7 @@ from pneuservo_sim.document import Document
 from pneuservo_sim.errors import ConfigError
 from pneuservo_sim.loop.controller_file import ControllerSpec, controller_path, load_controller
 from pneuservo_sim.montecarlo.job import Job, McScenario, parse_scenario
-from pneuservo_sim.montecarlo.sampling import load_montecarlo_config, parse_montecarlo_config
+from pneuservo_sim.montecarlo.sampling import DEFAULT_BOX, load_montecarlo_config, parse_montecarlo_config
 from pneuservo_sim.plant_config import load_plant_config
 from pneuservo_sim.uncertainty import uncertainty_set
 
@@ -34,8 +35,9 @@ def _envelope(design: DesignConfig, case: str, sc: McScenario) -> tuple[np.ndarr
 
 def build_job(controller: str, *, parameter_set: str | None = None, seed: int = 0, config: str | None = None,
               scenario: str | None = None, plant_config: str | None = None,
-              design: DesignConfig | None = None) -> tuple[Job, DesignConfig]:
-    """The job of a run (module notes). Errors (ConfigError, ValueError subclasses) name the value."""
+              design: DesignConfig | None = None, box: str | None = None) -> tuple[Job, DesignConfig]:
+    """The job of a run (module notes) on the box ``box`` of the Monte Carlo config (None: its
+    ``ranges``). Errors (ConfigError, ValueError subclasses) name the value."""
     spec = load_controller(controller_path(controller))
     design = design or load_design_config()
     if spec.case not in design.cases:
@@ -45,7 +47,7 @@ def build_job(controller: str, *, parameter_set: str | None = None, seed: int = 
     pset = None if parameter_set in (None, 'default') else parameter_set
     cfg = load_plant_config(plant_config, parameter_set=pset)
     uset = uncertainty_set(cfg, spec.case)
-    mc = load_montecarlo_config(config)
+    mc = load_montecarlo_config(config).with_box(box)
     half = uset.nominal.half_stroke
     sc = McScenario(force_n=case.load.force_n, load_time_s=case.horizon, duration_s=2.0 * case.horizon,
                     band_m=case.load.band_m)
@@ -76,6 +78,7 @@ def job_document(job: Job, parameter_set: str, plant_config: str | None) -> dict
     doc: dict[str, Any] = {'controller': job.spec.path, 'case': job.case, 'parameter_set': parameter_set,
             'plant_config': plant_config, 'seed': job.seed, 'scenario': job.scenario.as_dict(),
             'montecarlo': {'sampler': cfg.sampler, 'valve_models': list(cfg.valve_models),
+                           'friction_model': cfg.friction_model, 'box': cfg.box,
                            'ranges': {k: list(v) for k, v in cfg.ranges.items()}, 'source': cfg.source},
             **_blocks(job.spec)}
     doc['montecarlo']['pressure_ranges'] = {k: list(v) for k, v in cfg.pressure_ranges.items()}
@@ -95,8 +98,11 @@ def job_from_document(doc: dict[str, Any], where: str) -> tuple[Job, DesignConfi
     """The job of a run folder's ``summary.json``; refuses a controller file changed since."""
     try:
         keys = ('sampler', 'valve_models', 'ranges', 'pressure_ranges')    # pressure_ranges: since version 2
-        mc = parse_montecarlo_config({k: doc['montecarlo'][k] for k in keys if k in doc['montecarlo']},
+        mc = parse_montecarlo_config({k: doc['montecarlo'][k] for k in keys if k in doc['montecarlo']}
+                                     # a run from before the stick/slip model had the smooth one
+                                     | {'friction_model': doc['montecarlo'].get('friction_model', 'smooth')},
                                      f'{where}: montecarlo')
+        mc = dataclasses.replace(mc, box=str(doc['montecarlo'].get('box', DEFAULT_BOX)))
         spec = load_controller(doc['controller'])
         design = load_design_config()
         pset = doc.get('parameter_set')

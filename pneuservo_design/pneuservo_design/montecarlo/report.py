@@ -141,13 +141,15 @@ def write_report(out: Path, res: McResult, job: Job, rows: list[SpecRow], summar
     lines = [f'# Monte Carlo: {Path(job.spec.path).stem} ({job.case}), {run["samples"]} samples',
              '',
              f'Controller `{job.spec.path}`, parameter set `{summary["job"]["parameter_set"]}`, sampler '
-             f'`{job.config.sampler}` seed {job.seed}, valve models {list(job.config.valve_models)}; scenario: '
+             f'`{job.config.sampler}` seed {job.seed}, box `{job.config.box}`, valve models '
+             f'{list(job.config.valve_models)}, friction model `{job.config.friction_model}`; scenario: '
              f'{1e3 * job.scenario.step_m:g} mm step at 0 s, {job.scenario.force_n:g} N load at '
              f'{job.scenario.load_time_s:g} s, {job.scenario.duration_s:g} s at {job.scenario.rate_hz:g} Hz.',
              '',
              f'{run["chunks"]} chunks on {run["workers"]} workers: {run["wall_s"]:.1f} s, '
              f'{run["samples_per_s"]:.1f} samples/s, {run["plant_s_per_s"]:.0f} closed-loop plant-s/s.',
-             '', f'All rows met by {100 * summary["yield_all_rows"]:.2f} % of the samples.', '']
+             '', f'The goal rows (the table, the load goal, at rest) met by {100 * summary["yield_goal"]:.2f} % of the '
+             f'samples, all rows by {100 * summary["yield_all_rows"]:.2f} %.', '']
     lines += yield_table(summary)
     lines += ['', '| metric | q01 | q05 | median | q95 | q99 | max | NaN | inf |', '|' + '---|' * 9]
     for m in METRICS:

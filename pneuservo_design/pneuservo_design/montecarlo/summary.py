@@ -7,6 +7,11 @@ most :data:`pneuservo_design.judge.rows.OVERSHOOT_NONE_PCT` %, as in
 step envelope (``time_tolerance`` of the step), the load recovery of the case's ``load`` block,
 no end-stop contact, and stable. A metric that is NaN (never reached, or a diverged sample)
 fails its row.
+
+The *goal rows* (:func:`goal_rows`) are what a controller is qualified on: the table's rise time,
+settling time and overshoot, the load recovery and at rest at the end. ``yield_goal`` is the
+share of the samples that meet all of them (``yield_all_rows`` adds the case's constraints, the
+T_L/T_U envelope and the end stops).
 """
 from __future__ import annotations
 
@@ -25,7 +30,7 @@ from pneuservo_sim import numfmt
 from ..judge.rows import row_goal
 
 __all__ = ['RowYield', 'McSummary', 'SpecRow', 'spec_rows', 'summarise', 'write_samples_csv', 'read_samples_csv',
-           'QUANTILES', 'WORST_N']
+           'QUANTILES', 'WORST_N', 'goal_rows', 'meets_rows']
 
 QUANTILES = (0.01, 0.05, 0.5, 0.95, 0.99)
 WORST_N = 10
@@ -71,6 +76,19 @@ def spec_rows(table3: dict[str, float], constraints: dict[str, float], recovery_
     return rows
 
 
+def goal_rows(rows: list[SpecRow]) -> list[SpecRow]:
+    """The goal rows among ``rows`` (module notes)."""
+    return [r for r in rows if r.source not in ('constraints', 'bounds (eqs 27-30)', 'stroke')]
+
+
+def meets_rows(metrics: np.ndarray, rows: list[SpecRow]) -> np.ndarray:
+    """Which samples of ``metrics`` (samples x :data:`METRICS`) meet every row of ``rows``."""
+    ok = np.ones(len(metrics), bool)
+    for row in rows:
+        ok &= row.passed(metrics[:, METRICS.index(row.metric)])
+    return ok
+
+
 # One spec row of a run: the row and its metric, the limit (a bound from below when ``at_least``),
 # where the limit comes from, the samples that passed and failed, and the share that passed
 # (the functional form: ``yield`` is a keyword).
@@ -85,6 +103,7 @@ class McSummary(TypedDict):
 
     rows: list[RowYield]
     yield_all_rows: float
+    yield_goal: float
     quantiles: dict[str, dict[str, float | int | None]]
     worst: dict[str, list[dict[str, Any]]]
 
@@ -118,11 +137,10 @@ def summarise(res: McResult, rows: list[SpecRow]) -> McSummary:
         q.update({'max': float(fin.max()) if fin.size else None, 'nan': int(np.isnan(v).sum()),
                   'inf': int(np.isinf(v).sum())})
         quant[m] = q
-    all_ok = np.ones(n, bool)
-    for row in rows:
-        all_ok &= row.passed(res.metric(row.metric))
-    return {'rows': out_rows, 'yield_all_rows': float(all_ok.mean()) if n else math.nan, 'quantiles': quant,
-            'worst': worst}
+    all_ok = meets_rows(res.metrics, rows)
+    goal_ok = meets_rows(res.metrics, goal_rows(rows))
+    return {'rows': out_rows, 'yield_all_rows': float(all_ok.mean()) if n else math.nan,
+            'yield_goal': float(goal_ok.mean()) if n else math.nan, 'quantiles': quant, 'worst': worst}
 
 
 def write_samples_csv(res: McResult, path: str | Path) -> None:

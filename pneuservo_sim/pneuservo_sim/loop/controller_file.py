@@ -8,7 +8,13 @@ Version 1 (no ``version`` key) is the paper's position-only loop. Version 2 may 
       signal: load_pressure        # p = P_a - P_b (Pa), the two chamber sensors' difference
       H: {num: [...], den: [...]}  # V/Pa: u = K e - H p
 
-Every version-1 file loads unchanged as a version-2 law without ``H``.
+Version 3 may add the rest band (:mod:`.law_kernel`'s notes)::
+
+    version: 3
+    rest_band_m: 5.0e-5            # m: |e| <= delta drives nothing, so a stuck piston stays at rest
+
+Every version-1 file loads unchanged as a version-2 law without ``H``, and every file of an
+earlier version as a version-3 law with no rest band.
 """
 from __future__ import annotations
 
@@ -29,7 +35,7 @@ __all__ = ['TransferFunctionSpec', 'ControllerSpec', 'load_controller', 'control
            'PRESSURE_SIGNALS']
 
 CASES = ('small', 'wide')
-FORMAT_VERSIONS = (1, 2)
+FORMAT_VERSIONS = (1, 2, 3)
 PRESSURE_SIGNALS = ('load_pressure',)     # P_a - P_b, Pa
 
 
@@ -97,6 +103,7 @@ class ControllerSpec:
     extra: Mapping[str, Any] = field(default_factory=dict)
     H: TransferFunctionSpec | None = None
     version: int = 1
+    rest_band_m: float = 0.0
 
     @property
     def name(self) -> str:
@@ -145,9 +152,15 @@ def load_controller(path: str | os.PathLike[str]) -> ControllerSpec:
         if version < 2:
             raise ControllerConfigError(f'{p}: pressure: needs version: 2 (a version-1 file is position-only)')
         h = _pressure(f'{p}: pressure', doc['pressure'])
-    keys = ('version', 'case', 'sensor_gain', 'K', 'F', 'pressure', 'source')
+    rest = 0.0
+    if 'rest_band_m' in doc:
+        if version < 3:
+            raise ControllerConfigError(f'{p}: rest_band_m: needs version: 3 (an earlier reader would run the law '
+                                        'without it)')
+        rest = d.number('rest_band_m', 0.0, 1.0)
+    keys = ('version', 'case', 'sensor_gain', 'K', 'F', 'pressure', 'source', 'rest_band_m')
     extra = {key: v for key, v in doc.items() if key not in keys}
-    return ControllerSpec(case, k, f, float(kp), doc.get('source') or {}, str(p), extra, h, int(version))
+    return ControllerSpec(case, k, f, float(kp), doc.get('source') or {}, str(p), extra, h, int(version), float(rest))
 
 
 def _pressure(where: str, value: Any) -> TransferFunctionSpec:

@@ -196,8 +196,10 @@ class TwoDofLaw:
         self.h = None if spec.H is None else tustin(spec.H, self.dt, prewarp=prewarp, stiff_factor=stiff_factor)
         self.sensor_gain = spec.sensor_gain
         hpart = () if self.h is None else (self.h.a, self.h.b, self.h.c, self.h.d)
+        self.rest_band = spec.rest_band_m
         self.packed = pack_law(self.f.a, self.f.b, self.f.c, self.f.d, self.k.a, self.k.b, self.k.c, self.k.d,
-                               float(self.sensor_gain), self.anti_windup == 'clamp', *hpart)
+                               float(self.sensor_gain), self.anti_windup == 'clamp', *hpart,
+                               rest=float(self.sensor_gain) * self.rest_band)
         self._work = np.empty(work_size(self.f.order, self.k.order, self.h_order, 1))      # law_step's scratch
         self.saturated = False
         self.last_unsaturated = 0.0

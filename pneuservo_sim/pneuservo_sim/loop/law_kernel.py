@@ -12,12 +12,18 @@ load pressure :math:`p = P_a - P_b` (Pa):
 
 .. math::
     r_f = C_F x_F + D_F K_P r, \quad e = r_f - K_P y, \quad
-    u^* = (C_K x_K + D_K e) - (C_H x_H + D_H p), \quad u = \mathrm{sat}_{u_{max}}(u^*)
+    u^* = (C_K x_K + D_K \tilde e) - (C_H x_H + D_H p), \quad u = \mathrm{sat}_{u_{max}}(u^*)
 
 then :math:`x_F^+ = A_F x_F + B_F K_P r`, :math:`x_H^+ = A_H x_H + B_H p` and
-:math:`x_K^+ = A_K x_K + B_K e`, except that with
+:math:`x_K^+ = A_K x_K + B_K \tilde e` (:math:`\tilde e`: the error outside the rest band), except that with
 ``clamp`` the state of K is held while :math:`u` saturates and :math:`C_K (x_K^+ - x_K)` has the
 sign of :math:`u^*` (conditional integration). Every sum runs from 0.0 in index order.
+
+**Rest band.** With :math:`\delta > 0` K sees :math:`\tilde e = e` for :math:`|e| > \delta` and
+0 inside: a piston that has come to rest within :math:`\delta` of the setpoint is not driven, so
+the valve does not integrate a residual error into pressure until the piston breaks away and
+jumps (stick-slip hunting). Outside the band the law is the linear one; :math:`\delta = 0`: the
+law without a band, bit for bit.
 
 A position-only law has no H (:math:`n_H = 0`, :math:`D_H = 0`): its pressure term is
 :math:`0.0 + 0.0 \cdot p = 0.0` for any finite ``p``, and :math:`x - 0.0 = x` exactly, so such a
@@ -38,9 +44,9 @@ _inline = numba.njit(inline='always', error_model='numpy')
 
 
 class LawMatrices(NamedTuple):
-    """The discrete law: prefilter ``fa, fb, fc, fd``, controller ``ka, kb, kc, kd``, pressure
-    feedback ``ha, hb, hc, hd`` (V/Pa), the sensor gain :math:`K_P` (V/m) and whether K's state is
-    clamped while the output saturates."""
+    r"""The discrete law: prefilter ``fa, fb, fc, fd``, controller ``ka, kb, kc, kd``, pressure
+    feedback ``ha, hb, hc, hd`` (V/Pa), the sensor gain :math:`K_P` (V/m), whether K's state is
+    clamped while the output saturates and the rest band :math:`\delta` (V; 0: none)."""
 
     fa: np.ndarray
     fb: np.ndarray
@@ -56,6 +62,7 @@ class LawMatrices(NamedTuple):
     hd: float
     gain: float
     clamp: bool
+    rest: float
 
 
 class LawWork(NamedTuple):
@@ -82,16 +89,18 @@ class LawWork(NamedTuple):
 
 def pack_law(fa: np.ndarray, fb: np.ndarray, fc: np.ndarray, fd: float, ka: np.ndarray, kb: np.ndarray,
              kc: np.ndarray, kd: float, gain: float, clamp: bool, ha: np.ndarray | None = None,
-             hb: np.ndarray | None = None, hc: np.ndarray | None = None, hd: float = 0.0) -> np.ndarray:
-    """The law in one float vector ``[n_F, n_K, n_H, A_F, B_F, C_F, D_F, A_K, B_K, C_K, D_K, A_H, B_H,
-    C_H, D_H, K_P, clamp]`` (matrices row-major), which every kernel reads through
+             hb: np.ndarray | None = None, hc: np.ndarray | None = None, hd: float = 0.0,
+             rest: float = 0.0) -> np.ndarray:
+    r"""The law in one float vector ``[n_F, n_K, n_H, A_F, B_F, C_F, D_F, A_K, B_K, C_K, D_K, A_H, B_H,
+    C_H, D_H, K_P, clamp, delta]`` (matrices row-major), which every kernel reads through
     :func:`law_matrices`: arrays cross into compiled code far faster than a tuple of them (measured
-    1.5 against 4.9 us per period). No ``ha``: no pressure feedback (:math:`n_H = 0`, ``hd`` 0)."""
+    1.5 against 4.9 us per period). No ``ha``: no pressure feedback (:math:`n_H = 0`, ``hd`` 0).
+    ``rest``: the rest band :math:`\delta` in volts of the error (module notes; 0: none)."""
     if ha is None:
         ha, hb, hc = np.zeros((0, 0)), np.zeros(0), np.zeros(0)
     nf, nk, nh = fb.shape[0], kb.shape[0], hb.shape[0]
     return np.concatenate([[nf, nk, nh], np.ravel(fa), fb, fc, [fd], np.ravel(ka), kb, kc, [kd], np.ravel(ha), hb, hc,
-                           [hd, gain, float(clamp)]])
+                           [hd, gain, float(clamp), rest]])
 
 
 @_inline
@@ -110,7 +119,7 @@ def law_matrices(c: np.ndarray) -> LawMatrices:
     j += nh * nh
     hb, hc = c[j:j + nh], c[j + nh:j + 2 * nh]
     j += 2 * nh
-    return LawMatrices(fa, fb, fc, fd, ka, kb, kc, kd, ha, hb, hc, c[j], c[j + 1], c[j + 2] != 0.0)
+    return LawMatrices(fa, fb, fc, fd, ka, kb, kc, kd, ha, hb, hc, c[j], c[j + 1], c[j + 2] != 0.0, c[j + 3])
 
 
 def law_orders(c: np.ndarray) -> tuple[int, int, int]:
@@ -171,7 +180,8 @@ def law_lanes(xf: np.ndarray, xk: np.ndarray, xh: np.ndarray, law: LawMatrices, 
     e = w.e
     for i in range(n):
         w.rf[i] = w.rf[i] + law.fd * w.rv[i]
-        e[i] = w.rf[i] - law.gain * w.y[i]
+        ei = w.rf[i] - law.gain * w.y[i]
+        e[i] = (ei if abs(ei) > law.rest else 0.0) if law.rest > 0.0 else ei
         w.u_unsat[i] = (w.ckx[i] + law.kd * e[i]) - (w.chx[i] + law.hd * w.p[i])
     _affine(law.ka, xk, law.kb, e, w.xk_next)
     _dot(law.kc, w.xk_next, w.hold_dot)

@@ -4,9 +4,11 @@ chunk's parameters and metrics (no time series), a function of the job and the s
 alone.
 
 **Sub-steps.** RK4 with step :math:`h` is stable for :math:`h |\lambda| \lesssim 2.8`. A light
-piston with Coulomb/Stribeck friction is stiff: the smoothed friction :math:`F_s \tanh(v/v_r)`
-has the slope :math:`F_s / v_r` at rest, so :math:`\lambda \approx (f + F_s / v_r)/M`; a valve
-lag adds :math:`1/\tau`, the pneumatic spring :math:`\omega_n = \sqrt{2 n A^2 P_i/(V_0 M)}`.
+piston with smooth Coulomb/Stribeck friction is stiff: :math:`F_s \tanh(v/v_r)` has the slope
+:math:`F_s / v_r` at rest, so :math:`\lambda \approx (f + F_s / v_r)/M`. The stick/slip model has
+no such slope (friction holds the applied force at rest); sliding, the Stribeck drop has the slope
+:math:`(F_s - F_c)\sqrt{2/e}/v_s` at most, so :math:`\lambda \approx (f + 0.86 (F_s - F_c)/v_s)/M`.
+A valve lag adds :math:`1/\tau`, the pneumatic spring :math:`\omega_n = \sqrt{2 n A^2 P_i/(V_0 M)}`.
 Each sample gets the least :math:`n_0 2^j \ge \lceil T \lambda / 2 \rceil` sub-steps
 (:func:`substeps_for`, at most :data:`MAX_SUBSTEPS`; powers of two, so that a block holds few
 distinct counts, one lane group each), a function of its parameters, so its figures do not
@@ -62,8 +64,10 @@ def substeps_for(p: PlantParams, dt: float, base: int = 10) -> int:
     """RK4 sub-steps for plant ``p`` at period ``dt`` (module notes)."""
     lam = p.viscous_friction / p.load_mass
     fric = max(p.coulomb_friction, p.static_friction)
-    if fric > 0.0:
+    if fric > 0.0 and p.friction_model == 'smooth':
         lam += fric / p.friction_smoothing_velocity / p.load_mass
+    elif p.static_friction > p.coulomb_friction:
+        lam += math.sqrt(2.0 / math.e) * (p.static_friction - p.coulomb_friction) / p.stribeck_velocity / p.load_mass
     if p.valve_time_constant > 0.0:
         lam = max(lam, 1.0 / p.valve_time_constant)
     lam = max(lam, math.sqrt(2.0 * p.polytropic_exponent * p.piston_area ** 2 * p.chamber_pressure

@@ -9,6 +9,13 @@ a sequence of their own: a position-only run's samples are as they were without 
 pressure run has the same plants, sample for sample, so the two laws are compared on the same
 cylinders.
 
+**Boxes.** ``ranges`` is the default box; ``boxes`` names others, each a set of ranges that replace
+the default box's (e.g. ``standard_seals``: more friction). A box that changes only the ranges of
+the default box's parameters keeps its dimensions, so its sample ``i`` is the default box's
+cylinder ``i`` with those parameters rescaled. ``friction_model`` is every sample's friction
+model (:data:`pneuservo_sim.params.FRICTION_MODELS`), not a dimension: the same cylinders run
+with either.
+
 **Determinism.** Sample ``i`` depends on the seed and ``i`` only. Sobol: the sequence of the
 seed's scrambling, fast-forwarded to ``i`` (its points are the same whatever the total).
 Latin hypercube: stratified over blocks of :data:`LHS_BLOCK` samples, block ``b`` drawn from the
@@ -18,6 +25,7 @@ the same parameters. The sensor noise of sample ``i`` is seeded with ``(seed, i)
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 import warnings
 from collections.abc import Mapping, Sequence
@@ -30,21 +38,25 @@ import numpy as np
 from ..document import Document
 from ..errors import ConfigError
 from ..files import find_config
-from ..params import PlantParams
+from ..params import FRICTION_MODELS, PlantParams
 from ..uncertainty import UncertaintySet
 
 __all__ = ['MonteCarloConfig', 'parse_montecarlo_config', 'load_montecarlo_config', 'Sampler', 'LHS_BLOCK',
-           'VALVE_MODELS']
+           'VALVE_MODELS', 'DEFAULT_BOX']
 
 LHS_BLOCK = 1024
 VALVE_MODELS = ('linear', 'orifice')
 _RELATIVE = {'supply_pressure_rel': 'supply_pressure'}
-_FIELDS = set(PlantParams.__dataclass_fields__) - {'valve_model', 'sensor_seed'}
+_FIELDS = set(PlantParams.__dataclass_fields__) - {'valve_model', 'friction_model', 'sensor_seed'}
+_KEYS = ('sampler', 'valve_models', 'friction_model', 'ranges', 'boxes', 'pressure_ranges', 'scenario')
+#: the name of montecarlo.yaml's ``ranges``, the box a run samples unless told otherwise
+DEFAULT_BOX = 'default'
 
 
 @dataclass(frozen=True)
 class MonteCarloConfig:
-    """``config/montecarlo.yaml``, validated: the sampler, the valve models and the ranges."""
+    """``config/montecarlo.yaml``, validated: the sampler, the valve models, the friction model and
+    the ranges of the box :attr:`box` (:meth:`with_box` picks another of :attr:`boxes`)."""
 
     sampler: str = 'sobol'
     valve_models: tuple[str, ...] = VALVE_MODELS
@@ -52,6 +64,22 @@ class MonteCarloConfig:
     source: str = '<memory>'
     scenario: Mapping[str, Any] = field(default_factory=dict)    # raw; checked by job.parse_scenario
     pressure_ranges: Mapping[str, tuple[float, float]] = field(default_factory=dict)
+    friction_model: str = 'stick'
+    boxes: Mapping[str, Mapping[str, tuple[float, float]]] = field(default_factory=dict)
+    box: str = DEFAULT_BOX
+
+    def with_box(self, name: str | None) -> MonteCarloConfig:
+        """This config sampling box ``name`` (:data:`DEFAULT_BOX` or one of :attr:`boxes`; None: this one)."""
+        if name is None or name == self.box:
+            return self
+        if name == DEFAULT_BOX:
+            raise ConfigError(f'box {name!r}: this config samples box {self.box!r} already')
+        if name not in self.boxes:
+            raise ConfigError(f'box {name!r}: not a box of {self.source} (expected {DEFAULT_BOX!r} or one of '
+                              f'{sorted(self.boxes)})')
+        ranges = dict(self.ranges)
+        ranges.update(self.boxes[name])
+        return dataclasses.replace(self, ranges=ranges, box=name)
 
 
 def parse_montecarlo_config(doc: Any, source: str = '<memory>') -> MonteCarloConfig:
@@ -59,10 +87,9 @@ def parse_montecarlo_config(doc: Any, source: str = '<memory>') -> MonteCarloCon
     if not isinstance(doc, Mapping):
         raise ConfigError(f'{source}: expected a mapping, got {type(doc).__name__}')
     d = Document(doc, source, ConfigError)
-    unknown = sorted(set(doc) - {'sampler', 'valve_models', 'ranges', 'pressure_ranges', 'scenario'})
+    unknown = sorted(set(doc) - set(_KEYS))
     if unknown:
-        raise ConfigError(f'{source}: unknown key(s) {unknown}; expected sampler, valve_models, ranges, '
-                          'pressure_ranges, scenario')
+        raise ConfigError(f'{source}: unknown key(s) {unknown}; expected {", ".join(_KEYS)}')
     scenario = doc.get('scenario') or {}
     if not isinstance(scenario, Mapping):
         raise ConfigError(f'{d.name("scenario")} = {scenario!r}: expected a mapping of the scenario keys '
@@ -73,28 +100,42 @@ def parse_montecarlo_config(doc: Any, source: str = '<memory>') -> MonteCarloCon
             or not set(models) <= set(VALVE_MODELS)):
         raise ConfigError(f'{d.name("valve_models")} = {models!r}: expected a non-empty list of distinct '
                           f'models out of {list(VALVE_MODELS)}')
+    friction = d.choice('friction_model', FRICTION_MODELS, 'stick')
     ranges = _ranges(d, doc, 'ranges')
     pressure = _ranges(d, doc, 'pressure_ranges')
     both = sorted(set(ranges) & set(pressure))
     if both:
         raise ConfigError(f'{d.name("pressure_ranges")}: {both} also in ranges; give each parameter once')
-    return MonteCarloConfig(sampler, tuple(models), ranges, source, dict(scenario), pressure)
+    raw_boxes = doc.get('boxes') or {}
+    if not isinstance(raw_boxes, Mapping):
+        raise ConfigError(f'{d.name("boxes")} = {raw_boxes!r}: expected a mapping of box name: ranges')
+    boxes = {}
+    for name in raw_boxes:
+        if not isinstance(name, str) or not name.isidentifier() or name == DEFAULT_BOX:
+            raise ConfigError(f'{d.name("boxes")}: box name {name!r}: expected an identifier other than '
+                              f'{DEFAULT_BOX!r} (the name of ranges)')
+        boxes[name] = _ranges(d, raw_boxes, name, f'{d.name("boxes")}.{name}')
+        clash = sorted(set(boxes[name]) & set(pressure))
+        if clash:
+            raise ConfigError(f'{d.name("boxes")}.{name}: {clash} also in pressure_ranges; give each parameter once')
+    return MonteCarloConfig(sampler, tuple(models), ranges, source, dict(scenario), pressure, friction, boxes)
 
 
-def _ranges(d: Document, doc: Mapping[str, Any], key: str) -> dict[str, tuple[float, float]]:
+def _ranges(d: Document, doc: Mapping[str, Any], key: str, where: str | None = None) -> dict[str, tuple[float, float]]:
+    where = where or d.name(key)
     raw = doc.get(key) or {}
     if not isinstance(raw, Mapping):
-        raise ConfigError(f'{d.name(key)} = {raw!r}: expected a mapping of parameter: [min, max]')
+        raise ConfigError(f'{where} = {raw!r}: expected a mapping of parameter: [min, max]')
     ranges = {}
     for name, v in raw.items():
         if name not in _FIELDS and name not in _RELATIVE:
-            raise ConfigError(f'{d.name(key)}.{name}: unknown parameter; expected a PlantParams field '
+            raise ConfigError(f'{where}.{name}: unknown parameter; expected a PlantParams field '
                               f'or {sorted(_RELATIVE)}')
         if (not isinstance(v, list) or len(v) != 2 or not all(isinstance(x, (int, float)) and not isinstance(x, bool)
                                                                and math.isfinite(x) for x in v)):
-            raise ConfigError(f'{d.name(key)}.{name} = {v!r}: expected [min, max] (two finite numbers)')
+            raise ConfigError(f'{where}.{name} = {v!r}: expected [min, max] (two finite numbers)')
         if v[0] > v[1]:
-            raise ConfigError(f'{d.name(key)}.{name} = {v!r}: min {v[0]} > max {v[1]}')
+            raise ConfigError(f'{where}.{name} = {v!r}: min {v[0]} > max {v[1]}')
         ranges[str(name)] = (float(v[0]), float(v[1]))
     return ranges
 
@@ -204,7 +245,8 @@ class Sampler:
             if 'static_friction' in kw:
                 kw['static_friction'] = max(kw['static_friction'], kw.get('coulomb_friction', nominal.coulomb_friction))
             seed = int(np.random.default_rng([self.seed, 2, start + j]).integers(0, 2 ** 62))
-            out.append(nominal.replace(valve_model=model, sensor_seed=seed, **kw))
+            out.append(nominal.replace(valve_model=model, friction_model=self.config.friction_model,
+                                       sensor_seed=seed, **kw))
         return v, models, out
 
     def indices(self, n: int, chunk: int) -> Sequence[tuple[int, int]]:

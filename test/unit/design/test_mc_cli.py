@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 import yaml
 from pneuservo_design.cli.mc import main
-from pneuservo_design.montecarlo.summary import SpecRow, read_samples_csv, spec_rows, summarise
+from pneuservo_design.montecarlo.summary import SpecRow, goal_rows, meets_rows, read_samples_csv, spec_rows, summarise
 from pneuservo_sim.montecarlo.cluster import McResult
 from pneuservo_sim.montecarlo.job import METRICS
 
@@ -38,6 +38,21 @@ def test_rows_yield_and_worst_nan_fails():
     assert r['stable']['passed'] == 4 and s['worst']['stable'][0]['index'] == 2
     assert s['yield_all_rows'] == pytest.approx(0.4)
     assert s['quantiles']['rise_time_s']['nan'] == 1 and s['quantiles']['rise_time_s']['max'] == 0.5
+
+
+def test_the_goal_rows_are_the_table_the_load_goal_and_rest():
+    """yield_goal counts the rows a controller is qualified on; the constraints, the envelope and
+    the end stops count only in yield_all_rows."""
+    rows = spec_rows({'overshoot_pct': 0.0, 'rise_time_s': 0.3}, {'rise_time_s': 0.2}, 0.5, 1e-5)
+    goals = goal_rows(rows)
+    assert [r.name for r in goals] == ['rise_time_s (Table 3)', 'overshoot_pct (Table 3)', 'load recovery', 'stable']
+    m = np.zeros((4, len(METRICS)))
+    m[:, METRICS.index('rise_time_s')] = [0.25, 0.25, 0.35, 0.25]
+    m[:, METRICS.index('stable')] = [1, 1, 1, 0]
+    m[:, METRICS.index('envelope_violation_m')] = 1.0              # outside: only yield_all_rows cares
+    s = summarise(_result(m), rows)
+    assert s['yield_goal'] == pytest.approx(0.5) and s['yield_all_rows'] == 0.0
+    assert meets_rows(m, goals).tolist() == [True, True, False, False]
 
 
 def test_table3_dash_overshoot_reads_as_at_most_0_1_pct():
@@ -82,6 +97,8 @@ def test_a_run_writes_samples_summary_and_report(run_dir):
         assert r['passed'] == int(np.sum(ok & ~np.isnan(v))), r['row']
         assert len(s['worst'][r['row']]) == 10
     assert (run_dir / 'report.md').read_text().startswith('# Monte Carlo: paper_small (small), 12 samples')
+    assert s['job']['montecarlo']['friction_model'] == 'stick' and s['job']['montecarlo']['box'] == 'default'
+    assert 0.0 <= s['yield_all_rows'] <= s['yield_goal'] <= 1.0
     for png in ('histograms.png', 'scatter_rise.png', 'worst.png'):
         assert (run_dir / png).stat().st_size > 10_000
 
@@ -159,6 +176,7 @@ def _bad(tmp_path: Path, doc: dict) -> str:
     (['--controller', 'small', '--samples', '4', '--config', {'ranges': {'coulomb_friction': [5.0, 1.0]}}],
      'min 5.0 > max 1.0'),
     (['--controller', 'small', '--samples', '4', '--config', {'ranges': {'warp_drive': [0, 1]}}], 'warp_drive'),
+    (['--controller', 'small', '--samples', '4', '--box', 'tight'], "box 'tight': not a box of"),
 ])
 def test_bad_input_exits_2_naming_the_value(tmp_path, capsys, args, words):
     args = [_bad(tmp_path, a) if isinstance(a, dict) else a for a in args]

@@ -87,3 +87,26 @@ def test_an_unknown_group_is_refused_by_the_library_too():
 def test_a_group_runs_in_processes_and_reports_each_group():
     took = precompile(['loop'], jobs=1)          # loaded from the cache make test filled
     assert list(took) == ['loop'] and took['loop'] > 0.0
+
+
+def test_a_cache_built_from_other_kernel_sources_is_dropped(tmp_path, monkeypatch):
+    """numba checks a cached kernel against its own file only; a kernel that inlined model.py's
+    right-hand side would survive a change to model.py. The fingerprint of the kernel sources
+    drops the package's cache when they change, and leaves it alone when they do not."""
+    from pneuservo_sim import precompile as pc
+    monkeypatch.setenv('NUMBA_CACHE_DIR', str(tmp_path))
+    ours = tmp_path / 'install' / 'pneuservo_sim' / 'model_lanes'
+    other = tmp_path / 'site-packages' / 'scipy'
+    for d in (ours, other):
+        d.mkdir(parents=True)
+        (d / 'k-1.py311.nbi').write_bytes(b'index')
+        (d / 'k-1.py311.1.nbc').write_bytes(b'data')
+    names = {Path(p).name for p in pc.kernel_sources()}
+    assert {'model.py', 'model_lanes.py', 'law_kernel.py', 'kernel.py', 'sensor.py'} <= names
+    assert 'precompile.py' not in names
+    assert pc.drop_stale_cache() == 2                      # no fingerprint yet: what is there is of unknown sources
+    assert not any(ours.iterdir()) and len(list(other.iterdir())) == 2
+    (ours / 'k-1.py311.nbi').write_bytes(b'index')
+    assert pc.drop_stale_cache() == 0                      # the same sources: the cache stays
+    (tmp_path / pc.FINGERPRINT).write_text('0' * 64 + '\n')
+    assert pc.drop_stale_cache() == 1

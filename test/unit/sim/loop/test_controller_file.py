@@ -54,3 +54,13 @@ def test_missing_and_malformed_files(tmp_path):
         load_controller(tmp_path / 'nothere.yaml')
     with pytest.raises(ControllerConfigError, match='YAML'):
         load_controller(_w(tmp_path, 'case: [small\n'))
+
+
+def test_a_rest_band_needs_version_3_and_a_length(tmp_path):
+    c = load_controller(_w(tmp_path, 'version: 3\n' + GOOD + 'rest_band_m: 1.5e-4\n'))
+    assert c.rest_band_m == 1.5e-4 and c.version == 3 and 'rest_band_m' not in c.extra
+    assert load_controller(_w(tmp_path, GOOD)).rest_band_m == 0.0
+    with pytest.raises(ControllerConfigError, match='rest_band_m: needs version: 3'):
+        load_controller(_w(tmp_path, 'version: 2\n' + GOOD + 'rest_band_m: 1.5e-4\n'))
+    with pytest.raises(ControllerConfigError, match='rest_band_m.*-0.001'):
+        load_controller(_w(tmp_path, 'version: 3\n' + GOOD + 'rest_band_m: -0.001\n'))

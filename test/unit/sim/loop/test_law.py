@@ -188,3 +188,44 @@ def test_batch_rows_follow_the_scalar_law_bit_for_bit(aw):
         want = float(law.k.c @ xk) + law.k.d * e
         xf, xk = law.f.a @ xf + law.f.b * rv, law.k.a @ xk + law.k.b * e
         assert law.step(r[k, 0], y[k, 0]) == pytest.approx(want, rel=1e-12, abs=1e-12)
+
+
+def _banded(name: str, band: float) -> ControllerSpec:
+    import dataclasses
+    return dataclasses.replace(load_controller(name), rest_band_m=band, version=3)
+
+
+def test_outside_its_rest_band_the_law_is_the_linear_one_bit_for_bit():
+    """While |e| > delta the banded law computes what the law without a band computes; with
+    delta = 0 it is that law."""
+    plain, banded, zero = TwoDofLaw(load_controller('small')), TwoDofLaw(_banded('small', 1.7e-4)), \
+        TwoDofLaw(_banded('small', 0.0))
+    for k in range(400):
+        y = -0.002 - 0.006 * np.exp(-k / 150.0)         # 2 mm or more below the prefilter's output (>= 0)
+        u = plain.step(0.01, y)
+        assert banded.step(0.01, y) == u and zero.step(0.01, y) == u
+
+
+def test_inside_its_rest_band_the_law_drives_nothing():
+    """At rest 0.1 mm from the setpoint (inside a 0.17 mm band) the banded law's command stays 0 V;
+    the law without a band drives the valve, which integrates the error into pressure."""
+    banded, plain = TwoDofLaw(_banded('small', 1.7e-4)), TwoDofLaw(load_controller('small'))
+    for law in (banded, plain):
+        law.reset(0.0099)
+    u_banded = [banded.step(0.01, 0.0099) for _ in range(2000)]
+    u_plain = [plain.step(0.01, 0.0099) for _ in range(2000)]
+    assert max(map(abs, u_banded)) == 0.0
+    assert abs(u_plain[-1]) > 0.01
+
+
+def test_a_rest_band_ends_stick_slip_hunting(nominal):
+    """A cylinder with a 15 N Stribeck drop: the law without a band sticks short, breaks away,
+    jumps past the setpoint and hunts (a 0.34 mm span in the last second); with the band it
+    sticks inside it and stays, inside the 0.2 mm settling band and without overshoot."""
+    p = nominal.replace(coulomb_friction=3.5, static_friction=18.3, load_mass=0.98, valve_time_constant=2.1e-3)
+    runs = {band: simulate(p, TwoDofLaw(_banded('small', band)), Steps((0.0,), (0.01,)), Steps((0.0,), (0.0,)), 4.0)
+            for band in (0.0, 1.7e-4)}
+    hunting, resting = (r.position[r.t > 3.0] for r in runs.values())
+    assert np.ptp(hunting) > 1e-4 and runs[0.0].position.max() > 0.01 + 1e-4
+    assert np.ptp(resting) < 1e-6
+    assert abs(resting[-1] - 0.01) <= 1.7e-4 and runs[1.7e-4].position.max() <= 0.01

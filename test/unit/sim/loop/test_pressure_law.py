@@ -45,7 +45,7 @@ def test_a_version_2_file_carries_h_and_asks_for_the_pressures(tmp_path):
 
 @pytest.mark.parametrize('text, says', [
     (V2.replace('version: 2', 'version: 1'), 'needs version: 2'),
-    (V2.replace('version: 2', 'version: 3'), 'version: 3'),
+    (V2.replace('version: 2', 'version: 4'), 'version: 4'),
     (V2.replace('load_pressure', 'chamber_a'), "'chamber_a' is not one of"),
     (V2.replace('den: [1.0, 12.0]', 'den: [1.0, -12.0]'), 'unstable poles'),
     (V2.replace('signal: load_pressure, ', ''), 'expected {signal'),

@@ -85,10 +85,11 @@ def test_sample_metrics_are_those_of_its_offline_lockstep_run(full_job, index):
 
 
 @pytest.mark.determinism
-@pytest.mark.parametrize('friction', [False, True])
+@pytest.mark.parametrize('friction', [None, 'stick', 'smooth'])
 def test_lane_path_equals_row_path_bit_for_bit(monkeypatch, friction):
-    """The SIMD lane kernels (both valve models; with and without Coulomb/Stribeck friction, which
-    also brings several sub-step counts) against run_samples, the single plant's kernel per sample.
+    """The SIMD lane kernels (both valve models; without Coulomb/Stribeck friction and with either
+    friction model; the smooth one also brings several sub-step counts) against run_samples, the
+    single plant's kernel per sample.
 
     Exact equality: the lane kernel performs the single plant's operations in the same order on
     each lane (no reassociation, no fastmath)."""
@@ -96,12 +97,13 @@ def test_lane_path_equals_row_path_bit_for_bit(monkeypatch, friction):
               'valve_time_constant': (5e-4, 5e-3)}
     if friction:
         ranges.update({'coulomb_friction': (0.0, 20.0), 'static_friction': (0.0, 30.0)})
-    job = _job(MonteCarloConfig(valve_models=('linear', 'orifice'), ranges=ranges), 'small')
+    job = _job(MonteCarloConfig(valve_models=('linear', 'orifice'), ranges=ranges,
+                                friction_model=friction or 'stick'), 'small')
     plist = job.sampler().params(0, 48)
     nsub = np.array([substeps_for(p, SC.dt) for p in plist])
     groups = chunk_mod._groups(np.stack([chunk_mod.pack_params(p) for p in plist]), nsub)
-    assert len(groups) >= 2 and all(f == friction for _, f in groups)
-    assert (len(set(nsub.tolist())) > 1) == friction
+    assert len(groups) >= 2 and all(f == bool(friction) for _, f in groups)
+    assert (len(set(nsub.tolist())) > 1) == (friction == 'smooth')
     _, lanes = run_params(job, plist)
     monkeypatch.setattr(chunk_mod, 'LANES', False)
     _, rows = run_params(job, plist)
@@ -110,11 +112,15 @@ def test_lane_path_equals_row_path_bit_for_bit(monkeypatch, friction):
 
 
 def test_a_stiff_sample_gets_the_substeps_it_needs(full_job, monkeypatch):
-    """Light piston with stiction: 10 sub-steps are stable but wrong (the stick-slip is smeared out);
-    substeps_for's count agrees with twice as many. A fast valve lag: 10 sub-steps diverge."""
+    """Light piston with smooth stiction: 10 sub-steps are stable but wrong (the stick-slip is
+    smeared out); substeps_for's count agrees with twice as many. The stick/slip model has no
+    stiff slope at rest: it needs no more than the frictionless plant. A fast valve lag: 10
+    sub-steps diverge."""
     nom = load_plant_config().nominal
     assert substeps_for(nom, 1e-3) == 10                          # the paper's plant: the default
     p = nom.replace(load_mass=0.1, coulomb_friction=5.0, static_friction=25.0, viscous_friction=40.0)
+    assert substeps_for(p, 1e-3) == substeps_for(p.replace(coulomb_friction=0.0, static_friction=0.0), 1e-3)
+    p = p.replace(friction_model='smooth')
     n = substeps_for(p, 1e-3)
     assert n > 50
 
@@ -205,3 +211,23 @@ def test_a_pressure_law_lane_path_equals_the_row_path_bit_for_bit(pressure_job, 
     monkeypatch.setattr(chunk_mod, 'LANES', False)
     _, rows = run_params(pressure_job, plist)
     assert np.array_equal(lanes, rows, equal_nan=True)
+
+
+@pytest.mark.slow
+def test_sticking_friction_needs_no_more_substeps_for_the_population(monkeypatch):
+    """Stick-slip makes one cylinder sensitive to the step size (where it sticks), not the
+    population: each row's yield over 200 frictional cylinders at 10 sub-steps (what substeps_for
+    gives almost all of them) is within 3 points of the yield at 40."""
+    job = _job(load_montecarlo_config(), 'small')
+    plist = job.sampler().params(0, 200)
+    assert sum(substeps_for(p, SC.dt) == 10 for p in plist) >= 195
+    assert sum(p.static_friction > p.coulomb_friction for p in plist) > 100
+    limits = {'rise_time_s': 0.292, 'settling_time_s': 0.533, 'overshoot_pct': 0.1, 'load_recovery_s': 0.533}
+    yields = {}
+    for n in (10, 40):
+        monkeypatch.setattr(chunk_mod, 'substeps_for', lambda q, dt, base=10, n=n: n)
+        m = run_params(job, plist)[1]
+        yields[n] = {k: float(np.mean(m[:, METRICS.index(k)] <= v)) for k, v in limits.items()}
+        yields[n]['stable'] = float(np.mean(m[:, METRICS.index('stable')] >= 1))
+    for key in yields[10]:
+        assert abs(yields[10][key] - yields[40][key]) <= 0.03, (key, yields)

@@ -77,6 +77,11 @@ def _doc() -> dict:
     ({'sampler': 'halton'}, 'halton'),
     ({'valve_models': ['linear', 'magic']}, "valve_models = ['linear', 'magic']"),
     ({'extra': 1}, "unknown key(s) ['extra']"),
+    ({'friction_model': 'lugre'}, "friction_model: 'lugre' is not one of stick, smooth"),
+    ({'boxes': {'default': {}}}, "box name 'default'"),
+    ({'boxes': {'seals': {'coulomb_friction': [50.0, 0.0]}}}, 'boxes.seals.coulomb_friction = [50.0, 0.0]: min'),
+    ({'boxes': {'seals': {'pressure_gain_a': [0.9, 1.1]}}, 'pressure_ranges': {'pressure_gain_a': [0.99, 1.01]}},
+     "boxes.seals: ['pressure_gain_a'] also in pressure_ranges"),
 ])
 def test_bad_configs_name_the_value(change, words):
     with pytest.raises(ConfigError) as e:
@@ -109,3 +114,31 @@ def test_a_pressure_run_has_the_plants_of_the_position_only_run(uset, sampler):
     assert gains.min() >= 0.99 and gains.max() <= 1.01 and gains.max() - gains.min() > 0.018
     assert offsets.min() >= -5e3 and offsets.max() <= 5e3 and offsets.max() - offsets.min() > 9e3
     assert all(q.pressure_gain_a == 1.0 and q.pressure_offset_b == 0.0 for q in a)
+
+
+def test_every_sample_has_the_configs_friction_model(uset):
+    """Sticking friction is the default; the friction model is no dimension, so the same cylinders
+    run with either model."""
+    stick = Sampler(uset, load_montecarlo_config(), seed=0).params(0, 64)
+    assert {p.friction_model for p in stick} == {'stick'}
+    smooth = Sampler(uset, parse_montecarlo_config({**_doc(), 'friction_model': 'smooth'}), seed=0).params(0, 64)
+    ref = Sampler(uset, parse_montecarlo_config(_doc()), seed=0).params(0, 64)
+    assert [p.replace(friction_model='stick') for p in smooth] == ref
+
+
+def test_a_named_box_rescales_the_default_boxs_cylinders(uset):
+    """montecarlo.yaml's standard_seals box: sample i is the default box's cylinder i with its
+    friction drawn from the wider ranges (the same unit coordinates), the rest unchanged."""
+    cfg = load_montecarlo_config()
+    seals = cfg.with_box('standard_seals')
+    assert seals.box == 'standard_seals' and cfg.with_box(None) is cfg
+    assert seals.ranges['coulomb_friction'] == (0.0, 50.0) and seals.ranges['static_friction'] == (0.0, 75.0)
+    a, b = Sampler(uset, cfg, seed=0), Sampler(uset, seals, seed=0)
+    assert np.array_equal(a.unit(0, 256), b.unit(0, 256))
+    pa, pb = a.params(0, 256), b.params(0, 256)
+    same = {'coulomb_friction': 0.0, 'static_friction': 0.0}
+    assert [p.replace(**same) for p in pa] == [p.replace(**same) for p in pb]
+    fa, fb = np.array([p.coulomb_friction for p in pa]), np.array([p.coulomb_friction for p in pb])
+    assert np.allclose(fb, 2.5 * fa, rtol=1e-12) and fb.max() > 45.0
+    with pytest.raises(ConfigError, match=r"box 'tight': not a box of .*'default' or one of \['standard_seals'\]"):
+        cfg.with_box('tight')
