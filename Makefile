@@ -110,7 +110,7 @@ design: kernels
 	$(ENV) pneuservo-design refine --controller config/controllers/wide.yaml $(DESIGN_REFINE) && \
 	$(ENV) pneuservo-design report --controller config/controllers/small.yaml --out out/design/report_small --force && \
 	$(ENV) pneuservo-design report --controller config/controllers/wide.yaml --out out/design/report_wide --force && \
-	$(ENV) pneuservo-design rest-band --controller small_pressure $(DESIGN_REFINE) && \
+	$(ENV) pneuservo-design rest-band --controller small --controller small_pressure $(DESIGN_REFINE) && \
 	echo "make design: done in $$(( $$(date +%s) - start )) s"
 
 # config/<node>_node.yaml and the README's parameter tables, generated from pneuservo_ros/schema/*.yaml.

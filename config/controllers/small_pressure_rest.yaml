@@ -1,5 +1,5 @@
 # The law of small_pressure.yaml with a rest band, by pneuservo-design: |e| <= rest_band_m drives nothing.
-# Re-run: pneuservo-design rest-band --controller small_pressure --out config/controllers --force
+# Re-run: pneuservo-design rest-band --controller small --controller small_pressure --out config/controllers --force
 version: 3
 case: small
 sensor_gain: 400.0
@@ -17,7 +17,8 @@ pressure:
     den: [1.0, 12.32846739442066]
 source: {K: 'the small controller (config/controllers/small.yaml), unchanged', F: 'the small controller, unchanged',
   H: 'pneuservo-design pressure: dynamic pressure feedback g s/(s + w_h), g and w_h from a log grid (pressure/search.py)',
-  rest_band_m: 'pneuservo-design rest-band --controller small_pressure: ranked on the Monte Carlo cylinders (montecarlo/rest_band.py)'}
+  rest_band_m: 'pneuservo-design rest-band --controller small --controller small_pressure: ranked on the Monte Carlo
+    cylinders (montecarlo/rest_band.py)'}
 design:
   orders: {K: 3, F: 3, H: 1}
   pressure_feedback: {gain_v_per_pa: 6.728653727602244e-06, corner_rad_s: 12.32846739442066}
@@ -44,11 +45,17 @@ design:
     confirm_samples: 2000
     goal_rows: [load recovery, overshoot_pct (Table 3), rise_time_s (Table 3), settling_time_s (Table 3), stable]
     candidates:
-    - {band_m: 0.0, screen_goal_yield: 0.4717}
-    - {band_m: 5.0e-05, screen_goal_yield: 0.6867}
-    - {band_m: 0.0001, screen_goal_yield: 0.77}
-    - {band_m: 0.00013000000000000002, screen_goal_yield: 0.8117}
-    - {band_m: 0.00015000000000000001, screen_goal_yield: 0.8467, confirm_goal_yield: 0.834}
-    - {band_m: 0.00017, screen_goal_yield: 0.8583, confirm_goal_yield: 0.854}
-    seconds: 51.4
+    - {law: small, band_m: 0.0, screen_goal_yield: 0.6517}
+    - {law: small, band_m: 5.0e-05, screen_goal_yield: 0.67}
+    - {law: small, band_m: 0.0001, screen_goal_yield: 0.7267}
+    - {law: small, band_m: 0.00013000000000000002, screen_goal_yield: 0.7733}
+    - {law: small, band_m: 0.00015000000000000001, screen_goal_yield: 0.815}
+    - {law: small, band_m: 0.00017, screen_goal_yield: 0.8317}
+    - {law: small_pressure, band_m: 0.0, screen_goal_yield: 0.4717}
+    - {law: small_pressure, band_m: 5.0e-05, screen_goal_yield: 0.6867}
+    - {law: small_pressure, band_m: 0.0001, screen_goal_yield: 0.77}
+    - {law: small_pressure, band_m: 0.00013000000000000002, screen_goal_yield: 0.8117}
+    - {law: small_pressure, band_m: 0.00015000000000000001, screen_goal_yield: 0.8467, confirm_goal_yield: 0.834}
+    - {law: small_pressure, band_m: 0.00017, screen_goal_yield: 0.8583, confirm_goal_yield: 0.854}
+    seconds: 64.4
     date: '2026-12-22'

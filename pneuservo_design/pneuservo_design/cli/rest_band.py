@@ -1,10 +1,10 @@
 """``pneuservo-design rest-band`` (a law's rest band, ranked on the Monte Carlo cylinders) and
 ``friction-limits`` (what static friction leaves any law).
 
-``pneuservo-design rest-band --controller C [--screen N] [--confirm N] [--seed S] [--box NAME]
-[--workers K] [--out DIR] [--force] [--no-progress]`` writes ``DIR/<C>_rest.yaml``
-(:mod:`pneuservo_design.montecarlo.rest_band`): the law of C with the rest band whose goal yield
-is best on the confirmation cylinders. Exit 0 when written, 2 on bad input.
+``pneuservo-design rest-band --controller C [--controller C2 ...] [--screen N] [--confirm N] [--seed S]
+[--box NAME] [--workers K] [--out DIR] [--force] [--no-progress]`` writes ``DIR/<C>_rest.yaml``
+(:mod:`pneuservo_design.montecarlo.rest_band`): the law, of those given, with the rest band whose
+goal yield is best on the confirmation cylinders. Exit 0 when written, 2 on bad input.
 
 ``pneuservo-design friction-limits (--controller C | --run DIR ...) [--samples N] [--seed S] [--box NAME]
 [--json OUT]``: the restart jumps of :mod:`pneuservo_design.judge.friction_limits` over the
@@ -34,37 +34,47 @@ def cmd_rest_band(args: argparse.Namespace) -> int:
     from ..controller_doc import write_controller
     from ..montecarlo.job import build_job, case_rows
     from ..montecarlo.rest_band import choose_rest_band, rest_band_document
-    base_path = controller_path(args.controller)
-    out = cli_support.refuse_existing(Path(args.out) / f'{base_path.stem}_rest.yaml', args.force, 'a controller file')
-    job, design = build_job(str(base_path), seed=args.seed, box=args.box)
-    if job.spec.rest_band_m:
-        print(f'pneuservo-design rest-band: error: {base_path} has a rest band already ({job.spec.rest_band_m:g} m); '
-              'give the law without one', file=sys.stderr)
-        return cli_support.BAD_INPUT
-    rows = case_rows(design, job)
+    paths = [controller_path(c) for c in args.controller]
+    outs = [cli_support.refuse_existing(Path(args.out) / f'{p.stem}_rest.yaml', args.force, 'a controller file')
+            for p in paths]
+    jobs, rows = [], []
+    for p in paths:
+        job, design = build_job(str(p), seed=args.seed, box=args.box)
+        if job.spec.rest_band_m:
+            print(f'pneuservo-design rest-band: error: {p} has a rest band already ({job.spec.rest_band_m:g} m); '
+                  'give the law without one', file=sys.stderr)
+            return cli_support.BAD_INPUT
+        if jobs and job.case != jobs[0].case:
+            print(f'pneuservo-design rest-band: error: {p} is of case {job.case!r}, {paths[0]} of {jobs[0].case!r}; '
+                  'the laws ranked together must share their cylinders (one case)', file=sys.stderr)
+            return cli_support.BAD_INPUT
+        jobs.append(job)
+        rows.append(case_rows(design, job))
     threads = local_workers(args.screen + args.confirm, args.workers)
 
     def say(line: str) -> None:
         if not args.no_progress:
             print(f'  {line}', file=sys.stderr, flush=True)
-    choice = choose_rest_band(job, rows, screen=args.screen, confirm=args.confirm, threads=threads, progress=say)
-    base_doc = yaml.safe_load(base_path.read_text())
-    doc = rest_band_document(base_doc, base_path.stem, choice, job)
-    rel = out.parent
+    choice = choose_rest_band(jobs, rows, screen=args.screen, confirm=args.confirm, threads=threads, progress=say)
+    k = choice.chosen.law
+    base_path, out = paths[k], outs[k]
+    names = [p.stem for p in paths]
+    doc = rest_band_document(yaml.safe_load(base_path.read_text()), base_path.stem, choice, jobs[k], names)
     write_controller(out, doc, header=f'# The law of {base_path.name} with a rest band, by pneuservo-design: |e| <= '
-                                      'rest_band_m drives nothing.\n# Re-run: pneuservo-design rest-band --controller '
-                                      f'{base_path.stem} --out {rel} --force\n')
-    names = list(choice.chosen.screen_rows)
-    table = [['rest band (um)', f'goal yield, cylinders 0-{choice.screen - 1}', *names,
+                                      'rest_band_m drives nothing.\n# Re-run: pneuservo-design rest-band '
+                                      + ' '.join(f'--controller {n}' for n in names)
+                                      + f' --out {out.parent} --force\n')
+    row_names = list(choice.chosen.screen_rows)
+    table = [['law', 'rest band (um)', f'goal yield, cylinders 0-{choice.screen - 1}', *row_names,
               f'goal yield, cylinders {choice.screen}-{choice.screen + choice.confirm - 1}']]
     for c in choice.candidates:
-        table.append([f'{1e6 * c.band_m:.0f}' + (' (chosen)' if c is choice.chosen else ''),
-                      f'{100 * c.screen:.1f} %', *(f'{100 * c.screen_rows[n]:.1f} %' for n in names),
+        table.append([names[c.law], f'{1e6 * c.band_m:.0f}' + (' (chosen)' if c is choice.chosen else ''),
+                      f'{100 * c.screen:.1f} %', *(f'{100 * c.screen_rows.get(n, float("nan")):.1f} %' for n in row_names),
                       '–' if c.confirm is None else f'{100 * c.confirm:.1f} %'])
-    print(f'{base_path.stem}: rest bands on the Monte Carlo cylinders ({job.config.friction_model} friction, box '
-          f'`{job.config.box}`, seed {choice.seed}, {threads} worker{"s" if threads != 1 else ""})')
+    print(f'rest bands on the Monte Carlo cylinders of the {jobs[0].case} case ({jobs[0].config.friction_model} '
+          f'friction, box `{jobs[0].config.box}`, seed {choice.seed}, {threads} worker{"s" if threads != 1 else ""})')
     print(text_table(table))
-    print(f'chosen: {1e6 * choice.chosen.band_m:.0f} um; {choice.seconds:.0f} s; written {out}')
+    print(f'chosen: {names[k]} with {1e6 * choice.chosen.band_m:.0f} um; {choice.seconds:.0f} s; written {out}')
     return cli_support.OK
 
 
@@ -133,9 +143,11 @@ def cmd_friction_limits(args: argparse.Namespace) -> int:
 def add_parsers(sub: Any, add_samples: Any) -> None:
     """The ``rest-band`` and ``friction-limits`` subcommands."""
     del add_samples
-    p = sub.add_parser('rest-band', help="a law's rest band, ranked by its goal yield on the Monte Carlo cylinders")
-    p.add_argument('--controller', required=True, help='the law (a path or a name in config/controllers), without a '
-                   'rest band')
+    p = sub.add_parser('rest-band', help='a rest band for one of the laws given, ranked by the goal yield on the '
+                       'Monte Carlo cylinders')
+    p.add_argument('--controller', required=True, action='append',
+                   help='a law (a path or a name in config/controllers) without a rest band; repeat to rank several '
+                        'laws of one case')
     p.add_argument('--screen', type=cli_support.integer(1), default=600,
                    help='cylinders every candidate runs on (default 600)')
     p.add_argument('--confirm', type=cli_support.integer(1), default=2000,

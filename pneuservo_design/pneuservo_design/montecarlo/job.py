@@ -80,7 +80,7 @@ def job_document(job: Job, parameter_set: str, plant_config: str | None) -> dict
             'montecarlo': {'sampler': cfg.sampler, 'valve_models': list(cfg.valve_models),
                            'friction_model': cfg.friction_model, 'box': cfg.box,
                            'ranges': {k: list(v) for k, v in cfg.ranges.items()}, 'source': cfg.source},
-            **_blocks(job.spec)}
+            'rest_band_m': job.spec.rest_band_m, **_blocks(job.spec)}
     doc['montecarlo']['pressure_ranges'] = {k: list(v) for k, v in cfg.pressure_ranges.items()}
     return doc
 
@@ -112,7 +112,8 @@ def job_from_document(doc: dict[str, Any], where: str) -> tuple[Job, DesignConfi
         sc = McScenario(**doc['scenario'])
     except (KeyError, TypeError) as exc:
         raise ConfigError(f'{where}: not a pneuservo-mc run summary (job section: {exc})') from None
-    if {k: doc[k] for k in _BLOCK_KEYS if k in doc} != _blocks(spec):
+    if ({k: doc[k] for k in _BLOCK_KEYS if k in doc} != _blocks(spec)
+            or float(doc.get('rest_band_m', 0.0)) != spec.rest_band_m):
         raise ConfigError(f'{where}: controller {doc["controller"]} has changed since the run; replay needs the '
                           'controller the run used')
     job = Job(spec, uset.nominal, dict(uset.bounds), mc, int(doc['seed']), sc, _envelope(design, doc['case'], sc),

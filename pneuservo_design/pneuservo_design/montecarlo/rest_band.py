@@ -10,14 +10,15 @@ its friction then drops from the breakaway :math:`F_s` to :math:`F_c` and the ex
 so a piston that sticks there stays; outside it the law is the linear one, so the linear
 certificates are those of the base law.
 
-Which :math:`\delta` is a question of the population, not of one plant: too small and the
-pistons that stick outside it hunt, too large and they stop short of the settling band. So the
-candidates, fractions :data:`FRACTIONS` of the case's settling band (2 % of the Monte Carlo
+Which :math:`\delta`, and which base law, is a question of the population, not of one plant: too
+small and the pistons that stick outside it hunt, too large and they stop short of the settling
+band. So the candidates, each base law given (of one case, so they run on the same cylinders)
+with each fraction of :data:`FRACTIONS` of the case's settling band (2 % of the Monte Carlo
 step), are ranked by the *goal yield* (:func:`~.summary.goal_rows`: the table's rise, settling and
 overshoot, the load goal, at rest) on the first ``screen`` cylinders of the Monte Carlo job
 (montecarlo.yaml, its friction model, seed ``seed``), and the best ``keep`` are run again on the
 next ``confirm`` cylinders, which the screen has not seen; the best there is chosen (ties: the
-smaller band). Seeded and reproducible: the cylinders are a function of the seed and their
+smaller band, then the first law given). Seeded and reproducible: the cylinders are a function of the seed and their
 index.
 """
 from __future__ import annotations
@@ -44,19 +45,21 @@ FRACTIONS = (0.0, 0.25, 0.5, 0.65, 0.75, 0.85)
 
 @dataclass
 class Candidate:
-    """One rest band (m) and its goal yield and per-row yields on the screen and, if it got there,
-    on the confirmation cylinders."""
+    """One base law (its index in the jobs given) with one rest band (m), and its goal yield and
+    per-row yields on the screen and, if it got there, on the confirmation cylinders."""
 
     band_m: float
     screen: float
     screen_rows: dict[str, float]
     confirm: float | None = None
     confirm_rows: dict[str, float] = field(default_factory=dict)
+    law: int = 0
 
 
 @dataclass
 class RestBandChoice:
-    """The candidates in :data:`FRACTIONS` order, the chosen one, the cylinders and the time."""
+    """The candidates (per law, in :data:`FRACTIONS` order), the chosen one, the cylinders and the
+    time."""
 
     candidates: list[Candidate]
     chosen: Candidate
@@ -79,34 +82,52 @@ def _yields(job: Job, rows: list[SpecRow], band_m: float, start: int, count: int
     return float(meets_rows(m, rows).mean()), per
 
 
-def choose_rest_band(job: Job, rows: list[SpecRow], *, screen: int = 600, confirm: int = 2000, keep: int = 2,
-                     fractions: Sequence[float] = FRACTIONS, threads: int = 1,
+def choose_rest_band(jobs: Sequence[Job], rows: Sequence[list[SpecRow]], *, screen: int = 600, confirm: int = 2000,
+                     keep: int = 2, fractions: Sequence[float] = FRACTIONS, threads: int = 1,
                      progress: Callable[[str], None] | None = None) -> RestBandChoice:
-    """Rank the rest bands on the job's cylinders (module notes); ``rows``: the run's spec rows
-    (their goal rows are used). ``progress`` gets a line per evaluation."""
+    """Rank the base laws of ``jobs`` (one case, one seed: the same cylinders) with the rest bands
+    on their cylinders (module notes); ``rows``: each job's spec rows (their goal rows are used).
+    ``progress`` gets a line per evaluation.
+
+    Raises
+    ------
+    ValueError
+        If the jobs are not of one case and one seed, or none is given.
+    """
+    if not jobs or len(jobs) != len(rows):
+        raise ValueError(f'rest band: {len(jobs)} laws and {len(rows)} row sets; expected one set per law, at least one')
+    if len({(j.case, j.seed, j.scenario) for j in jobs}) != 1:
+        raise ValueError('rest band: the laws are not of one case and one seed, so not on the same cylinders '
+                         f'(cases {sorted({j.case for j in jobs})})')
     t0 = time.perf_counter()
-    goals = goal_rows(rows)
-    settle = BAND * abs(job.scenario.step_m)
+    settle = BAND * abs(jobs[0].scenario.step_m)
     cands = []
-    for i, frac in enumerate(fractions):
-        band = frac * settle
-        y, per = _yields(job, goals, band, 0, screen, threads)
-        cands.append(Candidate(band, y, per))
-        if progress:
-            progress(f'screen {i + 1}/{len(fractions)}: rest band {1e6 * band:.0f} um, goal yield {100 * y:.1f} %')
-    best = sorted(cands, key=lambda c: (-c.screen, c.band_m))[:keep]
+    total = len(jobs) * len(fractions)
+    for law, (job, r) in enumerate(zip(jobs, rows)):
+        goals = goal_rows(r)
+        for frac in fractions:
+            band = frac * settle
+            y, per = _yields(job, goals, band, 0, screen, threads)
+            cands.append(Candidate(band, y, per, law=law))
+            if progress:
+                progress(f'screen {len(cands)}/{total}: {job.spec.name}, rest band {1e6 * band:.0f} um, goal yield '
+                         f'{100 * y:.1f} %')
+    best = sorted(cands, key=lambda c: (-c.screen, c.band_m, c.law))[:keep]
     for i, c in enumerate(best):
-        c.confirm, c.confirm_rows = _yields(job, goals, c.band_m, screen, confirm, threads)
+        c.confirm, c.confirm_rows = _yields(jobs[c.law], goal_rows(rows[c.law]), c.band_m, screen, confirm, threads)
         if progress:
-            progress(f'confirm {i + 1}/{len(best)}: rest band {1e6 * c.band_m:.0f} um, goal yield '
-                     f'{100 * c.confirm:.1f} %')
-    chosen = sorted(best, key=lambda c: (-(c.confirm or 0.0), c.band_m))[0]
-    return RestBandChoice(cands, chosen, screen, confirm, job.seed, time.perf_counter() - t0)
+            progress(f'confirm {i + 1}/{len(best)}: {jobs[c.law].spec.name}, rest band {1e6 * c.band_m:.0f} um, goal '
+                     f'yield {100 * c.confirm:.1f} %')
+    chosen = sorted(best, key=lambda c: (-(c.confirm or 0.0), c.band_m, c.law))[0]
+    return RestBandChoice(cands, chosen, screen, confirm, jobs[0].seed, time.perf_counter() - t0)
 
 
-def rest_band_document(base_doc: dict[str, Any], base_name: str, choice: RestBandChoice, job: Job) -> dict[str, Any]:
-    """The version-3 controller file: the base file's law and design record unchanged, its rest band
-    and how it was chosen."""
+def rest_band_document(base_doc: dict[str, Any], base_name: str, choice: RestBandChoice, job: Job,
+                       laws: Sequence[str] | None = None) -> dict[str, Any]:
+    """The version-3 controller file: the chosen base file's law and design record unchanged, its
+    rest band and how it was chosen (``laws``: the names of the laws ranked, the chosen one's
+    ``base_name`` among them; default that one alone)."""
+    laws = list(laws) if laws is not None else [base_name]
     doc = {k: v for k, v in base_doc.items() if k != 'version'}
     out: dict[str, Any] = {'version': 3}
     for key, value in doc.items():
@@ -115,15 +136,15 @@ def rest_band_document(base_doc: dict[str, Any], base_name: str, choice: RestBan
             out['rest_band_m'] = float(choice.chosen.band_m)
     out.setdefault('rest_band_m', float(choice.chosen.band_m))
     source = dict(out.get('source') or {})
-    source['rest_band_m'] = (f'pneuservo-design rest-band --controller {base_name}: ranked on the Monte Carlo '
-                             'cylinders (montecarlo/rest_band.py)')
+    source['rest_band_m'] = ('pneuservo-design rest-band ' + ' '.join(f'--controller {n}' for n in laws)
+                             + ': ranked on the Monte Carlo cylinders (montecarlo/rest_band.py)')
     out['source'] = source
     design = dict(out.get('design') or {})
     design['rest_band'] = {
         'base': base_name, 'friction_model': job.config.friction_model, 'box': job.config.box,
         'seed': choice.seed, 'screen_samples': choice.screen, 'confirm_samples': choice.confirm,
         'goal_rows': sorted(choice.chosen.screen_rows),
-        'candidates': [{'band_m': c.band_m, 'screen_goal_yield': round(c.screen, 4),
+        'candidates': [{'law': laws[c.law], 'band_m': c.band_m, 'screen_goal_yield': round(c.screen, 4),
                         **({'confirm_goal_yield': round(c.confirm, 4)} if c.confirm is not None else {})}
                        for c in choice.candidates],
         'seconds': round(choice.seconds, 1), 'date': datetime.date.today().isoformat(),

@@ -210,3 +210,18 @@ def test_a_standard_qft_design_answers_to_table_3s_qft_column():
     rows = {r.name: r.limit for r in case_rows(design, job)}
     assert rows['rise_time_s (Table 3)'] == design.case('small').table3['rise_time_s']
     assert not any('QFT' in name for name in rows)
+
+
+@pytest.mark.slow
+def test_a_replay_refuses_a_run_whose_rest_band_differs(run_dir, tmp_path, capsys):
+    """The rest band is part of the law: a run made with another band is not replayed with this one."""
+    other = tmp_path / 'banded'
+    other.mkdir()
+    for name in ('samples.csv', 'summary.json'):
+        (other / name).write_bytes((run_dir / name).read_bytes())
+    doc = json.loads((other / 'summary.json').read_text())
+    assert doc['job']['rest_band_m'] == 0.0
+    doc['job']['rest_band_m'] = 1e-4
+    (other / 'summary.json').write_text(json.dumps(doc))
+    assert main(['replay', str(other), '--sample', '1']) == 2
+    assert 'has changed since the run' in capsys.readouterr().err

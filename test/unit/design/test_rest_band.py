@@ -18,8 +18,8 @@ from pneuservo_sim.loop.controller_file import controller_path, load_controller
 def test_the_rest_band_is_chosen_on_cylinders_the_screen_did_not_see_and_reproducibly():
     job, design = build_job('small', seed=0)
     rows = case_rows(design, job)
-    a = choose_rest_band(job, rows, screen=24, confirm=24, fractions=(0.0, 0.85))
-    b = choose_rest_band(job, rows, screen=24, confirm=24, fractions=(0.0, 0.85))
+    a = choose_rest_band([job], [rows], screen=24, confirm=24, fractions=(0.0, 0.85))
+    b = choose_rest_band([job], [rows], screen=24, confirm=24, fractions=(0.0, 0.85))
     assert [(c.band_m, c.screen, c.confirm) for c in a.candidates] == [(c.band_m, c.screen, c.confirm)
                                                                        for c in b.candidates]
     assert [c.band_m for c in a.candidates] == pytest.approx([0.0, 0.85 * 0.02 * 0.01])
@@ -29,30 +29,50 @@ def test_the_rest_band_is_chosen_on_cylinders_the_screen_did_not_see_and_reprodu
                                          'overshoot_pct (Table 3)', 'load recovery', 'stable'}
 
 
+@pytest.mark.slow
+def test_several_laws_of_one_case_are_ranked_together_on_the_same_cylinders():
+    jobs, rows = [], []
+    for name in ('small', 'small_pressure'):
+        job, design = build_job(name, seed=0)
+        jobs.append(job)
+        rows.append(case_rows(design, job))
+    c = choose_rest_band(jobs, rows, screen=16, confirm=16, fractions=(0.0, 0.85), keep=3)
+    assert [(x.law, round(1e6 * x.band_m)) for x in c.candidates] == [(0, 0), (0, 170), (1, 0), (1, 170)]
+    assert sum(x.confirm is not None for x in c.candidates) == 3
+    wide, wd = build_job('wide', seed=0)
+    with pytest.raises(ValueError, match='not of one case'):
+        choose_rest_band([jobs[0], wide], [rows[0], case_rows(wd, wide)], screen=4, confirm=4)
+
+
 def test_a_rest_band_file_is_its_base_law_with_the_band(tmp_path):
     from pneuservo_design.montecarlo.rest_band import Candidate, RestBandChoice
     job, _ = build_job('small_pressure', seed=0)
     chosen = Candidate(1.7e-4, 0.8, {'stable': 0.9}, 0.79, {'stable': 0.9})
+    chosen.law = 1
     choice = RestBandChoice([Candidate(0.0, 0.5, {'stable': 0.8}), chosen], chosen, 24, 24, 0, 1.0)
     base_doc = yaml.safe_load(controller_path('small_pressure').read_text())
-    doc = rest_band_document(base_doc, 'small_pressure', choice, job)
+    doc = rest_band_document(base_doc, 'small_pressure', choice, job, ['small', 'small_pressure'])
     path = tmp_path / 'x_rest.yaml'
     path.write_text(yaml.safe_dump(doc))
     spec, base = load_controller(path), load_controller('small_pressure')
     assert spec.version == 3 and spec.rest_band_m == 1.7e-4
     assert (spec.K, spec.F, spec.H, spec.case, spec.sensor_gain) == (base.K, base.F, base.H, base.case, base.sensor_gain)
     assert doc['design']['certificate'] == base_doc['design']['certificate']
-    assert doc['design']['rest_band']['candidates'][1] == {'band_m': 1.7e-4, 'screen_goal_yield': 0.8,
-                                                           'confirm_goal_yield': 0.79}
+    assert doc['design']['rest_band']['candidates'][1] == {'law': 'small_pressure', 'band_m': 1.7e-4,
+                                                           'screen_goal_yield': 0.8, 'confirm_goal_yield': 0.79}
+    assert doc['design']['rest_band']['candidates'][0]['law'] == 'small'
+    assert '--controller small --controller small_pressure' in doc['source']['rest_band_m']
 
 
 def test_rest_band_refuses_a_banded_law_and_an_existing_file(tmp_path, capsys):
     assert main(['rest-band', '--controller', 'small_pressure_rest', '--out', str(tmp_path)]) == 2
     assert 'has a rest band already' in capsys.readouterr().err
     (tmp_path / 'small_rest.yaml').write_text('mine\n')
-    assert main(['rest-band', '--controller', 'small', '--out', str(tmp_path)]) == 2
+    assert main(['rest-band', '--controller', 'small_pressure', '--controller', 'small', '--out', str(tmp_path)]) == 2
     assert 'small_rest.yaml' in capsys.readouterr().err
     assert (tmp_path / 'small_rest.yaml').read_text() == 'mine\n'
+    assert main(['rest-band', '--controller', 'small', '--controller', 'wide', '--out', str(tmp_path / 'x')]) == 2
+    assert "is of case 'wide'" in capsys.readouterr().err
 
 
 def test_restart_jumps_follow_their_formulas(nominal):
