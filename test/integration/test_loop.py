@@ -463,9 +463,10 @@ def friction_sil_run(tmp_path_factory):
 def test_the_demos_frictional_run_comes_to_rest_and_equals_its_offline_run(friction_sil_run):
     """make demo's cylinder with static friction: with the rest band the piston rests after each
     move (its measured position does not change over the last second), without it the piston
-    hunts; both bags equal the offline loop."""
+    hunts; both bags equal the offline loop, and so do the step metrics of the bags."""
     from pneuservo_sim.analysis.offline_match import TOLERANCE, offline_differences
     from pneuservo_sim.analysis.signals import read_run
+    from pneuservo_sim.loop.cli import run_scenario_offline
     from pneuservo_sim.loop.scenario import load_scenario, run_offline
     sc_path, out, proc = friction_sil_run
     assert proc.returncode == 0, proc.stdout + proc.stderr
@@ -475,6 +476,12 @@ def test_the_demos_frictional_run_comes_to_rest_and_equals_its_offline_run(frict
         ref = run_offline(sc, sc.run(name))
         diffs = offline_differences(read_run(out / name / 'bag', NS), ref)
         assert set(diffs) >= {'measured position', 'command'} and all(d <= TOLERANCE for d in diffs.values()), diffs
+        bag_steps = json.loads((out / name / 'metrics.json').read_text())['metrics']['steps']
+        off_steps = run_scenario_offline(str(sc_path), name)['metrics']['steps']
+        assert len(bag_steps) == len(off_steps) == 2
+        for b, o in zip(bag_steps, off_steps):      # the same samples; times differ by rounding only
+            for key in ('rise_time_s', 'settling_time_s', 'overshoot_pct', 'steady_state_error'):
+                assert b[key] == pytest.approx(o[key], rel=1e-9, abs=1e-12), (name, key)
         tail = ref.t > sc.duration - 1.0
         span[name] = float(np.ptp(ref.measured[tail]))
     assert span['rest_band'] == 0.0 and span['no_band'] > 1e-4, span
