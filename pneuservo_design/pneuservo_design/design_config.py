@@ -1,6 +1,7 @@
 """``config/design.yaml``: validated design settings per case, and the case context built from them."""
 from __future__ import annotations
 
+import dataclasses
 import math
 import os
 from collections.abc import Mapping
@@ -12,15 +13,16 @@ from typing import Any
 import numpy as np
 from pneuservo_sim.document import Document
 from pneuservo_sim.files import find_config
-from pneuservo_sim.plant_config import PlantConfig, load_plant_config
+from pneuservo_sim.plant_config import PlantConfig, UncertaintySpec, load_plant_config
 from pneuservo_sim.uncertainty import UncertaintySet, uncertainty_set
 
 from .errors import DesignConfigError
 from .freq import PlantSet, design_grid
-from .hinf.weights import WEIGHT_NAMES, WeightParams
-from .pressure.config import PressureSettings, parse_pressure
-from .qft.config import QftSettings, parse_qft
-from .tracking.bounds import TrackingBounds
+from .specs.bounds import TrackingBounds
+from .specs.pressure_settings import PressureSettings, parse_pressure
+from .specs.qft_settings import QftSettings, parse_qft
+from .specs.spec_file import LoadStep
+from .specs.weights import WEIGHT_NAMES, WeightParams
 from .uncertainty_weight import UncertaintyWeight, fit_uncertainty_weight, multiplicative_envelope
 
 __all__ = ['DesignConfig', 'CaseConfig', 'DesignCase', 'LoadStep', 'load_design_config', 'parse_design_config',
@@ -51,23 +53,8 @@ _CONSTRAINTS = {'gm_db': 60.0, 'pm_deg': 90.0, 'rise_time_s': 100.0, 'settling_t
                 'overshoot_pct': 100.0, 'load_recovery_s': 600.0}
 
 
-@dataclass(frozen=True)
-class LoadStep:
-    """The load-rejection goal of a case: after a step of ``force_n`` N the position is back within
-    ``band_m`` of the setpoint after at most ``recovery_s``, and stays (no steady-state error)."""
-
-    force_n: float = 100.0
-    band_m: float = 2.0e-4
-    recovery_s: float = 1.0
-
-
 def _load(d: Any, where: str) -> LoadStep:
-    if d is None:
-        return LoadStep()
-    if not isinstance(d, Mapping) or set(d) - {'force_n', 'band_m', 'recovery_s'}:
-        raise DesignConfigError(f'{where}.load = {d!r}: expected {{force_n: N, band_m: m, recovery_s: s}}')
-    return LoadStep(_num(d, 'force_n', f'{where}.load', 0.0, 1e6), _num(d, 'band_m', f'{where}.load', 0.0, 1.0),
-                    _num(d, 'recovery_s', f'{where}.load', 0.0, 600.0))
+    return LoadStep.parse(d, f'{where}.load')
 
 
 @dataclass(frozen=True)
@@ -89,6 +76,8 @@ class CaseConfig:
     load: LoadStep = LoadStep()
     qft: QftSettings | None = None
     pressure: PressureSettings | None = None       # chamber-pressure feedback (pneuservo-design pressure)
+    #: more PSO starting points besides ``table2`` (a derived case: :mod:`pneuservo_design.specs.derive`)
+    starts: tuple[WeightParams, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -108,6 +97,18 @@ class DesignConfig:
     source: str = '<memory>'
     parameter_set: str | None = None     # plant.yaml's parameter set; None: the file's default
     certificate_order: int = DEFAULT_CERTIFICATE_ORDER   # order of a W_m fitted to a refined K to certify it
+    #: the plant.yaml the cases are of (None: :func:`pneuservo_sim.plant_config.default_config_path`)
+    plant_path: str | None = None
+    #: load-mass sets of the cases that replace plant.yaml's ``uncertainty_sets`` (a project's specs)
+    mass_sets: Mapping[str, UncertaintySpec] = dataclasses.field(default_factory=dict)
+
+    def load_plant(self) -> PlantConfig:
+        """The plant configuration of the cases: :attr:`plant_path` with :attr:`parameter_set`, its
+        uncertainty sets replaced by :attr:`mass_sets`."""
+        cfg = load_plant_config(self.plant_path, parameter_set=self.parameter_set)
+        if self.mass_sets:
+            cfg = dataclasses.replace(cfg, sets={**cfg.sets, **self.mass_sets})
+        return cfg
 
     def case(self, name: str) -> CaseConfig:
         if name not in self.cases:
@@ -119,7 +120,7 @@ def _case(name: str, d: Any, where: str) -> CaseConfig:
     if not isinstance(d, Mapping):
         raise DesignConfigError(f'{where}: expected a mapping, got {d!r}')
     known = {'horizon', 'bounds', 'table2', 'table3', 'controller_order', 'prefilter', 'search', 'constraints',
-             'load', 'qft', 'pressure'}
+             'load', 'qft', 'pressure', 'starts'}
     unknown = sorted(set(d) - known)
     if unknown:
         raise DesignConfigError(f'{where}: unknown key(s) {unknown}; expected {sorted(known)}')
@@ -153,7 +154,16 @@ def _case(name: str, d: Any, where: str) -> CaseConfig:
         tau_range=(float(tr[0]), float(tr[1])), search=box,
         constraints={k: float(v) for k, v in cons.items()}, load=_load(d.get('load'), where),
         qft=parse_qft(d['qft'], f'{where}.qft') if 'qft' in d else None,
-        pressure=parse_pressure(d['pressure'], f'{where}.pressure') if 'pressure' in d else None)
+        pressure=parse_pressure(d['pressure'], f'{where}.pressure') if 'pressure' in d else None,
+        starts=_starts(d.get('starts'), f'{where}.starts'))
+
+
+def _starts(d: Any, where: str) -> tuple[WeightParams, ...]:
+    if d is None:
+        return ()
+    if not isinstance(d, list):
+        raise DesignConfigError(f'{where} = {d!r}: expected a list of weight sets like table2')
+    return tuple(WeightParams.from_mapping(w if isinstance(w, Mapping) else {}, f'{where}[{i}]') for i, w in enumerate(d))
 
 
 def parse_design_config(doc: Any, source: str = '<memory>') -> DesignConfig:
@@ -201,7 +211,7 @@ class DesignCase:
 
     def __post_init__(self) -> None:
         if self.plant_config is None:
-            self.plant_config = load_plant_config(parameter_set=self.design.parameter_set)
+            self.plant_config = self.design.load_plant()
         elif self.design.parameter_set is not None:
             self.plant_config = self.plant_config.with_set(self.design.parameter_set)
         force = self.case.load.force_n

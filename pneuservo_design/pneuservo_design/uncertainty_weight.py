@@ -2,7 +2,7 @@
 
 Eqs (20)-(21) as printed are not usable as weights: both denominators have right-half-plane
 roots (W_m1: 2.87 ± 202j; W_m2: 0.07 ± 113j) and both numerators too (see
-:func:`pneuservo_design.hinf.weights.printed_wm_check`). Only their magnitude could carry over; the
+:func:`pneuservo_design.specs.weights.printed_wm_check`). Only their magnitude could carry over; the
 design therefore fits its own W_m to the envelope of *our* uncertainty set.
 """
 from __future__ import annotations

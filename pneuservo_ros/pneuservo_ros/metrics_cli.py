@@ -35,8 +35,9 @@ TIME_LABEL = "time since the run's first message, s"
 def analyse(bag: str | Path, *, scenario: str | None = None, case: str | None = None, namespace: str = c.NAMESPACE,
             topics: dict[str, str] | None = None, valve_limit: float | None = None,
             half_stroke: float | None = None, plots: str | Path | None = None,
-            report: str | Path | None = None, title: str = '') -> MetricsDocument:
-    """Read, measure, plot and report one bag; returns the metrics document (README schema)."""
+            report: str | Path | None = None, title: str = '', design: str | None = None) -> MetricsDocument:
+    """Read, measure, plot and report one bag; returns the metrics document (README schema).
+    ``design`` names the design.yaml of the case's bounds (default: the scenario's, else config/design.yaml)."""
     envelope: Envelope | None = None
     controller = None
     if scenario:
@@ -46,10 +47,11 @@ def analyse(bag: str | Path, *, scenario: str | None = None, case: str | None = 
         params = sc.plant_params(sc.runs[0])
         case = case or spec.case
         controller = sc.controller
+        design = design or sc.design
         valve_limit = valve_limit if valve_limit is not None else params.valve_limit
         half_stroke = half_stroke if half_stroke is not None else params.half_stroke
     if case:
-        envelope = case_envelope(case)
+        envelope = case_envelope(case, design)
     sig = read_run(bag, namespace, topics)
     m = run_metrics(sig, valve_limit if valve_limit is not None else 10.0,
                     half_stroke if half_stroke is not None else 0.025, envelope)

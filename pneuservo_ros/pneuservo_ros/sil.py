@@ -225,7 +225,7 @@ def run_scenario_run(sc: Scenario, run: RunSpec, out: Path, timeout: float) -> d
     params = sc.plant_params(run)
     analysed = analyse(run_dir / 'bag', case=sc.controller_spec(run).case, namespace=NAMESPACE,
                        valve_limit=params.valve_limit, half_stroke=params.half_stroke, plots=run_dir / 'plots',
-                       report=run_dir / 'report.md', title=f'{sc.name} / {run.name}')
+                       report=run_dir / 'report.md', title=f'{sc.name} / {run.name}', design=sc.design)
     metrics = analysed['metrics']
     plant = _read_json(run_dir / 'plant_status.json')
     doc = {'scenario': sc.name, 'run': run.name, 'mode': sc.mode, 'controller': sc.controller_of(run),
@@ -272,14 +272,13 @@ def _recovery_text(value: Any) -> str:
 
 
 def _design_note(spec: ControllerSpec) -> str:
-    design = spec.extra.get('design') or {}
-    cert = design.get('certificate')
-    if isinstance(cert, dict) and 'worst' in cert:
+    cert = spec.design.certificate
+    if cert is not None and 'worst' in cert:
         return (f'Two-loop certificate of this controller (linear, worst case over {cert.get("plants")} plants and '
                 f'the transducer gain errors): {"certified" if cert.get("certified") else "NOT certified"}; '
                 f'{_recovery_text(cert["worst"].get("load_recovery_s"))}.')
-    ver = design.get('verification')
-    if not isinstance(ver, dict) or 'bounds' not in ver:
+    ver = spec.design.verification
+    if ver is None or 'bounds' not in ver:
         return 'The controller file records no design verification.'
     b, w = ver['bounds'], ver.get('worst', {})
     time_ok = 'inside' if b.get('time_ok') else f'outside by up to {100 * b.get("time_worst", math.nan):.2f} % of the step'

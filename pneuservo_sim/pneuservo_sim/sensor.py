@@ -131,7 +131,7 @@ def _transducer_lanes(q: np.ndarray, p: np.ndarray, first: bool, c: np.ndarray, 
 
 class BatchPressureSensors:
     """The two transducers of many plants, read together without their noise (the nonlinear judge
-    reads its sensors noise-free, as :mod:`pneuservo_design.judge.nonlinear` reads the position):
+    reads its sensors noise-free, as :mod:`pneuservo_design.verify.nonlinear` reads the position):
     plant ``i``'s readings are :class:`PressureSensors` of ``params[i]`` with
     ``pressure_noise_std = 0``, lane by lane the one formula (:func:`transducer_step`)."""
 

@@ -62,6 +62,25 @@ def test_the_formats_page_names_every_key_the_loaders_accept():
 LAB_NOTES = ('this session', 'scratch script', 'one-off', 'was not re-run', 'earlier session', 'last session')
 
 
+ISSUE_NUMBER = re.compile(r'\b(?:issue|task)s? ?#?\d+|\(#\d+\)', re.I)
+
+
+def test_no_issue_numbers_in_the_tree():
+    """Which issue asked for a line is history: CHANGELOG.md's, not the code's, configs' or docs'."""
+    import subprocess
+    assert ISSUE_NUMBER.search('set by issue 38') and ISSUE_NUMBER.search('see (#12)')
+    assert not ISSUE_NUMBER.search('tissue 3 mm') and not ISSUE_NUMBER.search('the issue is friction')
+    files = subprocess.run(['git', 'ls-files'], cwd=ROOT, capture_output=True, text=True, check=True).stdout.split()
+    found = []
+    for name in files:
+        if name == 'CHANGELOG.md' or not name.endswith(('.py', '.yaml', '.yml', '.md', '.xml', '.txt', '.sh', 'Makefile')):
+            continue
+        for i, line in enumerate((ROOT / name).read_text(errors='replace').splitlines(), 1):
+            if ISSUE_NUMBER.search(line) and 'ISSUE_NUMBER' not in line:
+                found.append(f'{name}:{i}: {line.strip()[:80]}')
+    assert not found, 'issue numbers outside CHANGELOG.md:\n' + '\n'.join(found)
+
+
 @pytest.mark.parametrize('page', [README, *DOCS], ids=lambda p: p.name)
 def test_no_lab_notes(page):
     text = page.read_text().lower()
@@ -71,7 +90,7 @@ def test_no_lab_notes(page):
 
 # a repository path as the docs name it: from a top-level folder, not inside another path
 # (install/pneuservo_sim/... is an install path, out/... what a run writes)
-TOP = ('pneuservo_sim', 'pneuservo_design', 'pneuservo_ros', 'config', 'test', 'bench', 'docs', '.ci')
+TOP = ('pneuservo_sim', 'pneuservo_design', 'pneuservo_ros', 'config', 'examples', 'test', 'bench', 'docs', '.ci')
 REPO_PATH = re.compile(r'(?<![\w./<>{}-])((?:' + '|'.join(re.escape(t) for t in TOP) + r')/[\w./*<>{},-]*)')
 
 

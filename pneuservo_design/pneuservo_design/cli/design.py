@@ -13,6 +13,8 @@ Table 3 row not met or robust stability not certified)
 ``pneuservo-design compare [--samples N]``  (Table 3's four columns, markdown)
 ``pneuservo-design pressure --case wide [--out DIR]`` / ``--check CONTROLLER``  (chamber-pressure feedback,
 see cli/pressure.py)
+``pneuservo-design auto --project DIR [--samples N] [--mc N] [--swarm N] [--iterations N]``  (from a cylinder's
+plant.yaml and specs.yaml to a qualified controller in DIR/out/auto-NNN, see cli/auto.py; exit 1: a spec not met)
 ``pneuservo-design rest-band --controller C [--screen N] [--confirm N] [--seed S] [--out DIR]``  (the law's
 rest band, ranked on the Monte Carlo cylinders, see cli/rest_band.py)
 
@@ -32,20 +34,22 @@ from pathlib import Path
 from typing import Any
 
 from pneuservo_sim.loop.controller_file import load_controller
-from pneuservo_sim.plant_config import load_plant_config
 
 from pneuservo_sim import cli_support
 
 from ..controller_doc import controller_document, design_score, write_controller
-from ..design_config import DesignCase, load_design_config
+from ..design_config import DesignCase
 from ..hinf.pipeline import design_case, tradeoff
 from ..hinf.refine_passes import refined_candidates
-from ..hinf.weights import printed_wm_check
 from ..judge.qualify import DEFAULT_SAMPLES, qualify
-from ..tracking.bounds import bound_dc_report
+from ..specs.bounds import bound_dc_report
+from ..specs.weights import printed_wm_check
+from .auto import COMMANDS as AUTO_COMMANDS
+from .auto import add_parsers as add_auto_parsers
 from .output import ROWS, compare_rows, dump_json, fmt, position_law, print_qualification, summary_json, text_table
 from .pressure import COMMANDS as PRESSURE_COMMANDS
 from .pressure import add_parsers as add_pressure_parsers
+from .project_args import design_config
 from .qft import COMMANDS as QFT_COMMANDS
 from .qft import add_parsers as add_qft_parsers
 from .rest_band import COMMANDS as REST_COMMANDS
@@ -62,12 +66,12 @@ def _set_names(args: argparse.Namespace) -> list[str]:
     """The sets a command reports: ``--set``, else every set plant.yaml defines (default first)."""
     if args.set:
         return [args.set]
-    cfg = load_plant_config()
+    cfg = design_config(args).load_plant()
     return [cfg.parameter_set] + sorted(n for n in cfg.parameter_sets if n != cfg.parameter_set)
 
 
 def cmd_verify_paper(args: argparse.Namespace) -> int:
-    base = load_design_config(args.design)
+    base = design_config(args)
     out: dict[str, Any] = {}
     for set_name in _set_names(args):
         design = _with_set(base, set_name)
@@ -91,7 +95,7 @@ def cmd_verify_paper(args: argparse.Namespace) -> int:
 
 
 def cmd_verify(args: argparse.Namespace) -> int:
-    design = _with_set(load_design_config(args.design), args.set)
+    design = _with_set(design_config(args), args.set)
     out: dict[str, Any] = {}
     for name in args.controller:
         spec = load_controller(name)
@@ -107,13 +111,13 @@ def cmd_verify(args: argparse.Namespace) -> int:
 
 def cmd_table(args: argparse.Namespace) -> int:
     from ..judge.tables import readme_tables
-    print(readme_tables(load_design_config(args.design), samples=args.samples, seed=args.sample_seed,
+    print(readme_tables(design_config(args), samples=args.samples, seed=args.sample_seed,
                         nonlinear=not args.no_nonlinear))
     return 0
 
 
 def cmd_synthesize(args: argparse.Namespace) -> int:
-    design = _with_set(load_design_config(args.design), args.set)
+    design = _with_set(design_config(args), args.set)
     ctx_case = design.case(args.case)
     out = cli_support.refuse_existing(Path(args.out) / f'{args.case}.yaml', args.force, 'a controller file')
     res = design_case(design, args.case, seed=args.seed, swarm=args.swarm, iterations=args.iterations,
@@ -162,10 +166,10 @@ def cmd_synthesize(args: argparse.Namespace) -> int:
 
 
 def cmd_limits(args: argparse.Namespace) -> int:
-    from ..judge.limits import recovery_bound, recovery_bound_any_nominal
-    design = _with_set(load_design_config(args.design), args.set)
+    from ..verify.limits import recovery_bound, recovery_bound_any_nominal
+    design = _with_set(design_config(args), args.set)
     out: dict[str, Any] = {}
-    for case in ('small', 'wide'):
+    for case in design.cases:
         ctx = DesignCase(design, design.case(case))
         load, plants = ctx.case.load, ctx.plants
         b = recovery_bound(plants, load.force_n, load.band_m)
@@ -183,7 +187,7 @@ def cmd_limits(args: argparse.Namespace) -> int:
         p0 = plants.params[any_i]
         print(f'\n== {case} case, parameter set {ctx.uncertainty.parameter_set!r}: {load.force_n:g} N load step, '
               f'band {1e3 * load.band_m:g} mm, goal {load.recovery_s:g} s; any controller with ||W_m T0|| <= 1 '
-              '(first-order estimate, pneuservo_design/judge/limits.py)')
+              '(first-order estimate, pneuservo_design/verify/limits.py)')
         print(text_table(rows))
         print(f'worst: recovery >= {b.worst_s:.3f} s about the design nominal; >= {any_s:.3f} s with the best nominal of '
               f'the grid (M {p0.load_mass:.4g} kg, V_o {p0.volume_mid:.3g} m^3, P_i {p0.chamber_pressure:.3g} Pa): '
@@ -199,7 +203,7 @@ def cmd_refine(args: argparse.Namespace) -> int:
     from pneuservo_sim.yamlio import load_yaml
 
     from ..hinf.refine_passes import refine_controller_file
-    design = _with_set(load_design_config(args.design), args.set)
+    design = _with_set(design_config(args), args.set)
     spec = position_law(load_controller(args.controller), 'refine')
     out = cli_support.refuse_existing(Path(args.out) / Path(spec.path).name, args.force, 'a controller file')
     doc = load_yaml(Path(spec.path))
@@ -221,7 +225,7 @@ def cmd_refine(args: argparse.Namespace) -> int:
 def cmd_report(args: argparse.Namespace) -> int:
     from ..judge.report import write_report
     spec = position_law(load_controller(args.controller), 'report')
-    design = _with_set(load_design_config(args.design), args.set)
+    design = _with_set(design_config(args), args.set)
     cli_support.refuse_existing(args.out, args.force, 'a folder that is not empty')
     path = write_report(spec, design, Path(args.out))
     print(f'report written: {path}')
@@ -234,6 +238,9 @@ DEFAULT_OUT = 'out/design'
 def build_parser() -> argparse.ArgumentParser:
     p = cli_support.parser('pneuservo-design', __doc__.split('\n')[0])
     p.add_argument('--design', default=None, help='design settings (default config/design.yaml)')
+    p.add_argument('--project', default=None, metavar='DIR',
+                   help="a cylinder project (plant.yaml with specs.yaml or design.yaml, docs/your-cylinder.md): the "
+                        "commands work on its cylinder and its case")
     sub = p.add_subparsers(dest='cmd', required=True)
     v = sub.add_parser('verify-paper', help="verify the paper's controllers (eqs 36-39) on every parameter set")
     _add_set(v, 'the parameter set (default: every set of plant.yaml)')
@@ -250,7 +257,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_samples(t)
     t.add_argument('--no-nonlinear', action='store_true', help='leave out the nonlinear confirmation')
     s = sub.add_parser('synthesize', help='PSO-tuned H-infinity/QFT design of one case')
-    s.add_argument('--case', required=True, choices=('small', 'wide'))
+    s.add_argument('--case', required=True, help="the design case (the paper's small or wide, or a project's)")
     _add_set(s)
     s.add_argument('--seed', type=cli_support.integer(0), default=None, help='PSO seed (default: design.yaml)')
     s.add_argument('--out', default=DEFAULT_OUT, metavar='DIR',
@@ -289,6 +296,11 @@ def build_parser() -> argparse.ArgumentParser:
     add_qft_parsers(sub, _add_samples)
     add_pressure_parsers(sub, _add_samples)
     add_rest_parsers(sub, _add_samples)
+    add_auto_parsers(sub, _add_samples)
+    for name, sp in sub.choices.items():     # --project after the command too (before it: the one above)
+        if name != 'auto':
+            sp.add_argument('--project', default=argparse.SUPPRESS, metavar='DIR',
+                            help='a cylinder project folder (docs/your-cylinder.md)')
     return p
 
 
@@ -307,11 +319,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     commands = {'verify-paper': cmd_verify_paper, 'verify': cmd_verify, 'table': cmd_table,
                 'synthesize': cmd_synthesize, 'report': cmd_report,
-                'limits': cmd_limits, 'refine': cmd_refine, **QFT_COMMANDS, **PRESSURE_COMMANDS, **REST_COMMANDS}
+                'limits': cmd_limits, 'refine': cmd_refine, **QFT_COMMANDS, **PRESSURE_COMMANDS, **REST_COMMANDS,
+                **AUTO_COMMANDS}
 
     def command() -> int | None:
         if getattr(args, 'set', None) is not None:
-            load_plant_config().with_set(args.set)
+            design_config(args).load_plant().with_set(args.set)
         return commands[args.cmd](args)
     return cli_support.run('pneuservo-design', command)
 

@@ -10,18 +10,15 @@ from pneuservo_sim.loop.controller_file import ControllerSpec
 from pneuservo_sim import cli_support, numfmt
 
 from ..judge.qualify import Qualification
-from ..judge.rows import beats_rows as beats_table3
 from ..judge.two_loop import TwoLoopQualification
+from ..specs.rows import ROWS
+from ..specs.rows import beats_rows as beats_table3
 from ..timeresp import STEADY_ERROR_FLOOR_M
 
 __all__ = ['ROWS', 'compare_rows', 'fmt', 'text_table', 'summary_json', 'dump_json', 'print_qualification',
            'position_law']
 
 
-# Table 3 rows: key, label, better-is ('min' = smaller is better)
-ROWS = (('rise_time_s', 'Rise time 0-90 % (s)', 'min'), ('settling_time_s', 'Settling time 2 % (s)', 'min'),
-        ('overshoot_pct', 'Overshoot (%)', 'min'), ('gm_db', 'GM (dB)', 'max'), ('pm_deg', 'PM (deg)', 'max'),
-        ('order', 'Controller order', 'min'))
 
 
 def compare_rows(table3: dict[str, float], result: dict[str, Any]) -> list[dict[str, Any]]:

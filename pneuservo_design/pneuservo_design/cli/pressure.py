@@ -15,8 +15,9 @@ from pneuservo_sim.loop.controller_file import load_controller
 
 from pneuservo_sim import cli_support
 
-from ..judge.rows import row_goal
+from ..specs.rows import row_goal
 from .output import fmt, text_table
+from .project_args import design_config
 
 __all__ = ['add_parsers', 'COMMANDS']
 
@@ -58,11 +59,11 @@ def _print(cert: Any, base: dict[str, float] | None, table3: dict[str, float], s
 
 def cmd_pressure(args: argparse.Namespace) -> int:
     from ..controller_doc import write_controller
-    from ..design_config import DesignCase, load_design_config
+    from ..design_config import DesignCase
     from ..pressure.certificate import certify, pressure_document
     from ..pressure.loop import TwoLoopPlants
     from ..pressure.search import search, shortfalls
-    design = load_design_config(args.design)
+    design = design_config(args)
     if args.check:
         spec = load_controller(args.check)
         if spec.H is None:

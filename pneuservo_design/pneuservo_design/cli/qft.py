@@ -19,8 +19,9 @@ from pneuservo_sim.loop.controller_file import load_controller
 
 from pneuservo_sim import cli_support
 
-from ..judge.rows import row_goal
+from ..specs.rows import row_goal
 from .output import fmt, position_law, text_table
+from .project_args import design_config
 
 __all__ = ['add_parsers', 'cmd_qft', 'cmd_compare', 'COMMANDS']
 
@@ -42,11 +43,11 @@ def _print_check(name: str, chk: dict[str, Any]) -> None:
 
 def cmd_qft(args: argparse.Namespace) -> int:
     from ..controller_doc import write_controller
-    from ..design_config import DesignCase, load_design_config
+    from ..design_config import DesignCase
     from ..pso import default_workers
     from ..qft.case import case_bounds
     from ..qft.design import check_against_bounds, design_qft, qft_document, settings_of
-    design = load_design_config(args.design)
+    design = design_config(args)
     if args.check:
         spec = position_law(load_controller(args.check), 'qft --check')
         ctx = DesignCase(design, design.case(spec.case))
@@ -91,9 +92,8 @@ def cmd_qft(args: argparse.Namespace) -> int:
 
 
 def cmd_compare(args: argparse.Namespace) -> int:
-    from ..design_config import load_design_config
     from ..judge.compare import compare_table
-    print(compare_table(load_design_config(args.design), samples=args.samples, seed=args.sample_seed))
+    print(compare_table(design_config(args), samples=args.samples, seed=args.sample_seed))
     return 0
 
 

@@ -11,13 +11,13 @@ from ..controller_doc import tf_coeffs
 from ..design_config import DesignCase, DesignConfig
 from ..errors import SynthesisError
 from ..freq import tf_response
-from ..judge.rows import beats_rows as beats_table3
-from ..judge.verify import BoundsSummary, frequency_checks, verify
 from ..pso import PsoResult, default_workers, pso_minimize
+from ..specs.rows import beats_rows as beats_table3
+from ..specs.weights import WEIGHT_NAMES, WeightParams
 from ..timeresp import step_family
 from ..tracking.prefilter import Prefilter, TrackingProblem, fit_prefilter, tracking_penalty
+from ..verify.linear import BoundsSummary, frequency_checks, verify
 from .synthesis import reduce_controller, synthesize
-from .weights import WEIGHT_NAMES, WeightParams
 
 __all__ = ['TradeoffRow', 'Candidate', 'evaluate_weights', 'candidate_cost', 'DesignResult', 'design_case', 'finish_candidate',
            'tradeoff', 'beats_table3']
@@ -157,9 +157,9 @@ def design_case(design: DesignConfig, case: str, *, seed: int | None = None, swa
     ctx = DesignCase(design, design.case(case))
     nf = ctx.case.prefilter_zeros + ctx.case.prefilter_poles
     box = [ctx.case.search[k] for k in WEIGHT_NAMES] + [ctx.case.tau_range] * nf
-    x0 = np.concatenate([ctx.case.table2.vector(), np.geomspace(0.02, 0.1, nf)])
+    starts = [np.concatenate([w.vector(), np.geomspace(0.02, 0.1, nf)]) for w in (ctx.case.table2, *ctx.case.starts)]
     res = pso_minimize(WeightSearch(design, case), box, seed=seed, swarm=swarm, iterations=iterations,
-                       method=method, settings=settings, workers=workers, progress=progress, x0=[x0])
+                       method=method, settings=settings, workers=workers, progress=progress, x0=starts)
     cand, pf, ver = finish_candidate(ctx, res.x)
     return DesignResult(case, cand, pf, ver, res, seed, method, swarm, iterations)
 

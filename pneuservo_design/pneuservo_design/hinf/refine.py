@@ -29,11 +29,11 @@ import scipy.optimize
 from ..design_config import DesignCase
 from ..errors import FitError
 from ..freq import tf_response
-from ..judge.verify import frequency_checks
 from ..pso import pso_minimize
+from ..specs.bounds import check_frequency_bounds, check_time_bounds
 from ..timeresp import load_step_family, recovery_times, step_family
-from ..tracking.bounds import check_frequency_bounds, check_time_bounds
 from ..tracking.prefilter import family_speed, prefilter_tf
+from ..verify.linear import frequency_checks
 
 __all__ = ['RootForm', 'Goals', 'GoalEvaluator', 'objective', 'RefineResult', 'refine', 'load_recovery']
 
@@ -156,7 +156,7 @@ class GoalEvaluator:
                  ) -> tuple[dict[str, float], dict[str, float]]:
         """Normalised violations (<= 0: met), worst case over the grid, and the raw figures.
 
-        As in :func:`pneuservo_design.judge.verify.verify`: the bounds are checked on every plant
+        As in :func:`pneuservo_design.verify.linear.verify`: the bounds are checked on every plant
         including the nominal, the Table 3 figures are the worst over the grid (rows 1..).
 
         Violations: ``unstable`` (plants with a closed-loop pole at or right of the axis, plus K's

@@ -16,13 +16,13 @@ from pneuservo_sim.loop.errors import ControllerConfigError
 from ..controller_doc import certificate_doc, design_score, monic, tf_coeffs, verification_doc
 from ..design_config import DesignCase, DesignConfig
 from ..errors import DesignConfigError
-from ..judge.rows import beats_rows as beats_table3
-from ..judge.verify import frequency_checks, verify
 from ..pso import default_workers
+from ..specs.rows import beats_rows as beats_table3
+from ..specs.weights import WeightParams
 from ..uncertainty_weight import weight_for_controller
+from ..verify.linear import frequency_checks, verify
 from .pipeline import DesignResult
 from .refine import GoalEvaluator, Goals, RefineResult, refine
-from .weights import WeightParams
 
 __all__ = ['REFINE_DEFAULTS', 'refine_settings', 'refine_targets', 'refined_candidates', 'refine_controller_file',
            'BOUND_GOALS', 'LOAD_GOALS', 'LOAD_MARGIN']
@@ -156,8 +156,7 @@ def refine_controller_file(design: DesignConfig, spec: ControllerSpec, doc: Mapp
         If F is not of the form prod(tau s + 1)/prod(tau s + 1) with design.yaml's numbers of real
         time constants.
     """
-    from ..judge.qualify import controller_case
-    from ..judge.report import report_weights
+    from ..verify.case import controller_case, design_weights
     ctx = controller_case(design, spec)
     k = control.tf(list(spec.K.num), list(spec.K.den))
     f = control.tf(list(spec.F.num), list(spec.F.den))
@@ -168,7 +167,7 @@ def refine_controller_file(design: DesignConfig, spec: ControllerSpec, doc: Mapp
                        f'{ctx.case.prefilter_poles} real poles in the left half-plane (design.yaml\'s prefilter), '
                        f'got zeros {roots[0].tolist()} and poles {roots[1].tolist()}')
     taus = [float(-1.0 / r.real) for r in roots[0]] + [float(-1.0 / r.real) for r in roots[1]]
-    weights = report_weights(spec, ctx)
+    weights = design_weights(spec, ctx)
     base = Goals(refine_targets(ctx))
     goals = Goals(base.targets, frozenset({'robust'}), ignore=BOUND_GOALS | LOAD_GOALS, certify='envelope')
     cfg = refine_settings(design.pso)

@@ -32,7 +32,7 @@ from slycot import sb10ad
 from slycot.exceptions import SlycotArithmeticError
 
 from ..errors import SynthesisError
-from .weights import WeightParams, control_weight, performance_weight
+from ..specs.weights import WeightParams, control_weight, performance_weight
 
 __all__ = ['shift_axis', 'generalized_plant', 'Synthesis', 'synthesize', 'reduce_controller']
 

@@ -11,9 +11,9 @@ from pneuservo_sim.loop.controller_file import load_controller
 
 from ..design_config import DesignConfig
 from ..qft.design import settings_of
+from ..specs.rows import OVERSHOOT_NONE_PCT, ROWS, TABLE3_KEYS, beats_rows, row_goal
 from .qualify import DEFAULT_SAMPLES, qualify
-from .rows import OVERSHOOT_NONE_PCT, TABLE3_KEYS, beats_rows, row_goal
-from .tables import CASES, ROWS, _mark, bounds_cell, cell, has_pressure_laws
+from .tables import CASES, _mark, bounds_cell, cell, has_pressure_laws
 
 __all__ = ['compare_table']
 

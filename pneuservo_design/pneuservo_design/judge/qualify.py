@@ -16,14 +16,14 @@ import numpy as np
 from pneuservo_sim.loop.controller_file import ControllerSpec
 
 from ..design_config import DesignCase, DesignConfig
+from ..specs.rows import TABLE3_KEYS, WORST_IS_MIN, beats_rows, combine_worst
 from ..timeresp import STEADY_ERROR_FLOOR_M
-from ..uncertainty_weight import multiplicative_envelope, weight_from_tf
-from .nonlinear import NonlinearResult, box_corners, run_nonlinear
-from .rows import TABLE3_KEYS, WORST_IS_MIN, beats_rows, combine_worst
+from ..verify.case import controller_case
+from ..verify.linear import Verification, verify
+from ..verify.nonlinear import NonlinearResult, box_corners, run_nonlinear
 from .two_loop import TwoLoopQualification, qualify_two_loop
-from .verify import Verification, verify
 
-__all__ = ['Qualification', 'qualify', 'controller_case', 'beats_rows', 'TABLE3_KEYS', 'DEFAULT_SAMPLES', 'nonlinear_plants']
+__all__ = ['Qualification', 'qualify', 'beats_rows', 'TABLE3_KEYS', 'DEFAULT_SAMPLES', 'nonlinear_plants']
 
 DEFAULT_SAMPLES = 2000
 
@@ -103,18 +103,6 @@ def nonlinear_plants(ctx: DesignCase, per_plant: list[dict[str, Any]], plants: l
         if p not in unique:
             unique.append(p)
     return unique
-
-
-def controller_case(design: DesignConfig, spec: ControllerSpec) -> DesignCase:
-    """The design case of ``spec``, certified with the W_m the file carries (``design.wm``: a
-    controller ships with its robustness certificate) and otherwise with the case's fitted W_m.
-    Whether that W_m bounds this set is recomputed here, not taken from the file."""
-    ctx = DesignCase(design, design.case(spec.case))
-    wm = (spec.extra.get('design') or {}).get('wm') if isinstance(spec.extra.get('design'), dict) else None
-    if isinstance(wm, dict) and 'num' in wm and 'den' in wm:
-        tf = control.tf([float(v) for v in wm['num']], [float(v) for v in wm['den']])
-        ctx = ctx.with_weight(weight_from_tf(tf, ctx.omega, multiplicative_envelope(ctx.plants, ctx.omega)))
-    return ctx
 
 
 def qualify(design: DesignConfig, spec: ControllerSpec, *, samples: int = DEFAULT_SAMPLES, seed: int = 0,

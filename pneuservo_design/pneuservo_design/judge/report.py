@@ -10,20 +10,14 @@ from pneuservo_sim.loop.controller_file import ControllerSpec
 
 from pneuservo_sim import numfmt
 
-from ..design_config import DesignCase, DesignConfig
+from ..design_config import DesignConfig
 from ..freq import tf_response
-from ..hinf.weights import WeightParams, control_weight, performance_weight
+from ..specs.weights import control_weight, performance_weight
 from ..timeresp import STEADY_ERROR_FLOOR_M, load_step_family, step_family
-from .qualify import controller_case
-from .verify import verify
+from ..verify.case import controller_case, design_weights
+from ..verify.linear import verify
 
-__all__ = ['write_report', 'report_weights']
-
-
-def report_weights(spec: ControllerSpec, case: DesignCase) -> WeightParams:
-    """The weights a controller was designed with (its ``design.weights``), else Table 2 of its case."""
-    w = (spec.extra.get('design') or {}).get('weights') if isinstance(spec.extra.get('design'), dict) else None
-    return WeightParams.from_mapping(w) if w else case.case.table2
+__all__ = ['write_report']
 
 
 def _db(x: np.ndarray) -> np.ndarray:
@@ -41,7 +35,7 @@ def write_report(spec: ControllerSpec, design: DesignConfig, out: Path) -> Path:
     case = controller_case(design, spec)
     k = control.tf(spec.K.num, spec.K.den)
     f = control.tf(spec.F.num, spec.F.den)
-    w = report_weights(spec, case)
+    w = design_weights(spec, case)
     om = case.omega
     kr = tf_response(k, om)
     loop = kr[None, :] * case.plant_response

@@ -18,20 +18,15 @@ from pneuservo_sim.plant_config import load_plant_config
 from pneuservo_sim import numfmt
 
 from ..design_config import DesignConfig
+from ..specs.rows import ROWS
 from ..timeresp import STEADY_ERROR_FLOOR_M
 from .qualify import DEFAULT_SAMPLES, Qualification, qualify
 from .two_loop import TwoLoopQualification
 
-__all__ = ['readme_tables', 'bounds_cell', 'cell', 'CASES', 'ROWS', 'COLUMNS', 'has_pressure_laws']
+__all__ = ['readme_tables', 'bounds_cell', 'cell', 'CASES', 'COLUMNS', 'has_pressure_laws']
 
 CASES = ('small', 'wide')
 
-#: Table 3's rows: key, label, decimals. Times are exact samples of the step response at 1 ms,
-#: interpolated (ms resolution: 3 decimals); overshoot in % to 0.01; margins to 0.01 dB and 0.1 deg,
-#: as the paper prints them.
-ROWS = (('rise_time_s', 'rise time 0–90 % (s)', 3), ('settling_time_s', 'settling 2 % (s)', 3),
-        ('overshoot_pct', 'overshoot (%)', 2), ('gm_db', 'GM (dB)', 2), ('pm_deg', 'PM (deg)', 1),
-        ('order', 'order', 0))
 #: The load-step rows: key, label, scale to the printed unit, decimals, floor (printed unit). The
 #: steady-state error is 0 to the accuracy of the final-value solve (STEADY_ERROR_FLOOR_M).
 _LOAD = (('load_peak_m', 'load step: peak (mm)', 1e3, 2, None),

@@ -23,13 +23,13 @@ from pneuservo_sim.loop.controller_file import ControllerSpec
 
 from ..design_config import DesignCase, DesignConfig
 from ..errors import DesignConfigError
+from ..specs.rows import beats_rows
 from ..timeresp import STEADY_ERROR_FLOOR_M
-from .nonlinear import NonlinearResult, run_nonlinear
-from .rows import beats_rows
+from ..verify.nonlinear import NonlinearResult, run_nonlinear
 
 if TYPE_CHECKING:
     from ..pressure.certificate import Certificate
-    from ..pressure.config import PressureSettings
+    from ..specs.pressure_settings import PressureSettings
 
 __all__ = ['TwoLoopQualification', 'qualify_two_loop', 'PRESSURE_KEYS']
 

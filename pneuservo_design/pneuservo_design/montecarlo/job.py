@@ -45,7 +45,8 @@ def build_job(controller: str, *, parameter_set: str | None = None, seed: int = 
                           f'({sorted(design.cases)})')
     case = design.case(spec.case)
     pset = None if parameter_set in (None, 'default') else parameter_set
-    cfg = load_plant_config(plant_config, parameter_set=pset)
+    cfg = (dataclasses.replace(design, parameter_set=pset).load_plant() if plant_config is None    # a project's cylinder
+           else load_plant_config(plant_config, parameter_set=pset))
     uset = uncertainty_set(cfg, spec.case)
     mc = load_montecarlo_config(config).with_box(box)
     half = uset.nominal.half_stroke
@@ -65,7 +66,7 @@ def case_rows(design: DesignConfig, job: Job) -> list[SpecRow]:
     column and the case's ``constraints``, or for a standard QFT design (``design.method`` of its
     file) Table 3's standard-QFT column and ``qft.constraints``, the rows that design answers to."""
     c = design.case(job.case)
-    if job.spec.extra.get('design', {}).get('method') == 'standard QFT':
+    if job.spec.design.method == 'standard QFT':
         return spec_rows(dict(c.qft.paper), dict(c.qft.constraints), c.load.recovery_s,
                          design.time_tolerance * abs(job.scenario.step_m), table='Table 3 QFT')
     return spec_rows(dict(c.table3), dict(c.constraints), c.load.recovery_s,

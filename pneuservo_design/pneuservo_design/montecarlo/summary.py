@@ -2,8 +2,8 @@
 
 A *row* is one spec a sample meets or not (:func:`spec_rows`): Table 3's rise time, settling time
 and overshoot (the standard-QFT column for a standard QFT design) (Table 3's '-' read as at
-most :data:`pneuservo_design.judge.rows.OVERSHOOT_NONE_PCT` %, as in
-:func:`pneuservo_design.judge.rows.beats_rows`), the same rows against the case's own ``constraints``, the T_L/T_U
+most :data:`pneuservo_design.specs.rows.OVERSHOOT_NONE_PCT` %, as in
+:func:`pneuservo_design.specs.rows.beats_rows`), the same rows against the case's own ``constraints``, the T_L/T_U
 step envelope (``time_tolerance`` of the step), the load recovery of the case's ``load`` block,
 no end-stop contact, and stable. A metric that is NaN (never reached, or a diverged sample)
 fails its row.
@@ -27,7 +27,7 @@ from pneuservo_sim.montecarlo.job import METRICS
 
 from pneuservo_sim import numfmt
 
-from ..judge.rows import row_goal
+from ..specs.rows import row_goal
 
 __all__ = ['RowYield', 'McSummary', 'SpecRow', 'spec_rows', 'summarise', 'write_samples_csv', 'read_samples_csv',
            'QUANTILES', 'WORST_N', 'goal_rows', 'meets_rows']

@@ -27,8 +27,8 @@ from typing import Any
 from pneuservo_sim.loop.controller_file import ControllerSpec, TransferFunctionSpec
 
 from ..design_config import DesignCase
-from ..judge.rows import combine_worst
-from .config import MARGIN_KEYS, PressureSettings
+from ..specs.pressure_settings import MARGIN_KEYS, PressureSettings
+from ..specs.rows import combine_worst
 from .loop import Blocks, Evaluation, Tracking, TwoLoopPlants, evaluate
 from .search import shortfalls
 

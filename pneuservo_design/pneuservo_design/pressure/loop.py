@@ -33,9 +33,9 @@ from pneuservo_sim.lti import controller_canonical
 from pneuservo_sim.params import PlantParams
 
 from ..freq import margins, poly_response
+from ..specs.bounds import TrackingBounds, check_frequency_bounds, check_time_bounds
+from ..specs.pressure_settings import MARGIN_KEYS
 from ..timeresp import STEADY_ERROR_FLOOR_M, _zoh_steps, recovery_times
-from ..tracking.bounds import TrackingBounds, check_frequency_bounds, check_time_bounds
-from .config import MARGIN_KEYS
 
 __all__ = ['TwoLoopPlants', 'Blocks', 'closed_loop', 'loop_responses', 'evaluate', 'Evaluation', 'SS', 'phase_margins',
            'Tracking']
@@ -217,7 +217,7 @@ def evaluate(plants: TwoLoopPlants, blocks: Blocks, omega: np.ndarray, lag_rad_s
     r"""Stability, Table 3's step rows, the margins at both loop-breaking points and the load step;
     with ``tracking``, how far :math:`T_{ry} = F L_y/(1 + L_y)` leaves T_L/T_U (dB,
     ``freq_violation_db``) and its step leaves their steps (fractions of the step,
-    ``time_violation``), as :func:`pneuservo_design.judge.verify.verify` checks a single loop."""
+    ``time_violation``), as :func:`pneuservo_design.verify.linear.verify` checks a single loop."""
     a, b = closed_loop(plants, blocks, lag_rad_s, gain_error)
     pole = np.linalg.eigvals(a).real.max(axis=1)
     per: dict[str, np.ndarray] = {'max_pole_real': pole}

@@ -31,8 +31,8 @@ from dataclasses import dataclass
 import numpy as np
 from pneuservo_sim.loop.controller_file import ControllerSpec, TransferFunctionSpec
 
-from ..judge.rows import row_goal
-from .config import PressureSettings
+from ..specs.pressure_settings import PressureSettings
+from ..specs.rows import row_goal
 from .loop import Blocks, Evaluation, TwoLoopPlants, evaluate
 
 __all__ = ['dpf', 'Candidate', 'feasible', 'search', 'shortfalls']
@@ -56,7 +56,7 @@ class Candidate:
 
 def shortfalls(worst: Mapping[str, float], table3: Mapping[str, float], s: PressureSettings) -> list[str]:
     """What ``worst`` misses: Table 3's step rows (its ``–`` overshoot read as
-    :func:`~pneuservo_design.judge.rows.row_goal` does), the margins, the load goal (empty: feasible)."""
+    :func:`~pneuservo_design.specs.rows.row_goal` does), the margins, the load goal (empty: feasible)."""
     miss = []
     for key in ('rise_time_s', 'settling_time_s', 'overshoot_pct'):
         v, goal = worst[key], row_goal(key, table3[key])

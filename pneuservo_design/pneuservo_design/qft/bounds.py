@@ -35,7 +35,7 @@ import numpy as np
 from ..errors import DesignConfigError
 
 __all__ = ['Spec', 'stability_spec', 'sensitivity_spec', 'load_spec', 'effort_spec', 'tracking_spec',
-           'extreme_points', 'tracking_spread_db', 'forbidden', 'combine', 'brute_force', 'margin_ms']
+           'extreme_points', 'tracking_spread_db', 'forbidden', 'combine', 'brute_force']
 
 Interval = tuple[float | None, float | None]     # forbidden |L0| in dB; None: -inf (lo) or +inf (hi)
 
@@ -70,24 +70,6 @@ def _ratios(template: np.ndarray) -> np.ndarray:
         raise DesignConfigError(f'template: expected a non-empty vector of finite P_i(jw) with P_0 != 0, got shape '
                                 f'{t.shape}')
     return t / t[0]
-
-
-def margin_ms(gm_db: float | None = None, pm_deg: float | None = None) -> float:
-    """The :math:`M_s` of a gain/phase-margin requirement: :math:`|T| \\le M` guarantees
-    GM :math:`\\ge 20\\log_{10}(1 + 1/M)` and PM :math:`\\ge 2\\arcsin(1/(2M))`; the smaller
-    :math:`M` of the two asked for."""
-    ms = []
-    if gm_db is not None:
-        if not gm_db > 0:
-            raise DesignConfigError(f'gm_db: expected a gain margin > 0 dB, got {gm_db!r}')
-        ms.append(1.0 / (10 ** (gm_db / 20) - 1.0))
-    if pm_deg is not None:
-        if not 0 < pm_deg < 180:
-            raise DesignConfigError(f'pm_deg: expected a phase margin in (0, 180) deg, got {pm_deg!r}')
-        ms.append(1.0 / (2.0 * math.sin(math.radians(pm_deg) / 2.0)))
-    if not ms:
-        raise DesignConfigError('margin_ms: give gm_db, pm_deg or both')
-    return min(ms)
 
 
 def stability_spec(template: np.ndarray, ms: float) -> Spec:

@@ -4,7 +4,7 @@ The template at :math:`\omega` is :math:`\{P_i(j\omega)\}` with :math:`P_i = K_P
 plant the controller multiplies, :mod:`pneuservo_design.freq`) over the case's grid plus a seeded
 random sample of its box (the set :mod:`pneuservo_design.judge.qualify` verifies on); row 0 is the
 nominal. The bounds are those of :mod:`pneuservo_design.qft.bounds`, one per spec of the case's
-:class:`~pneuservo_design.qft.config.QftSettings`, intersected per frequency. :meth:`QftBounds.to_json`
+:class:`~pneuservo_design.specs.qft_settings.QftSettings`, intersected per frequency. :meth:`QftBounds.to_json`
 writes the README's bounds schema.
 """
 from __future__ import annotations
@@ -18,8 +18,8 @@ import numpy as np
 from ..design_config import DesignCase
 from ..errors import DesignConfigError
 from ..freq import PlantSet
+from ..specs.qft_settings import QftSettings
 from . import bounds as qb
-from .config import QftSettings
 
 __all__ = ['Templates', 'case_templates', 'design_frequencies', 'RESONANCES', 'FrequencyBounds', 'QftBounds',
            'case_bounds', 'depth_db']

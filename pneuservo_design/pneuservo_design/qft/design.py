@@ -5,7 +5,7 @@ Bounds (:mod:`pneuservo_design.qft.case`) -> automatic loop shaping
 (:mod:`pneuservo_design.qft.shaping`) -> prefilter fitted so that every :math:`|F T_i|` lies
 within :math:`[T_L, T_U]` in both domains
 (:func:`pneuservo_design.tracking.prefilter.fit_prefilter`, the same fit as the H-infinity path)
--> verification on the case's grid (:func:`pneuservo_design.judge.verify.verify`).
+-> verification on the case's grid (:func:`pneuservo_design.verify.linear.verify`).
 """
 from __future__ import annotations
 
@@ -20,11 +20,11 @@ import numpy as np
 from ..controller_doc import certificate_doc, monic, tf_coeffs, verification_doc
 from ..design_config import DesignCase, DesignConfig
 from ..errors import DesignConfigError
-from ..judge.verify import frequency_checks, verify
+from ..specs.qft_settings import QftSettings
 from ..timeresp import step_family
 from ..tracking.prefilter import Prefilter, TrackingProblem, fit_prefilter
+from ..verify.linear import frequency_checks, verify
 from .case import QftBounds, case_bounds
-from .config import QftSettings
 from .shaping import ShapingResult, shape_loop
 
 __all__ = ['QftResult', 'minimal', 'settings_of', 'design_qft', 'check_against_bounds', 'qft_document']

@@ -28,8 +28,8 @@ import scipy.optimize
 
 from ..freq import PlantSet
 from ..pso import PsoResult, pso_minimize
+from ..specs.qft_settings import QftSettings
 from .case import FrequencyBounds, QftBounds
-from .config import QftSettings
 
 __all__ = ['Structure', 'ShapingProblem', 'ShapingResult', 'shape_loop', 'shaping_cost']
 

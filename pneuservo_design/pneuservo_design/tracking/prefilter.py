@@ -1,4 +1,4 @@
-"""The QFT prefilter fit (the bounds and the constraint: :mod:`pneuservo_design.tracking.bounds`).
+"""The QFT prefilter fit (the bounds and the constraint: :mod:`pneuservo_design.specs.bounds`).
 
 The prefilter F has the bounds' unit DC gain and real time constants; it is fitted to keep every
 plant's closed loop F T_i within the tracking bounds in both domains, on an active set of the worst
@@ -18,7 +18,7 @@ import scipy.signal
 from pneuservo_sim.analysis.metrics import step_metrics
 
 from ..errors import FitError
-from .bounds import BoundCheck, TrackingBounds, check_frequency_bounds, check_time_bounds
+from ..specs.bounds import BoundCheck, TrackingBounds, check_frequency_bounds, check_time_bounds
 
 __all__ = ['Prefilter', 'prefilter_tf', 'prefilter_response',
            'prefilter_tustin', 'family_speed', 'TrackingProblem', 'tracking_penalty',

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import math
 import os
+import re
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -31,10 +32,11 @@ from ..document import Document, check_number
 from ..files import named_config
 from .errors import ControllerConfigError
 
-__all__ = ['TransferFunctionSpec', 'ControllerSpec', 'load_controller', 'controller_path', 'FORMAT_VERSIONS',
-           'PRESSURE_SIGNALS']
+__all__ = ['TransferFunctionSpec', 'DesignBlock', 'ControllerSpec', 'WEIGHT_KEYS', 'load_controller', 'controller_path',
+           'FORMAT_VERSIONS', 'PRESSURE_SIGNALS', 'CASE_NAME']
 
-CASES = ('small', 'wide')
+#: a design case's name: the paper's ``small`` and ``wide``, or a project's own (specs.yaml ``case``)
+CASE_NAME = re.compile(r'[A-Za-z][A-Za-z0-9_]{0,39}')
 FORMAT_VERSIONS = (1, 2, 3)
 PRESSURE_SIGNALS = ('load_pressure',)     # P_a - P_b, Pa
 
@@ -89,6 +91,68 @@ def _tf(where: str, value: Any, *, allow_marginal: bool) -> TransferFunctionSpec
     return tf
 
 
+#: the keys of a design block's weights (eqs 16-17, Table 2)
+WEIGHT_KEYS = ('beta', 'a', 'wc', 'zeta1', 'zeta2', 'wbc', 'Mu')
+
+
+@dataclass(frozen=True)
+class DesignBlock:
+    """A controller file's ``design:`` block, read once, by :func:`load_controller`, for every reader
+    (the design's verification and reports, the Monte Carlo rows, ``sil``'s report).
+
+    ``method`` is how the law was designed (``H-infinity/QFT`` unless the file says ``standard QFT``);
+    ``weights`` the seven weight parameters it was synthesised with; ``wm`` the ``(num, den)`` of the
+    multiplicative uncertainty weight that certifies it, ``wm_certificate`` by how much it bounds the
+    set's envelope; ``verification`` the linear worst case of
+    a position law as its design verified it, ``certificate`` that of a law with pressure feedback;
+    ``other`` every other key (provenance, trade-off, search), kept as written.
+    """
+
+    method: str = 'H-infinity/QFT'
+    weights: Mapping[str, float] | None = None
+    wm: tuple[tuple[float, ...], tuple[float, ...]] | None = None
+    wm_certificate: float | None = None
+    verification: Mapping[str, Any] | None = None
+    certificate: Mapping[str, Any] | None = None
+    other: Mapping[str, Any] = field(default_factory=dict)
+
+    @classmethod
+    def parse(cls, value: Any, where: str) -> DesignBlock:
+        """Validate ``value`` (absent: the empty block); errors name ``where``, the key and the value."""
+        if value is None:
+            return cls()
+        d = Document(value, where, ControllerConfigError)
+        method = d.get('method', 'H-infinity/QFT')
+        if not isinstance(method, str):
+            raise ControllerConfigError(f'{where}.method = {method!r}: expected a name (e.g. standard QFT)')
+        weights = None
+        if d.get('weights', None) is not None:
+            w = d.mapping('weights')
+            w.check_keys(WEIGHT_KEYS, required=WEIGHT_KEYS)
+            weights = {k: w.number(k, 0.0, math.inf, lo_open=True) for k in WEIGHT_KEYS}
+        wm, wm_cert = None, None
+        if d.get('wm', None) is not None:
+            m = d.mapping('wm')
+            coeffs = []
+            for key in ('num', 'den'):
+                c = m.get(key)
+                if not isinstance(c, list) or not c:
+                    raise ControllerConfigError(f'{where}.wm.{key} = {c!r}: expected a list of coefficients')
+                coeffs.append(tuple(check_number(f'{where}.wm.{key}', x, error=ControllerConfigError) for x in c))
+            wm = (coeffs[0], coeffs[1])
+            cert = m.get('certificate', None)
+            wm_cert = None if cert is None else check_number(f'{where}.wm.certificate', cert, error=ControllerConfigError)
+        blocks = {}
+        for key in ('verification', 'certificate'):
+            v = d.get(key, None)
+            if v is not None and not isinstance(v, Mapping):
+                raise ControllerConfigError(f'{where}.{key} = {v!r}: expected a mapping')
+            blocks[key] = v
+        known = ('method', 'weights', 'wm', 'verification', 'certificate')
+        return cls(method, weights, wm, wm_cert, blocks['verification'], blocks['certificate'],
+                   {k: v for k, v in d.data.items() if k not in known})
+
+
 @dataclass(frozen=True)
 class ControllerSpec:
     """A two-degree-of-freedom controller: feedback ``K`` (V/V), prefilter ``F``, sensor gain K_P (V/m),
@@ -104,6 +168,7 @@ class ControllerSpec:
     H: TransferFunctionSpec | None = None
     version: int = 1
     rest_band_m: float = 0.0
+    design: DesignBlock = field(default_factory=DesignBlock)
 
     @property
     def name(self) -> str:
@@ -143,7 +208,10 @@ def load_controller(path: str | os.PathLike[str]) -> ControllerSpec:
     if isinstance(version, bool) or version not in FORMAT_VERSIONS:
         raise ControllerConfigError(f'{p}: version: {version!r} is not a controller file version this reader knows '
                                     f'{FORMAT_VERSIONS}')
-    case = d.choice('case', CASES)
+    case = d.get('case')
+    if not isinstance(case, str) or not CASE_NAME.fullmatch(case):
+        raise ControllerConfigError(f'{p}: case: {case!r}: expected a design case name (small, wide or a '
+                                    "project's own: letters, digits and _, starting with a letter)")
     kp = d.number('sensor_gain', 0.0, math.inf, lo_open=True)     # V/m
     k = _tf(f'{p}: K', doc['K'], allow_marginal=True)
     f = _tf(f'{p}: F', doc['F'], allow_marginal=False)
@@ -158,9 +226,11 @@ def load_controller(path: str | os.PathLike[str]) -> ControllerSpec:
             raise ControllerConfigError(f'{p}: rest_band_m: needs version: 3 (an earlier reader would run the law '
                                         'without it)')
         rest = d.number('rest_band_m', 0.0, 1.0)
-    keys = ('version', 'case', 'sensor_gain', 'K', 'F', 'pressure', 'source', 'rest_band_m')
+    keys = ('version', 'case', 'sensor_gain', 'K', 'F', 'pressure', 'source', 'rest_band_m', 'design')
     extra = {key: v for key, v in doc.items() if key not in keys}
-    return ControllerSpec(case, k, f, float(kp), doc.get('source') or {}, str(p), extra, h, int(version), float(rest))
+    design = DesignBlock.parse(doc.get('design'), f'{p}: design')
+    return ControllerSpec(case, k, f, float(kp), doc.get('source') or {}, str(p), extra, h, int(version), float(rest),
+                          design)
 
 
 def _pressure(where: str, value: Any) -> TransferFunctionSpec:

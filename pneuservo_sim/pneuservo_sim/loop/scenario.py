@@ -18,6 +18,10 @@ more runs, each with its own plant overrides (for example a load-mass change bet
       - {name: heavy_pressure, controller: wide_pressure, plant: {load_mass: 50.0}}   # its own controller
     relay: {drop_fraction: 0.1, delay: 0, seed: 1}   # optional: a lossy link controller -> plant
 
+``plant_config`` names the plant.yaml the runs start from (default config/plant.yaml) and
+``design`` the design.yaml whose case bounds (T_L/T_U) judge the steps (default config/design.yaml):
+a cylinder project's scenario names its own, relative to the scenario file or absolute.
+
 A run may name its own ``controller`` (of the same case as the scenario's, whose envelope the
 steps are judged against), so one scenario sets two laws side by side on the same plant.
 
@@ -47,7 +51,7 @@ from .law import TwoDofLaw
 
 __all__ = ['RunSpec', 'Scenario', 'load_scenario', 'scenario_path', 'run_offline']
 _KEYS = {'name', 'description', 'controller', 'mode', 'rate', 'duration', 'substeps', 'plant', 'plant_config',
-         'setpoint', 'disturbance', 'runs', 'watchdog_timeout', 'relay'}
+         'design', 'setpoint', 'disturbance', 'runs', 'watchdog_timeout', 'relay'}
 
 
 @dataclass(frozen=True)
@@ -79,6 +83,7 @@ class Scenario:
     description: str = ''
     plant: Mapping[str, Any] = field(default_factory=dict)
     relay: Mapping[str, Any] = field(default_factory=dict)
+    design: str | None = None      # the design.yaml of the case's bounds (None: config/design.yaml)
 
     @property
     def dt(self) -> float:
@@ -147,6 +152,17 @@ def _relay(d: Document) -> dict[str, Any]:
             'seed': d.integer('seed', 0, 2**31 - 1, 0)}
 
 
+def _beside(scenario: Path, value: Any) -> str | None:
+    """A file the scenario names: absolute, or relative to the scenario's folder if it is there,
+    else as given (relative to the working directory, as before); None if not given."""
+    if not value:
+        return None
+    p = Path(str(value))
+    if not p.is_absolute() and (scenario.parent / p).exists():
+        return str(scenario.parent / p)
+    return str(p)
+
+
 def load_scenario(path: str | os.PathLike[str]) -> Scenario:
     """Load and validate a scenario YAML.
 
@@ -187,7 +203,7 @@ def load_scenario(path: str | os.PathLike[str]) -> Scenario:
         name=str(d.get('name', p.stem)), path=str(p), controller=controller, mode=d.choice('mode', MODES, 'lockstep'),
         rate=d.number('rate', 1.0, 10000.0, 1000.0), duration=d.number('duration', 1e-3, 3600.0),
         substeps=d.integer('substeps', 1, 1000, 10),
-        plant_config=str(d.get('plant_config')) if d.get('plant_config', None) else None,
+        plant_config=_beside(p, d.get('plant_config', None)), design=_beside(p, d.get('design', None)),
         setpoint=dict(d.mapping('setpoint').data),
         disturbance=dict(d.mapping('disturbance').data) or {'type': 'constant', 'value': 0.0},
         runs=tuple(runs), watchdog_timeout=d.number('watchdog_timeout', 1e-3, 60.0, 0.1),

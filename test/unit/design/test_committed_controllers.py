@@ -53,7 +53,7 @@ def test_robust_stability_and_the_load_step_are_as_claimed(both):
 
 def test_recorded_verification_matches_a_fresh_one(both):
     _, _, spec, q = both
-    rec = spec.extra['design']['verification']['worst']
+    rec = spec.design.verification['worst']
     # The file was written on the designer's machine by the same code (10 significant digits):
     # another CPU's rounding moves these worst cases by ~1e-12 relative (margins from the frequency
     # grid, times interpolated between exact samples); 1e-6 leaves room for the 2 % band or a
@@ -61,7 +61,7 @@ def test_recorded_verification_matches_a_fresh_one(both):
     for key in ('gm_db', 'pm_deg', 'overshoot_pct', 'rise_time_s', 'settling_time_s'):
         assert rec[key] == pytest.approx(q.grid['worst'][key], rel=1e-6, abs=1e-9)
     # the file's own W_m certifies it, recomputed here on the grid (W_m bounds it, ||W_m T0||)
-    rs = spec.extra['design']['verification']['robust_stability']
+    rs = spec.design.verification['robust_stability']
     assert rs['wm_t_inf'] == pytest.approx(q.grid['robust_stability']['wm_t_inf'], rel=1e-6)
     assert q.grid['robust_stability']['wm_bounds_plants'] and q.grid['robust_stability']['wm_margin_here'] >= 0
     assert spec.K.order <= q.grid['worst']['order'] <= dict(load_design_config().case(spec.case).table3)['order']
@@ -85,7 +85,7 @@ def test_pressure_laws_meet_every_row_the_goal_and_their_recorded_certificate(wi
     for model, r in q.nonlinear.items():                # the nonlinear plant, both valve models
         assert r.worst['load_recovery_s'] <= case.load.recovery_s, model
         assert r.worst['settling_time_s'] <= dict(case.table3)['settling_time_s'], model
-    rec = spec.extra['design']['certificate']
+    rec = spec.design.certificate
     # the file's certificate is this computation on this set (grid + 2000 random plants, seed 0)
     assert rec['plants'] == q.plants and rec['samples'] == DEFAULT_SAMPLES and rec['sample_seed'] == 0
     for key in ('rise_time_s', 'settling_time_s', 'overshoot_pct', 'position_gm_db', 'position_pm_deg',

@@ -77,9 +77,9 @@ def test_reduced_synthesis_writes_a_loadable_controller(tmp_path, capsys):
     assert rc == 0
     spec = load_controller(str(y))
     assert spec.case == 'small' and spec.K.order <= 3 and spec.sensor_gain == 400.0
-    design = spec.extra['design']
-    assert design['provenance']['seed'] == 1 and set(design['weights']) >= {'beta', 'Mu'}
-    assert design['wm']['certificate'] >= 0 and design['gamma'] > 0
+    design = spec.design
+    assert design.other['provenance']['seed'] == 1 and set(design.weights) >= {'beta', 'Mu'}
+    assert design.wm_certificate >= 0 and design.other['gamma'] > 0 and design.method == 'H-infinity/QFT'
     doc = json.loads(j.read_text())
     _schema(doc['small'])
     assert 'trade-off' in capsys.readouterr().out
@@ -139,10 +139,9 @@ def test_limits_says_which_load_goal_is_out_of_reach(tmp_path, capsys):
     assert len(doc['wide']['per_plant_s']) == 361
 
 
-def test_unknown_case_is_an_argparse_error(capsys):
-    with pytest.raises(SystemExit) as exc:
-        main(['synthesize', '--case', 'medium'])
-    assert exc.value.code == 2 and 'medium' in capsys.readouterr().err
+def test_an_unknown_case_is_refused_naming_the_known_ones(capsys):
+    assert main(['synthesize', '--case', 'medium']) == 2
+    assert "case 'medium': expected one of ['small', 'wide']" in capsys.readouterr().err
 
 
 @pytest.mark.slow
@@ -185,9 +184,9 @@ def test_refine_improves_a_detuned_controller_file_and_keeps_a_better_one(tmp_pa
     assert 'refined again: rows first' in text and ('adopted' in text) == out.exists()
     if out.exists():
         spec = load_controller(str(out))
-        assert spec.extra['design']['tradeoff'][-1]['label'].endswith('(chosen)')
+        assert spec.design.other['tradeoff'][-1]['label'].endswith('(chosen)')
         q = qualify(load_design_config(dy), spec, samples=0)
-        assert q.robust is spec.extra['design']['verification']['robust_stability']['certified']
+        assert q.robust is spec.design.verification['robust_stability']['certified']
     # the committed small design beats every row: a tiny refinement does not rank above it
     assert main(['--design', dy, 'refine', '--controller', 'small', '--out', str(tmp_path / 'x'),
                  '--workers', '1', '--no-progress']) == 0

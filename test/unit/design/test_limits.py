@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from pneuservo_design.design_config import DesignCase, load_design_config
 from pneuservo_design.hinf.refine import load_recovery
-from pneuservo_design.judge.limits import recovery_bound, recovery_bound_any_nominal
+from pneuservo_design.verify.limits import recovery_bound, recovery_bound_any_nominal
 from pneuservo_sim.loop.controller_file import load_controller
 
 

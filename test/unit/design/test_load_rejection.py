@@ -8,8 +8,8 @@ import pytest
 from pneuservo_design.design_config import DesignCase, load_design_config
 from pneuservo_design.freq import PlantSet
 from pneuservo_design.hinf.refine import load_recovery
-from pneuservo_design.judge.nonlinear import run_nonlinear
 from pneuservo_design.timeresp import STEADY_ERROR_FLOOR_M, load_step_family
+from pneuservo_design.verify.nonlinear import run_nonlinear
 from pneuservo_sim.linear import disturbance_tf, plant_tf
 from pneuservo_sim.loop.closed_loop import simulate
 from pneuservo_sim.loop.controller_file import load_controller

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from pneuservo_design.design_config import load_design_config
 from pneuservo_design.errors import DesignConfigError
-from pneuservo_design.tracking.bounds import TrackingBounds, bound_dc_report, check_time_bounds, qft_constraint
+from pneuservo_design.specs.bounds import TrackingBounds, bound_dc_report, check_time_bounds, qft_constraint
 from pneuservo_design.tracking.prefilter import TrackingProblem, fit_prefilter
 from pneuservo_sim.analysis.metrics import step_metrics
 

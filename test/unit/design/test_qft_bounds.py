@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 from pneuservo_design.errors import DesignConfigError
 from pneuservo_design.qft import bounds as qb
+from pneuservo_design.specs.qft_settings import margin_ms
 
 PHASES = np.arange(-360.0, 0.1, 10.0)
 MAGS = np.arange(-40.0, 40.0, 0.02)
@@ -51,7 +52,7 @@ def _agree(spec: qb.Spec) -> float:
 @pytest.mark.parametrize('omega', [0.5, 3.0, 20.0])
 def test_every_spec_kind_agrees_with_brute_force_to_0_1_db(plant_set, omega):
     p, gd = plant_set(omega)
-    specs = [qb.stability_spec(p, qb.margin_ms(gm_db=6.0, pm_deg=45.0)), qb.sensitivity_spec(p, 2.0),
+    specs = [qb.stability_spec(p, margin_ms(gm_db=6.0, pm_deg=45.0)), qb.sensitivity_spec(p, 2.0),
              qb.load_spec(p, gd, 2.0 * float(np.max(np.abs(gd)))), qb.effort_spec(p, 5.0 / abs(p[0]))]
     for spec in specs:
         assert qb.brute_force(spec, PHASES, MAGS).any(), spec.name      # a bound that forbids something
@@ -75,14 +76,14 @@ def test_a_controller_that_violates_a_spec_is_flagged_and_one_that_meets_it_pass
 
 
 def test_margins_give_the_textbook_ms():
-    assert qb.margin_ms(pm_deg=60.0) == pytest.approx(1.0)              # 2 asin(1/2) = 60 deg
-    assert qb.margin_ms(gm_db=20 * math.log10(2.0)) == pytest.approx(1.0)  # 1 + 1/M = 2
+    assert margin_ms(pm_deg=60.0) == pytest.approx(1.0)              # 2 asin(1/2) = 60 deg
+    assert margin_ms(gm_db=20 * math.log10(2.0)) == pytest.approx(1.0)  # 1 + 1/M = 2
 
 
 @pytest.mark.parametrize('call, words', [
     (lambda: qb.stability_spec(np.array([1 + 1j]), -1.2), 'stability M_s: expected a finite bound > 0, got -1.2'),
     (lambda: qb.sensitivity_spec(np.array([]), 2.0), 'template: expected a non-empty vector'),
-    (lambda: qb.margin_ms(gm_db=-3.0), 'gm_db: expected a gain margin > 0 dB, got -3.0'),
+    (lambda: margin_ms(gm_db=-3.0), 'gm_db: expected a gain margin > 0 dB, got -3.0'),
     (lambda: qb.load_spec(np.array([1j, 2j]), np.array([1.0]), 1.0), 'one value per template point (2)'),
     (lambda: qb.tracking_spec(np.array([1j, 2j]), -3.0), 'allowed spread of |T| > 0 dB (T_U above T_L), got -3.0'),
 ])

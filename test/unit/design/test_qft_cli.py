@@ -32,7 +32,7 @@ def test_qft_writes_a_controller_file_the_law_runs_and_the_bounds_json(design, t
     text = capsys.readouterr().out
     assert 'Table 3 (standard QFT)' in text and 'closed loop stable for' in text
     spec = load_controller(str(out))
-    assert spec.case == 'small' and spec.extra['design']['method'] == 'standard QFT'
+    assert spec.case == 'small' and spec.design.method == 'standard QFT'
     law = TwoDofLaw(spec, 1000.0)
     u = [law.step(0.01, 0.0) for _ in range(5)]
     assert all(np.isfinite(u)) and u[0] > 0                 # a setpoint above the piston drives it up

@@ -7,8 +7,8 @@ import re
 import pytest
 from pneuservo_design.design_config import load_design_config
 from pneuservo_design.errors import DesignConfigError
-from pneuservo_design.judge.rows import TABLE3_KEYS, row_goal
-from pneuservo_design.qft.config import parse_qft
+from pneuservo_design.specs.qft_settings import parse_qft
+from pneuservo_design.specs.rows import TABLE3_KEYS, row_goal
 
 W = 'cases.small.qft'
 

@@ -10,7 +10,7 @@ from pneuservo_design.design_config import DesignCase, load_design_config
 from pneuservo_design.errors import DesignConfigError, FitError
 from pneuservo_design.hinf.refine import GoalEvaluator, Goals, RootForm, objective, refine
 from pneuservo_design.hinf.refine_passes import refine_settings
-from pneuservo_design.judge.verify import verify
+from pneuservo_design.verify.linear import verify
 from pneuservo_sim.loop.controller_file import load_controller
 
 
@@ -56,7 +56,7 @@ def test_goal_figures_equal_the_verification(small):
 
 def test_robust_goal_on_the_envelope_is_the_least_any_weight_asks(small):
     from pneuservo_design.hinf.refine import ENVELOPE_SLACK
-    from pneuservo_design.judge.verify import frequency_checks
+    from pneuservo_design.verify.linear import frequency_checks
     ctx, k, f, _ = small
     tg = dict(ctx.case.constraints)
     _, on_w = GoalEvaluator(ctx, Goals(tg))(k, f)
@@ -145,7 +145,7 @@ def test_synthesize_refine_adds_the_verified_refinements(tmp_path, capsys):
     assert 'refined: keep what is met' in text and 'refined: Table 3 rows first' in text
     assert 'refined: rows first, then the bounds' in text
     spec = load_controller(str(out))
-    rows = spec.extra['design']['tradeoff']
+    rows = spec.design.other['tradeoff']
     labels = [r['label'] for r in rows]
     assert any(lab.startswith('refined: Table 3 rows first') for lab in labels)
     first = next(r for r in rows if r['label'].startswith('refined: Table 3 rows first') and 'second' not in r['label'])

@@ -6,8 +6,8 @@ from __future__ import annotations
 import math
 
 import pytest
-from pneuservo_design.judge.rows import OVERSHOOT_NONE_PCT, TABLE3_KEYS, beats_rows, row_goal
 from pneuservo_design.montecarlo.summary import spec_rows
+from pneuservo_design.specs.rows import OVERSHOOT_NONE_PCT, TABLE3_KEYS, beats_rows, row_goal
 
 QFT_SMALL = {'rise_time_s': 0.661, 'settling_time_s': 1.06, 'overshoot_pct': 0.0, 'gm_db': 5.16, 'pm_deg': 30.8,
              'order': 4}

@@ -6,7 +6,7 @@ import pytest
 from pneuservo_design.errors import SynthesisError
 from pneuservo_design.freq import PlantSet, tf_response
 from pneuservo_design.hinf.synthesis import generalized_plant, reduce_controller, shift_axis, synthesize
-from pneuservo_design.hinf.weights import WeightParams, control_weight, performance_weight
+from pneuservo_design.specs.weights import WeightParams, control_weight, performance_weight
 from pneuservo_sim.uncertainty import uncertainty_set
 
 T2 = WeightParams(100.0, 2.8e-2, 12.5, 1.8, 4.96, 50.0, 15.0)

@@ -52,8 +52,8 @@ def test_wm_fit_rejects_bad_input(small_set):
 def test_a_weight_fitted_to_the_loop_bounds_the_set_and_certifies_it_no_worse_than_least_squares():
     import control
     from pneuservo_design.design_config import DesignCase, load_design_config
-    from pneuservo_design.judge.verify import frequency_checks
     from pneuservo_design.uncertainty_weight import weight_for_controller, weight_from_tf
+    from pneuservo_design.verify.linear import frequency_checks
     from pneuservo_sim.loop.controller_file import load_controller
     d = load_design_config()
     ctx = DesignCase(d, d.case('wide'))
@@ -75,7 +75,7 @@ def test_a_weight_fitted_to_the_loop_bounds_the_set_and_certifies_it_no_worse_th
 def test_a_controller_file_is_certified_with_the_weight_it_carries(tmp_path):
     import yaml
     from pneuservo_design.design_config import load_design_config
-    from pneuservo_design.judge.qualify import controller_case
+    from pneuservo_design.verify.case import controller_case
     from pneuservo_sim.files import find_config
     from pneuservo_sim.loop.controller_file import load_controller
     d = load_design_config()

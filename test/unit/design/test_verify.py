@@ -4,7 +4,7 @@ import control
 import numpy as np
 import pytest
 from pneuservo_design.design_config import DesignCase, load_design_config
-from pneuservo_design.judge.verify import verify
+from pneuservo_design.verify.linear import verify
 from pneuservo_sim.analysis.metrics import step_metrics
 from pneuservo_sim.loop.controller_file import load_controller
 

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from pneuservo_design.errors import DesignConfigError
 from pneuservo_design.freq import tf_response
-from pneuservo_design.hinf.weights import WeightParams, control_weight, performance_weight, printed_wm_check
+from pneuservo_design.specs.weights import WeightParams, control_weight, performance_weight, printed_wm_check
 
 
 def test_performance_weight_dc_and_high_frequency_gains():
@@ -39,7 +39,7 @@ def test_printed_wm_is_unstable_and_its_reflection_keeps_the_magnitude(case):
     assert not r['stable'] and not r['minimum_phase']
     refl = r['reflected']
     assert np.all(np.roots(refl.den[0][0]).real < 0) and np.all(np.roots(refl.num[0][0]).real < 0)
-    from pneuservo_design.hinf.weights import PRINTED_WM
+    from pneuservo_design.specs.weights import PRINTED_WM
     w = np.geomspace(0.1, 1e4, 200)
     printed = control.tf(PRINTED_WM[case]['num'], PRINTED_WM[case]['den'])
     # |W| from the printed coefficients and from roots computed and mirrored: the roots are simple

@@ -12,11 +12,11 @@ import pytest
 from pneuservo_design.design_config import DesignCase, load_design_config
 from pneuservo_design.errors import DesignConfigError
 from pneuservo_design.freq import margins
-from pneuservo_design.judge.verify import verify
 from pneuservo_design.pressure.certificate import certify
-from pneuservo_design.pressure.config import parse_pressure
 from pneuservo_design.pressure.loop import Blocks, Tracking, TwoLoopPlants, evaluate, phase_margins
 from pneuservo_design.pressure.search import dpf
+from pneuservo_design.specs.pressure_settings import parse_pressure
+from pneuservo_design.verify.linear import verify
 from pneuservo_sim.linear import linearize
 from pneuservo_sim.loop.controller_file import load_controller
 
@@ -76,7 +76,7 @@ def test_the_committed_wide_pressure_law_is_certified_and_meets_the_goals(wide, 
     assert w['rise_time_s'] <= 1.03 and w['settling_time_s'] <= 1.3 and w['overshoot_pct'] <= 3.0
     assert w['position_gm_db'] >= 9.4 and w['position_pm_deg'] >= 55.7
     assert w['pressure_gm_db'] >= 6.0 and w['pressure_pm_deg'] >= 45.0
-    recorded = spec.extra['design']['certificate']
+    recorded = spec.design.certificate
     assert recorded['certified'] and recorded['plants'] == 2361
     assert recorded['worst']['load_recovery_s'] == pytest.approx(w['load_recovery_s'], abs=0.05)
 

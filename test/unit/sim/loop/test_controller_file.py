@@ -1,8 +1,10 @@
 from __future__ import annotations
 
 import pytest
-from pneuservo_sim.loop.controller_file import load_controller
+from pneuservo_sim.loop.controller_file import WEIGHT_KEYS, DesignBlock, load_controller
 from pneuservo_sim.loop.errors import ControllerConfigError
+
+from test.conftest import ROOT
 
 GOOD = """case: small
 sensor_gain: 400.0
@@ -31,7 +33,7 @@ def test_paper_controllers_load(name, order, case, eqs):
     (('F: {num: [1.0], den: [0.1, 1.0]}', 'F: {num: [1.0], den: [0.1, -1.0]}'), ['F', 'unstable']),
     (('K: {num: [1.0, 2.0], den: [1.0, 3.0, 2.0]}', 'K: {num: [1.0, 2.0], den: [1.0, -3.0, 2.0]}'), ['K', 'unstable']),
     (('num: [1.0, 2.0]', 'num: [1.0, two]'), ["'two'", 'finite number']),
-    (('case: small', 'case: medium'), ['medium']),
+    (('case: small', 'case: my case'), ["'my case'", 'design case name']),
     (('sensor_gain: 400.0', 'sensor_gain: -4.0'), ['sensor_gain', '-4.0']),
     (('sensor_gain: 400.0\n', ''), ['missing', 'sensor_gain']),
     (('F: {num: [1.0], den: [0.1, 1.0]}', 'F: [1.0, 2.0]'), ['F', 'num']),
@@ -64,3 +66,29 @@ def test_a_rest_band_needs_version_3_and_a_length(tmp_path):
         load_controller(_w(tmp_path, 'version: 2\n' + GOOD + 'rest_band_m: 1.5e-4\n'))
     with pytest.raises(ControllerConfigError, match='rest_band_m.*-0.001'):
         load_controller(_w(tmp_path, 'version: 3\n' + GOOD + 'rest_band_m: -0.001\n'))
+
+
+def test_the_design_block_is_one_typed_record():
+    """What the design left in a file is read once: the method, the weights, the certifying W_m,
+    the verification (position law) or the certificate (pressure feedback); the rest as written."""
+    small, qft, pressure = load_controller('small'), load_controller('qft_small'), load_controller('small_pressure')
+    assert small.design.method == 'H-infinity/QFT' and set(small.design.weights) == set(WEIGHT_KEYS)
+    assert len(small.design.wm[0]) == len(small.design.wm[1]) == 3 and small.design.wm_certificate > 0
+    assert 'robust_stability' in small.design.verification and 'provenance' in small.design.other
+    assert qft.design.method == 'standard QFT' and qft.design.weights is None
+    assert pressure.design.certificate['certified'] is True and pressure.design.verification is None
+    assert load_controller('paper_small').design == DesignBlock()
+
+
+@pytest.mark.parametrize('block, words', [
+    ('design: {weights: {beta: 1.0}}', ['design.weights', "missing key 'a'"]),
+    ('design: {weights: {beta: -1, a: 1, wc: 1, zeta1: 1, zeta2: 1, wbc: 1, Mu: 1}}', ['design.weights', 'beta']),
+    ('design: {wm: {num: one, den: [1.0]}}', ['design.wm.num']),
+    ('design: {method: 3}', ['design.method = 3']),
+    ('design: {verification: [1, 2]}', ['design.verification']),
+])
+def test_a_bad_design_block_is_refused_naming_the_key(tmp_path, block, words):
+    text = (ROOT / 'config' / 'controllers' / 'paper_small.yaml').read_text() + '\n' + block + '\n'
+    with pytest.raises(ControllerConfigError) as e:
+        load_controller(_w(tmp_path, text))
+    assert all(w in str(e.value) for w in words), str(e.value)

@@ -1,5 +1,6 @@
-"""Table 3's rows and how a worst case is held against them (no python-control: the Monte Carlo
-summary and the tables read these without loading the synthesis stack).
+"""The rows a design answers to (Table 3's for the paper, a project's specs.yaml for a cylinder of
+yours), defined once, and how a worst case is held against them (no python-control: the Monte
+Carlo summary and the tables read these without loading the synthesis stack).
 
 A row is met when the worst case over the set is no worse than the printed figure: times,
 overshoot and order no higher, the margins (:data:`WORST_IS_MIN`) no lower. Table 3 prints ``–``
@@ -10,10 +11,16 @@ from __future__ import annotations
 
 import math
 
-__all__ = ['TABLE3_KEYS', 'WORST_IS_MAX', 'WORST_IS_MIN', 'OVERSHOOT_NONE_PCT', 'row_goal', 'beats_rows',
+__all__ = ['ROWS', 'TABLE3_KEYS', 'WORST_IS_MAX', 'WORST_IS_MIN', 'OVERSHOOT_NONE_PCT', 'row_goal', 'beats_rows',
            'combine_worst']
 
-TABLE3_KEYS = ('rise_time_s', 'settling_time_s', 'overshoot_pct', 'gm_db', 'pm_deg', 'order')
+#: the rows: key, label, decimals. Times are exact samples of the step response at 1 ms,
+#: interpolated (ms resolution: 3 decimals); overshoot in % to 0.01; margins to 0.01 dB and 0.1 deg,
+#: as the paper prints them.
+ROWS = (('rise_time_s', 'rise time 0–90 % (s)', 3), ('settling_time_s', 'settling 2 % (s)', 3),
+        ('overshoot_pct', 'overshoot (%)', 2), ('gm_db', 'GM (dB)', 2), ('pm_deg', 'PM (deg)', 1),
+        ('order', 'order', 0))
+TABLE3_KEYS = tuple(key for key, _, _ in ROWS)
 WORST_IS_MAX = ('rise_time_s', 'rise_time_10_90_s', 'settling_time_s', 'overshoot_pct', 'peak_s', 'peak_t',
                 'wm_t_inf', 'wp_s_inf', 'wu_ks_inf', 'load_peak_m', 'load_recovery_s', 'load_steady_error_m')
 WORST_IS_MIN = ('gm_db', 'pm_deg')

@@ -17,9 +17,8 @@ from typing import Any
 from pneuservo_sim.document import Document
 
 from ..errors import DesignConfigError
-from .bounds import margin_ms
 
-__all__ = ['QftSettings', 'parse_qft']
+__all__ = ['QftSettings', 'parse_qft', 'margin_ms']
 
 _KEYS = {'frequencies', 'stability_points', 'phase_step_deg', 'samples', 'stability', 'stability_below', 'tracking',
          'tracking_fraction', 'output_disturbance', 'input_disturbance_m_per_n', 'control_effort_db', 'controller',
@@ -166,3 +165,21 @@ def parse_qft(d: Any, where: str) -> QftSettings:
         swarm=odoc.integer('swarm', 2, 1000, 24), iterations=odoc.integer('iterations', 1, 10000, 60),
         paper=dict(d['paper']) if 'paper' in d else None,
         constraints=dict(d['constraints']) if 'constraints' in d else None)
+
+
+def margin_ms(gm_db: float | None = None, pm_deg: float | None = None) -> float:
+    """The :math:`M_s` of a gain/phase-margin requirement: :math:`|T| \\le M` guarantees
+    GM :math:`\\ge 20\\log_{10}(1 + 1/M)` and PM :math:`\\ge 2\\arcsin(1/(2M))`; the smaller
+    :math:`M` of the two asked for."""
+    ms = []
+    if gm_db is not None:
+        if not gm_db > 0:
+            raise DesignConfigError(f'gm_db: expected a gain margin > 0 dB, got {gm_db!r}')
+        ms.append(1.0 / (10 ** (gm_db / 20) - 1.0))
+    if pm_deg is not None:
+        if not 0 < pm_deg < 180:
+            raise DesignConfigError(f'pm_deg: expected a phase margin in (0, 180) deg, got {pm_deg!r}')
+        ms.append(1.0 / (2.0 * math.sin(math.radians(pm_deg) / 2.0)))
+    if not ms:
+        raise DesignConfigError('margin_ms: give gm_db, pm_deg or both')
+    return min(ms)

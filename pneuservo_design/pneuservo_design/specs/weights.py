@@ -24,6 +24,7 @@ from dataclasses import asdict, dataclass
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from pneuservo_sim.loop.controller_file import WEIGHT_KEYS
 
 from ..errors import DesignConfigError
 
@@ -33,7 +34,7 @@ if TYPE_CHECKING:         # python-control is loaded by the functions that build
 __all__ = ['WeightParams', 'WEIGHT_NAMES', 'performance_weight', 'control_weight', 'PRINTED_WM',
            'printed_wm_check']
 
-WEIGHT_NAMES = ('beta', 'a', 'wc', 'zeta1', 'zeta2', 'wbc', 'Mu')
+WEIGHT_NAMES = WEIGHT_KEYS      # eqs 16-17's seven parameters, as a controller file's design block names them
 
 
 @dataclass(frozen=True)

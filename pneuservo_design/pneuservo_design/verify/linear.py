@@ -17,11 +17,11 @@ from pneuservo_sim.analysis.metrics import step_metrics
 
 from ..design_config import DesignCase
 from ..freq import margins, tf_response
-from ..hinf.weights import WeightParams, control_weight, performance_weight
+from ..specs.bounds import check_frequency_bounds, check_time_bounds, qft_constraint
+from ..specs.rows import WORST_IS_MAX, WORST_IS_MIN
+from ..specs.weights import WeightParams, control_weight, performance_weight
 from ..timeresp import load_step_family, recovery_times, step_family
-from ..tracking.bounds import check_frequency_bounds, check_time_bounds, qft_constraint
 from ..uncertainty_weight import multiplicative_envelope
-from .rows import WORST_IS_MAX, WORST_IS_MIN
 
 __all__ = ['FrequencyChecks', 'frequency_checks', 'verify', 'WORST_IS_MAX', 'WORST_IS_MIN', 'Verification',
            'RobustStability', 'BoundsSummary', 'LoadStepGoal', 'QftConstraint']

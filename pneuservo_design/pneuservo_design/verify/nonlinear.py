@@ -9,7 +9,7 @@ sensor noise, and a law with pressure feedback reads the chamber pressures throu
 transducers (lag, gain, offset, counts) without their noise
 (:class:`pneuservo_sim.sensor.BatchPressureSensors`), paired with the position of the same
 period as the controller node pairs them. Figures are those of
-:func:`pneuservo_design.judge.verify.verify`, in the same units:
+:func:`pneuservo_design.verify.linear.verify`, in the same units:
 rise time 0-90 %, 2 % settling time, overshoot (% of the step), then the load's peak deviation
 (m), its recovery time (s after the load step until the position stays within ``band_m``) and
 the steady-state error (m, mean over the last 5 % of the run).
