@@ -27,9 +27,9 @@ import scipy.optimize
 from pneuservo_design.design_config import DesignCase, load_design_config
 from pneuservo_design.hinf.pipeline import beats_table3
 from pneuservo_design.hinf.refine import GoalEvaluator, Goals, objective
-from pneuservo_design.judge.verify import verify
 from pneuservo_design.pso import default_workers, process_pool
 from pneuservo_design.tracking.prefilter import prefilter_tf
+from pneuservo_design.verify.linear import verify
 
 from pneuservo_sim import cli_support
 
