@@ -11,7 +11,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from pneuservo_sim.errors import ParameterError
-from pneuservo_sim.plant_config import PlantConfig, UncertaintySpec
+from pneuservo_sim.plant_config import PlantConfig, UncertaintySpec, load_plant_config
 
 from .design_config import DesignCase, DesignConfig, load_design_config, parse_design_config
 from .errors import DesignConfigError
@@ -66,7 +66,12 @@ def load_project(root: str | os.PathLike[str]) -> Project:
         from .specs.derive import design_document
         specs = load_specs(specs_path)
         sets = {specs.case: UncertaintySpec(specs.case, specs.mass, specs.mass_points)}
-        design = parse_design_config(design_document(specs), f'{specs_path} (derived: pneuservo_design.specs.derive)')
+        try:
+            nominal = load_plant_config(plant).nominal
+        except ParameterError as exc:
+            raise DesignConfigError(f'{plant}: {exc}') from None
+        design = parse_design_config(design_document(specs, nominal),
+                                     f'{specs_path} (derived: pneuservo_design.specs.derive)')
         design = dataclasses.replace(design, plant_path=str(plant), mass_sets=sets)
     elif design_path.is_file():
         design = dataclasses.replace(load_design_config(design_path), plant_path=str(plant))

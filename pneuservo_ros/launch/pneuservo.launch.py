@@ -43,6 +43,7 @@ ARGUMENTS = (
     ('setpoint_profile', '{type: steps, times: [1.0, 3.0], values: [0.01, -0.01]}', 'setpoint profile (YAML mapping, m)'),
     ('disturbance_profile', '{type: constant, value: 0.0}', 'load-force profile (YAML mapping, N)'),
     ('duration', '0.0', 'simulated seconds, then the plant stops stepping (0: no end)'),
+    ('plant_config', '', "the cylinder's plant.yaml, e.g. a project's (empty: the installed config/plant.yaml)"),
     ('load_mass', '0.0', 'load mass, kg (0: plant.yaml nominal)'),
     ('clock_every', '10', 'lockstep: /clock every this many periods (the signal nodes lead by twice that)'),
     ('record', 'false', 'also start the recorder'),
@@ -78,7 +79,9 @@ def generate_launch_description() -> LaunchDescription:
     plant = Node(package='pneuservo_ros', executable='plant', name='plant', namespace=namespace, output='screen',
                  parameters=[node_file('plant'), {**common, 'duration': duration, 'wait_for_loop': True,
                                                   'clock_every': clock_every, 'exit_after_duration': True,
-                                                  'load_mass': LaunchConfiguration('load_mass')}])
+                                                  'load_mass': LaunchConfiguration('load_mass'),
+                                                  'plant_config': ParameterValue(LaunchConfiguration('plant_config'),
+                                                                                 value_type=str)}])
     # the plant exits after its duration (or when it fails): the whole launch ends with it
     end = RegisterEventHandler(OnProcessExit(target_action=plant, on_exit=[
         EmitEvent(event=Shutdown(reason='the plant has finished (duration) or exited'))]))

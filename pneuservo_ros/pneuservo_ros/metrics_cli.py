@@ -141,7 +141,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap = cli_support.parser('pneuservo-metrics', __doc__)
     ap.add_argument('bag', help='rosbag2 folder or .mcap file')
     ap.add_argument('--scenario', help='scenario YAML: controller, design case, plant limits')
-    ap.add_argument('--case', choices=('small', 'wide'), help='design case for the QFT envelope check')
+    ap.add_argument('--case', help="design case for the QFT envelope check (small, wide, or a project's with --design)")
+    ap.add_argument('--design', help="design.yaml holding the case's bounds (default: the scenario's, else config/design.yaml)")
     ap.add_argument('--namespace', default=c.NAMESPACE, help=f'namespace of the loop topics (default {c.NAMESPACE})')
     ap.add_argument('--topic', action='append', default=[], metavar='NAME=TOPIC',
                     help=f'full topic name of one signal ({", ".join(c.SIGNALS)})')
@@ -161,7 +162,7 @@ def _command(args: argparse.Namespace) -> int:
         topics[name] = topic
     try:
         doc = analyse(args.bag, scenario=args.scenario, case=args.case, namespace=args.namespace, topics=topics,
-                      plots=args.plots, report=args.report)
+                      plots=args.plots, report=args.report, design=args.design)
     except (BagError, ValueError, OSError) as exc:
         text = str(exc)                    # every message names the bag it is about
         raise ValueError(text if args.bag in text else f'{args.bag}: {text}') from None

@@ -90,45 +90,153 @@ def _scenario(case: str, controller: Path, design: Path, plant: Path, specs: Any
             'runs': [{'name': 'light', 'plant': {'load_mass': lo}}, {'name': 'heavy', 'plant': {'load_mass': hi}}]}
 
 
-def _rows_table(specs_rows: dict[str, float], q: Any, mc: dict[str, float] | None) -> list[list[str]]:
+def _nominal(q: Any) -> dict[str, float]:
+    """The design nominal's figures (a law with pressure feedback is judged worst case only)."""
+    return q.grid['nominal'] if hasattr(q, 'grid') else {}
+
+
+def _robustness(q: Any) -> str:
+    """How robust stability is certified, in words with the number."""
+    if hasattr(q, 'grid'):
+        return f'||W_m T0|| = {q.grid["robust_stability"]["wm_t_inf"]:.3f}'
+    return 'both loops closed, margins at both loop-breaking points'
+
+
+def _rows_table(specs_rows: dict[str, float], q: Any, mc: dict[str, float] | None, recovery_s: float
+                ) -> list[list[str]]:
     beats = q.beats
     table = [['row', 'spec', 'nominal', 'worst (grid + sample)', 'met'] + (['Monte Carlo yield'] if mc else [])]
     for key, label, _ in ROWS:
         goal = row_goal(key, specs_rows[key])
         spec = ('<= ' if key not in ('gm_db', 'pm_deg') else '>= ') + fmt(goal)
-        row = [label, spec, fmt(q.grid['nominal'].get(key)), fmt(q.worst.get(key)), fmt(beats.get(key))]
+        row = [label, spec, fmt(_nominal(q).get(key)), fmt(q.worst.get(key)), fmt(beats.get(key))]
         if mc:
             row.append(f'{100 * mc[key]:.1f} %' if key in mc else '')
         table.append(row)
-    load = ['load recovery (s)', '<= ' + fmt(q.grid['load_step']['recovery_goal_s']),
-            fmt(q.grid['nominal'].get('load_recovery_s')), fmt(q.worst.get('load_recovery_s')), fmt(q.load_ok)]
+    load = ['load recovery (s)', '<= ' + fmt(recovery_s), fmt(_nominal(q).get('load_recovery_s')),
+            fmt(q.worst.get('load_recovery_s')), fmt(q.load_ok)]
     table.append(load + ([f'{100 * mc["load_recovery_s"]:.1f} %' if 'load_recovery_s' in mc else ''] if mc else []))
     if mc and 'stable' in mc:
         table.append(['at rest at the end', 'yes', '', '', '', f'{100 * mc["stable"]:.1f} %'])
     return table
 
 
-def _monte_carlo(project: Project, controller: Path, out: Path, samples: int, seed: int, threads: int
-                 ) -> dict[str, Any]:
-    """Yield of every goal row (and of all together) on ``samples`` cylinders of the project."""
+FRICTION_KEYS = ('coulomb_friction', 'static_friction')
+
+
+def _montecarlo_config(project: Project, out: Path) -> Path:
+    """The project's ``montecarlo.yaml``, else config/montecarlo.yaml with its friction ranges (every
+    box) scaled to the cylinder: times its full force :math:`A_P (P_s - P_{atm})` over the paper
+    cylinder's (2493 N), so that 20 N there is the same share of the force here. Written to
+    ``out/montecarlo.yaml``, the record of what the yields were measured on."""
+    from pneuservo_sim.files import find_config
+    from pneuservo_sim.params import PlantParams
+    from pneuservo_sim.yamlio import load_yaml
+    own = project.root / 'montecarlo.yaml'
+    if own.is_file():
+        return own
+    src = find_config('montecarlo.yaml')
+    doc = dict(load_yaml(src))
+    ratio = project.plant().nominal.holding_force / PlantParams().holding_force
+    for box in [doc.get('ranges') or {}, *(doc.get('boxes') or {}).values()]:
+        for key in FRICTION_KEYS:
+            if key in box:
+                box[key] = [float(f'{ratio * float(v):.6g}') for v in box[key]]
+    path = out / 'montecarlo.yaml'
+    path.write_text(f'# {src} with the friction ranges times {ratio:.4g}, the full force of this cylinder over the '
+                    "paper's (pneuservo-design auto)\n" + _yaml(doc))
+    return path
+
+
+def _mc_job(project: Project, controller: Path, out: Path, seed: int) -> tuple[Any, list[Any]]:
+    """The Monte Carlo job of ``controller`` on the project's cylinders, and its goal rows."""
+    from ..montecarlo.job import build_job, case_rows
+    from ..montecarlo.summary import goal_rows
+    sc_file = out / 'mc_scenario.yaml'
+    sc_file.write_text(_yaml({'step_m': project.specs.step_m}))
+    job, design = build_job(str(controller), seed=seed, config=str(_montecarlo_config(project, out)),
+                            scenario=str(sc_file), design=project.design)
+    return job, goal_rows(case_rows(design, job))
+
+
+def _yields(job: Any, rows: list[Any], start: int, samples: int, threads: int) -> dict[str, Any]:
+    """Yield of every goal row, and of all together, on cylinders ``start .. start + samples - 1``."""
     import numpy as np
     from pneuservo_sim.montecarlo.chunk import run_params
 
-    from ..montecarlo.job import build_job, case_rows
-    from ..montecarlo.summary import goal_rows, meets_rows
-    mc_cfg = project.root / 'montecarlo.yaml'
-    sc_file = out / 'mc_scenario.yaml'
-    sc_file.write_text(_yaml({'step_m': project.specs.step_m}))
-    job, design = build_job(str(controller), seed=seed, config=str(mc_cfg) if mc_cfg.is_file() else None,
-                            scenario=str(sc_file), design=project.design)
-    rows = goal_rows(case_rows(design, job))
+    from ..montecarlo.summary import meets_rows
     t0 = time.perf_counter()
-    m = run_params(job, job.sampler().params(0, samples), threads)[1]
-    seconds = time.perf_counter() - t0
+    m = run_params(job, job.sampler().params(start, samples), threads)[1]
     per = {r.metric: float(meets_rows(m, [r]).mean()) for r in rows}
-    return {'samples': samples, 'seed': seed, 'seconds': seconds, 'source': job.config.source,
-            'yield_goal': float(meets_rows(m, rows).mean()), 'rows': per,
-            'at_rest': per.get('stable', math.nan), 'nan_samples': int(np.isnan(m).any(axis=1).sum())}
+    return {'law': Path(job.spec.path).name, 'samples': samples, 'first': start, 'seed': job.seed,
+            'seconds': time.perf_counter() - t0, 'source': job.config.source,
+            'yield_goal': float(meets_rows(m, rows).mean()), 'rows': per, 'at_rest': per.get('stable', math.nan),
+            'nan_samples': int(np.isnan(m).any(axis=1).sum())}
+
+
+def _rest_band(job: Any, rows: list[Any], controller: Path, out: Path, samples: int, threads: int
+               ) -> tuple[Path | None, dict[str, Any] | None, str]:
+    """The rest band of the law, chosen on the project's cylinders as ``pneuservo-design rest-band``
+    chooses it (screen ``samples // 2``, confirm ``samples``), then the law with it and without it on
+    ``samples`` cylinders the choice has not seen. The law with the band (``<name>_rest.yaml``) and
+    its yields if the band is not 0 and does better there; else None."""
+    import dataclasses as dc
+
+    from pneuservo_sim.loop.controller_file import load_controller
+    from pneuservo_sim.yamlio import load_yaml
+
+    from ..montecarlo.rest_band import choose_rest_band, rest_band_document
+    screen = max(samples // 2, 1)
+    choice = choose_rest_band([job], [rows], screen=screen, confirm=samples, threads=threads)
+    band = choice.chosen.band_m
+    if band == 0.0:
+        return None, None, f'rest band: none does better on {screen} + {samples} cylinders (chose 0)'
+    path = write_controller(out / f'{controller.stem}_rest.yaml',
+                            rest_band_document(dict(load_yaml(controller)), controller.stem, choice, job),
+                            header=f'# {controller.name} with the rest band chosen on the Monte Carlo cylinders, by '
+                                   'pneuservo-design auto.\n')
+    fresh = screen + samples
+    with_band = _yields(dc.replace(job, spec=load_controller(path)), rows, fresh, samples, threads)
+    without = _yields(job, rows, fresh, samples, threads)
+    note = (f'rest band {1e6 * band:.0f} um (chosen on cylinders 0-{fresh - 1}); on cylinders {fresh}-'
+            f'{fresh + samples - 1}: goal yield {100 * without["yield_goal"]:.1f} % without it, '
+            f'{100 * with_band["yield_goal"]:.1f} % with it')
+    if with_band['yield_goal'] > without['yield_goal']:
+        return path, with_band, note + f'; adopted: {path.name}'
+    return None, None, note + '; kept the law without it'
+
+
+def _rank(q: Any) -> tuple[int, int, int]:
+    """Robust stability certified, then the rows met, then the load goal met."""
+    return int(q.robust), sum(bool(v) for v in q.beats.values()), int(q.load_ok)
+
+
+def _pressure_law(ctx: DesignCase, base: Any, out: Path, samples: int) -> tuple[Path | None, str]:
+    """The chamber-pressure feedback of the case's derived ``pressure`` settings around ``base``
+    (:mod:`pneuservo_design.pressure`, as ``pneuservo-design pressure`` designs it): the first pair
+    of the grid that is feasible there and certified on the sample, written to
+    ``out/<case>_pressure.yaml``; None and why, if none is."""
+    from ..pressure.certificate import certify, pressure_document
+    from ..pressure.loop import TwoLoopPlants
+    from ..pressure.search import search, shortfalls
+    s = dataclasses.replace(ctx.case.pressure, base=base.name)
+    table3 = dict(ctx.case.table3)
+    found = search(base, TwoLoopPlants.from_params(ctx.plants.params), ctx.omega, table3, s,
+                   horizon=ctx.case.horizon, dt=ctx.design.dt)
+    feasible = [c for c in found if not shortfalls(c.evaluation.worst, table3, s)]
+    for tried, cand in enumerate(feasible[:3], 1):
+        cert = certify(ctx, base, s, cand.h, samples=samples, seed=0)
+        if cert.certified:
+            info = {'grid': f'{s.points} x {s.points} log-spaced pairs', 'evaluated': len(found),
+                    'feasible_on_grid': len(feasible), 'certification_attempts': tried}
+            path = write_controller(out / f'{ctx.case.name}_pressure.yaml', pressure_document(base, cand.h, cert, s, info),
+                                    header=f'# {base.name}.yaml plus chamber-pressure feedback, by pneuservo-design auto.\n')
+            return path, (f'pressure feedback g = {cand.gain:.3g} V/Pa, w_h = {cand.corner:.3g} rad/s: certified, load '
+                          f'back in {fmt(cert.worst["load_recovery_s"])} s worst case')
+    best = found[0]
+    return None, (f'pressure feedback: none of the {len(found)} pairs is feasible and certified; the best, g = '
+                  f'{best.gain:.3g} V/Pa, w_h = {best.corner:.3g} rad/s, misses: '
+                  + '; '.join(shortfalls(best.evaluation.worst, table3, s)))
 
 
 def cmd_auto(args: argparse.Namespace) -> int:
@@ -168,24 +276,43 @@ def cmd_auto(args: argparse.Namespace) -> int:
                                          f'{specs.source} (the derived case: design.yaml beside this file)\n')
     bar.update(1)
     bar.set_postfix_str('qualify (grid, sample, nonlinear)')
-    spec = load_controller(controller)
+    spec = position = load_controller(controller)
     q = qualify(design, spec, samples=args.samples, seed=0, nonlinear=True)
+    pressure_note = None
+    if not q.load_ok and not args.no_pressure:
+        bar.set_postfix_str('pressure feedback (the load goal)')
+        found, pressure_note = _pressure_law(ctx, spec, out, args.samples)
+        if found is not None:
+            qp = qualify(design, load_controller(found), samples=args.samples, seed=0, nonlinear=True)
+            if _rank(qp) > _rank(q):          # the law with pressure feedback goes on
+                controller, spec, q = found, load_controller(found), qp
+                pressure_note += f'; adopted: {found.name}'
+            else:
+                pressure_note += f'; kept the position law ({found.name} ranks no higher)'
     bar.update(1)
-    mc = None
+    mc, rest_note = None, None
     if args.mc:
         bar.set_postfix_str(f'monte carlo ({args.mc} cylinders)')
-        mc = _monte_carlo(project, controller, out, args.mc, 0, args.workers or os.cpu_count() or 1)
+        threads = args.workers or os.cpu_count() or 1
+        job, goal = _mc_job(project, controller, out, 0)
+        mc = _yields(job, goal, 0, args.mc, threads)
+        if not args.no_rest_band and mc['at_rest'] < 1.0:
+            bar.set_postfix_str('rest band (the Monte Carlo cylinders)')
+            rest, rest_mc, rest_note = _rest_band(job, goal, controller, out, args.mc, threads)
+            if rest is not None:
+                controller, mc = rest, rest_mc
     bar.update(1)
     bar.set_postfix_str('report')
     design_file = out / 'design.yaml'
     from ..specs.derive import design_document
     design_file.write_text('# derived from ' + str(specs.source) + ' by pneuservo_design.specs.derive '
-                           '(the formulas: docs/your-cylinder.md); give it back as input with --design\n'
-                           + _yaml(design_document(specs) | {'pso': dict(design.pso)}))
+                           '(the formulas: docs/your-cylinder.md): every setting the design used; the scenario\'s '
+                           'steps are judged against its bounds\n'
+                           + _yaml(design_document(specs, ctx.plant_config.nominal) | {'pso': dict(design.pso)}))
     scenario = out / 'scenario.yaml'
     scenario.write_text(_yaml(_scenario(case, controller.resolve(), design_file.resolve(),
                                             project.plant_path.resolve(), specs, ctx.plant_config.nominal.half_stroke)))
-    write_report(spec, design, out / 'report')
+    write_report(position, design, out / 'report')      # K and F: the position law's, with or without H
     nl_worst = {m: r.worst for m, r in q.nonlinear.items()}
     nl_beats = {m: beats_rows(dict(specs.rows), w) for m, w in nl_worst.items()}
     met = all(q.beats.values()) and q.robust
@@ -197,15 +324,17 @@ def cmd_auto(args: argparse.Namespace) -> int:
                'robust_stability_certified': q.robust, 'worst': q.worst, 'beats': q.beats,
                'nonlinear': {m: {'worst': nl_worst[m], 'beats': nl_beats[m]} for m in nl_worst},
                'floors': [dataclasses.asdict(f) for f in floors], 'binding': binding, 'monte_carlo': mc,
-               'plants': q.plants, 'seconds': seconds, 'evaluations': res.pso.evaluations}
+               'plants': q.plants, 'seconds': seconds, 'evaluations': res.pso.evaluations,
+               'pressure': pressure_note, 'uses_pressure': spec.uses_pressure, 'rest_band': rest_note,
+               'final_controller': str(controller)}
     cli_support.write_json(out / 'summary.json', summary)
     (out / 'report.md').write_text(_report_md(project, q, mc, floors, binding, met, load_ok, seconds, controller,
-                                              scenario, res.pso.evaluations))
+                                              scenario, res.pso.evaluations, (pressure_note, rest_note)))
     bar.update(1)
     bar.close()
-    table = _rows_table(dict(specs.rows), q, mc['rows'] if mc else None)
-    print(f'\n{case}: {q.plants} plants (grid {q.grid["plants"]} + sample {q.samples}); robust stability '
-          f'{"certified" if q.robust else "NOT certified"} (||W_m T0|| = {q.grid["robust_stability"]["wm_t_inf"]:.3f})')
+    table = _rows_table(dict(specs.rows), q, mc['rows'] if mc else None, specs.load.recovery_s)
+    print(f'\n{case} ({spec.path}): {q.plants} plants (the grid and a sample of {q.samples}); robust stability '
+          f'{"certified" if q.robust else "NOT certified"} ({_robustness(q)})')
     print(text_table(table))
     lr = q.worst['load_recovery_s']
     print(f'load step {specs.load.force_n:g} N: back within {1e3 * specs.load.band_m:g} mm after {fmt(lr)} s worst '
@@ -214,10 +343,14 @@ def cmd_auto(args: argparse.Namespace) -> int:
         print(f'nonlinear plant, {m} valve: rise {fmt(w.get("rise_time_s"))} s, settling '
               f'{fmt(w.get("settling_time_s"))} s, overshoot {fmt(w.get("overshoot_pct"))} %')
     if mc:
-        print(f'Monte Carlo: {100 * mc["yield_goal"]:.1f} % of {mc["samples"]} cylinders meet every goal row '
-              f'({mc["source"]}), at rest {100 * mc["at_rest"]:.1f} %')
+        print(f'Monte Carlo, {mc["law"]}: {100 * mc["yield_goal"]:.1f} % of {mc["samples"]} cylinders (numbers '
+              f'{mc["first"]}-{mc["first"] + mc["samples"] - 1}, {mc["source"]}) meet every goal row, at rest '
+              f'{100 * mc["at_rest"]:.1f} %')
     for f in floors:
         print(f'floor: {f.spec} {f.text}')
+    for note in (pressure_note, rest_note):
+        if note:
+            print(note)
     if binding:
         print(f'binding spec: {binding["spec"]}: {binding["text"]}')
     print(f'written {out} ({seconds:.0f} s)')
@@ -244,7 +377,7 @@ def _binding(specs: Any, q: Any, floors: list[Floor]) -> dict[str, Any] | None:
                 f'case against the spec {fmt(goal)} ({100 * rel:+.0f} %)'}
     if not q.robust:
         return {'spec': 'robust stability', 'source': 'design',
-                'text': f'||W_m T0|| = {q.grid["robust_stability"]["wm_t_inf"]:.3f}, expected < 1'}
+                'text': f'{_robustness(q)}: not certified'}
     if not q.load_ok:
         return {'spec': 'load.recovery_s', 'source': 'design', 'text': f'recovery {fmt(q.worst["load_recovery_s"])} s '
                 f'worst case against the spec {specs.load.recovery_s:g} s'}
@@ -252,14 +385,15 @@ def _binding(specs: Any, q: Any, floors: list[Floor]) -> dict[str, Any] | None:
 
 
 def _report_md(project: Project, q: Any, mc: dict[str, Any] | None, floors: list[Floor], binding: Any, met: bool,
-               load_ok: bool, seconds: float, controller: Path, scenario: Path, evaluations: int) -> str:
+               load_ok: bool, seconds: float, controller: Path, scenario: Path, evaluations: int,
+               notes: tuple[str | None, ...] = ()) -> str:
     specs = project.specs
     lines = [f'# {specs.case}: pneuservo-design auto', '',
              f'Project `{project.root}`, specs `{specs.source}`; {evaluations} PSO evaluations, {seconds:.0f} s. '
              f'Verdict: **{"every spec met" if met and load_ok else "a spec NOT met"}**, robust stability '
              f'{"certified" if q.robust else "NOT certified"}.', '',
              '## Rows (worst case over the grid and the sample; Monte Carlo: share of the cylinders)', '']
-    table = _rows_table(dict(specs.rows), q, mc['rows'] if mc else None)
+    table = _rows_table(dict(specs.rows), q, mc['rows'] if mc else None, specs.load.recovery_s)
     lines += ['| ' + ' | '.join(table[0]) + ' |', '|' + '---|' * len(table[0])]
     lines += ['| ' + ' | '.join(r) + ' |' for r in table[1:]]
     lines += ['', f'Load step {specs.load.force_n:g} N, band {1e3 * specs.load.band_m:g} mm: recovery '
@@ -269,9 +403,11 @@ def _report_md(project: Project, q: Any, mc: dict[str, Any] | None, floors: list
     if binding:
         lines += ['', f'**Binding spec** `{binding["spec"]}`: {binding["text"]}']
     if mc:
-        lines += ['', f'Monte Carlo: {100 * mc["yield_goal"]:.1f} % of {mc["samples"]} cylinders (seed {mc["seed"]}, '
-                  f'{mc["source"]}) meet every goal row; at rest {100 * mc["at_rest"]:.1f} %.']
-    lines += ['', f'Files: controller `{controller.name}`, scenario `{scenario.name}` (`ros2 run pneuservo_ros sil '
+        lines += ['', f'Monte Carlo, `{mc["law"]}`: {100 * mc["yield_goal"]:.1f} % of {mc["samples"]} cylinders '
+                  f'(numbers {mc["first"]}-{mc["first"] + mc["samples"] - 1}, seed {mc["seed"]}, `{mc["source"]}`) meet '
+                  f'every goal row; at rest {100 * mc["at_rest"]:.1f} %.']
+    lines += [f'- {note}' for note in notes if note]
+    lines += ['', f'Files: controller `{controller.name}`, scenario `{scenario.name}` (`sil --scenario '
               f'{scenario}`), derived case `design.yaml`, plots and the design report in `report/`.', '',
               '![steps](report/steps.png)', '', '![load](report/load.png)', '']
     return '\n'.join(lines)
@@ -289,6 +425,10 @@ def add_parsers(sub: Any, add_samples: Any) -> None:
     a.add_argument('--workers', type=cli_support.integer(1), default=None, help='parallel processes (default: all cores)')
     a.add_argument('--no-refine', action='store_true',
                    help='leave out the fixed-order refinements of the H-infinity design (synthesize --refine)')
+    a.add_argument('--no-rest-band', action='store_true',
+                   help='no rest band, even where the Monte Carlo pistons do not all come to rest')
+    a.add_argument('--no-pressure', action='store_true',
+                   help='no chamber-pressure feedback, even where the load goal needs it')
     a.add_argument('--no-progress', action='store_true', help='no progress bar')
 
 

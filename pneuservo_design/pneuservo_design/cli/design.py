@@ -43,6 +43,7 @@ from ..hinf.pipeline import design_case, tradeoff
 from ..hinf.refine_passes import refined_candidates
 from ..judge.qualify import DEFAULT_SAMPLES, qualify
 from ..specs.bounds import bound_dc_report
+from ..specs.rows import rows_name
 from ..specs.weights import printed_wm_check
 from .auto import COMMANDS as AUTO_COMMANDS
 from .auto import add_parsers as add_auto_parsers
@@ -102,7 +103,8 @@ def cmd_verify(args: argparse.Namespace) -> int:
         q = qualify(design, spec, samples=args.samples, seed=args.sample_seed, nonlinear=args.nonlinear)
         print_qualification(q, dict(design.case(spec.case).table3), f'controller {spec.path}')
         met = all(q.beats.values()) and q.robust
-        print(f'specs (every Table 3 row met or beaten, robust stability certified): {"met" if met else "NOT met"}')
+        print(f'specs (every {rows_name(spec.case)} row met or beaten, robust stability certified): '
+              f'{"met" if met else "NOT met"}')
         out[spec.name] = {**q.summary(), 'specs_met': met}
     if args.json:
         dump_json(args.json, out)
@@ -146,7 +148,7 @@ def cmd_synthesize(args: argparse.Namespace) -> int:
     rows = compare_rows(dict(ctx_case.table3), v)
     print(f'\n{args.case}: gamma = {res.candidate.gamma:.4f}, K order {res.candidate.k_full.nstates} -> '
           f'{v["nominal"]["order"]}, {res.pso.evaluations} evaluations; written {out}')
-    table = [['row', 'Table 3', 'nominal', 'worst case', 'beats']]
+    table = [['row', rows_name(args.case), 'nominal', 'worst case', 'beats']]
     table += [[r['label'], fmt(r['paper']), fmt(r['nominal']), fmt(r['worst']), fmt(r['beats'])] for r in rows]
     print(text_table(table))
     b = v['bounds']

@@ -11,7 +11,7 @@ from pneuservo_sim import cli_support, numfmt
 
 from ..judge.qualify import Qualification
 from ..judge.two_loop import TwoLoopQualification
-from ..specs.rows import ROWS
+from ..specs.rows import ROWS, rows_name
 from ..specs.rows import beats_rows as beats_table3
 from ..timeresp import STEADY_ERROR_FLOOR_M
 
@@ -71,7 +71,7 @@ def _print_two_loop(q: TwoLoopQualification, table3: dict[str, float], title: st
     c = q.certificate
     print(f'\n== {title}: {q.case} case, parameter set {q.parameter_set!r}, both loops closed: {c.plants} plants '
           f'(grid + {c.samples} random, seed {c.seed}) at transducer gain errors {list(c.gain_errors)}')
-    rows = [['row', 'Table 3', 'worst', 'beats/meets']]
+    rows = [['row', rows_name(q.case), 'worst', 'beats/meets']]
     for key, label, _ in ROWS:
         rows.append([label + (' (position path)' if key in ('gm_db', 'pm_deg') else ''), fmt(table3.get(key)),
                      fmt(q.worst.get(key)), fmt(q.beats.get(key))])
@@ -98,7 +98,7 @@ def print_qualification(q: Qualification | TwoLoopQualification, table3: dict[st
     g, smp = q.grid, q.sample
     print(f'\n== {title}: {q.case} case, parameter set {q.parameter_set!r}: grid of {g["plants"]} plants'
           + (f' + random sample of {smp["plants"]} (seed {q.seed})' if smp else ''))
-    head = ['row', 'Table 3', 'nominal', 'worst: grid'] + (['worst: sample'] if smp else []) + ['beats/meets']
+    head = ['row', rows_name(q.case), 'nominal', 'worst: grid'] + (['worst: sample'] if smp else []) + ['beats/meets']
     rows = [head]
     for key, label, _ in ROWS:
         rows.append([label, fmt(table3.get(key)), fmt(g['nominal'].get(key)), fmt(g['worst'].get(key))]

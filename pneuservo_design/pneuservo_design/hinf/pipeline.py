@@ -12,6 +12,7 @@ from ..design_config import DesignCase, DesignConfig
 from ..errors import SynthesisError
 from ..freq import tf_response
 from ..pso import PsoResult, default_workers, pso_minimize
+from ..specs.rows import PAPER_CASES
 from ..specs.rows import beats_rows as beats_table3
 from ..specs.weights import WEIGHT_NAMES, WeightParams
 from ..timeresp import step_family
@@ -194,8 +195,8 @@ def tradeoff(design: DesignConfig, case: str, result: DesignResult, limit: int =
     """Candidate designs that trade Table 3's rows against each other, each verified exactly.
 
     From the PSO archive: the chosen design (least cost), the fastest (least worst rise time), the
-    most robust (largest worst GM) and the one closest to the tracking bounds, plus the paper's
-    controller for reference. ``limit`` caps the extra candidates.
+    most robust (largest worst GM) and the one closest to the tracking bounds, plus, for the
+    paper's cases, the paper's controller for reference. ``limit`` caps the extra candidates.
     """
     ctx = DesignCase(design, design.case(case))
     table3 = dict(ctx.case.table3)
@@ -221,6 +222,8 @@ def tradeoff(design: DesignConfig, case: str, result: DesignResult, limit: int =
     out = [{'label': label, 'worst': ver['worst'], 'beats': beats_table3(table3, ver['worst']), 'bounds': ver['bounds'],
             'weights': cand.weights.as_dict(), 'K': tf_coeffs(cand.k), 'F': tf_coeffs(pf.tf)}
            for label, x, ver, cand, pf in rows]
+    if case not in PAPER_CASES:          # a project's cylinder: the paper's controller is not of its set
+        return out
     from pneuservo_sim.loop.controller_file import load_controller
     spec = load_controller(f'paper_{case}')
     pv = verify(ctx, control.tf(spec.K.num, spec.K.den), control.tf(spec.F.num, spec.F.den))

@@ -9,12 +9,18 @@ The bounds are QFT's tracking envelope, looser than the rows, as the paper's are
 1.03 s, and T_U overshoots by 10 %; the rows themselves are held as separate constraints (the
 targets below). The derived bounds keep those ratios:
 
-* **Lower bound** (the slowest step allowed), a critically damped pair rising in
-  :math:`\rho_L t_r`, :math:`\rho_L` = :data:`LOWER_RATIO` = 2 (the paper: 2.27 small, 1.73 wide):
+* **Lower bound** (the slowest step allowed), four equal poles, rising in :math:`\rho_L t_r`,
+  :math:`\rho_L` = :data:`LOWER_RATIO` = 1.25, tighter than the paper's 2.27 (small) and 1.73
+  (wide): the PSO cost weighs the bounds a hundred times the rows, and on examples/cyl50x200
+  a T_L rising in 2 t_r left the worst rise at 0.78 s for a spec of 0.5 s, 1.25 t_r at 0.58 s:
 
-  .. math:: T_L(s) = \frac{1}{(\tau_L s + 1)^2}, \qquad \tau_L = \rho_L t_r / x_{90},
+  .. math:: T_L(s) = \frac{1}{(\tau_L s + 1)^4}, \qquad \tau_L = \rho_L t_r / x_{90},
 
-  with :math:`x_{90} = 3.8897` the solution of :math:`1 - (1 + x) e^{-x} = 0.9`.
+  with :math:`x_{90} = 6.6808` the solution of :math:`1 - e^{-x}(1 + x + x^2/2 + x^3/6) = 0.9`.
+  Four poles, as eq 27's T_L has, because the loop's step starts as :math:`t^4` (the plant's
+  three poles over its gain, the prefilter's one more pole than zeros): a lower bound of less
+  relative degree starts above every response (with a critically damped pair the PSO on
+  examples/cyl50x200 met the bound nowhere before 0.15 s).
 * **Upper bound** (the fastest step allowed), a second-order system
 
   .. math:: T_U(s) = \frac{\omega_U^2}{s^2 + 2\zeta_U\omega_U s + \omega_U^2}, \qquad
@@ -34,8 +40,15 @@ targets below). The derived bounds keep those ratios:
 * **Targets** of the PSO cost and the prefilter fit: the rows with a margin, times times 0.975,
   overshoot times 0.9, GM + 0.05 dB, PM + 0.3 deg (the margins design.yaml gives the paper's small
   case: 0.285/0.292 s, 6.4/6.35 dB).
-* **Horizon** of the step and load checks: :math:`\max(4 t_s, 3 t_{rec}, 1\,\mathrm{s})`, rounded up
-  to 0.5 s.
+* **Pressure feedback** (``pressure``, :mod:`pneuservo_design.pressure`), the search where the load
+  goal needs it: :math:`H = g s/(s + w_h)` on :math:`P_L` with the pressure loop's crossover
+  :math:`g\,2nRTK/V_o` between 3 and 60 rad/s (the paper's cylinder: g from 0.94e-6 to 1.9e-5 V/Pa,
+  design.yaml's 1e-6 to 2e-5) and :math:`w_h` from 1 to 100 rad/s, 12 x 12 log-spaced pairs; the
+  position margins the spec's, the pressure loop's 6 dB and 45 deg, the spec's load step; the
+  transducer lag of plant.yaml (1 kHz if it gives none) and gain errors of 1 %.
+* **Horizon** of the step and load checks: :math:`\max(4 t_s, 2 t_{rec}, 1\,\mathrm{s})`, rounded up
+  to 0.5 s (the paper's cases: 2.5 s and 5.5 s, where design.yaml gives 3 s and 6 s): the load check
+  sees twice the recovery asked for, so a miss reads as a time, not as never.
 
 The result is a design.yaml document (:func:`design_document`): written beside the design, it
 is the explicit record of what was derived and can be edited and given back as input.
@@ -50,12 +63,13 @@ from scipy.optimize import brentq
 from .spec_file import Specs
 
 __all__ = ['LOWER_RATIO', 'UPPER_RATIO', 'UPPER_OVERSHOOT_PCT', 'X90', 'lower_bound', 'upper_bound', 'starting_weights',
-           'wide_start', 'search_box', 'targets', 'horizon', 'case_document', 'design_document', 'COMMON', 'PSO']
+           'wide_start', 'search_box', 'targets', 'horizon', 'pressure_settings', 'case_document', 'design_document',
+           'COMMON', 'PSO']
 
-LOWER_RATIO = 2.0
+LOWER_RATIO = 1.25
 UPPER_RATIO = 3.0
 UPPER_OVERSHOOT_PCT = 10.0
-X90 = 3.889720169867429      # 1 - (1 + x) e^-x = 0.9
+X90 = 6.680783068255864      # 1 - e^-x (1 + x + x^2/2 + x^3/6) = 0.9
 
 #: the paper's small case, the scale the weights start from (Table 2, Table 3, its search box)
 _PAPER_RISE_S = 0.292
@@ -71,7 +85,7 @@ COMMON: dict[str, Any] = {'shift': 0.1, 'epsilon': 1.0e-3, 'frequency': {'min': 
                           'pso_dt': 5.0e-3, 'time_tolerance': 1.0e-3}
 PSO: dict[str, Any] = {'method': 'constricted', 'swarm': 10, 'iterations': 40, 'seed': 0,
                        'constricted': {'chi': 0.7298, 'c1': 2.05, 'c2': 2.05},
-                       'refine': {'swarm': 16, 'iterations': 40, 'window': 0.7, 'polish': 800}}
+                       'refine': {'swarm': 8, 'iterations': 15, 'window': 0.7, 'polish': 200}}
 
 
 def _sig(x: float) -> float:
@@ -83,7 +97,7 @@ def lower_bound(specs: Specs) -> dict[str, Any]:
     """:math:`T_L` of the module notes as design.yaml's ``{num, den}`` (factors)."""
     tau = LOWER_RATIO * specs.rise_time_s / X90
     p = _sig(1.0 / tau)
-    return {'num': [p * p], 'den': [[1, p], [1, p]]}
+    return {'num': [_sig(p ** 4)], 'den': [[1, p]] * 4}
 
 
 def _rise_unit(zeta: float) -> float:
@@ -137,14 +151,28 @@ def targets(specs: Specs) -> dict[str, float]:
 
 
 def horizon(specs: Specs) -> float:
-    """:math:`\\max(4 t_s, 3 t_{rec}, 1)` rounded up to 0.5 s."""
-    h = max(4.0 * specs.settling_time_s, 3.0 * specs.load.recovery_s, 1.0)
+    """:math:`\\max(4 t_s, 2 t_{rec}, 1)` rounded up to 0.5 s."""
+    h = max(4.0 * specs.settling_time_s, 2.0 * specs.load.recovery_s, 1.0)
     return math.ceil(2.0 * h - 1e-9) / 2.0
 
 
-def case_document(specs: Specs) -> dict[str, Any]:
+def pressure_settings(specs: Specs, plant: Any) -> dict[str, Any]:
+    """The ``pressure`` block of the case (module notes) for the nominal plant ``plant``
+    (:class:`pneuservo_sim.params.PlantParams`)."""
+    per_g = 2.0 * plant.polytropic_exponent * plant.gas_constant * plant.temperature * plant.valve_gain / plant.volume_mid
+    r = specs.rows
+    return {'base': specs.case, 'gain_v_per_pa': [_sig(3.0 / per_g), _sig(60.0 / per_g)], 'corner_rad_s': [1.0, 100.0],
+            'points': 12,
+            'margins': {'position_gm_db': r['gm_db'], 'position_pm_deg': r['pm_deg'], 'pressure_gm_db': 6.0,
+                        'pressure_pm_deg': 45.0},
+            'load': {'force_n': specs.load.force_n, 'band_m': specs.load.band_m, 'recovery_s': specs.load.recovery_s},
+            'transducer_bandwidth_hz': plant.pressure_bandwidth or 1000.0, 'gain_errors': [0.99, 1.01]}
+
+
+def case_document(specs: Specs, plant: Any = None) -> dict[str, Any]:
     """The ``cases.<case>`` block of design.yaml for ``specs``: the spec's bounds if it gives them,
-    else :func:`lower_bound`/:func:`upper_bound`; the spec's rows as the case's table."""
+    else :func:`lower_bound`/:func:`upper_bound`; the spec's rows as the case's table; with the
+    nominal ``plant``, the :func:`pressure_settings` too."""
     bounds = dict(specs.bounds) if specs.bounds is not None else {'T_L': lower_bound(specs), 'T_U': upper_bound(specs)}
     bounds.setdefault('lower_floor', 0.1)
     load = specs.load
@@ -159,11 +187,13 @@ def case_document(specs: Specs) -> dict[str, Any]:
         'search': search_box(specs),
         'constraints': targets(specs),
         'load': {'force_n': load.force_n, 'band_m': load.band_m, 'recovery_s': load.recovery_s},
+        **({'pressure': pressure_settings(specs, plant)} if plant is not None else {}),
     }
 
 
-def design_document(specs: Specs) -> dict[str, Any]:
-    """A whole design.yaml (``common``, ``cases`` with the one case, ``pso``) for ``specs``; the
-    spec's ``search`` (swarm, iterations, seed) replaces the PSO defaults."""
+def design_document(specs: Specs, plant: Any = None) -> dict[str, Any]:
+    """A whole design.yaml (``common``, ``cases`` with the one case, ``pso``) for ``specs`` (and the
+    nominal ``plant``, for the pressure settings); the spec's ``search`` (swarm, iterations, seed)
+    replaces the PSO defaults."""
     pso = {**PSO, **dict(specs.search)}
-    return {'common': dict(COMMON), 'cases': {specs.case: case_document(specs)}, 'pso': pso}
+    return {'common': dict(COMMON), 'cases': {specs.case: case_document(specs, plant)}, 'pso': pso}

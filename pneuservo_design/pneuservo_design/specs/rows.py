@@ -11,8 +11,8 @@ from __future__ import annotations
 
 import math
 
-__all__ = ['ROWS', 'TABLE3_KEYS', 'WORST_IS_MAX', 'WORST_IS_MIN', 'OVERSHOOT_NONE_PCT', 'row_goal', 'beats_rows',
-           'combine_worst']
+__all__ = ['ROWS', 'PAPER_CASES', 'rows_name', 'TABLE3_KEYS', 'WORST_IS_MAX', 'WORST_IS_MIN',
+           'OVERSHOOT_NONE_PCT', 'row_goal', 'beats_rows', 'combine_worst']
 
 #: the rows: key, label, decimals. Times are exact samples of the step response at 1 ms,
 #: interpolated (ms resolution: 3 decimals); overshoot in % to 0.01; margins to 0.01 dB and 0.1 deg,
@@ -21,6 +21,14 @@ ROWS = (('rise_time_s', 'rise time 0–90 % (s)', 3), ('settling_time_s', 'settl
         ('overshoot_pct', 'overshoot (%)', 2), ('gm_db', 'GM (dB)', 2), ('pm_deg', 'PM (deg)', 1),
         ('order', 'order', 0))
 TABLE3_KEYS = tuple(key for key, _, _ in ROWS)
+#: the paper's design cases, whose rows are Table 3's
+PAPER_CASES = ('small', 'wide')
+
+
+def rows_name(case: str) -> str:
+    """What a case's rows are called in tables and messages: ``Table 3`` for the paper's cases,
+    ``spec`` for a project's own."""
+    return 'Table 3' if case in PAPER_CASES else 'spec'
 WORST_IS_MAX = ('rise_time_s', 'rise_time_10_90_s', 'settling_time_s', 'overshoot_pct', 'peak_s', 'peak_t',
                 'wm_t_inf', 'wp_s_inf', 'wu_ks_inf', 'load_peak_m', 'load_recovery_s', 'load_steady_error_m')
 WORST_IS_MIN = ('gm_db', 'pm_deg')

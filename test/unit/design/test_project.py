@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import shutil
 
+import numpy as np
 import pytest
 from pneuservo_design.design_config import DesignCase
 from pneuservo_design.errors import DesignConfigError
@@ -13,7 +14,21 @@ from test.conftest import ROOT
 
 
 def test_the_papers_project_is_config_with_its_design_yaml():
+    """``--project config`` is what every command did before projects: the same settings, the same plant."""
+    import dataclasses
+
+    from pneuservo_design.design_config import load_design_config
     p = load_project(ROOT / 'config')
+    default = load_design_config()
+    mine = dataclasses.replace(p.design, plant_path=None, source=default.source)
+    assert {k: v for k, v in vars(mine).items() if k != 'cases'} == {k: v for k, v in vars(default).items() if k != 'cases'}
+    for name, case in default.cases.items():
+        other = mine.cases[name]
+        assert (other.table2, other.table3, other.constraints, other.load, other.search, other.qft, other.pressure) == \
+            (case.table2, case.table3, case.constraints, case.load, case.search, case.qft, case.pressure)
+        assert all(np.array_equal(a, b) for a, b in zip([*other.bounds.lower_poly, *other.bounds.upper_poly],
+                                                       [*case.bounds.lower_poly, *case.bounds.upper_poly]))
+    assert p.plant().nominal == default.load_plant().nominal
     assert p.specs is None and p.cases == ['small', 'wide'] and p.plant_path == ROOT / 'config' / 'plant.yaml'
     small = DesignCase(p.design, p.design.case('small'))
     assert small.uncertainty.bounds['load_mass'] == (0.1, 5.0)

@@ -61,7 +61,7 @@ def test_the_targets_are_tighter_than_every_row_and_the_horizon_covers_the_step_
     assert t['overshoot_pct'] < s.rows['overshoot_pct']
     assert t['gm_db'] > s.rows['gm_db'] and t['pm_deg'] > s.rows['pm_deg']
     h = derive.horizon(s)
-    assert h >= 4 * s.rows['settling_time_s'] and h >= 3 * s.load.recovery_s and (2 * h) == int(2 * h)
+    assert h >= 4 * s.rows['settling_time_s'] and h >= 2 * s.load.recovery_s and (2 * h) == int(2 * h)
 
 
 def test_the_document_is_a_design_yaml_of_the_one_case_and_explicit_bounds_are_kept():

@@ -1,0 +1,90 @@
+"""pneuservo-design auto: a project to a qualified controller, its files in a new folder; bad
+input exits 2 with nothing written."""
+from __future__ import annotations
+
+import json
+import shutil
+
+import pytest
+from pneuservo_design.cli.auto import next_run_dir
+from pneuservo_design.cli.design import main
+
+from test.conftest import ROOT
+
+SMALL = ['--swarm', '3', '--iterations', '1', '--samples', '20', '--mc', '16', '--no-refine', '--no-pressure', '--no-progress',
+         '--workers', '1']
+
+
+def _copy(tmp_path, name='cyl32x100'):
+    d = tmp_path / name
+    shutil.copytree(ROOT / 'examples' / name, d, ignore=shutil.ignore_patterns('out'))
+    return d
+
+
+def test_run_folders_are_numbered_and_never_reused(tmp_path):
+    a, b = next_run_dir(tmp_path), next_run_dir(tmp_path)
+    assert (a.name, b.name) == ('auto-001', 'auto-002') and a.is_dir() and b.is_dir()
+    (tmp_path / 'auto-007').mkdir()
+    assert next_run_dir(tmp_path).name == 'auto-008'
+
+
+def test_a_cylinder_that_cannot_be_exits_2_naming_the_value_and_writes_nothing(tmp_path, capsys):
+    d = _copy(tmp_path)
+    plant = d / 'plant.yaml'
+    plant.write_text(plant.read_text().replace('min: 4.5e-5', 'min: 3.0e-5'))
+    assert main(['auto', '--project', str(d), *SMALL]) == 2
+    err = capsys.readouterr().err
+    assert 'volume_mid' in err and '3e-05' in err and 'Traceback' not in err
+    assert not (d / 'out').exists()
+
+
+def test_a_project_without_specs_is_refused(capsys):
+    assert main(['auto', '--project', str(ROOT / 'config'), *SMALL]) == 2
+    assert 'specs.yaml' in capsys.readouterr().err
+
+
+@pytest.mark.slow
+def test_auto_writes_a_controller_scenario_and_report_and_a_second_run_a_new_folder(tmp_path, capsys):
+    from pneuservo_sim.loop.controller_file import load_controller
+    from pneuservo_sim.loop.scenario import load_scenario
+    d = _copy(tmp_path)
+    rc = main(['auto', '--project', str(d), *SMALL])
+    out = capsys.readouterr().out
+    run = d / 'out' / 'auto-001'
+    summary = json.loads((run / 'summary.json').read_text())
+    assert rc == (0 if summary['met'] and summary['load_met'] else 1)
+    assert ('binding spec' in out) is (rc == 1) and 'written' in out
+    spec = load_controller(run / 'cyl32.yaml')
+    assert spec.case == 'cyl32' and spec.K.order <= 4 and spec.sensor_gain == 100.0
+    assert spec.design.weights is not None and spec.design.wm is not None
+    sc = load_scenario(run / 'scenario.yaml')
+    assert sc.controller_spec().case == 'cyl32' and [r.name for r in sc.runs] == ['light', 'heavy']
+    assert sc.plant_params(sc.run('heavy')).load_mass == 2.0 and sc.plant_params(sc.run('light')).piston_area == 8.042e-4
+    assert summary['monte_carlo']['samples'] == 16 and 0.0 <= summary['monte_carlo']['yield_goal'] <= 1.0
+    assert summary['plants'] == 378 + 20 and {f['spec'] for f in summary['floors']} == {'rise_time_s', 'load.recovery_s'}
+    report = (run / 'report.md').read_text()
+    assert 'rise time 0–90 % (s)' in report and (run / 'report' / 'steps.png').stat().st_size > 0
+    assert 'Table 3' not in report and 'paper' not in report
+    before = (run / 'cyl32.yaml').read_bytes()
+    main(['auto', '--project', str(d), *SMALL])
+    assert (d / 'out' / 'auto-002' / 'cyl32.yaml').is_file() and (run / 'cyl32.yaml').read_bytes() == before
+
+
+def test_the_monte_carlo_friction_is_scaled_to_the_cylinders_force(tmp_path):
+    from pneuservo_design.cli.auto import _montecarlo_config
+    from pneuservo_design.project import load_project
+    from pneuservo_sim.montecarlo.sampling import load_montecarlo_config
+    from pneuservo_sim.params import PlantParams
+    p = load_project(_copy(tmp_path))
+    paper = load_montecarlo_config()
+    mine = load_montecarlo_config(_montecarlo_config(p, tmp_path))
+    ratio = p.plant().nominal.holding_force / PlantParams().holding_force       # 480 N over 2493 N
+    assert 0.1 < ratio < 0.3
+    for key in ('coulomb_friction', 'static_friction'):
+        assert mine.ranges[key] == pytest.approx([ratio * v for v in paper.ranges[key]], rel=1e-5)
+        assert mine.boxes['standard_seals'][key] == pytest.approx([ratio * v for v in paper.boxes['standard_seals'][key]],
+                                                                  rel=1e-5)
+    assert mine.ranges['valve_time_constant'] == paper.ranges['valve_time_constant']
+    own = p.root / 'montecarlo.yaml'
+    shutil.copy(ROOT / 'config' / 'montecarlo.yaml', own)
+    assert _montecarlo_config(p, tmp_path) == own          # a project's own file is used as it is
