@@ -41,6 +41,8 @@ from .output import fmt, text_table
 __all__ = ['add_parsers', 'COMMANDS', 'next_run_dir', 'DEFAULT_MC_SAMPLES']
 
 DEFAULT_MC_SAMPLES = 500
+#: ||W_m T0|| from which the certificate, not the search, is named as what holds a missed row back
+AT_THE_CERTIFICATE = 0.95
 
 
 def next_run_dir(root: Path, prefix: str = 'auto') -> Path:
@@ -373,8 +375,13 @@ def _binding(specs: Any, q: Any, floors: list[Floor]) -> dict[str, Any] | None:
     if misses:
         rel, key, goal, worst = max(misses)
         label = {k: lab for k, lab, _ in ROWS}[key]
-        return {'spec': key, 'source': 'design', 'text': f'{label}: the best design found reaches {fmt(worst)} worst '
-                f'case against the spec {fmt(goal)} ({100 * rel:+.0f} %)'}
+        text = (f'{label}: the best design found reaches {fmt(worst)} worst case against the spec {fmt(goal)} '
+                f'({100 * rel:+.0f} %)')
+        wm_t = q.grid['robust_stability']['wm_t_inf'] if hasattr(q, 'grid') else None
+        if wm_t is not None and wm_t >= AT_THE_CERTIFICATE:
+            text += (f'; robust stability is at its limit there, ||W_m T0|| = {wm_t:.3f}: the uncertainty of the set '
+                     '(W_m) caps the nominal loop, so a faster or flatter step costs the certificate')
+        return {'spec': key, 'source': 'design', 'text': text}
     if not q.robust:
         return {'spec': 'robust stability', 'source': 'design',
                 'text': f'{_robustness(q)}: not certified'}
