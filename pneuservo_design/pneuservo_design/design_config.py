@@ -53,10 +53,6 @@ _CONSTRAINTS = {'gm_db': 60.0, 'pm_deg': 90.0, 'rise_time_s': 100.0, 'settling_t
                 'overshoot_pct': 100.0, 'load_recovery_s': 600.0}
 
 
-def _load(d: Any, where: str) -> LoadStep:
-    return LoadStep.parse(d, f'{where}.load')
-
-
 @dataclass(frozen=True)
 class CaseConfig:
     """Settings of one case (``small`` or ``wide``)."""
@@ -152,7 +148,7 @@ def _case(name: str, d: Any, where: str) -> CaseConfig:
         prefilter_zeros=_int(pre, 'zeros', f'{where}.prefilter', 0, 4),
         prefilter_poles=_int(pre, 'poles', f'{where}.prefilter', 1, 4),
         tau_range=(float(tr[0]), float(tr[1])), search=box,
-        constraints={k: float(v) for k, v in cons.items()}, load=_load(d.get('load'), where),
+        constraints={k: float(v) for k, v in cons.items()}, load=LoadStep.parse(d.get('load'), f'{where}.load'),
         qft=parse_qft(d['qft'], f'{where}.qft') if 'qft' in d else None,
         pressure=parse_pressure(d['pressure'], f'{where}.pressure') if 'pressure' in d else None,
         starts=_starts(d.get('starts'), f'{where}.starts'))

@@ -12,6 +12,7 @@ from pathlib import Path
 
 from pneuservo_sim.errors import ParameterError
 from pneuservo_sim.plant_config import PlantConfig, UncertaintySpec, load_plant_config
+from pneuservo_sim.uncertainty import uncertainty_set
 
 from .design_config import DesignCase, DesignConfig, load_design_config, parse_design_config
 from .errors import DesignConfigError
@@ -87,9 +88,9 @@ def load_project(root: str | os.PathLike[str]) -> Project:
                 raise DesignConfigError(f'{plant}: load_mass nominal = {m!r} kg: expected a mass inside the range '
                                         f'of {specs.source}, [{lo:g}, {hi:g}] kg (the design nominal is one of '
                                         'the set)')
-        for case in design.cases:        # builds (and so checks) every plant of each case's grid
-            if not DesignCase(design, design.case(case), cfg).uncertainty.grid:   # pragma: no cover - never empty
-                raise DesignConfigError(f'{plant}: case {case!r}: an empty grid')
+        for case in design.cases:
+            ctx = DesignCase(design, design.case(case), cfg)     # checks the load step against the cylinder
+            uncertainty_set(ctx.plant_config, case)              # builds, and so checks, every plant of the grid
     except ParameterError as exc:
         raise DesignConfigError(f'{plant}: {exc}') from None
     return Project(r, plant, specs, design)

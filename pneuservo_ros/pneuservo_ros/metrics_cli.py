@@ -1,6 +1,6 @@
 """``pneuservo-metrics``: honest metrics and plots from a recorded bag.
 
-``pneuservo-metrics BAG [--scenario FILE | --case small|wide] [--namespace NS] [--topic NAME=TOPIC]
+``pneuservo-metrics BAG [--scenario FILE | --case CASE [--design FILE]] [--namespace NS] [--topic NAME=TOPIC]
 [--json OUT] [--plots DIR] [--report FILE]`` (also ``ros2 run pneuservo_ros metrics``).
 
 BAG is a rosbag2 folder (MCAP or sqlite3, split, compressed) or a bare ``.mcap``, from our recorder

@@ -68,7 +68,8 @@ ISSUE_NUMBER = re.compile(r'\b(?:issue|task)s? ?#?\d+|\(#\d+\)', re.I)
 def test_no_issue_numbers_in_the_tree():
     """Which issue asked for a line is history: CHANGELOG.md's, not the code's, configs' or docs'."""
     import subprocess
-    assert ISSUE_NUMBER.search('set by issue 38') and ISSUE_NUMBER.search('see (#12)')
+    number = 7                       # built here, so that the check's own line names no issue
+    assert ISSUE_NUMBER.search(f'set by issue {number}') and ISSUE_NUMBER.search(f'see (#{number})')
     assert not ISSUE_NUMBER.search('tissue 3 mm') and not ISSUE_NUMBER.search('the issue is friction')
     files = subprocess.run(['git', 'ls-files'], cwd=ROOT, capture_output=True, text=True, check=True).stdout.split()
     found = []

@@ -2,15 +2,18 @@
 controller, in one command.
 
 The stages, each in the progress bar: the floors the cylinder puts under the specs
-(:mod:`..judge.floors`: valve flow against the rise time, the load recovery any certified
-single-loop controller leaves); the H-infinity/QFT design (:func:`..hinf.pipeline.design_case`) of
-the case derived from the specs (:mod:`..specs.derive`); its qualification on the grid, a seeded
-random sample and the nonlinear plant with both valve models (:func:`..judge.qualify.qualify`);
-the Monte Carlo yield of every row on the project's cylinders (``montecarlo.yaml`` of the project,
-else config/montecarlo.yaml); and the files: ``<case>.yaml`` (the controller), ``design.yaml``
-(what was derived, explicit), ``scenario.yaml`` (for ``sil`` and ``ros2 launch``), ``report.md``
-with its plots, ``summary.json``. They go to a new folder ``DIR/out/auto-NNN``: nothing is
-overwritten.
+(:mod:`..verify.floors`: valve flow against the rise time, the load recovery any certified
+single-loop controller leaves); the H-infinity/QFT design (:func:`..hinf.pipeline.design_case`,
+then the fixed-order refinements of :mod:`..hinf.refine_passes`) of the case derived from the
+specs (:mod:`..specs.derive`); its qualification on the grid, a seeded random sample and the
+nonlinear plant with both valve models (:func:`..judge.qualify.qualify`), with chamber-pressure
+feedback where the position law misses the load goal; the Monte Carlo yield of every row on the
+project's cylinders (its ``montecarlo.yaml``, else config/montecarlo.yaml with the friction scaled
+to the cylinder), with a rest band where the pistons do not all come to rest; and the files:
+``<case>.yaml`` (the controller, and ``<case>_pressure.yaml``, ``<case>_rest.yaml`` where those
+go on), ``design.yaml`` (what was derived, explicit), ``scenario.yaml`` (for ``sil`` and ``ros2
+launch``), ``report.md`` with its plots, ``summary.json``. They go to a new folder
+``DIR/out/auto-NNN``: nothing is overwritten.
 
 Exit codes: 0 every spec met and robust stability certified; 1 a spec not met (the binding spec is
 printed with the number behind it, and the best design found is written all the same); 2 bad
@@ -30,7 +33,7 @@ from pneuservo_sim.loop.controller_file import load_controller
 
 from pneuservo_sim import cli_support
 
-from ..controller_doc import controller_document, design_score, write_controller
+from ..controller_doc import controller_document, write_controller
 from ..design_config import DesignCase
 from ..errors import DesignConfigError
 from ..project import Project, load_project
@@ -123,30 +126,25 @@ def _rows_table(specs_rows: dict[str, float], q: Any, mc: dict[str, float] | Non
     return table
 
 
-FRICTION_KEYS = ('coulomb_friction', 'static_friction')
-
-
 def _montecarlo_config(project: Project, out: Path) -> Path:
-    """The project's ``montecarlo.yaml``, else config/montecarlo.yaml with its friction ranges (every
-    box) scaled to the cylinder: times its full force :math:`A_P (P_s - P_{atm})` over the paper
-    cylinder's (2493 N), so that 20 N there is the same share of the force here. Written to
+    """The project's ``montecarlo.yaml``, else config/montecarlo.yaml with its friction ranges scaled
+    to the cylinder (:func:`pneuservo_design.montecarlo.job.scaled_friction`: times its full force
+    :math:`A_P (P_s - P_{atm})` over that of config/plant.yaml's cylinder, 2493 N), written to
     ``out/montecarlo.yaml``, the record of what the yields were measured on."""
     from pneuservo_sim.files import find_config
-    from pneuservo_sim.params import PlantParams
+    from pneuservo_sim.plant_config import load_plant_config
     from pneuservo_sim.yamlio import load_yaml
+
+    from ..montecarlo.job import scaled_friction
     own = project.root / 'montecarlo.yaml'
     if own.is_file():
         return own
     src = find_config('montecarlo.yaml')
-    doc = dict(load_yaml(src))
-    ratio = project.plant().nominal.holding_force / PlantParams().holding_force
-    for box in [doc.get('ranges') or {}, *(doc.get('boxes') or {}).values()]:
-        for key in FRICTION_KEYS:
-            if key in box:
-                box[key] = [float(f'{ratio * float(v):.6g}') for v in box[key]]
+    reference = load_plant_config(find_config('plant.yaml')).nominal
+    ratio = project.plant().nominal.holding_force / reference.holding_force
     path = out / 'montecarlo.yaml'
-    path.write_text(f'# {src} with the friction ranges times {ratio:.4g}, the full force of this cylinder over the '
-                    "paper's (pneuservo-design auto)\n" + _yaml(doc))
+    path.write_text(f'# {src} with the friction ranges times {ratio:.4g}, the full force of this cylinder over that '
+                    "of config/plant.yaml's (pneuservo-design auto)\n" + _yaml(scaled_friction(load_yaml(src), ratio)))
     return path
 
 
@@ -162,18 +160,17 @@ def _mc_job(project: Project, controller: Path, out: Path, seed: int) -> tuple[A
 
 
 def _yields(job: Any, rows: list[Any], start: int, samples: int, threads: int) -> dict[str, Any]:
-    """Yield of every goal row, and of all together, on cylinders ``start .. start + samples - 1``."""
+    """Yield of every goal row, and of all together, on cylinders ``start .. start + samples - 1``
+    (:func:`pneuservo_design.montecarlo.rest_band.yields`), with what the run was."""
     import numpy as np
-    from pneuservo_sim.montecarlo.chunk import run_params
 
-    from ..montecarlo.summary import meets_rows
+    from ..montecarlo.rest_band import yields
     t0 = time.perf_counter()
-    m = run_params(job, job.sampler().params(start, samples), threads)[1]
-    per = {r.metric: float(meets_rows(m, [r]).mean()) for r in rows}
+    all_rows, by_name, m = yields(job, rows, start, samples, threads)
+    per = {r.metric: by_name[r.name] for r in rows}
     return {'law': Path(job.spec.path).name, 'samples': samples, 'first': start, 'seed': job.seed,
-            'seconds': time.perf_counter() - t0, 'source': job.config.source,
-            'yield_goal': float(meets_rows(m, rows).mean()), 'rows': per, 'at_rest': per.get('stable', math.nan),
-            'nan_samples': int(np.isnan(m).any(axis=1).sum())}
+            'seconds': time.perf_counter() - t0, 'source': job.config.source, 'yield_goal': all_rows, 'rows': per,
+            'at_rest': per.get('stable', math.nan), 'nan_samples': int(np.isnan(m).any(axis=1).sum())}
 
 
 def _rest_band(job: Any, rows: list[Any], controller: Path, out: Path, samples: int, threads: int
@@ -182,9 +179,6 @@ def _rest_band(job: Any, rows: list[Any], controller: Path, out: Path, samples: 
     chooses it (screen ``samples // 2``, confirm ``samples``), then the law with it and without it on
     ``samples`` cylinders the choice has not seen. The law with the band (``<name>_rest.yaml``) and
     its yields if the band is not 0 and does better there; else None."""
-    import dataclasses as dc
-
-    from pneuservo_sim.loop.controller_file import load_controller
     from pneuservo_sim.yamlio import load_yaml
 
     from ..montecarlo.rest_band import choose_rest_band, rest_band_document
@@ -198,7 +192,7 @@ def _rest_band(job: Any, rows: list[Any], controller: Path, out: Path, samples: 
                             header=f'# {controller.name} with the rest band chosen on the Monte Carlo cylinders, by '
                                    'pneuservo-design auto.\n')
     fresh = screen + samples
-    with_band = _yields(dc.replace(job, spec=load_controller(path)), rows, fresh, samples, threads)
+    with_band = _yields(dataclasses.replace(job, spec=load_controller(path)), rows, fresh, samples, threads)
     without = _yields(job, rows, fresh, samples, threads)
     note = (f'rest band {1e6 * band:.0f} um (chosen on cylinders 0-{fresh - 1}); on cylinders {fresh}-'
             f'{fresh + samples - 1}: goal yield {100 * without["yield_goal"]:.1f} % without it, '
@@ -214,38 +208,31 @@ def _rank(q: Any) -> tuple[int, int, int]:
 
 
 def _pressure_law(ctx: DesignCase, base: Any, out: Path, samples: int) -> tuple[Path | None, str]:
-    """The chamber-pressure feedback of the case's derived ``pressure`` settings around ``base``
-    (:mod:`pneuservo_design.pressure`, as ``pneuservo-design pressure`` designs it): the first pair
-    of the grid that is feasible there and certified on the sample, written to
-    ``out/<case>_pressure.yaml``; None and why, if none is."""
-    from ..pressure.certificate import certify, pressure_document
-    from ..pressure.loop import TwoLoopPlants
-    from ..pressure.search import search, shortfalls
+    """The chamber-pressure feedback of the case's derived ``pressure`` settings around ``base``, as
+    ``pneuservo-design pressure`` designs it (:func:`pneuservo_design.pressure.certificate.design_pressure`,
+    at most three certification attempts), written to ``out/<case>_pressure.yaml``; None and why, if
+    no pair is feasible and certified."""
+    from ..pressure.certificate import design_pressure, pressure_document
+    from ..pressure.search import shortfalls
     s = dataclasses.replace(ctx.case.pressure, base=base.name)
-    table3 = dict(ctx.case.table3)
-    found = search(base, TwoLoopPlants.from_params(ctx.plants.params), ctx.omega, table3, s,
-                   horizon=ctx.case.horizon, dt=ctx.design.dt)
-    feasible = [c for c in found if not shortfalls(c.evaluation.worst, table3, s)]
-    for tried, cand in enumerate(feasible[:3], 1):
-        cert = certify(ctx, base, s, cand.h, samples=samples, seed=0)
-        if cert.certified:
-            info = {'grid': f'{s.points} x {s.points} log-spaced pairs', 'evaluated': len(found),
-                    'feasible_on_grid': len(feasible), 'certification_attempts': tried}
-            path = write_controller(out / f'{ctx.case.name}_pressure.yaml', pressure_document(base, cand.h, cert, s, info),
-                                    header=f'# {base.name}.yaml plus chamber-pressure feedback, by pneuservo-design auto.\n')
-            return path, (f'pressure feedback g = {cand.gain:.3g} V/Pa, w_h = {cand.corner:.3g} rad/s: certified, load '
-                          f'back in {fmt(cert.worst["load_recovery_s"])} s worst case')
-    best = found[0]
-    return None, (f'pressure feedback: none of the {len(found)} pairs is feasible and certified; the best, g = '
-                  f'{best.gain:.3g} V/Pa, w_h = {best.corner:.3g} rad/s, misses: '
-                  + '; '.join(shortfalls(best.evaluation.worst, table3, s)))
+    found = design_pressure(ctx, base, s, samples=samples, seed=0, attempts=3)
+    cand, cert = found.chosen, found.certificate
+    if cand is None:
+        best = found.found[0]
+        return None, (f'pressure feedback: none of the {len(found.found)} pairs is feasible and certified; the best, '
+                      f'g = {best.gain:.3g} V/Pa, w_h = {best.corner:.3g} rad/s, misses: '
+                      + '; '.join(shortfalls(best.evaluation.worst, dict(ctx.case.table3), s)))
+    path = write_controller(out / f'{ctx.case.name}_pressure.yaml', pressure_document(base, cand.h, cert, s, found.info()),
+                            header=f'# {base.name}.yaml plus chamber-pressure feedback, by pneuservo-design auto.\n')
+    return path, (f'pressure feedback g = {cand.gain:.3g} V/Pa, w_h = {cand.corner:.3g} rad/s: certified, load back in '
+                  f'{fmt(cert.worst["load_recovery_s"])} s worst case')
 
 
 def cmd_auto(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
     from ..hinf.pipeline import design_case
-    from ..hinf.refine_passes import refined_candidates
+    from ..hinf.refine_passes import adopted_refinement, refined_candidates
     from ..judge.qualify import qualify
     from ..judge.report import write_report
     t0 = time.monotonic()
@@ -266,12 +253,7 @@ def cmd_auto(args: argparse.Namespace) -> int:
     if not args.no_refine:
         bar.set_postfix_str('design (refine)')
         refined = refined_candidates(design, case, res, workers=args.workers, progress=not args.no_progress)
-        first = {'robust_stability': res.verification['robust_stability'], 'verification': res.verification,
-                 'worst': res.verification['worst'], 'bounds': res.verification['bounds'],
-                 'beats': beats_rows(dict(specs.rows), res.verification['worst'])}
-        best = max(refined, key=design_score)
-        if design_score(best) > design_score(first):
-            adopted = best
+        adopted = adopted_refinement(specs.rows, res, refined)
     doc = controller_document(res, ctx.plant_config.nominal.sensor_gain, adopted)
     controller = write_controller(out / f'{case}.yaml', doc,
                                   header=f'# {case}: designed by pneuservo-design auto --project {args.project} from '
@@ -378,7 +360,9 @@ def _binding(specs: Any, q: Any, floors: list[Floor]) -> dict[str, Any] | None:
         text = (f'{label}: the best design found reaches {fmt(worst)} worst case against the spec {fmt(goal)} '
                 f'({100 * rel:+.0f} %)')
         wm_t = q.grid['robust_stability']['wm_t_inf'] if hasattr(q, 'grid') else None
-        if wm_t is not None and wm_t >= AT_THE_CERTIFICATE:
+        if wm_t is not None and wm_t >= 1.0:
+            text += f'; robust stability is not certified either, ||W_m T0|| = {wm_t:.3f}'
+        elif wm_t is not None and wm_t >= AT_THE_CERTIFICATE:
             text += (f'; robust stability is at its limit there, ||W_m T0|| = {wm_t:.3f}: the uncertainty of the set '
                      '(W_m) caps the nominal loop, so a faster or flatter step costs the certificate')
         return {'spec': key, 'source': 'design', 'text': text}

@@ -4,11 +4,11 @@
 ``pneuservo-design verify --controller FILE [--set NAME] [--samples N] [--nonlinear] [--json OUT]``  (exit 1: a
 Table 3 row not met or robust stability not certified)
 ``pneuservo-design table [--samples N] [--no-nonlinear]``  (the README's tables, markdown)
-``pneuservo-design synthesize --case small|wide [--set NAME] [--seed N] [--out FILE] [--json OUT] [--refine] ...``
+``pneuservo-design synthesize --case CASE [--set NAME] [--seed N] [--out FILE] [--json OUT] [--refine] ...``
 ``pneuservo-design refine --controller FILE [--out FILE] [--seed N] [--set NAME]``  (once more)
 ``pneuservo-design report --controller FILE --out DIR [--set NAME]``
 ``pneuservo-design limits [--set NAME] [--json OUT]``  (what robust stability leaves the load step)
-``pneuservo-design qft --case small|wide [--seed N] [--out FILE] [--bounds-json FILE] [--report DIR]``
+``pneuservo-design qft --case CASE [--seed N] [--out FILE] [--bounds-json FILE] [--report DIR]``
 ``pneuservo-design qft --check CONTROLLER [--bounds-json FILE]``  (standard QFT, see qft_cli.py)
 ``pneuservo-design compare [--samples N]``  (Table 3's four columns, markdown)
 ``pneuservo-design pressure --case wide [--out DIR]`` / ``--check CONTROLLER``  (chamber-pressure feedback,
@@ -37,13 +37,13 @@ from pneuservo_sim.loop.controller_file import load_controller
 
 from pneuservo_sim import cli_support
 
-from ..controller_doc import controller_document, design_score, write_controller
+from ..controller_doc import controller_document, write_controller
 from ..design_config import DesignCase
 from ..hinf.pipeline import design_case, tradeoff
-from ..hinf.refine_passes import refined_candidates
+from ..hinf.refine_passes import adopted_refinement, refined_candidates
 from ..judge.qualify import DEFAULT_SAMPLES, qualify
 from ..specs.bounds import bound_dc_report
-from ..specs.rows import rows_name
+from ..specs.rows import PAPER_CASES, rows_name
 from ..specs.weights import printed_wm_check
 from .auto import COMMANDS as AUTO_COMMANDS
 from .auto import add_parsers as add_auto_parsers
@@ -77,7 +77,7 @@ def cmd_verify_paper(args: argparse.Namespace) -> int:
     for set_name in _set_names(args):
         design = _with_set(base, set_name)
         out[set_name] = {}
-        for case in ('small', 'wide'):
+        for case in PAPER_CASES:
             spec = load_controller(f'paper_{case}')
             q = qualify(design, spec, samples=args.samples, seed=args.sample_seed)
             ctx = DesignCase(design, design.case(case))
@@ -89,7 +89,7 @@ def cmd_verify_paper(args: argparse.Namespace) -> int:
     print('\nprinted W_m (eqs 20-21): right-half-plane poles and zeros, not used (see uncertainty_weight.py); '
           'bound DC gains (used / as printed): ' + ', '.join(
               f'{k} (eq {d["eq"]}) {d["used"]:.4f} / {d["printed"]:.4f}'
-              for case in ('small', 'wide') for k, d in bound_dc_report(base.case(case).bounds_raw).items()))
+              for case in PAPER_CASES for k, d in bound_dc_report(base.case(case).bounds_raw).items()))
     if args.json:
         dump_json(args.json, out)
     return 0
@@ -130,11 +130,7 @@ def cmd_synthesize(args: argparse.Namespace) -> int:
     if args.refine:
         refined = refined_candidates(design, args.case, res, workers=args.workers, progress=not args.no_progress)
         cands[1:1] = refined
-        chosen = {**cands[0], 'robust_stability': res.verification['robust_stability'],
-                  'verification': res.verification}
-        best = max(refined, key=design_score)
-        if design_score(best) > design_score(chosen):
-            adopted = best
+        adopted = adopted_refinement(ctx_case.table3, res, refined)
     doc = controller_document(res, plant_cfg.nominal.sensor_gain, adopted)
     if adopted is not None:
         cands[0]['label'] = 'H-infinity design (refined below)'

@@ -60,9 +60,8 @@ def _print(cert: Any, base: dict[str, float] | None, table3: dict[str, float], s
 def cmd_pressure(args: argparse.Namespace) -> int:
     from ..controller_doc import write_controller
     from ..design_config import DesignCase
-    from ..pressure.certificate import certify, pressure_document
-    from ..pressure.loop import TwoLoopPlants
-    from ..pressure.search import search, shortfalls
+    from ..pressure.certificate import certify, design_pressure, pressure_document
+    from ..pressure.search import shortfalls
     design = design_config(args)
     if args.check:
         spec = load_controller(args.check)
@@ -83,27 +82,17 @@ def cmd_pressure(args: argparse.Namespace) -> int:
     base = load_controller(s.base)
     ctx = DesignCase(design, design.case(args.case))
     table3 = dict(ctx.case.table3)
-    found = search(base, TwoLoopPlants.from_params(ctx.plants.params), ctx.omega, table3, s,
-                   horizon=ctx.case.horizon, dt=ctx.design.dt)
-    feasible = [c for c in found if not shortfalls(c.evaluation.worst, table3, s)]   # best first
-    chosen, tried = None, 0
-    for cand in feasible:
-        tried += 1
-        cert = certify(ctx, base, s, cand.h, samples=args.samples, seed=args.sample_seed)
-        if cert.certified:
-            chosen = cand
-            break
+    found = design_pressure(ctx, base, s, samples=args.samples, seed=args.sample_seed)
+    chosen, cert = found.chosen, found.certificate
     if chosen is None:
-        best = found[0]
-        print(f'pneuservo-design pressure: no pair of the {len(found)} on the grid of design.yaml is feasible and '
-              f'certified ({tried} feasible on the grid, refused on the sample); the best, g = {best.gain:.3g} V/Pa, '
-              f'w_h = {best.corner:.3g} rad/s, misses: {"; ".join(shortfalls(best.evaluation.worst, table3, s))}',
-              file=sys.stderr)
+        best = found.found[0]
+        print(f'pneuservo-design pressure: no pair of the {len(found.found)} on the grid of design.yaml is feasible '
+              f'and certified ({found.tried} feasible on the grid, refused on the sample); the best, g = '
+              f'{best.gain:.3g} V/Pa, w_h = {best.corner:.3g} rad/s, misses: '
+              f'{"; ".join(shortfalls(best.evaluation.worst, table3, s))}', file=sys.stderr)
         return 1
     base_cert = certify(ctx, base, s, None, samples=args.samples, seed=args.sample_seed)
-    info = {'grid': f'{s.points} x {s.points} log-spaced pairs', 'evaluated': len(found),
-            'feasible_on_grid': len(feasible), 'certification_attempts': tried}
-    write_controller(out, pressure_document(base, chosen.h, cert, s, info),
+    write_controller(out, pressure_document(base, chosen.h, cert, s, found.info()),
                      header=f'# Position law {s.base}.yaml plus chamber-pressure feedback, by pneuservo-design.\n'
                             f'# u = K (F K_P r - K_P y) - H (P_a - P_b). Re-run: pneuservo-design pressure --case '
                             f'{args.case} --out {out.parent} --force\n')
@@ -116,7 +105,8 @@ def add_parsers(sub: Any, add_samples: Any) -> None:
     """The ``pressure`` subcommand."""
     p = sub.add_parser('pressure', help='chamber-pressure feedback around a position law (or --check a version-2 '
                        'controller file)')
-    p.add_argument('--case', choices=('small', 'wide'), help='the case whose design.yaml pressure section to design')
+    p.add_argument('--case', help="the case whose design.yaml pressure section to design (the paper's small or wide, "
+                   "or a project's)")
     p.add_argument('--check', metavar='CONTROLLER', help='certify this controller file (exit 1 if not certified)')
     p.add_argument('--out', default='out/design', metavar='DIR',
                    help='folder for <case>_pressure.yaml (default out/design; into config/controllers needs --force)')

@@ -1,6 +1,6 @@
 """The standard QFT commands of ``pneuservo-design``.
 
-``pneuservo-design qft --case small|wide [--seed N] [--out FILE] [--bounds-json FILE] [--report DIR]``
+``pneuservo-design qft --case CASE [--seed N] [--out FILE] [--bounds-json FILE] [--report DIR]``
 designs (bounds, loop shaping, prefilter, verification) and writes a controller file;
 ``pneuservo-design qft --check CONTROLLER [--bounds-json FILE]`` checks any controller file against
 its case's bounds instead; ``pneuservo-design compare [--samples N]`` prints Table 3's four columns
@@ -58,7 +58,8 @@ def cmd_qft(args: argparse.Namespace) -> int:
             _json(args.bounds_json, bounds.to_json())
         return 0 if chk['all_met'] and chk['robust_stable'] else 1
     if not args.case:
-        print('pneuservo-design qft: error: give --case small|wide (design) or --check CONTROLLER', file=sys.stderr)
+        print("pneuservo-design qft: error: give --case small|wide (the paper's cases, or a project's) or --check "
+              'CONTROLLER', file=sys.stderr)
         return 2
     out = cli_support.refuse_existing(Path(args.out) / f'qft_{args.case}.yaml', args.force, 'a controller file')
     res = design_qft(design, args.case, seed=args.seed, workers=args.workers or default_workers(),
@@ -100,7 +101,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
 def add_parsers(sub: Any, add_samples: Any) -> None:
     """The ``qft`` and ``compare`` subcommands."""
     q = sub.add_parser('qft', help='standard QFT design of one case (or --check a controller against its bounds)')
-    q.add_argument('--case', choices=('small', 'wide'))
+    q.add_argument('--case', help="the design case (the paper's small or wide, or a project's)")
     q.add_argument('--check', metavar='CONTROLLER', help='check this controller file against its case\'s bounds '
                    '(exit 1 if a bound is not met or a plant is unstable)')
     q.add_argument('--seed', type=cli_support.integer(0), default=0, help='seed of the loop-shaping search (default 0)')

@@ -24,7 +24,8 @@ from ..verify.linear import frequency_checks, verify
 from .pipeline import DesignResult
 from .refine import GoalEvaluator, Goals, RefineResult, refine
 
-__all__ = ['REFINE_DEFAULTS', 'refine_settings', 'refine_targets', 'refined_candidates', 'refine_controller_file',
+__all__ = ['REFINE_DEFAULTS', 'refine_settings', 'refine_targets', 'refined_candidates', 'adopted_refinement',
+           'refine_controller_file',
            'BOUND_GOALS', 'LOAD_GOALS', 'LOAD_MARGIN']
 
 
@@ -136,6 +137,17 @@ def refined_candidates(design: DesignConfig, case: str, result: DesignResult, *,
     then = Goals(base.targets, frozenset({'robust'})).keep_met(v1)     # what it meets hard, the rest soft
     last, _, _ = _refine_row(cw, 'refined: rows first, then the bounds and the load', then, r1.k, r1.taus, *args)
     return [*rows, last]
+
+
+def adopted_refinement(table3: Mapping[str, float], result: DesignResult,
+                       refined: Sequence[Mapping[str, Any]]) -> Mapping[str, Any] | None:
+    """The best of the ``refined`` rows (:func:`refined_candidates`) if it ranks above the
+    H-infinity design it started from (:func:`~pneuservo_design.controller_doc.design_score`), else None."""
+    v = result.verification
+    start = {'worst': v['worst'], 'beats': beats_table3(dict(table3), v['worst']), 'bounds': v['bounds'],
+             'robust_stability': v['robust_stability'], 'verification': v}
+    best = max(refined, key=design_score)
+    return best if design_score(best) > design_score(start) else None
 
 
 def refine_controller_file(design: DesignConfig, spec: ControllerSpec, doc: Mapping[str, Any], *, seed: int = 1,

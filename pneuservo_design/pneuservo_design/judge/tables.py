@@ -18,14 +18,14 @@ from pneuservo_sim.plant_config import load_plant_config
 from pneuservo_sim import numfmt
 
 from ..design_config import DesignConfig
-from ..specs.rows import ROWS
+from ..specs.rows import PAPER_CASES, ROWS
 from ..timeresp import STEADY_ERROR_FLOOR_M
 from .qualify import DEFAULT_SAMPLES, Qualification, qualify
 from .two_loop import TwoLoopQualification
 
 __all__ = ['readme_tables', 'bounds_cell', 'cell', 'CASES', 'COLUMNS', 'has_pressure_laws']
 
-CASES = ('small', 'wide')
+CASES = PAPER_CASES         # the tables are the paper's project's
 
 #: The load-step rows: key, label, scale to the printed unit, decimals, floor (printed unit). The
 #: steady-state error is 0 to the accuracy of the final-value solve (STEADY_ERROR_FLOOR_M).

@@ -8,7 +8,9 @@ envelope comes from the case's T_L/T_U (eqs 27-30).
 """
 from __future__ import annotations
 
+import copy
 import dataclasses
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -24,7 +26,22 @@ from pneuservo_sim.uncertainty import uncertainty_set
 from ..design_config import DesignConfig, load_design_config
 from .summary import SpecRow, spec_rows
 
-__all__ = ['build_job', 'job_document', 'job_from_document', 'case_rows']
+__all__ = ['build_job', 'job_document', 'job_from_document', 'case_rows', 'FRICTION_KEYS', 'scaled_friction']
+
+#: the Monte Carlo ranges that are forces, and scale with the cylinder's
+FRICTION_KEYS = ('coulomb_friction', 'static_friction')
+
+
+def scaled_friction(doc: Mapping[str, Any], ratio: float) -> dict[str, Any]:
+    """A montecarlo.yaml document with the friction ranges of every box (``ranges`` and each of
+    ``boxes``) times ``ratio``, e.g. a cylinder's full force :math:`A_P (P_s - P_{atm})` over that of
+    the cylinder the file was written for, so that a friction range is the same share of the force."""
+    out = copy.deepcopy(dict(doc))
+    for box in [out.get('ranges') or {}, *(out.get('boxes') or {}).values()]:
+        for key in FRICTION_KEYS:
+            if key in box:
+                box[key] = [float(f'{ratio * float(v):.6g}') for v in box[key]]
+    return out
 
 
 def _envelope(design: DesignConfig, case: str, sc: McScenario) -> tuple[np.ndarray, np.ndarray]:

@@ -30,6 +30,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+import numpy as np
 from pneuservo_sim.loop.controller_file import ControllerSpec
 from pneuservo_sim.montecarlo.chunk import run_params
 from pneuservo_sim.montecarlo.job import Job
@@ -37,7 +38,8 @@ from pneuservo_sim.montecarlo.kernel import BAND
 
 from .summary import SpecRow, goal_rows, meets_rows
 
-__all__ = ['FRACTIONS', 'Candidate', 'RestBandChoice', 'choose_rest_band', 'rest_band_document', 'with_rest_band']
+__all__ = ['FRACTIONS', 'Candidate', 'RestBandChoice', 'choose_rest_band', 'rest_band_document', 'with_rest_band',
+           'yields']
 
 #: the candidate rest bands, as fractions of the settling band
 FRACTIONS = (0.0, 0.25, 0.5, 0.65, 0.75, 0.85)
@@ -74,12 +76,18 @@ def with_rest_band(spec: ControllerSpec, band_m: float) -> ControllerSpec:
     return dataclasses.replace(spec, rest_band_m=float(band_m), version=max(3, spec.version))
 
 
+def yields(job: Job, rows: list[SpecRow], start: int, count: int, threads: int
+           ) -> tuple[float, dict[str, float], np.ndarray]:
+    """The job's law on cylinders ``start .. start + count - 1``: the share meeting every row of
+    ``rows``, the share meeting each (by row name), and the metrics (cylinders x METRICS)."""
+    m = run_params(job, job.sampler().params(start, count), threads)[1]
+    per = {r.name: float(meets_rows(m, [r]).mean()) for r in rows}
+    return float(meets_rows(m, rows).mean()), per, m
+
+
 def _yields(job: Job, rows: list[SpecRow], band_m: float, start: int, count: int,
             threads: int) -> tuple[float, dict[str, float]]:
-    j = dataclasses.replace(job, spec=with_rest_band(job.spec, band_m))
-    m = run_params(j, j.sampler().params(start, count), threads)[1]
-    per = {r.name: float(meets_rows(m, [r]).mean()) for r in rows}
-    return float(meets_rows(m, rows).mean()), per
+    return yields(dataclasses.replace(job, spec=with_rest_band(job.spec, band_m)), rows, start, count, threads)[:2]
 
 
 def choose_rest_band(jobs: Sequence[Job], rows: Sequence[list[SpecRow]], *, screen: int = 600, confirm: int = 2000,

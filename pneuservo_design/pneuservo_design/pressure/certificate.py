@@ -30,9 +30,9 @@ from ..design_config import DesignCase
 from ..specs.pressure_settings import MARGIN_KEYS, PressureSettings
 from ..specs.rows import combine_worst
 from .loop import Blocks, Evaluation, Tracking, TwoLoopPlants, evaluate
-from .search import shortfalls
+from .search import Candidate, search, shortfalls
 
-__all__ = ['Certificate', 'certify', 'pressure_document', 'CERTIFIED_KEYS']
+__all__ = ['Certificate', 'certify', 'pressure_document', 'CERTIFIED_KEYS', 'PressureDesign', 'design_pressure']
 
 CERTIFIED_KEYS = ('rise_time_s', 'settling_time_s', 'overshoot_pct', 'position_gm_db', 'position_pm_deg',
                   'pressure_gm_db', 'pressure_pm_deg', 'load_peak_m', 'load_recovery_s', 'load_steady_error_m',
@@ -90,6 +90,43 @@ def certify(ctx: DesignCase, spec: ControllerSpec, s: PressureSettings, h: Trans
                 at_one.append(ev)
     return Certificate(sum(len(p) for p in sets), samples, seed, errors, worst, shortfalls(worst, ctx.case.table3, s),
                        at_one)
+
+
+@dataclass(frozen=True)
+class PressureDesign:
+    """What :func:`design_pressure` found: every pair of the grid (best first), the feasible ones,
+    how many of those were certified in turn, and the first that passed with its certificate
+    (``None`` when none did)."""
+
+    found: list[Candidate]
+    feasible: list[Candidate]
+    tried: int
+    chosen: Candidate | None
+    certificate: Certificate | None
+    points: int
+
+    def info(self) -> dict[str, Any]:
+        """The ``design.search`` record of the controller file."""
+        return {'grid': f'{self.points} x {self.points} log-spaced pairs', 'evaluated': len(self.found),
+                'feasible_on_grid': len(self.feasible), 'certification_attempts': self.tried}
+
+
+def design_pressure(ctx: DesignCase, base: ControllerSpec, s: PressureSettings, *, samples: int, seed: int = 0,
+                    attempts: int | None = None) -> PressureDesign:
+    """The pressure feedback around ``base`` (module notes of :mod:`.search`): every pair of the
+    grid judged on the case's grid of plants, then the feasible ones, best first, certified on the
+    sample (:func:`certify`) until one passes, at most ``attempts`` of them (None: all)."""
+    table3 = dict(ctx.case.table3)
+    found = search(base, TwoLoopPlants.from_params(ctx.plants.params), ctx.omega, table3, s,
+                   horizon=ctx.case.horizon, dt=ctx.design.dt)
+    feasible = [c for c in found if not shortfalls(c.evaluation.worst, table3, s)]      # best first
+    tried = 0
+    for cand in feasible[:attempts]:
+        tried += 1
+        cert = certify(ctx, base, s, cand.h, samples=samples, seed=seed)
+        if cert.certified:
+            return PressureDesign(found, feasible, tried, cand, cert, s.points)
+    return PressureDesign(found, feasible, tried, None, None, s.points)
 
 
 def pressure_document(base: ControllerSpec, h: TransferFunctionSpec, cert: Certificate, s: PressureSettings,

@@ -7,7 +7,7 @@ spec (:mod:`.spec_file`) are what the design is held to. With :math:`t_r` the ri
 The bounds are QFT's tracking envelope, looser than the rows, as the paper's are: its T_L and T_U
 (eqs 27-30) rise in 0.662 / 0.194 s (small) and 1.78 / 0.507 s (wide) where Table 3 asks 0.292 and
 1.03 s, and T_U overshoots by 10 %; the rows themselves are held as separate constraints (the
-targets below). The derived bounds keep those ratios:
+targets below). The derived bounds have that shape, with ratios of their own:
 
 * **Lower bound** (the slowest step allowed), four equal poles, rising in :math:`\rho_L t_r`,
   :math:`\rho_L` = :data:`LOWER_RATIO` = 1.25, tighter than the paper's 2.27 (small) and 1.73
@@ -116,21 +116,20 @@ def upper_bound(specs: Specs) -> dict[str, Any]:
     return {'num': [_sig(w * w)], 'den': [1, _sig(2.0 * zeta * w), _sig(w * w)]}
 
 
-def bandwidth_ratio(specs: Specs) -> float:
-    """:math:`r = 0.292 / t_r`."""
-    return _PAPER_RISE_S / specs.rise_time_s
+def _scaled(table: dict[str, float], paper_rise_s: float, specs: Specs) -> dict[str, float]:
+    """A Table 2 row with its two frequencies times the bandwidth ratio (its case's rise time over the spec's)."""
+    r = paper_rise_s / specs.rise_time_s
+    return {k: _sig(v * r) if k in _FREQ_BOX else v for k, v in table.items()}
 
 
 def starting_weights(specs: Specs) -> dict[str, float]:
-    """Table 2's small case with :math:`w_c, w_{bc}` times :math:`r`."""
-    r = bandwidth_ratio(specs)
-    return {k: _sig(v * r) if k in _FREQ_BOX else v for k, v in _TABLE2.items()}
+    """Table 2's small case with :math:`w_c, w_{bc}` times :math:`r = 0.292/t_r`."""
+    return _scaled(_TABLE2, _PAPER_RISE_S, specs)
 
 
 def wide_start(specs: Specs) -> dict[str, float]:
     """Table 2's wide case with :math:`w_c, w_{bc}` times :math:`1.03/t_r`."""
-    r = _PAPER_WIDE_RISE_S / specs.rise_time_s
-    return {k: _sig(v * r) if k in _FREQ_BOX else v for k, v in _TABLE2_WIDE.items()}
+    return _scaled(_TABLE2_WIDE, _PAPER_WIDE_RISE_S, specs)
 
 
 def search_box(specs: Specs) -> dict[str, list[float]]:

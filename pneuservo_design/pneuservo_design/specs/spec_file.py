@@ -9,8 +9,8 @@ without them :mod:`.derive` builds them from the rows. Example (``examples/cyl32
     case: cyl32
     mass: {min: 0.1, max: 2.0, points: 6}      # kg, log-spaced, ends included
     step_m: 0.01
-    rows: {rise_time_s: 0.3, settling_time_s: 0.5, overshoot_pct: 2.0, gm_db: 6.0, pm_deg: 45.0, order: 4}
-    load: {force_n: 20.0, band_m: 2.0e-4, recovery_s: 1.0}
+    rows: {rise_time_s: 0.3, settling_time_s: 0.5, overshoot_pct: 1.0, gm_db: 6.0, pm_deg: 45.0, order: 4}
+    load: {force_n: 10.0, band_m: 2.0e-4, recovery_s: 1.0}
 
 An overshoot row of 0 is read as ``–`` is in Table 3: at most 0.1 % (:mod:`.rows`).
 """

@@ -36,7 +36,10 @@ class Floor:
 def valve_rise_floor(plants: Any, step_m: float) -> tuple[float, float]:
     """``(t, v)``: the least 0 -> 90 % rise time of a ``step_m`` step on the slowest plant of
     ``plants`` (:class:`~pneuservo_design.freq.PlantSet`), and that plant's saturated speed (m/s)."""
-    v = min(p.valve_limit * (lambda c: c[0] / c[2])(eq13_coefficients(p)) for p in plants.params)
+    def speed(p: Any) -> float:           # eq 13 at steady velocity: u b0 / a0
+        b0, _, a0 = eq13_coefficients(p)
+        return p.valve_limit * b0 / a0
+    v = min(speed(p) for p in plants.params)
     return 0.9 * abs(step_m) / v, v
 
 
