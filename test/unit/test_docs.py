@@ -103,15 +103,38 @@ def _expand(path: str) -> list[str]:
     return [re.sub(r'<[^<>]*>', '*', path)]
 
 
+def _tracked() -> set[str]:
+    """What a clean clone has: the tracked files and every folder above them (an ignored
+    ``out/`` or ``build/`` on this machine does not count)."""
+    import subprocess
+    files = subprocess.run(['git', 'ls-files'], cwd=ROOT, capture_output=True, text=True, check=True).stdout.split()
+    found = set(files)
+    for name in files:
+        parts = name.split('/')
+        found.update('/'.join(parts[:i]) for i in range(1, len(parts)))
+    return found
+
+
+TRACKED = _tracked()
+
+
+def _glob(pattern: str) -> re.Pattern[str]:
+    """A glob as ``Path.glob`` reads it: ``*`` within one path segment."""
+    return re.compile('[^/]*'.join(re.escape(part) for part in pattern.split('*')))
+
+
 def _resolves(path: str) -> bool:
-    """On disk from the repository root, or as a package path (``pneuservo_sim/loop/x.py`` is
-    ``pneuservo_sim/pneuservo_sim/loop/x.py``)."""
+    """In a clean clone from the repository root, or as a package path (``pneuservo_sim/loop/x.py``
+    is ``pneuservo_sim/pneuservo_sim/loop/x.py``). What a run writes (``<project>/out/...``) is
+    not in a clone: its project folder must be."""
     path = path.rstrip('/')
+    if '/out/' in f'/{path}/':
+        path = f'/{path}/'.split('/out/')[0].strip('/')
     candidates = [path]
     pkg, _, rest = path.partition('/')
     if pkg.startswith('pneuservo_') and rest:
         candidates.append(f'{pkg}/{pkg}/{rest}')
-    return any(list(ROOT.glob(c)) if '*' in c else (ROOT / c).exists() for c in candidates)
+    return any(any(_glob(c).fullmatch(t) for t in TRACKED) if '*' in c else c in TRACKED for c in candidates)
 
 
 def _named_paths(text: str) -> set[str]:
