@@ -6,7 +6,7 @@ ENV := ./env.sh
 PKGS := pneuservo_sim pneuservo_design pneuservo_ros
 SRC := $(shell find $(PKGS) config -type f -not -path '*/__pycache__/*' 2>/dev/null)
 
-.PHONY: all demo lint test test-fast test-portable test-tools bench faults design tables params frontier mc build kernels clean
+.PHONY: all demo lint test test-fast test-portable test-tools bench profile faults design tables params frontier mc build kernels clean
 
 all: build
 
@@ -89,6 +89,10 @@ bench: kernels
 	$(ENV) python bench/sil_bench.py
 	$(ENV) python bench/metrics_bench.py
 	$(ENV) python bench/mc_bench.py
+
+# Where one step of the ROS loop goes (bench/loop_profile.py; docs/performance.md).
+profile: kernels
+	$(ENV) python bench/loop_profile.py
 
 # The counted fault campaign (bench/faults.py): prints a table of case, tried, outcome.
 faults: kernels

@@ -3,7 +3,10 @@
 Every timing comes with the count that proves the work happened (a benchmark of a loop that
 applied no command measured nothing):
 
-1. A bare rclpy ping-pong between two processes (same QoS, message type and executor pattern).
+1. A bare rclpy ping-pong between two processes (same QoS, message type and executor pattern),
+   with typed messages (the anchor of the lockstep goal) and with the same samples as CDR bytes
+   (``raw=True``, ``publish(bytes)``: what rclpy and the DDS cost without message objects, the
+   way the plant and controller nodes exchange their hot messages).
 2. Lockstep steps/s with plant and controller as separate processes (installed executables, no
    recorder/setpoint/disturbance), and the ratio to the ping-pong; the plant's count of periods
    stepped with their own command.
@@ -51,8 +54,8 @@ def _stop(p: subprocess.Popen) -> None:
     stop_group(p)
 
 
-def pingpong_role(role: str, n: int) -> None:
-    """One side of the ping-pong (run as a child process)."""
+def pingpong_role(role: str, n: int, raw: bool = False) -> None:
+    """One side of the ping-pong (run as a child process); ``raw``: CDR bytes, not message objects."""
     import rclpy
     from pneuservo_ros.messages import qos
     from pneuservo_ros.runner import make_executor, run_node
@@ -60,13 +63,18 @@ def pingpong_role(role: str, n: int) -> None:
     feedback_qos = qos(input_qos('lockstep', 1))    # what the controller subscribes with in lockstep
     signal = qos(signal_qos('lockstep'))
     from rclpy.node import Node
+    from rclpy.serialization import serialize_message
     from sensor_msgs.msg import JointState
+
+    def state() -> JointState:
+        return JointState(name=['piston'], position=[0.0], velocity=[0.0], effort=[0.0])
     if role == 'pong':               # like the controller: answer every state, until SIGINT
         def pong() -> Node:
             node = Node('pong')
             pub = node.create_publisher(JointState, 'b', signal)
-            node.create_subscription(JointState, 'a', lambda m: pub.publish(
-                JointState(name=['valve'], effort=[1.0])), feedback_qos)
+            answer = serialize_message(JointState(name=['valve'], effort=[1.0]))
+            node.create_subscription(JointState, 'a', (lambda m: pub.publish(answer)) if raw else lambda m: pub.publish(
+                JointState(name=['valve'], effort=[1.0])), feedback_qos, raw=raw)
             return node
         run_node(pong, args=[sys.argv[0]], name='pong')
         return
@@ -75,33 +83,39 @@ def pingpong_role(role: str, n: int) -> None:
     ex = make_executor()
     ex.add_node(node)
     pub = node.create_publisher(JointState, 'a', signal)
-    state = {'k': 0, 't0': 0.0}
+    count = {'k': 0, 't0': 0.0}
 
-    def on_reply(_: JointState) -> None:
-        state['k'] += 1
-        if state['k'] == 1:
-            state['t0'] = time.perf_counter()
-        pub.publish(JointState(name=['piston'], position=[0.0], velocity=[0.0], effort=[0.0]))
+    sample = serialize_message(state())
 
-    node.create_subscription(JointState, 'b', on_reply, feedback_qos)
+    def on_reply(_: JointState | bytes) -> None:
+        count['k'] += 1
+        if count['k'] == 1:
+            count['t0'] = time.perf_counter()
+        pub.publish(sample if raw else state())
+
+    node.create_subscription(JointState, 'b', on_reply, feedback_qos, raw=raw)
     while node.count_subscribers('a') < 1 or node.count_publishers('b') < 1:
         ex.spin_once(timeout_sec=0.02)
     end = time.monotonic() + 1.0
     while time.monotonic() < end:
         ex.spin_once(timeout_sec=0.02)
-    pub.publish(JointState(name=['piston'], position=[0.0], velocity=[0.0], effort=[0.0]))
-    while state['k'] < n:
+    pub.publish(state())
+    while count['k'] < n:
         ex.spin_once(timeout_sec=0.1)
-    print(json.dumps({'round_trips_per_s': (n - 1) / (time.perf_counter() - state['t0'])}), flush=True)
+    print(json.dumps({'round_trips_per_s': (n - 1) / (time.perf_counter() - count['t0']), 'round_trips': n - 1}),
+          flush=True)
     node.destroy_node()
     rclpy.try_shutdown()
 
 
-def pingpong(domain: int) -> float:
-    pong = subprocess.Popen([sys.executable, __file__, '--role', 'pong'], env=_env(domain), start_new_session=True)
+def pingpong(domain: int, raw: bool = False) -> float:
+    """Round trips/s of :data:`N_PINGS` - 1 round trips between two processes."""
+    kind = ['raw'] if raw else []
+    pong = subprocess.Popen([sys.executable, __file__, '--role', 'pong', *kind], env=_env(domain),
+                            start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
-        out = subprocess.run([sys.executable, __file__, '--role', 'ping'], env=_env(domain), capture_output=True,
-                             text=True, timeout=300, check=True).stdout
+        out = subprocess.run([sys.executable, __file__, '--role', 'ping', *kind], env=_env(domain),
+                             capture_output=True, text=True, timeout=300, check=True).stdout
     finally:
         _stop(pong)
     return json.loads(out.strip().splitlines()[-1])['round_trips_per_s']
@@ -162,14 +176,16 @@ def main(rt_rate: float = 1000.0) -> None:
     base = random.SystemRandom().randrange(120, 200)
     with tempfile.TemporaryDirectory() as tmp:
         rt_pp = pingpong(base)
+        raw_pp = pingpong(base + 4, raw=True)
         lock, _ = loop(base + 1, 'lockstep', 5.0, Path(tmp))
         full = full_loop(base + 3, Path(tmp))
         rt, rt_ctl = loop(base + 2, 'realtime', 5.0, Path(tmp), rt_rate)
     sps = lock['steps_per_s']
-    print(f'bare rclpy ping-pong, same QoS/type/executor: {rt_pp:7.0f} round trips/s')
+    print(f'bare rclpy ping-pong, same QoS/type/executor: {rt_pp:7.0f} round trips/s typed, {raw_pp:7.0f} as CDR bytes '
+          f'({N_PINGS - 1} round trips each)')
     print(f'lockstep, plant + controller processes: {sps:7.0f} steps/s = {sps / 1000:4.2f}x real time at 1 kHz, '
           f'{lock["counts"]["periods_with_command"]}/{lock["steps"]} periods stepped on their command; '
-          f'ratio to the ping-pong {sps / rt_pp:4.2f} (goal >= 0.8)')
+          f'ratio to the typed ping-pong {sps / rt_pp:4.2f} (goal >= 0.85), to the bytes ping-pong {sps / raw_pp:4.2f}')
     n = full['steps_simulated']
     counts = full['metrics']['counts']
     print(f'full recorded loop (sil, 5 processes, demo light run): {n / full["loop_wall_s"]:7.0f} steps/s in the loop, '
@@ -188,11 +204,18 @@ def main(rt_rate: float = 1000.0) -> None:
           f'p99 {1e6 * lat["compute_latency_p99_s"]:5.0f} us; feedback stamp -> command published: p50 '
           f'{1e6 * lat["feedback_latency_p50_s"]:5.0f} us, p99 {1e6 * lat["feedback_latency_p99_s"]:5.0f} us '
           f'(goal p99 <= 200 us; {lat["compute_latency_n"]} commands)')
+    # one line for bench/ab.py's medians: every figure next to the count that proves it
+    print('figures ' + json.dumps({
+        'lockstep/ping-pong': [round(sps / rt_pp, 3), lock['counts']['periods_with_command']],
+        'full loop x real time': [round(n / full['recorded_wall_s'] / 1000, 3), counts.get('valve_command')],
+        'controller p99 us': [round(1e6 * lat['compute_latency_p99_s'], 1), lat['compute_latency_n']],
+        'feedback->command p99 us': [round(1e6 * lat['feedback_latency_p99_s'], 1), lat['compute_latency_n']],
+        'commanded %': [round(100 * t['command_fraction'], 2), c['periods_with_command']]}))
 
 
 if __name__ == '__main__':
-    if len(sys.argv) == 3 and sys.argv[1] == '--role':
-        pingpong_role(sys.argv[2], N_PINGS)
+    if len(sys.argv) in (3, 4) and sys.argv[1] == '--role':
+        pingpong_role(sys.argv[2], N_PINGS, raw=sys.argv[3:] == ['raw'])
     else:
         ap = cli_support.parser('bench/sil_bench.py', __doc__)
         ap.add_argument('--realtime-rate', type=float, default=1000.0, help='rate of the real-time row, Hz')

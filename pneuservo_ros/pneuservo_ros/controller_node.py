@@ -26,9 +26,10 @@ from rclpy.node import Node
 from sensor_msgs.msg import FluidPressure, JointState
 
 from .diagnostics import Diagnostics
-from .messages import ns_of, qos, stamp_of
+from .messages import fluid_pressure_of, joint_state_of, ns_of, qos
 from .params import declare_params, help_text, load_schema
 from .runner import log_events, run_node, running, set_fifo_priority, write_status
+from .wire import JointStateWriter
 
 __all__ = ['ControllerNode', 'main']
 
@@ -52,11 +53,13 @@ class ControllerNode(Node):
                                    run_duration=self.p['duration'])
         self._pub = self.create_publisher(JointState, c.VALVE_COMMAND, qos(c.signal_qos(self.mode)))
         # feedback: newest sample also for a late (re)start, so a restarted controller resumes
-        self.create_subscription(JointState, c.JOINT_STATE, self._on_feedback, qos(c.input_qos(self.mode, 1)))
+        # the hot inputs as CDR bytes, read by :mod:`.wire` (cheaper than rclpy's message objects)
+        self.create_subscription(JointState, c.JOINT_STATE, self._on_feedback, qos(c.input_qos(self.mode, 1)),
+                                 raw=True)
         if self.core.uses_pressure:              # the state's pressures: the same QoS as the state
             for chamber, topic in enumerate((c.PRESSURE_A, c.PRESSURE_B)):
                 self.create_subscription(FluidPressure, topic, self._pressure_callback(chamber),
-                                         qos(c.input_qos(self.mode, 1)))
+                                         qos(c.input_qos(self.mode, 1)), raw=True)
         if self.core.use_setpoints:
             # latest: a volatile reader, which matches every reliable writer (ros2 topic pub, rqt,
             # Foxglove, and the setpoint node); topic in lockstep: transient local, for the lead
@@ -64,7 +67,7 @@ class ControllerNode(Node):
             self.create_subscription(JointState, c.SETPOINT, self._on_setpoint,
                                      qos(c.input_qos(mode, c.LOCKSTEP_DEPTH)))
         self.diag = Diagnostics(self, 'controller')
-        self._msg = JointState(name=[c.VALVE], effort=[0.0])
+        self._msg = JointStateWriter(c.VALVE, ('effort',))      # commands as CDR bytes (:mod:`.wire`)
         self.compute_latency = WindowStats()      # callback entry -> command published, s
         self.feedback_latency = WindowStats()     # feedback stamp -> command published, s (wall stamps)
         if self.mode == 'realtime':
@@ -92,14 +95,15 @@ class ControllerNode(Node):
                                       ns_of(msg.header.stamp)))
 
     def _pressure_callback(self, chamber: int):  # noqa: ANN202 - a subscription callback
-        def on_pressure(msg: FluidPressure) -> None:
-            self._send(self.core.pressure(chamber, msg.fluid_pressure, ns_of(msg.header.stamp)))
+        def on_pressure(data: bytes) -> None:
+            stamp_ns, value = fluid_pressure_of(data)
+            self._send(self.core.pressure(chamber, value, stamp_ns))
         return on_pressure
 
-    def _on_feedback(self, msg: JointState) -> None:
+    def _on_feedback(self, data: bytes) -> None:
         t_in = time.perf_counter()
-        stamp_ns = ns_of(msg.header.stamp)
-        cmds = self.core.feedback(msg.position[0] if len(msg.position) >= 1 else float('nan'), stamp_ns)
+        stamp_ns, position, _, _ = joint_state_of(data)
+        cmds = self.core.feedback(position[0] if position else float('nan'), stamp_ns)
         self._send(cmds)
         if self.mode == 'realtime' and cmds:
             self.compute_latency.add(time.perf_counter() - t_in)
@@ -110,12 +114,10 @@ class ControllerNode(Node):
         self._send([cmd] if cmd is not None else [])
 
     def _send(self, cmds: list[Command]) -> None:
-        msg = self._msg                          # reused: filling a message costs less than building one
         for cmd in cmds:
-            msg.effort[0] = cmd.u
-            msg.header.stamp = stamp_of(cmd.stamp_ns) if cmd.stamp_ns is not None else self.get_clock().now().to_msg()
-            self._pub.publish(msg)
-            self.diag.publish(stamp=msg.header.stamp, fill=self._diag_values)
+            stamp_ns = cmd.stamp_ns if cmd.stamp_ns is not None else self.get_clock().now().nanoseconds
+            self._pub.publish(self._msg.pack(stamp_ns, cmd.u))
+            self.diag.publish(stamp=stamp_ns, fill=self._diag_values)
         if self.core.events:
             log_events(self, self.core.events)
         if self.core.status is not self._shown:

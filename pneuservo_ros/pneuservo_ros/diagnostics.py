@@ -42,9 +42,10 @@ class Diagnostics:
         """Whether the next :meth:`publish` without ``force`` would publish."""
         return time.monotonic() - self._last >= self.interval
 
-    def publish(self, force: bool = False, stamp: TimeMsg | None = None,
+    def publish(self, force: bool = False, stamp: TimeMsg | int | None = None,
                 fill: Callable[[], Mapping[str, Any]] | None = None) -> None:
-        """Publish the status now if forced or due; ``fill`` (called only then) updates the values."""
+        """Publish the status now if forced or due; ``fill`` (called only then) updates the values.
+        ``stamp``: a message stamp or integer nanoseconds (default: the node's clock now)."""
         now = time.monotonic()
         if not force and now - self._last < self.interval:
             return
@@ -54,6 +55,8 @@ class Diagnostics:
         st = DiagnosticStatus(level=self.level, name=self.name, message=self.message, hardware_id=self.hardware_id,
                               values=[KeyValue(key=k, value=str(v)) for k, v in self.values.items()])
         msg = DiagnosticArray(status=[st])
+        if isinstance(stamp, int):
+            stamp = TimeMsg(sec=stamp // 1_000_000_000, nanosec=stamp % 1_000_000_000)
         msg.header.stamp = stamp if stamp is not None else self._node.get_clock().now().to_msg()
         self._pub.publish(msg)
 

@@ -26,9 +26,10 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import FluidPressure, JointState
 
 from .diagnostics import Diagnostics
-from .messages import ns_of, qos, stamp_of
+from .messages import joint_state_of, ns_of, qos, stamp_of
 from .params import declare_params, help_text, load_schema, mapping_param
 from .runner import log_events, run_node, running, write_status
+from .wire import FluidPressureWriter, JointStateWriter
 
 __all__ = ['PlantNode', 'main', 'LINGER_S']
 
@@ -53,10 +54,13 @@ class PlantNode(Node):
                               load_force=self.p['load_force_source'] == 'topic',
                               n_steps=int(round(self.p['duration'] * rate)) if self.p['duration'] > 0 else -1,
                               spin_margin=self.p['spin_margin'])
-        self._js = JointState(name=[self.p['joint_name']], position=[0.0], velocity=[0.0], effort=[0.0])
-        self._pa, self._pb, self._clock_msg = FluidPressure(), FluidPressure(), Clock()
-        self._pa.header.frame_id, self._pb.header.frame_id = 'chamber_a', 'chamber_b'
-        self._pa.variance = self._pb.variance = params.pressure_noise_std ** 2     # Pa^2, the transducers' noise
+        # the states and pressures as CDR bytes packed into templates (:mod:`.wire`): a typed
+        # message costs more to fill and serialize than the plant costs to step
+        self._js = JointStateWriter(self.p['joint_name'])
+        self._js_bytes = self._js.pack(0, 0.0, 0.0, 0.0)
+        variance = params.pressure_noise_std ** 2                     # Pa^2, the transducers' noise
+        self._pa, self._pb = FluidPressureWriter('chamber_a', variance), FluidPressureWriter('chamber_b', variance)
+        self._clock_msg = Clock()
         sq = qos(c.signal_qos(self.mode))
         self._pubs = [self.create_publisher(JointState, c.JOINT_STATE, sq),
                       self.create_publisher(FluidPressure, c.PRESSURE_A, sq),
@@ -64,7 +68,8 @@ class PlantNode(Node):
         self.published = {t: 0 for t in (c.JOINT_STATE, c.PRESSURE_A, c.PRESSURE_B)}
         self._pub_clock = self.create_publisher(Clock, c.CLOCK, qos(c.clock_qos())) if self.mode == 'lockstep' else None
         # commands: volatile in both modes (a restarted controller's stale answers are refused by stamp)
-        self.create_subscription(JointState, c.VALVE_COMMAND, self._on_command, qos(c.input_qos('realtime', 100)))
+        self.create_subscription(JointState, c.VALVE_COMMAND, self._on_command, qos(c.input_qos('realtime', 100)),
+                                 raw=True)
         if self.core.load_force:
             self.create_subscription(WrenchStamped, c.LOAD_FORCE, self._on_force,
                                      qos(c.input_qos(self.mode, c.LOCKSTEP_DEPTH)))
@@ -94,8 +99,9 @@ class PlantNode(Node):
         return None
 
     # -- messages <-> core -----------------------------------------------------------------------
-    def _on_command(self, msg: JointState) -> None:
-        self._after(self.core.command(msg.effort[0] if len(msg.effort) == 1 else math.nan, ns_of(msg.header.stamp)))
+    def _on_command(self, data: bytes) -> None:
+        stamp_ns, _, _, effort = joint_state_of(data)
+        self._after(self.core.command(effort[0] if len(effort) == 1 else math.nan, stamp_ns))
 
     def _on_force(self, msg: WrenchStamped) -> None:
         self._after(self.core.force(msg.wrench.force.x, ns_of(msg.header.stamp)))
@@ -112,23 +118,20 @@ class PlantNode(Node):
             self.diag.show(self._shown)
 
     def _publish(self, s: PlantSample) -> None:
-        # joint_state first: the controller answers it while the plant publishes the rest. The
-        # messages are reused (constructing rclpy messages costs more than filling them).
-        stamp = stamp_of(s.stamp_ns)
-        js = self._js
-        js.header.stamp = stamp
-        js.position[0], js.velocity[0], js.effort[0] = s.measured, s.velocity, s.force
-        self._pubs[0].publish(js)
+        # joint_state first: the controller answers it while the plant publishes the rest
+        ns = s.stamp_ns
+        self._js_bytes = self._js.pack(ns, s.measured, s.velocity, s.force)
+        pubs = self._pubs
+        pubs[0].publish(self._js_bytes)
         if self._pub_clock is not None and self.core.k % self.p['clock_every'] == 0:
-            self._clock_msg.clock = stamp
+            self._clock_msg.clock = stamp_of(ns)
             self._pub_clock.publish(self._clock_msg)
-        for pub, m, value in ((self._pubs[1], self._pa, s.pressure_a), (self._pubs[2], self._pb, s.pressure_b)):
-            m.header.stamp = stamp
-            m.fluid_pressure = value
-            pub.publish(m)
-        for t in self.published:
-            self.published[t] += 1
-        self.diag.publish(stamp=stamp, fill=self.core.values)
+        pubs[1].publish(self._pa.pack(ns, s.pressure_a))
+        pubs[2].publish(self._pb.pack(ns, s.pressure_b))
+        published = self.published
+        for t in published:
+            published[t] += 1
+        self.diag.publish(stamp=ns, fill=self.core.values)
 
     def start(self) -> None:
         self._wall_start, self._unix_start = time.monotonic(), time.time()
@@ -136,7 +139,7 @@ class PlantNode(Node):
 
     def check_lockstep_wait(self) -> None:
         if self.core.check_wait():
-            self._pubs[0].publish(self._js)              # the state again: its command may be lost
+            self._pubs[0].publish(self._js_bytes)        # the state again: its command may be lost
             self.published[c.JOINT_STATE] += 1
             self.diag.values.update(self.core.values())
         self._after(None)

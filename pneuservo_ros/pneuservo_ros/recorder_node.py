@@ -6,7 +6,9 @@ every ``discovery_interval`` s), else exactly the listed ones. Messages are take
 ``use_sim_time``). The subscription QoS follows the publishers' (reliable only if all are,
 transient local only if all are), so it matches any publisher and loses nothing from our nodes'
 reliable, transient-local topics while it lags by less than their history depth. SIGINT closes the
-bag cleanly; ``status_file`` gets the per-topic counts every flush.
+bag cleanly; ``status_file`` gets the per-topic counts every flush. The recorder wakes every
+``drain_interval`` s and takes what its readers queued meanwhile, instead of waking for each
+message (a context switch per message was most of its CPU in the 1 kHz loop).
 """
 from __future__ import annotations
 
@@ -15,12 +17,13 @@ import time
 from pneuservo_sim.analysis.writer import BagWriter, qos_from_rclpy
 from pneuservo_sim.loop import contract as c
 from rclpy.clock import Clock, ClockType
+from rclpy.executors import Executor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from .messages import message_class
 from .params import declare_params, help_text, load_schema
-from .runner import run_node, write_status
+from .runner import run_node, running, write_status
 
 __all__ = ['RecorderNode', 'main']
 
@@ -42,6 +45,8 @@ class RecorderNode(Node):
         self.skipped: dict[str, str] = {}
         self._subs: dict[str, object] = {}
         self._passes = 0
+        self.taken = 0
+        self._now = self.get_clock().handle          # the receive time without rclpy's Time object
         # wall-clock timers: with use_sim_time a ROS-time timer would wait for a /clock that the
         # plant only publishes once everything (this recorder included) is subscribed
         wall = Clock(clock_type=ClockType.STEADY_TIME)
@@ -81,7 +86,10 @@ class RecorderNode(Node):
                                    f'{"transient local" if latched else "volatile"})')
 
     def _on_message(self, topic: str, data: bytes) -> None:
-        self.bag.write(topic, self.get_clock().now().nanoseconds, data)
+        with self._now:
+            t = self._now.get_now().nanoseconds
+        self.bag.write(topic, t, data)
+        self.taken += 1
 
     def _flush(self) -> None:
         self.bag.flush()
@@ -102,8 +110,23 @@ class RecorderNode(Node):
         super().destroy_node()
 
 
+def _loop(node: RecorderNode, executor: Executor) -> None:
+    """Sleep ``drain_interval``, then take every queued message (and due timer) without waiting."""
+    interval = node.p['drain_interval']
+    while running(node):
+        if interval <= 0.0:
+            executor.spin_once(timeout_sec=0.1)
+            continue
+        time.sleep(interval)
+        while running(node):
+            before = node.taken
+            executor.spin_once(timeout_sec=0.0)
+            if node.taken == before:
+                break
+
+
 def main(args: list[str] | None = None) -> int:
-    return run_node(RecorderNode, args, name='recorder',
+    return run_node(RecorderNode, args, _loop, name='recorder',
                     help=lambda: help_text('recorder', __doc__, load_schema('recorder')))
 
 

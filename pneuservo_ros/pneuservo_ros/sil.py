@@ -49,6 +49,10 @@ NODES = ('recorder', 'controller', 'setpoint', 'disturbance', 'plant')
 # nodes publish LEAD samples ahead, which must cover a clock interval.
 CLOCK_EVERY = 10
 LEAD = 2 * CLOCK_EVERY
+# The recorder runs at this nice value: off the loop's critical path, it takes the CPU the plant
+# and the controller leave (in lockstep they wait for each other, so there is some), instead of
+# preempting them when a message wakes it. It keeps up on average; sil checks the bag holds all.
+RECORDER_NICE = 10
 
 
 def executable(name: str) -> Path:
@@ -132,12 +136,18 @@ def expected_counts(sc: Scenario, plant_status: dict[str, Any],
 class Child:
     """A node process in its own process group, output to a log file."""
 
-    def __init__(self, name: str, argv: list[str], log: Path) -> None:
+    def __init__(self, name: str, argv: list[str], log: Path, nice: int = 0) -> None:
         self.name = name
         self.log = log
         self._fh = open(log, 'wb')
         self.proc = subprocess.Popen(argv, env=child_env(), stdout=self._fh, stderr=subprocess.STDOUT,
                                      start_new_session=True)
+        if nice:
+            # before the child's interpreter has started its DDS threads, which inherit the value
+            try:
+                os.setpriority(os.PRIO_PROCESS, self.proc.pid, nice)
+            except OSError:
+                pass                                  # a priority is a speed matter, not a result
 
     def alive(self) -> bool:
         return self.proc.poll() is None
@@ -190,7 +200,8 @@ def run_scenario_run(sc: Scenario, run: RunSpec, out: Path, timeout: float) -> d
             argv = [str(executable(name)), '--ros-args', '-r', f'__ns:={NAMESPACE}', '--params-file', str(params_file)]
             if name == 'controller' and sc.relay:
                 argv += ['-r', f'{c.VALVE_COMMAND}:={c.VALVE_COMMAND_RAW}']      # through the lossy relay
-            children[name] = Child(name, argv, run_dir / 'logs' / f'{name}.log')
+            children[name] = Child(name, argv, run_dir / 'logs' / f'{name}.log',
+                                   nice=RECORDER_NICE if name == 'recorder' else 0)
         deadline = t0 + timeout
         while time.monotonic() < deadline:
             for child in children.values():

@@ -23,6 +23,12 @@ recorder:
     read_only: true
     description: "close and flush the MCAP chunk at least this often, s"
     validation: {bounds<>: [0.01, 60.0]}
+  drain_interval:
+    type: double
+    default_value: 0.002
+    read_only: true
+    description: "seconds between two drains of the readers' queues: the recorder takes what arrived meanwhile in one go, one wake-up for a burst instead of one per message (off the loop's critical path; 0: take each message as it arrives)"
+    validation: {bounds<>: [0.0, 0.1]}
   status_file:
     type: string
     default_value: ""
