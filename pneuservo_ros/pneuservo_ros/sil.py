@@ -49,7 +49,7 @@ NODES = ('recorder', 'controller', 'setpoint', 'disturbance', 'plant')
 # nodes publish LEAD samples ahead, which must cover a clock interval.
 CLOCK_EVERY = 10
 LEAD = 2 * CLOCK_EVERY
-# The recorder runs at this nice value: off the loop's critical path, it takes the CPU the plant
+# The recorder runs at least this nice: off the loop's critical path, it takes the CPU the plant
 # and the controller leave (in lockstep they wait for each other, so there is some), instead of
 # preempting them when a message wakes it. It keeps up on average; sil checks the bag holds all.
 RECORDER_NICE = 10
@@ -145,7 +145,7 @@ class Child:
         if nice:
             # before the child's interpreter has started its DDS threads, which inherit the value
             try:
-                os.setpriority(os.PRIO_PROCESS, self.proc.pid, nice)
+                os.setpriority(os.PRIO_PROCESS, self.proc.pid, max(nice, os.getpriority(os.PRIO_PROCESS, 0)))
             except OSError:
                 pass                                  # a priority is a speed matter, not a result
 

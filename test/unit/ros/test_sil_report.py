@@ -24,3 +24,22 @@ def test_each_run_gets_its_own_controller_and_the_report_names_both(tmp_path):
     note = design_note(sc)
     assert note.startswith('`wide`: Design verification') and '`wide_pressure`: Two-loop certificate' in note
     assert 'certified; load step back within 0.2 mm after 0.93 s at worst' in note
+
+
+def test_a_child_started_nice_runs_nice_and_the_others_do_not(tmp_path):
+    """sil's recorder runs at RECORDER_NICE (off the loop's critical path), every other node at
+    the caller's priority; the value is the kernel's, read back from /proc."""
+    import os
+    import sys
+
+    from pneuservo_ros.sil import RECORDER_NICE, Child
+    base = os.getpriority(os.PRIO_PROCESS, 0)
+    code = 'import time; time.sleep(5)'
+    kids = [Child(name, [sys.executable, '-c', code], tmp_path / f'{name}.log', nice=nice)
+            for name, nice in (('recorder', RECORDER_NICE), ('plant', 0))]
+    try:
+        seen = [os.getpriority(os.PRIO_PROCESS, k.proc.pid) for k in kids]
+    finally:
+        for k in kids:
+            k.stop(grace=2.0)
+    assert seen == [max(RECORDER_NICE, base), base]
