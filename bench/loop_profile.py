@@ -84,6 +84,21 @@ def pieces(n: int, domain: int) -> list[tuple[str, float]]:
         js.position[0], js.velocity[0], js.effort[0] = 0.1, 0.2, 0.3
         pub.publish(js)
     data = serialize_message(js)
+    import tempfile as _tf
+
+    from pneuservo_ros.runner import make_executor
+    from pneuservo_sim.analysis.writer import BagWriter
+    ex = make_executor()
+    ex.add_node(node)
+    handle = node.get_clock().handle
+    folder = _tf.TemporaryDirectory()
+    bag = BagWriter(Path(folder.name) / 'bag', flush_interval=0.5)
+    bag.add_topic('/pieces', 'sensor_msgs/msg/JointState')
+
+    def record() -> None:                 # what the recorder does per message
+        with handle:
+            t = handle.get_now().nanoseconds
+        bag.write('/pieces', t, data)
     rows = [('plant core: one lockstep step (command in, sample out)',
              _per_call(lambda: plant.command(0.1, (next(k) - 1) * 1_000_000), n)),
             ('controller core: one lockstep step (small)', _per_call(lambda: ctl.feedback(0.001,
@@ -91,7 +106,11 @@ def pieces(n: int, domain: int) -> list[tuple[str, float]]:
             ('state as bytes: pack + publish', _per_call(lambda: pub.publish(writer.pack(1, 0.1, 0.2, 0.3)), n)),
             ('state as a typed message: fill + publish', _per_call(typed, n)),
             ('read a state from bytes (wire)', _per_call(lambda: read_joint_state(data), n)),
-            ('read a state with rclpy\'s deserializer', _per_call(lambda: deserialize_message(data, JointState), n))]
+            ('read a state with rclpy\'s deserializer', _per_call(lambda: deserialize_message(data, JointState), n)),
+            ('recorder: one message into the bag (receive time, MCAP record)', _per_call(record, n)),
+            ('executor: spin_once(timeout 0) with nothing ready', _per_call(lambda: ex.spin_once(timeout_sec=0.0), n))]
+    bag.close()
+    folder.cleanup()
     node.destroy_node()
     rclpy.try_shutdown()
     return rows
@@ -99,7 +118,7 @@ def pieces(n: int, domain: int) -> list[tuple[str, float]]:
 
 # -- 3. one lockstep step, live ------------------------------------------------------------------------
 def _marks(n: int) -> tuple[np.ndarray, list[int]]:
-    return np.zeros((3, n), dtype=np.int64), [0, 0, 0]
+    return np.zeros((6, n), dtype=np.int64), [0] * 6
 
 
 def role(which: str, out: str, steps: int, ros_args: list[str]) -> int:
@@ -130,6 +149,15 @@ def role(which: str, out: str, steps: int, ros_args: list[str]) -> int:
         inner(self, data)
         mark(2)
     setattr(cls, cb, timed)
+    core_cls, core_cb = (mod.PlantCore, 'command') if which == 'plant' else (mod.ControllerCore, 'feedback')
+    core_inner = getattr(core_cls, core_cb)
+
+    def core_timed(self, value, stamp_ns):  # noqa: ANN001, ANN202
+        mark(4)
+        out = core_inner(self, value, stamp_ns)
+        mark(5)
+        return out
+    setattr(core_cls, core_cb, core_timed)
     init = cls.__init__
 
     def patched_init(self) -> None:  # noqa: ANN001
@@ -138,11 +166,105 @@ def role(which: str, out: str, steps: int, ros_args: list[str]) -> int:
         publish = pub.publish
 
         def published(msg) -> None:  # noqa: ANN001
+            mark(3)
             publish(msg)
             mark(1)
         pub.publish = published
     cls.__init__ = patched_init
     return mod.main([which, '--ros-args', *ros_args])
+
+
+def pingpong_role(which: str, out: str, steps: int) -> int:
+    """One side of a bare ping-pong of CDR bytes, timed like :func:`role` (a child process): ``ping``
+    plays the plant (it sends first), ``pong`` the controller."""
+    import atexit
+
+    import rclpy
+    from pneuservo_ros.messages import qos
+    from pneuservo_ros.runner import make_executor
+    from pneuservo_sim.loop.contract import input_qos, signal_qos
+    from rclpy.serialization import serialize_message
+    from sensor_msgs.msg import JointState
+    now = time.perf_counter_ns
+    marks, count = _marks(steps + 100)
+
+    def mark(row: int) -> None:
+        i = count[row]
+        if i < marks.shape[1]:
+            marks[row, i] = now()
+            count[row] = i + 1
+    atexit.register(lambda: np.save(out, marks[:, :max(count)]))
+    rclpy.init()
+    node = rclpy.create_node(which)
+    ex = make_executor()
+    ex.add_node(node)
+    mine, theirs = ('a', 'b') if which == 'ping' else ('b', 'a')
+    pub = node.create_publisher(JointState, mine, qos(signal_qos('lockstep')))
+    sample = serialize_message(JointState(name=['piston'], position=[0.0], velocity=[0.0], effort=[0.0]) if
+                               which == 'ping' else JointState(name=['valve'], effort=[1.0]))
+
+    def send() -> None:
+        mark(3)
+        pub.publish(sample)
+        mark(1)
+
+    def on_message(_: bytes) -> None:
+        mark(0)
+        if which == 'pong' or count[0] < steps:
+            send()
+        mark(2)
+    node.create_subscription(JointState, theirs, on_message, qos(input_qos('lockstep', 1)), raw=True)
+    while node.count_subscribers(mine) < 1 or node.count_publishers(theirs) < 1:
+        ex.spin_once(timeout_sec=0.02)
+    end = time.monotonic() + 1.0
+    while time.monotonic() < end:
+        ex.spin_once(timeout_sec=0.02)
+    if which == 'ping':
+        send()
+        while count[0] < steps:
+            ex.spin_once(timeout_sec=0.1)
+    else:
+        import signal
+
+        from pneuservo_ros.runner import _StopRequest
+        signal.signal(signal.SIGINT, _StopRequest.handle)
+        while not _StopRequest.requested:
+            ex.spin_once(timeout_sec=0.1)
+    node.destroy_node()
+    rclpy.try_shutdown()
+    return 0
+
+
+def _legs(p: np.ndarray, c: np.ndarray, first: str, second: str, what: tuple[str, str]) -> tuple[dict, np.ndarray]:
+    """Per-step legs (ns) of a chain: ``first`` sends sample i (row 3/1: its publish called and
+    returned; sample 0 outside a callback), ``second``'s callback of it (row 0) answers (its publish,
+    rows 3/1), ``first``'s callback of the answer (row 0) sends sample i + 1; and the period."""
+    n = min(p.shape[1] - 1, c.shape[1]) - 1
+    i = np.arange(SKIP, n)
+    legs = {
+        f"{what[0]} -> {second}'s callback (the reader's wake-up, the take)": c[0, i] - p[1, i],
+        f"{second}: {what[0]} in -> publish called (read, core step, pack)": c[3, i] - c[0, i],
+        f"{second}: the {what[1]}'s publish (the DDS write to the waiting {first})": c[1, i] - c[3, i],
+        f"{what[1]} -> {first}'s callback (the reader's wake-up, the take)": p[0, i] - c[1, i],
+        f"{first}: {what[1]} in -> publish called (read, core step, pack)": p[3, i + 1] - p[0, i],
+        f"{first}: the {what[0]}'s publish (the DDS write to the waiting {second})": p[1, i + 1] - p[3, i + 1],
+    }
+    return legs, p[1, i + 1] - p[1, i]
+
+
+def timed_pingpong(domain: int, steps: int, tmp: Path) -> dict:
+    """The bare ping-pong of bytes, leg by leg."""
+    env = sil_bench._env(domain)
+    pong = subprocess.Popen([sys.executable, __file__, '--role', 'pong', str(tmp / 'pong.npy'), str(steps), '--'],
+                            env=env, start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        subprocess.run([sys.executable, __file__, '--role', 'ping', str(tmp / 'ping.npy'), str(steps), '--'],
+                       env=env, check=True, timeout=300, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    finally:
+        sil_bench._stop(pong)
+    legs, period = _legs(np.load(tmp / 'ping.npy'), np.load(tmp / 'pong.npy'), 'ping', 'pong', ('sample', 'answer'))
+    return {'legs': {k: float(np.median(v)) * 1e-9 for k, v in legs.items()},
+            'period_p50': float(np.median(period)) * 1e-9, 'steps_timed': len(period)}
 
 
 def _threads(pid: int) -> dict[str, float]:
@@ -195,22 +317,16 @@ def live_pair(domain: int, steps: int, tmp: Path) -> dict:
     if plant.returncode != 0:
         raise SystemExit(f'loop_profile: the plant exited {plant.returncode}:\n{plant.stderr.read()[-2000:]}')
     p, c = np.load(tmp / 'plant.npy'), np.load(tmp / 'ctl.npy')
-    # plant: row 1 [i] state i published (state 0 at the start, outside a callback), row 0 [i] the
-    # callback of command i, row 2 [i] its end; controller: row 0 [i] the callback of state i, row 1 [i]
-    # command i published
+    legs, period = _legs(p, c, 'plant', 'controller', ('state', 'command'))
     n = min(p.shape[1] - 1, c.shape[1]) - 1
     i = np.arange(SKIP, n)
-    legs = {
-        "state -> controller's callback (DDS, wake-up, take)": c[0, i] - p[1, i],
-        "controller: state in -> command published (core step, pack, publish)": c[1, i] - c[0, i],
-        "command -> plant's callback (DDS, wake-up, take)": p[0, i] - c[1, i],
-        "plant: command in -> next state published (core step, pack, publish)": p[1, i + 1] - p[0, i],
-    }
-    period = p[1, i + 1] - p[1, i]
     after = p[2, i] - p[1, i + 1]
+    cores = {'plant core (PlantCore.command) inside its callback': p[5, i] - p[4, i],
+             'controller core (ControllerCore.feedback) inside its callback': c[5, i] - c[4, i]}
     doc = json.loads(status.read_text())
     cpu, wall = _window(samples, doc['start_time_unix'], doc['run_wall_s'])
-    return {'cpu': cpu, 'cpu_wall_s': wall, 'legs': {k: float(np.median(v)) * 1e-9 for k, v in legs.items()},
+    return {'cores': {k: float(np.median(v)) * 1e-9 for k, v in cores.items()}, 'cpu': cpu, 'cpu_wall_s': wall,
+            'legs': {k: float(np.median(v)) * 1e-9 for k, v in legs.items()},
             'legs_mean': {k: float(np.mean(v)) * 1e-9 for k, v in legs.items()},
             'period_p50': float(np.median(period)) * 1e-9, 'period_mean': float(np.mean(period)) * 1e-9,
             'after_state_p50': float(np.median(after)) * 1e-9, 'steps_timed': len(i),
@@ -286,6 +402,11 @@ def main(steps: int, n_calls: int) -> None:
     for name, t in pieces(n_calls, base + 2):
         print(f'    {us * t:6.1f} us  {name}')
     with tempfile.TemporaryDirectory() as tmp:
+        pp = timed_pingpong(base + 5, steps, Path(tmp))
+        print(f'   the bytes ping-pong leg by leg, p50 of {pp["steps_timed"]} round trips:')
+        for name, t in pp['legs'].items():
+            print(f'    {us * t:6.1f} us  {name}')
+        print(f'    {us * sum(pp["legs"].values()):6.1f} us  the legs added; the round trip p50 {us * pp["period_p50"]:.1f} us')
         live = live_pair(base + 3, steps, Path(tmp))
         print(f'3. one lockstep step, live: {live["steps"]} steps ({live["commands_applied"]} applied commands), '
               f'{live["steps_per_s"]:.0f} steps/s; p50 of {live["steps_timed"]} steps (mean in brackets):')
@@ -293,6 +414,8 @@ def main(steps: int, n_calls: int) -> None:
             print(f'    {us * t:6.1f} us ({us * live["legs_mean"][name]:6.1f})  {name}')
         print(f'    {us * sum(live["legs"].values()):6.1f} us           the legs added; the step period p50 '
               f'{us * live["period_p50"]:.1f} us (mean {us * live["period_mean"]:.1f})')
+        for name, t in live['cores'].items():
+            print(f'    {us * t:6.1f} us           of which the {name}')
         print(f'    {us * live["after_state_p50"]:6.1f} us           the plant after its state (pressures, /clock, '
               'diagnostics), in parallel with the state\'s way')
         steps_w = live['steps_per_s'] * live['cpu_wall_s']
@@ -315,6 +438,8 @@ def main(steps: int, n_calls: int) -> None:
 if __name__ == '__main__':
     if len(sys.argv) > 2 and sys.argv[1] == '--role':
         sep = sys.argv.index('--')
+        if sys.argv[2] in ('ping', 'pong'):
+            raise SystemExit(pingpong_role(sys.argv[2], sys.argv[3], int(sys.argv[4])))
         raise SystemExit(role(sys.argv[2], sys.argv[3], int(sys.argv[4]), sys.argv[sep + 1:]))
     ap = cli_support.parser('bench/loop_profile.py', __doc__)
     ap.add_argument('--steps', type=int, default=10000, help='lockstep steps of the live profile (default 10000)')
