@@ -2,6 +2,7 @@
 the executor, stop signals, real-time scheduling and the JSON status file."""
 from __future__ import annotations
 
+import gc
 from collections.abc import Callable, Mapping
 from typing import Any
 
@@ -68,7 +69,8 @@ def run_node(factory: Callable[[], Node], args: list[str] | None = None,
 
     ``-h``/``--help`` prints ``help()`` (the parameters) and returns 0 without creating a node; any
     other word outside ``--ros-args`` is refused with exit code 2. ``loop`` replaces
-    ``executor.spin()`` for nodes that pace themselves; it runs while :func:`running`. A node that
+    ``executor.spin()`` for nodes that pace themselves; it runs while :func:`running`. The objects
+    made at start-up are frozen out of the garbage collector's generations (``gc.freeze``). A node that
     cannot start (bad parameter, bad file: :class:`ValueError`, :class:`OSError`) logs one ERROR
     line through the logger named ``name`` and returns exit code 2. The node logs INFO when it
     stops, with its ``stop_summary()`` if it has one, and a WARN with ``run_warning()`` if that
@@ -101,6 +103,9 @@ def run_node(factory: Callable[[], Node], args: list[str] | None = None,
         node = factory()
         executor = make_executor()
         executor.add_node(node)
+        # what start-up made (rclpy, numpy, numba, the law: ~10^5 objects) leaves the collector's
+        # sight, so that a collection in the loop scans only what the loop made
+        gc.freeze()
         if loop is None:
             while running(node):
                 executor.spin_once(timeout_sec=0.1)
