@@ -117,25 +117,26 @@ def pieces(n: int, domain: int) -> list[tuple[str, float]]:
 
 
 # -- 3. one lockstep step, live ------------------------------------------------------------------------
-def _marks(n: int) -> tuple[np.ndarray, list[int]]:
-    return np.zeros((6, n), dtype=np.int64), [0] * 6
+class _Marks:
+    """Timestamps (``perf_counter_ns``, CLOCK_MONOTONIC) in preallocated rows, saved at exit."""
+
+    def __init__(self, n: int, out: str) -> None:
+        import atexit
+        self.rows = np.zeros((6, n), dtype=np.int64)
+        self.count = [0] * 6
+        self._now = time.perf_counter_ns
+        atexit.register(lambda: np.save(out, self.rows[:, :max(self.count)]))
+
+    def __call__(self, row: int) -> None:
+        i = self.count[row]
+        if i < self.rows.shape[1]:
+            self.rows[row, i] = self._now()
+            self.count[row] = i + 1
 
 
 def role(which: str, out: str, steps: int, ros_args: list[str]) -> int:
     """Run the plant or controller node with its hot path timed (a child process)."""
-    import atexit
-    now = time.perf_counter_ns
-    marks, count = _marks(steps + 100)
-
-    def mark(row: int) -> None:
-        i = count[row]
-        if i < marks.shape[1]:
-            marks[row, i] = now()
-            count[row] = i + 1
-
-    def save() -> None:
-        np.save(out, marks[:, :max(count)])
-    atexit.register(save)
+    mark = _Marks(steps + 100, out)
     if which == 'plant':
         from pneuservo_ros import plant_node as mod
         cls, cb = mod.PlantNode, '_on_command'
@@ -177,7 +178,6 @@ def role(which: str, out: str, steps: int, ros_args: list[str]) -> int:
 def pingpong_role(which: str, out: str, steps: int) -> int:
     """One side of a bare ping-pong of CDR bytes, timed like :func:`role` (a child process): ``ping``
     plays the plant (it sends first), ``pong`` the controller."""
-    import atexit
 
     import rclpy
     from pneuservo_ros.messages import qos
@@ -185,15 +185,7 @@ def pingpong_role(which: str, out: str, steps: int) -> int:
     from pneuservo_sim.loop.contract import input_qos, signal_qos
     from rclpy.serialization import serialize_message
     from sensor_msgs.msg import JointState
-    now = time.perf_counter_ns
-    marks, count = _marks(steps + 100)
-
-    def mark(row: int) -> None:
-        i = count[row]
-        if i < marks.shape[1]:
-            marks[row, i] = now()
-            count[row] = i + 1
-    atexit.register(lambda: np.save(out, marks[:, :max(count)]))
+    mark = _Marks(steps + 100, out)
     rclpy.init()
     node = rclpy.create_node(which)
     ex = make_executor()
@@ -210,7 +202,7 @@ def pingpong_role(which: str, out: str, steps: int) -> int:
 
     def on_message(_: bytes) -> None:
         mark(0)
-        if which == 'pong' or count[0] < steps:
+        if which == 'pong' or mark.count[0] < steps:
             send()
         mark(2)
     node.create_subscription(JointState, theirs, on_message, qos(input_qos('lockstep', 1)), raw=True)
@@ -221,7 +213,7 @@ def pingpong_role(which: str, out: str, steps: int) -> int:
         ex.spin_once(timeout_sec=0.02)
     if which == 'ping':
         send()
-        while count[0] < steps:
+        while mark.count[0] < steps:
             ex.spin_once(timeout_sec=0.1)
     else:
         import signal
