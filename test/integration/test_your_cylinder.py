@@ -12,7 +12,7 @@ import subprocess
 
 from .procs import ENV_SH, ROOT
 
-SMALL = ['--swarm', '3', '--iterations', '1', '--samples', '20', '--mc', '16', '--no-refine', '--no-pressure',
+SMALL = ['--swarm', '3', '--iterations', '1', '--samples', '20', '--mc', '16', '--no-refine', '--no-pressure', '--no-qft',
          '--no-progress']
 
 

@@ -228,6 +228,19 @@ def _pressure_law(ctx: DesignCase, base: Any, out: Path, samples: int) -> tuple[
                   f'{fmt(cert.worst["load_recovery_s"])} s worst case')
 
 
+def _qft_law(design: Any, case: str, out: Path, workers: int | None, progress: bool) -> Path:
+    """The standard QFT design of the case's derived ``qft`` settings
+    (:func:`pneuservo_design.qft.design.design_qft`, as ``pneuservo-design qft`` designs it),
+    written to ``out/qft_<case>.yaml``."""
+    from ..pso import default_workers
+    from ..qft.design import design_qft, qft_document
+    res = design_qft(design, case, seed=0, workers=workers or default_workers(), progress=progress)
+    ctx = DesignCase(design, design.case(case))
+    return write_controller(out / f'qft_{case}.yaml', qft_document(res, ctx.plant_config.nominal.sensor_gain),
+                            header=f'# qft_{case}: standard QFT design by pneuservo-design auto (the derived case: '
+                                   'design.yaml beside this file)\n')
+
+
 def cmd_auto(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
@@ -262,6 +275,20 @@ def cmd_auto(args: argparse.Namespace) -> int:
     bar.set_postfix_str('qualify (grid, sample, nonlinear)')
     spec = position = load_controller(controller)
     q = qualify(design, spec, samples=args.samples, seed=0, nonlinear=True)
+    qft_note = None
+    if not (all(q.beats.values()) and q.robust) and not args.no_qft:
+        # where the hybrid law misses a row: the standard QFT design of the same specs, kept if it ranks higher
+        bar.set_postfix_str('standard QFT (a row missed)')
+        found = _qft_law(design, case, out, args.workers, not args.no_progress)
+        qq = qualify(design, load_controller(found), samples=args.samples, seed=0, nonlinear=True)
+        met_rows = sum(bool(v) for v in qq.beats.values())
+        qft_note = (f'standard QFT {found.name}: {met_rows} of {len(qq.beats)} rows met worst case, robust stability '
+                    f'{"certified" if qq.robust else "NOT certified"}')
+        if _rank(qq) > _rank(q):
+            controller, spec, position, q = found, load_controller(found), load_controller(found), qq
+            qft_note += f'; adopted: {found.name}'
+        else:
+            qft_note += f'; kept {controller.name} (it ranks no higher)'
     pressure_note = None
     if not q.load_ok and not args.no_pressure:
         bar.set_postfix_str('pressure feedback (the load goal)')
@@ -309,11 +336,11 @@ def cmd_auto(args: argparse.Namespace) -> int:
                'nonlinear': {m: {'worst': nl_worst[m], 'beats': nl_beats[m]} for m in nl_worst},
                'floors': [dataclasses.asdict(f) for f in floors], 'binding': binding, 'monte_carlo': mc,
                'plants': q.plants, 'seconds': seconds, 'evaluations': res.pso.evaluations,
-               'pressure': pressure_note, 'uses_pressure': spec.uses_pressure, 'rest_band': rest_note,
+               'qft': qft_note, 'pressure': pressure_note, 'uses_pressure': spec.uses_pressure, 'rest_band': rest_note,
                'final_controller': str(controller)}
     cli_support.write_json(out / 'summary.json', summary)
     (out / 'report.md').write_text(_report_md(project, q, mc, floors, binding, met, load_ok, seconds, controller,
-                                              scenario, res.pso.evaluations, (pressure_note, rest_note)))
+                                              scenario, res.pso.evaluations, (qft_note, pressure_note, rest_note)))
     bar.update(1)
     bar.close()
     table = _rows_table(dict(specs.rows), q, mc['rows'] if mc else None, specs.load.recovery_s)
@@ -332,7 +359,7 @@ def cmd_auto(args: argparse.Namespace) -> int:
               f'{100 * mc["at_rest"]:.1f} %')
     for f in floors:
         print(f'floor: {f.spec} {f.text}')
-    for note in (pressure_note, rest_note):
+    for note in (qft_note, pressure_note, rest_note):
         if note:
             print(note)
     if binding:
@@ -418,6 +445,8 @@ def add_parsers(sub: Any, add_samples: Any) -> None:
                    help='leave out the fixed-order refinements of the H-infinity design (synthesize --refine)')
     a.add_argument('--no-rest-band', action='store_true',
                    help='no rest band, even where the Monte Carlo pistons do not all come to rest')
+    a.add_argument('--no-qft', action='store_true',
+                   help='no standard QFT design, even where the hybrid law misses a row')
     a.add_argument('--no-pressure', action='store_true',
                    help='no chamber-pressure feedback, even where the load goal needs it')
     a.add_argument('--no-progress', action='store_true', help='no progress bar')

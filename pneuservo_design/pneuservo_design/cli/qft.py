@@ -19,7 +19,7 @@ from pneuservo_sim.loop.controller_file import load_controller
 
 from pneuservo_sim import cli_support
 
-from ..specs.rows import row_goal
+from ..specs.rows import row_goal, rows_name
 from .output import fmt, position_law, text_table
 from .project_args import design_config
 
@@ -74,10 +74,12 @@ def cmd_qft(args: argparse.Namespace) -> int:
                             f'{args.seed} --out {out.parent} --force\n')
     _print_check(out, res.check)
     v = res.verification
-    paper = res.settings.paper or {}
-    rows = [['row', 'Table 3 (standard QFT)', 'nominal', 'worst case']]
+    # the paper's cases: its standard QFT column of Table 3; a project's: its spec's rows
+    paper_case = rows_name(args.case) == 'Table 3'
+    printed_rows = (res.settings.paper or {}) if paper_case else dict(ctx.case.table3)
+    rows = [['row', 'Table 3 (standard QFT)' if paper_case else 'spec', 'nominal', 'worst case']]
     for key in ('rise_time_s', 'settling_time_s', 'overshoot_pct', 'gm_db', 'pm_deg', 'order'):
-        printed = paper.get(key)
+        printed = printed_rows.get(key)
         goal = f'– (<= {row_goal(key, printed):g})' if key == 'overshoot_pct' and printed == 0.0 else fmt(printed)
         rows.append([key, goal, fmt(v['nominal'][key]), fmt(v['worst'][key])])
     print(text_table(rows))

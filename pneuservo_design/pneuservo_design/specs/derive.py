@@ -168,6 +168,32 @@ def pressure_settings(specs: Specs, plant: Any) -> dict[str, Any]:
             'transducer_bandwidth_hz': plant.pressure_bandwidth or 1000.0, 'gain_errors': [0.99, 1.01]}
 
 
+# the paper's small QFT design grid (design.yaml, rad/s), scaled like the weights
+_QFT_GRID = (0.5, 1, 2, 3, 5, 7, 10, 15, 20, 30, 50, 70, 100, 150, 200, 300, 500, 1000, 3000, 10000)
+
+
+def qft_settings(specs: Specs) -> dict[str, Any]:
+    r"""The ``qft`` block of the case: the standard QFT design (:mod:`pneuservo_design.qft`) of the
+    spec, as design.yaml gives the paper's small case, with its design frequencies below
+    1000 rad/s scaled by :math:`r = 0.292\,\mathrm{s}/t_r` (the ones above, where only the margins
+    bind, kept), the spec's margins as the stability bound, the rows with the design margin
+    (:func:`targets`) as the time constraints, and the controller's structure within the spec's
+    order: one real zero and up to two real poles, the prefilter as the H-infinity design's."""
+    r = _PAPER_RISE_S / specs.rise_time_s
+    grid = sorted({_sig(f * r) for f in _QFT_GRID if f < 1000} | {f for f in _QFT_GRID if f >= 1000})
+    t = targets(specs)
+    order = int(specs.rows['order'])
+    return {'frequencies': [float(f) for f in grid], 'stability_points': 150, 'phase_step_deg': 1.0, 'samples': 2000,
+            'stability': {'gm_db': float(specs.rows['gm_db']), 'pm_deg': float(specs.rows['pm_deg'])},
+            'tracking': True, 'tracking_fraction': 0.5,
+            'controller': {'real_zeros': min(1, order - 1), 'real_poles': min(2, order), 'complex_zeros': 0,
+                           'complex_poles': 0, 'gain': [1.0e-3, 100.0], 'corners_rad_s': [_sig(0.1 * r), 3000.0],
+                           'damping': [0.3, 2.0]},
+            'prefilter': {'zeros': 2, 'poles': 3, 'tau_range': [2.0e-3, max(3.0, _sig(2.0 * specs.settling_time_s))]},
+            'pso': {'swarm': 24, 'iterations': 60},
+            'constraints': {k: t[k] for k in ('rise_time_s', 'settling_time_s', 'overshoot_pct')}}
+
+
 def case_document(specs: Specs, plant: Any = None) -> dict[str, Any]:
     """The ``cases.<case>`` block of design.yaml for ``specs``: the spec's bounds if it gives them,
     else :func:`lower_bound`/:func:`upper_bound`; the spec's rows as the case's table; with the
@@ -186,6 +212,7 @@ def case_document(specs: Specs, plant: Any = None) -> dict[str, Any]:
         'search': search_box(specs),
         'constraints': targets(specs),
         'load': {'force_n': load.force_n, 'band_m': load.band_m, 'recovery_s': load.recovery_s},
+        'qft': qft_settings(specs),
         **({'pressure': pressure_settings(specs, plant)} if plant is not None else {}),
     }
 

@@ -11,8 +11,8 @@ from pneuservo_design.cli.design import main
 
 from test.conftest import ROOT
 
-SMALL = ['--swarm', '3', '--iterations', '1', '--samples', '20', '--mc', '16', '--no-refine', '--no-pressure', '--no-progress',
-         '--workers', '1']
+SMALL = ['--swarm', '3', '--iterations', '1', '--samples', '20', '--mc', '16', '--no-refine', '--no-pressure', '--no-qft',
+         '--no-progress', '--workers', '1']
 
 
 def _copy(tmp_path, name='cyl32x100'):

@@ -81,3 +81,17 @@ def test_the_search_settings_of_the_specs_replace_the_pso_defaults():
     s = parse_specs({**GOOD, 'search': {'swarm': 4, 'iterations': 3}})
     pso = derive.design_document(s)['pso']
     assert (pso['swarm'], pso['iterations'], pso['seed']) == (4, 3, derive.PSO['seed'])
+
+
+@pytest.mark.parametrize('order', [4, 2])
+def test_the_standard_qft_settings_hold_the_specs_margins_rows_and_order(order):
+    s = parse_specs(dict(GOOD, rows={**GOOD['rows'], 'order': order}))
+    q = parse_design_config(derive.design_document(s), 'derived').case('cyl50').qft
+    assert (q.gm_db, q.pm_deg) == (s.rows['gm_db'], s.rows['pm_deg'])
+    t = derive.targets(s)
+    assert {k: q.constraints[k] for k in ('rise_time_s', 'settling_time_s', 'overshoot_pct')} == \
+        {k: t[k] for k in ('rise_time_s', 'settling_time_s', 'overshoot_pct')}
+    assert q.real_zeros + 2 * q.complex_zeros <= q.real_poles + 2 * q.complex_poles <= order
+    # the crossover band scales with 1/t_r; the frequencies where only the margins bind stay
+    r = 0.292 / s.rows['rise_time_s']
+    assert min(q.frequencies) == pytest.approx(0.5 * r, rel=1e-3) and max(q.frequencies) == 10000.0
