@@ -86,3 +86,23 @@ def test_the_monte_carlo_friction_is_scaled_to_the_cylinders_force(tmp_path):
     own = p.root / 'montecarlo.yaml'
     shutil.copy(ROOT / 'config' / 'montecarlo.yaml', own)
     assert _montecarlo_config(p, tmp_path) == own          # a project's own file is used as it is
+
+
+def test_the_standard_qft_stage_writes_a_law_of_the_specs_order(tmp_path):
+    """auto's standard QFT stage on the derived qft settings (shrunk: few frequencies, a small
+    search): a controller file of the case, K within the spec's order, F as the settings say."""
+    import dataclasses
+
+    from pneuservo_design.cli.auto import _qft_law
+    from pneuservo_design.project import load_project
+    from pneuservo_sim.loop.controller_file import load_controller
+    project = load_project(ROOT / 'examples' / 'cyl32x100')
+    design, case = project.design, project.specs.case
+    c = design.case(case)
+    small = dataclasses.replace(c.qft, frequencies=tuple(c.qft.frequencies[::4]), stability_points=8, samples=20,
+                                phase_step_deg=5.0, swarm=4, iterations=2)
+    design = dataclasses.replace(design, cases={**design.cases, case: dataclasses.replace(c, qft=small)})
+    path = _qft_law(design, case, tmp_path, workers=1, progress=False)
+    assert path == tmp_path / f'qft_{case}.yaml'
+    law = load_controller(path)
+    assert law.case == case and law.K.order <= project.specs.rows['order'] and law.F.order <= small.prefilter_poles
