@@ -62,6 +62,7 @@ def test_auto_writes_a_controller_scenario_and_report(tmp_path, capsys):
     assert sc.plant_params(sc.run('heavy')).load_mass == 2.0 and sc.plant_params(sc.run('light')).piston_area == 8.042e-4
     assert summary['monte_carlo']['samples'] == 16 and 0.0 <= summary['monte_carlo']['yield_goal'] <= 1.0
     assert summary['plants'] == 378 + 20 and {f['spec'] for f in summary['floors']} == {'rise_time_s', 'load.recovery_s'}
+    assert summary['qft'] is None and not (run / 'qft_cyl32.yaml').exists()          # --no-qft: no QFT stage
     report = (run / 'report.md').read_text()
     assert 'rise time 0–90 % (s)' in report and (run / 'report' / 'steps.png').stat().st_size > 0
     assert 'Table 3' not in report and 'paper' not in report
