@@ -84,14 +84,12 @@ def pieces(n: int, domain: int) -> list[tuple[str, float]]:
         js.position[0], js.velocity[0], js.effort[0] = 0.1, 0.2, 0.3
         pub.publish(js)
     data = serialize_message(js)
-    import tempfile as _tf
-
     from pneuservo_ros.runner import make_executor
     from pneuservo_sim.analysis.writer import BagWriter
     ex = make_executor()
     ex.add_node(node)
     handle = node.get_clock().handle
-    folder = _tf.TemporaryDirectory()
+    folder = tempfile.TemporaryDirectory()
     bag = BagWriter(Path(folder.name) / 'bag', flush_interval=0.5)
     bag.add_topic('/pieces', 'sensor_msgs/msg/JointState')
 
@@ -241,7 +239,7 @@ def _legs(p: np.ndarray, c: np.ndarray, first: str, second: str, what: tuple[str
         f"{first}: {what[1]} in -> publish called (read, core step, pack)": p[3, i + 1] - p[0, i],
         f"{first}: the {what[0]}'s publish (the DDS write to the waiting {second})": p[1, i + 1] - p[3, i + 1],
     }
-    return legs, p[1, i + 1] - p[1, i]
+    return legs, p[1, i + 1] - p[1, i], i
 
 
 def timed_pingpong(domain: int, steps: int, tmp: Path) -> dict:
@@ -254,7 +252,7 @@ def timed_pingpong(domain: int, steps: int, tmp: Path) -> dict:
                        env=env, check=True, timeout=300, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     finally:
         sil_bench._stop(pong)
-    legs, period = _legs(np.load(tmp / 'ping.npy'), np.load(tmp / 'pong.npy'), 'ping', 'pong', ('sample', 'answer'))
+    legs, period, _ = _legs(np.load(tmp / 'ping.npy'), np.load(tmp / 'pong.npy'), 'ping', 'pong', ('sample', 'answer'))
     return {'legs': {k: float(np.median(v)) * 1e-9 for k, v in legs.items()},
             'period_p50': float(np.median(period)) * 1e-9, 'steps_timed': len(period)}
 
@@ -272,9 +270,14 @@ def _threads(pid: int) -> dict[str, float]:
             stat = (task / 'stat').read_text()
         except OSError:
             continue
-        fields = stat[stat.rfind(')') + 2:].split()
-        out['main thread' if task.name == str(pid) else 'other threads'] += (int(fields[11]) + int(fields[12])) / TICK
+        out['main thread' if task.name == str(pid) else 'other threads'] += _stat(stat)[1]
     return out
+
+
+def _stat(text: str) -> tuple[int, float]:
+    """``(parent pid, CPU s)`` of a ``/proc/.../stat`` line (user + system time)."""
+    f = text[text.rfind(')') + 2:].split()
+    return int(f[1]), (int(f[11]) + int(f[12])) / TICK
 
 
 def _window(samples: list, t0: float, run_s: float) -> tuple[dict, float]:
@@ -296,22 +299,22 @@ def live_pair(domain: int, steps: int, tmp: Path) -> dict:
                             *common, '-p', 'controller:=small', '-p', 'setpoint_source:=hold'],
                            env=env, start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     status = tmp / 'plant.json'
+    log = open(tmp / 'plant.log', 'wb')                 # noqa: SIM115 - closed once the plant has exited
     plant = subprocess.Popen([sys.executable, __file__, '--role', 'plant', str(tmp / 'plant.npy'), str(steps), '--',
                               *common, '-p', 'load_force_source:=none', '-p', f'duration:={steps / 1000}',
                               '-p', f'status_file:={status}', '-p', 'watchdog_timeout:=1.0', '-p',
                               'exit_after_duration:=true', '-p', 'min_subscribers:=1'],
-                             env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+                             env=env, stdout=subprocess.DEVNULL, stderr=log)
     samples = []
     while plant.poll() is None:
         samples.append((time.time(), {'plant': _threads(plant.pid), 'controller': _threads(ctl.pid)}))
         time.sleep(0.1)
+    log.close()
     sil_bench._stop(ctl)
     if plant.returncode != 0:
-        raise SystemExit(f'loop_profile: the plant exited {plant.returncode}:\n{plant.stderr.read()[-2000:]}')
+        raise SystemExit(f'loop_profile: the plant exited {plant.returncode}:\n{(tmp / "plant.log").read_text()[-2000:]}')
     p, c = np.load(tmp / 'plant.npy'), np.load(tmp / 'ctl.npy')
-    legs, period = _legs(p, c, 'plant', 'controller', ('state', 'command'))
-    n = min(p.shape[1] - 1, c.shape[1]) - 1
-    i = np.arange(SKIP, n)
+    legs, period, i = _legs(p, c, 'plant', 'controller', ('state', 'command'))
     after = p[2, i] - p[1, i + 1]
     cores = {'plant core (PlantCore.command) inside its callback': p[5, i] - p[4, i],
              'controller core (ControllerCore.feedback) inside its callback': c[5, i] - c[4, i]}
@@ -338,8 +341,7 @@ def _tree(root: int) -> dict[int, tuple[str, float]]:
             stat = Path(f'/proc/{d}/stat').read_text()
         except OSError:
             continue
-        f = stat[stat.rfind(')') + 2:].split()
-        parent[int(d)], cpu[int(d)] = int(f[1]), (int(f[11]) + int(f[12])) / TICK
+        parent[int(d)], cpu[int(d)] = _stat(stat)
     out, todo = {}, [root]
     while todo:
         x = todo.pop()

@@ -11,6 +11,8 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from pneuservo_sim.loop import contract as c
 from rclpy.node import Node
 
+from .messages import stamp_of
+
 __all__ = ['Diagnostics', 'LEVELS']
 
 # the cores' status levels (pneuservo_sim.loop.plant_core) as DiagnosticStatus levels
@@ -56,7 +58,7 @@ class Diagnostics:
                               values=[KeyValue(key=k, value=str(v)) for k, v in self.values.items()])
         msg = DiagnosticArray(status=[st])
         if isinstance(stamp, int):
-            stamp = TimeMsg(sec=stamp // 1_000_000_000, nanosec=stamp % 1_000_000_000)
+            stamp = stamp_of(stamp)
         msg.header.stamp = stamp if stamp is not None else self._node.get_clock().now().to_msg()
         self._pub.publish(msg)
 

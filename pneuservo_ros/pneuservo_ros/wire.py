@@ -6,9 +6,9 @@ to publish, per message, in the 1 kHz loop's critical path (measured: a bare pin
 JointState bytes makes 6.5k round trips/s between two processes where typed messages make 3.6k).
 So the plant and the controller take their inputs with ``raw=True`` and read the fields they use
 here, and publish bytes packed into a preallocated template (``Publisher.publish`` accepts the
-serialized bytes). The bytes are standard CDR (XCDR1, the encapsulation rmw_fastrtps and
-rmw_cyclonedds write for these types): ``ros2 topic echo``, rosbag2 and any typed reader read
-them as the messages they are.
+serialized bytes). The bytes are standard CDR (XCDR1 little-endian, what rmw_fastrtps writes
+for these types): ``ros2 topic echo``, rosbag2 and any typed reader read them as the messages
+they are.
 
 Layout (OMG CDR: each primitive aligned to its size, counted from the end of the 4-byte
 encapsulation header; strings are a uint32 length with the NUL included, then the bytes)::
@@ -37,20 +37,21 @@ class WireError(ValueError):
     """Bytes that are not a CDR sample of the expected type."""
 
 
+def _pad(at: int, size: int) -> int:
+    """The offset ``at`` moved up to the next multiple of ``size`` from :data:`_ORIGIN`."""
+    return at + (-(at - _ORIGIN) % size)
+
+
 class _Template:
     """Build a fixed CDR layout once; remember where the variable fields sit."""
 
     def __init__(self) -> None:
         self.buf = bytearray(LITTLE_ENDIAN_CDR)
 
-    def align(self, n: int) -> None:
-        self.buf.extend(b'\x00' * (-(len(self.buf) - _ORIGIN) % n))
-
     def put(self, fmt: str, *values: float | int) -> int:
-        s = struct.Struct('<' + fmt)
-        self.align(s.size if len(fmt) == 1 else struct.calcsize('<' + fmt[0]))
-        at = len(self.buf)
-        self.buf.extend(s.pack(*values))
+        """Append ``values`` aligned to the size of the first field; returns where they start."""
+        at = _pad(len(self.buf), struct.calcsize('<' + fmt[0]))
+        self.buf.extend(bytes(at - len(self.buf)) + struct.pack('<' + fmt, *values))
         return at
 
     def string(self, text: str) -> None:
@@ -66,10 +67,6 @@ class _Template:
 
 _STAMP = struct.Struct('<iI')
 _F64 = struct.Struct('<d')
-
-
-def _split(stamp_ns: int) -> tuple[int, int]:
-    return stamp_ns // 1_000_000_000, stamp_ns % 1_000_000_000
 
 
 class JointStateWriter:
@@ -107,7 +104,7 @@ class JointStateWriter:
     def pack(self, stamp_ns: int, *values: float) -> bytes:
         """The sample stamped ``stamp_ns`` (integer ns) with ``values`` in the order of :attr:`fields`."""
         buf = self._buf
-        _STAMP.pack_into(buf, self._stamp, *_split(stamp_ns))
+        _STAMP.pack_into(buf, self._stamp, *divmod(stamp_ns, 1_000_000_000))
         for at, v in zip(self._slots, values, strict=True):
             _F64.pack_into(buf, at, v)
         return bytes(buf)
@@ -125,7 +122,7 @@ class FluidPressureWriter:
 
     def pack(self, stamp_ns: int, pressure: float) -> bytes:
         buf = self._buf
-        _STAMP.pack_into(buf, self._stamp, *_split(stamp_ns))
+        _STAMP.pack_into(buf, self._stamp, *divmod(stamp_ns, 1_000_000_000))
         _F64.pack_into(buf, self._value, pressure)
         return bytes(buf)
 
@@ -170,7 +167,7 @@ def _header(o: _Order, data: bytes) -> tuple[int, int]:
 
 
 def _u32(o: _Order, data: bytes, at: int) -> tuple[int, int]:
-    at += -(at - _ORIGIN) % 4
+    at = _pad(at, 4)
     try:
         return o.u32.unpack_from(data, at)[0], at + 4
     except struct.error:
@@ -183,7 +180,7 @@ def _doubles(o: _Order, data: bytes, at: int) -> tuple[tuple[float, ...], int]:
         return (), at
     if 8 * n > len(data):                                  # a count no sample this size can hold
         raise WireError(f'a CDR sequence of {n} doubles runs past the sample\'s {len(data)} bytes')
-    at += -(at - _ORIGIN) % 8
+    at = _pad(at, 8)
     try:
         return o.doubles(n).unpack_from(data, at), at + 8 * n
     except struct.error:
@@ -210,7 +207,7 @@ def read_fluid_pressure(data: bytes) -> tuple[int, float]:
     """``(stamp_ns, fluid_pressure)`` of a ``sensor_msgs/FluidPressure`` sample (Pa)."""
     o = _order_of(data)
     stamp, at = _header(o, data)
-    at += -(at - _ORIGIN) % 8
+    at = _pad(at, 8)
     try:
         return stamp, o.f64.unpack_from(data, at)[0]
     except struct.error:

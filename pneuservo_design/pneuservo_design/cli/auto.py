@@ -207,6 +207,15 @@ def _rank(q: Any) -> tuple[int, int, int]:
     return int(q.robust), sum(bool(v) for v in q.beats.values()), int(q.load_ok)
 
 
+def _challenger(design: Any, path: Path, q: Any, samples: int) -> tuple[Any, Any, bool]:
+    """The law in ``path`` qualified as the current law was (``q``): ``(law, its qualification,
+    whether it ranks higher and so goes on)``."""
+    from ..judge.qualify import qualify
+    law = load_controller(path)
+    qc = qualify(design, law, samples=samples, seed=0, nonlinear=True)
+    return law, qc, _rank(qc) > _rank(q)
+
+
 def _pressure_law(ctx: DesignCase, base: Any, out: Path, samples: int) -> tuple[Path | None, str]:
     """The chamber-pressure feedback of the case's derived ``pressure`` settings around ``base``, as
     ``pneuservo-design pressure`` designs it (:func:`pneuservo_design.pressure.certificate.design_pressure`,
@@ -280,12 +289,11 @@ def cmd_auto(args: argparse.Namespace) -> int:
         # where the hybrid law misses a row: the standard QFT design of the same specs, kept if it ranks higher
         bar.set_postfix_str('standard QFT (a row missed)')
         found = _qft_law(design, case, out, args.workers, not args.no_progress)
-        qq = qualify(design, load_controller(found), samples=args.samples, seed=0, nonlinear=True)
-        met_rows = sum(bool(v) for v in qq.beats.values())
-        qft_note = (f'standard QFT {found.name}: {met_rows} of {len(qq.beats)} rows met worst case, robust stability '
-                    f'{"certified" if qq.robust else "NOT certified"}')
-        if _rank(qq) > _rank(q):
-            controller, spec, position, q = found, load_controller(found), load_controller(found), qq
+        law, qq, better = _challenger(design, found, q, args.samples)
+        qft_note = (f'standard QFT {found.name}: {_rank(qq)[1]} of {len(qq.beats)} rows met worst case, robust '
+                    f'stability {"certified" if qq.robust else "NOT certified"}')
+        if better:
+            controller, spec, position, q = found, law, law, qq
             qft_note += f'; adopted: {found.name}'
         else:
             qft_note += f'; kept {controller.name} (it ranks no higher)'
@@ -294,9 +302,9 @@ def cmd_auto(args: argparse.Namespace) -> int:
         bar.set_postfix_str('pressure feedback (the load goal)')
         found, pressure_note = _pressure_law(ctx, spec, out, args.samples)
         if found is not None:
-            qp = qualify(design, load_controller(found), samples=args.samples, seed=0, nonlinear=True)
-            if _rank(qp) > _rank(q):          # the law with pressure feedback goes on
-                controller, spec, q = found, load_controller(found), qp
+            law, qp, better = _challenger(design, found, q, args.samples)
+            if better:                        # the law with pressure feedback goes on
+                controller, spec, q = found, law, qp
                 pressure_note += f'; adopted: {found.name}'
             else:
                 pressure_note += f'; kept the position law ({found.name} ranks no higher)'
