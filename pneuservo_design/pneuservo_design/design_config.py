@@ -204,6 +204,9 @@ class DesignCase:
     design: DesignConfig
     case: CaseConfig
     plant_config: PlantConfig | None = None    # default: plant.yaml with the design's parameter set
+    #: the static load-pressure feedback (V/Pa) the plants are seen through: a cascade's position
+    #: law is designed on :meth:`PlantSet.with_pressure_feedback` of the set (0: the bare plants)
+    inner_pressure_gain: float = 0.0
 
     def __post_init__(self) -> None:
         if self.plant_config is None:
@@ -229,7 +232,7 @@ class DesignCase:
         """
         us = self.uncertainty
         sample = UncertaintySet(us.name, us.nominal, tuple(us.sample(n, seed)), us.bounds, us.parameter_set)
-        other = DesignCase(self.design, self.case, self.plant_config)
+        other = DesignCase(self.design, self.case, self.plant_config, self.inner_pressure_gain)
         other.__dict__['uncertainty'] = sample
         other.__dict__['wm'] = self.wm
         return other
@@ -237,7 +240,7 @@ class DesignCase:
     def with_weight(self, wm: UncertaintyWeight) -> DesignCase:
         """The same case certified with another W_m (e.g. the one a controller file carries, or
         :func:`pneuservo_design.uncertainty_weight.weight_for_controller`); plants and grids are shared."""
-        other = DesignCase(self.design, self.case, self.plant_config)
+        other = DesignCase(self.design, self.case, self.plant_config, self.inner_pressure_gain)
         for key in ('uncertainty', 'plants', 'omega', 'plant_response'):
             if key in self.__dict__:
                 other.__dict__[key] = self.__dict__[key]
@@ -250,7 +253,8 @@ class DesignCase:
 
     @cached_property
     def plants(self) -> PlantSet:
-        return PlantSet.from_params(self.uncertainty.nominal, self.uncertainty.grid)
+        bare = PlantSet.from_params(self.uncertainty.nominal, self.uncertainty.grid)
+        return bare.with_pressure_feedback(self.inner_pressure_gain)
 
     @cached_property
     def omega(self) -> np.ndarray:

@@ -53,6 +53,31 @@ class PlantSet:
     def __len__(self) -> int:
         return self.b0.size
 
+    def with_pressure_feedback(self, gain: float) -> PlantSet:
+        r"""The same plants seen through a static load-pressure feedback :math:`u = u_c - g P_L`
+        (the inner loop of a cascade, :mod:`pneuservo_design.pressure.cascade`).
+
+        With :math:`\dot P_L = k_q u - k_c v` and :math:`M\dot v = A P_L - f v` the feedback makes
+        the chambers leak at the rate :math:`\lambda_i = g k_{q,i}` (:math:`k_{q,i} = b_{0,i} M_i/A`),
+        and :math:`(Ms^2 + fs)(s + \lambda) y + A k_c s y = A k_q u_c` gives the same form,
+
+        .. math:: G_i' = \frac{K_P b_{0,i}}{s\,(s^2 + (a_{1,i} + \lambda_i) s + a_{0,i} + a_{1,i}\lambda_i)},
+
+        a resonance damped by :math:`\lambda_i` and a velocity gain :math:`b_0/(a_0 + a_1\lambda)`,
+        lower than :math:`b_0/a_0` by the friction's share. ``gain`` 0 returns the set itself.
+
+        Raises
+        ------
+        ValueError
+            If ``gain`` is negative or not finite.
+        """
+        if not (gain >= 0.0 and np.isfinite(gain)):
+            raise ValueError(f'pressure feedback gain {gain!r} V/Pa: expected a finite number >= 0')
+        if gain == 0.0:
+            return self
+        lam = gain * self.b0 * np.array([p.load_mass / p.piston_area for p in self.params])
+        return PlantSet(self.b0, self.a1 + lam, self.a0 + self.a1 * lam, self.sensor_gain, self.params)
+
     def tf(self, i: int = 0) -> control.TransferFunction:
         """Plant ``i`` (0 = nominal) as a transfer function, K_P included."""
         import control
@@ -110,7 +135,7 @@ class Margins:
     w_phase: np.ndarray      # angle L = -180 deg
 
 
-def margins(omega: np.ndarray, loop: np.ndarray) -> Margins:
+def margins(omega: np.ndarray, loop: np.ndarray, *, two_sided: bool = False) -> Margins:
     """Gain and phase margins of loop responses ``loop`` (shape ``(N, len(omega))`` or 1-D).
 
     Phase crossings are the sign changes of :math:`\\operatorname{Im} L` with
@@ -118,6 +143,14 @@ def margins(omega: np.ndarray, loop: np.ndarray) -> Margins:
     interpolated linearly in :math:`\\log\\omega`. GM is the smallest :math:`-20\\log_{10}|L|` over the
     phase crossings, PM the smallest :math:`180° + \\angle L` (wrapped to (-180, 180]) over the gain
     crossovers: the worst margin when there are several crossings.
+
+    With ``two_sided`` GM is the smallest :math:`|20\\log_{10}|L||` over the phase crossings: by how
+    much the gain may rise or fall before a crossing reaches -1. That is the margin of a
+    conditionally stable loop, which crosses -180° where :math:`|L| > 1` and goes unstable when
+    its gain falls (the pressure loop of a cascade, :mod:`pneuservo_design.pressure.cascade`,
+    around a position law designed on the damped plant); there the signed GM is negative although
+    the loop is stable. Where every crossing has :math:`|L| < 1` both read the same. Neither
+    judges stability itself: that is the closed loop's poles.
     """
     lw = np.atleast_2d(loop)
     lo = np.log(np.asarray(omega, dtype=float))
@@ -132,7 +165,7 @@ def margins(omega: np.ndarray, loop: np.ndarray) -> Margins:
         for j in k:
             f = im[j] / (im[j] - im[j + 1])
             lm = np.exp(np.log(mag[i, j]) + f * (np.log(mag[i, j + 1]) - np.log(mag[i, j])))
-            g = -20.0 * np.log10(lm)
+            g = abs(20.0 * np.log10(lm)) if two_sided else -20.0 * np.log10(lm)
             if g < gm[i]:
                 gm[i], wp[i] = g, float(np.exp(lo[j] + f * (lo[j + 1] - lo[j])))
         d = np.log(mag[i])

@@ -13,7 +13,7 @@ import subprocess
 from .procs import ENV_SH, ROOT
 
 SMALL = ['--swarm', '3', '--iterations', '1', '--samples', '20', '--mc', '16', '--no-refine', '--no-pressure', '--no-qft',
-         '--no-progress']
+         '--no-cascade', '--no-progress']
 
 
 def tutorial_commands() -> list[list[str]]:

@@ -173,6 +173,13 @@ def _yields(job: Any, rows: list[Any], start: int, samples: int, threads: int) -
             'at_rest': per.get('stable', math.nan), 'nan_samples': int(np.isnan(m).any(axis=1).sum())}
 
 
+def _yield_words(mc: dict[str, Any]) -> str:
+    """A law's Monte Carlo yields in one line: every goal row, then each row and at rest."""
+    rows = ', '.join(f'{k} {100 * v:.1f} %' for k, v in mc['rows'].items() if k != 'stable')
+    return (f'{100 * mc["yield_goal"]:.1f} % of {mc["samples"]} cylinders meet every goal row ({rows}), at rest '
+            f'{100 * mc["at_rest"]:.1f} %')
+
+
 def _rest_band(job: Any, rows: list[Any], controller: Path, out: Path, samples: int, threads: int
                ) -> tuple[Path | None, dict[str, Any] | None, str]:
     """The rest band of the law, chosen on the project's cylinders as ``pneuservo-design rest-band``
@@ -237,6 +244,31 @@ def _pressure_law(ctx: DesignCase, base: Any, out: Path, samples: int) -> tuple[
                   f'{fmt(cert.worst["load_recovery_s"])} s worst case')
 
 
+def _cascade_law(design: Any, ctx: DesignCase, out: Path, q: Any, samples: int, workers: int | None, progress: bool
+                 ) -> tuple[Path, Any, Any, bool, str]:
+    """The cascade of :mod:`pneuservo_design.pressure.cascade` (the position law designed around a
+    pressure loop), written to ``out/<case>_cascade.yaml`` and qualified as the current law was
+    (``q``; its grid-and-sample certificate is the file's): ``(path, law, its qualification,
+    whether it ranks higher, a line on what it met)``."""
+    from ..pressure.cascade import cascade_document, design_cascade
+    from ..pressure.search import shortfalls
+    case = ctx.case.name
+    path = out / f'{case}_cascade.yaml'
+    s = dataclasses.replace(ctx.case.pressure, base=case)
+    # the corner is chosen on the grid; the sample is judged once, by the qualification below
+    casc = design_cascade(design, ctx, s, samples=0, workers=workers, progress=progress, path=str(path))
+    header = (f'# {case}_cascade: position law designed around the pressure loop, by pneuservo-design auto '
+              '(pressure/cascade.py)\n')
+    write_controller(path, cascade_document(casc, s), header=header)
+    law, qc, better = _challenger(design, path, q, samples)
+    cert = qc.certificate
+    write_controller(path, cascade_document(dataclasses.replace(casc, certificate=cert), s), header=header)
+    misses = shortfalls(cert.worst, dict(ctx.case.table3), s)
+    return path, law, qc, better, (f'cascade g = {casc.gain:.3g} V/Pa, w_h = {casc.chosen.corner:.3g} rad/s: '
+                                   + ('every row, both loops\' margins and the load goal met' if not misses
+                                      else 'misses ' + '; '.join(misses)))
+
+
 def _qft_law(design: Any, case: str, out: Path, workers: int | None, progress: bool) -> Path:
     """The standard QFT design of the case's derived ``qft`` settings
     (:func:`pneuservo_design.qft.design.design_qft`, as ``pneuservo-design qft`` designs it),
@@ -282,8 +314,20 @@ def cmd_auto(args: argparse.Namespace) -> int:
                                          f'{specs.source} (the derived case: design.yaml beside this file)\n')
     bar.update(1)
     bar.set_postfix_str('qualify (grid, sample, nonlinear)')
-    spec = position = load_controller(controller)
+    spec = load_controller(controller)
+    first = controller
     q = qualify(design, spec, samples=args.samples, seed=0, nonlinear=True)
+    cascade_note = None
+    if not (all(q.beats.values()) and q.robust and q.load_ok) and not args.no_cascade:
+        # where the position law misses a spec: the position law designed around a pressure loop
+        bar.set_postfix_str('cascade (the pressure loop first)')
+        found, law, qc, better, cascade_note = _cascade_law(design, ctx, out, q, args.samples, args.workers,
+                                                           not args.no_progress)
+        if better:
+            controller, spec, q = found, law, qc
+            cascade_note += f'; adopted: {found.name}'
+        else:
+            cascade_note += f'; kept {controller.name} ({found.name} ranks no higher)'
     qft_note = None
     if not (all(q.beats.values()) and q.robust) and not args.no_qft:
         # where the hybrid law misses a row: the standard QFT design of the same specs, kept if it ranks higher
@@ -293,12 +337,12 @@ def cmd_auto(args: argparse.Namespace) -> int:
         qft_note = (f'standard QFT {found.name}: {_rank(qq)[1]} of {len(qq.beats)} rows met worst case, robust '
                     f'stability {"certified" if qq.robust else "NOT certified"}')
         if better:
-            controller, spec, position, q = found, law, law, qq
+            controller, spec, q = found, law, qq
             qft_note += f'; adopted: {found.name}'
         else:
             qft_note += f'; kept {controller.name} (it ranks no higher)'
     pressure_note = None
-    if not q.load_ok and not args.no_pressure:
+    if not q.load_ok and not spec.uses_pressure and not args.no_pressure:
         bar.set_postfix_str('pressure feedback (the load goal)')
         found, pressure_note = _pressure_law(ctx, spec, out, args.samples)
         if found is not None:
@@ -309,7 +353,8 @@ def cmd_auto(args: argparse.Namespace) -> int:
             else:
                 pressure_note += f'; kept the position law ({found.name} ranks no higher)'
     bar.update(1)
-    mc, rest_note = None, None
+    mc, rest_note, mc_first, mc_note = None, None, None, None
+    chosen = controller
     if args.mc:
         bar.set_postfix_str(f'monte carlo ({args.mc} cylinders)')
         threads = args.workers or os.cpu_count() or 1
@@ -320,6 +365,11 @@ def cmd_auto(args: argparse.Namespace) -> int:
             rest, rest_mc, rest_note = _rest_band(job, goal, controller, out, args.mc, threads)
             if rest is not None:
                 controller, mc = rest, rest_mc
+        if chosen != first:
+            # the linear rows chose another law: the first one's yields on the same cylinders, beside it
+            job0, goal0 = _mc_job(project, first, out, 0)
+            mc_first = _yields(job0, goal0, 0, args.mc, threads)
+            mc_note = f'{first.name} on the same cylinders: ' + _yield_words(mc_first)
     bar.update(1)
     bar.set_postfix_str('report')
     design_file = out / 'design.yaml'
@@ -331,7 +381,7 @@ def cmd_auto(args: argparse.Namespace) -> int:
     scenario = out / 'scenario.yaml'
     scenario.write_text(_yaml(_scenario(case, controller.resolve(), design_file.resolve(),
                                             project.plant_path.resolve(), specs, ctx.plant_config.nominal.half_stroke)))
-    write_report(position, design, out / 'report')      # K and F: the position law's, with or without H
+    write_report(spec, design, out / 'report')      # the law chosen (a rest band is the nonlinear runs' only)
     nl_worst = {m: r.worst for m, r in q.nonlinear.items()}
     nl_beats = {m: beats_rows(dict(specs.rows), w) for m, w in nl_worst.items()}
     met = all(q.beats.values()) and q.robust
@@ -344,11 +394,13 @@ def cmd_auto(args: argparse.Namespace) -> int:
                'nonlinear': {m: {'worst': nl_worst[m], 'beats': nl_beats[m]} for m in nl_worst},
                'floors': [dataclasses.asdict(f) for f in floors], 'binding': binding, 'monte_carlo': mc,
                'plants': q.plants, 'seconds': seconds, 'evaluations': res.pso.evaluations,
-               'qft': qft_note, 'pressure': pressure_note, 'uses_pressure': spec.uses_pressure, 'rest_band': rest_note,
+               'cascade': cascade_note, 'qft': qft_note, 'pressure': pressure_note,
+               'uses_pressure': spec.uses_pressure, 'rest_band': rest_note, 'monte_carlo_first_law': mc_first,
                'final_controller': str(controller)}
     cli_support.write_json(out / 'summary.json', summary)
     (out / 'report.md').write_text(_report_md(project, q, mc, floors, binding, met, load_ok, seconds, controller,
-                                              scenario, res.pso.evaluations, (qft_note, pressure_note, rest_note)))
+                                              scenario, res.pso.evaluations,
+                                              (cascade_note, qft_note, pressure_note, rest_note, mc_note)))
     bar.update(1)
     bar.close()
     table = _rows_table(dict(specs.rows), q, mc['rows'] if mc else None, specs.load.recovery_s)
@@ -367,7 +419,7 @@ def cmd_auto(args: argparse.Namespace) -> int:
               f'{100 * mc["at_rest"]:.1f} %')
     for f in floors:
         print(f'floor: {f.spec} {f.text}')
-    for note in (qft_note, pressure_note, rest_note):
+    for note in (cascade_note, qft_note, pressure_note, rest_note, mc_note):
         if note:
             print(note)
     if binding:
@@ -453,6 +505,8 @@ def add_parsers(sub: Any, add_samples: Any) -> None:
                    help='leave out the fixed-order refinements of the H-infinity design (synthesize --refine)')
     a.add_argument('--no-rest-band', action='store_true',
                    help='no rest band, even where the Monte Carlo pistons do not all come to rest')
+    a.add_argument('--no-cascade', action='store_true',
+                   help='no position law designed around a pressure loop, even where the position law misses a spec')
     a.add_argument('--no-qft', action='store_true',
                    help='no standard QFT design, even where the hybrid law misses a row')
     a.add_argument('--no-pressure', action='store_true',

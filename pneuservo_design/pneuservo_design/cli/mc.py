@@ -1,7 +1,7 @@
 """``pneuservo-mc``: Monte Carlo qualification of a controller on the nonlinear plant, on this
 machine or on a Dask cluster.
 
-``pneuservo-mc run --controller C --samples N --seed S [--set default|extended] [--config FILE]
+``pneuservo-mc run --controller C --samples N --seed S [--project DIR] [--set default|extended] [--config FILE]
 [--box NAME] [--scenario FILE] [--scheduler tcp://HOST:8786] [--workers K] [--chunk M] [--min-yield Y] --out DIR``
     Sample the case's uncertainty box and the nonlinearity ranges of ``config/montecarlo.yaml``
     (its ``ranges``, or those of its box NAME, e.g. ``standard_seals``) with its friction model,
@@ -45,12 +45,14 @@ def _close(client: Any, cluster: Any) -> None:
 def run_mc(controller: str, samples: int, seed: int, out: Path, *, parameter_set: str = 'default',
            config: str | None = None, scenario: str | None = None, scheduler: str | None = None,
            workers: int | None = None, chunk: int | None = None, progress: bool = True,
-           report: bool = True, force: bool = False, box: str | None = None) -> dict[str, Any]:
+           report: bool = True, force: bool = False, box: str | None = None,
+           project: str | None = None) -> dict[str, Any]:
     """One run (module notes); returns the summary written to ``out/summary.json``. Without a
     ``scheduler``, on ``workers`` threads here (:func:`~pneuservo_sim.montecarlo.cluster.local_workers`,
     chunks of :func:`~pneuservo_sim.montecarlo.cluster.local_chunk`); with one, chunks of
     :func:`~pneuservo_sim.montecarlo.cluster.default_chunk` for the cluster's workers.
-    A folder that holds files already is refused unless ``force``."""
+    A folder that holds files already is refused unless ``force``. With ``project`` (a cylinder
+    project's folder) the case and the cylinder are the project's, and the run records it."""
     cli_support.refuse_existing(out, force, 'a folder that is not empty (an earlier run?)')
     from pneuservo_sim.montecarlo.cluster import (
         connect_in_background,
@@ -65,8 +67,12 @@ def run_mc(controller: str, samples: int, seed: int, out: Path, *, parameter_set
     pending = None if scheduler is None else connect_in_background(scheduler)
     try:
         from ..montecarlo.job import build_job, case_rows
+        own = None
+        if project is not None:
+            from ..project import load_project
+            own = load_project(project).design
         job, design = build_job(controller, parameter_set=parameter_set, seed=seed, config=config, scenario=scenario,
-                                box=box)
+                                box=box, design=own)
         rows = case_rows(design, job)
         unit = job.sampler().unit(0, samples)       # drawn here, once, while the workers start
     except BaseException:
@@ -78,7 +84,7 @@ def run_mc(controller: str, samples: int, seed: int, out: Path, *, parameter_set
         threads = local_workers(samples, workers)
         chunk = chunk or local_chunk(samples)
         res = run_here(job, job.sampler().indices(samples, chunk), threads, progress=progress, unit=unit)
-        return _write(out, res, job, rows, samples, seed, chunk, 'local', parameter_set, report)
+        return _write(out, res, job, rows, samples, seed, chunk, 'local', parameter_set, report, project)
     client, cluster = pending.result()
     closing = None
     try:
@@ -90,7 +96,7 @@ def run_mc(controller: str, samples: int, seed: int, out: Path, *, parameter_set
         if closing is None:
             _close(client, cluster)
     try:
-        return _write(out, res, job, rows, samples, seed, chunk, scheduler, parameter_set, report)
+        return _write(out, res, job, rows, samples, seed, chunk, scheduler, parameter_set, report, project)
     finally:
         closing.result()
 
@@ -104,7 +110,7 @@ def _close_in_background(client: Any, cluster: Any) -> Future:
 
 
 def _write(out: Path, res: Any, job: Any, rows: Any, samples: int, seed: int, chunk: int, where: str,
-           parameter_set: str, report: bool) -> dict[str, Any]:
+           parameter_set: str, report: bool, project: str | None = None) -> dict[str, Any]:
     """samples.csv, summary.json and (with ``report``) the report of a finished run on ``where`` (a
     scheduler's address, or ``local``); the summary."""
     from ..montecarlo.job import job_document
@@ -117,7 +123,7 @@ def _write(out: Path, res: Any, job: Any, rows: Any, samples: int, seed: int, ch
                        'cluster': where, 'wall_s': res.wall_s, 'task_s': res.task_s,
                        'samples_per_s': samples / res.wall_s, 'plant_s_per_s': plant_s / res.wall_s,
                        'mean_substeps': float(res.substeps.mean())},
-               'samples': samples, **summary, 'job': job_document(job, parameter_set, None)}
+               'samples': samples, **summary, 'job': job_document(job, parameter_set, None, project)}
     cli_support.write_json(out / 'summary.json', summary)
     if report:
         from ..montecarlo.report import write_report
@@ -131,13 +137,13 @@ def runs_table(dirs: Sequence[str | Path], linear: bool = True) -> str:
     worst sample."""
     from pneuservo_sim.loop.controller_file import load_controller
 
-    from ..design_config import load_design_config
+    from ..montecarlo.job import design_of_document
     from ..montecarlo.replay import load_run
     from ..montecarlo.report import fmt_value
-    design = load_design_config()
     out = []
     for d in dirs:
         summary, job = load_run(Path(d))
+        design = design_of_document(summary['job'])
         grid: dict[str, Any] = {}
         if linear:
             from ..judge.qualify import qualify
@@ -178,6 +184,8 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument('--controller', required=True, help='controller file or name in config/controllers')
     r.add_argument('--samples', required=True, type=cli_support.integer(1), help='number of samples N')
     r.add_argument('--seed', type=cli_support.integer(0), default=0, help='sampler seed (default 0)')
+    r.add_argument('--project', metavar='DIR',
+                   help="a cylinder project (plant.yaml + specs.yaml): its case and cylinder (default: config/'s)")
     r.add_argument('--set', default='default', help="plant.yaml's parameter set: default (printed) or extended")
     r.add_argument('--config', help='Monte Carlo config (default config/montecarlo.yaml)')
     r.add_argument('--box', metavar='NAME', help="the config's box to sample: one of its boxes (default: its ranges)")
@@ -235,7 +243,8 @@ def _command(a: argparse.Namespace) -> int:
         return cli_support.OK
     summary = run_mc(a.controller, a.samples, a.seed, Path(a.out), parameter_set=a.set, config=a.config,
                      scenario=a.scenario, scheduler=a.scheduler, workers=a.workers, chunk=a.chunk,
-                     progress=not a.no_progress, report=not a.no_report, force=a.force, box=a.box)
+                     progress=not a.no_progress, report=not a.no_report, force=a.force, box=a.box,
+                     project=a.project)
     from ..montecarlo.report import yield_table
     r = summary['run']
     workers = f'{r["workers"]} worker' + ('s' if r['workers'] != 1 else '')

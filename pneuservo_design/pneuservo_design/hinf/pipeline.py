@@ -98,16 +98,18 @@ class WeightSearch:
     """The PSO objective of :func:`design_case`: the case is built where it is first evaluated (in
     each pool worker, from the design and the case name, which are all that is pickled)."""
 
-    def __init__(self, design: DesignConfig, case: str) -> None:
-        self.design, self.case = design, case
+    def __init__(self, design: DesignConfig, case: str, inner_pressure_gain: float = 0.0) -> None:
+        self.design, self.case, self.inner_pressure_gain = design, case, inner_pressure_gain
         self._ctx: DesignCase | None = None
 
     def __getstate__(self) -> dict[str, Any]:
-        return {'design': self.design, 'case': self.case, '_ctx': None}
+        return {'design': self.design, 'case': self.case, 'inner_pressure_gain': self.inner_pressure_gain,
+                '_ctx': None}
 
     def __call__(self, x: np.ndarray) -> tuple[float, dict[str, float] | None]:
         if self._ctx is None:
-            self._ctx = DesignCase(self.design, self.design.case(self.case))
+            self._ctx = DesignCase(self.design, self.design.case(self.case),
+                                   inner_pressure_gain=self.inner_pressure_gain)
         return candidate_cost(self._ctx, x)
 
 
@@ -139,12 +141,16 @@ class DesignResult:
     method: str
     swarm: int = 0
     iterations: int = 0
+    inner_pressure_gain: float = 0.0     # V/Pa: the static pressure feedback the plants were seen through
 
 
 def design_case(design: DesignConfig, case: str, *, seed: int | None = None, swarm: int | None = None,
                 iterations: int | None = None, method: str | None = None, workers: int | None = None,
-                progress: bool = False) -> DesignResult:
-    """Run the whole pipeline for ``case``; PSO settings default to design.yaml's ``pso`` block."""
+                progress: bool = False, inner_pressure_gain: float = 0.0) -> DesignResult:
+    """Run the whole pipeline for ``case``; PSO settings default to design.yaml's ``pso`` block.
+    With ``inner_pressure_gain`` g > 0 the law is designed on the plants seen through the static
+    pressure feedback g (:meth:`pneuservo_design.freq.PlantSet.with_pressure_feedback`): the outer
+    loop of a cascade (:mod:`pneuservo_design.pressure.cascade`), not a law for the bare plant."""
     pso = design.pso
     method = method or pso.get('method', 'constricted')
     settings = dict(pso.get(method) or {})
@@ -155,14 +161,14 @@ def design_case(design: DesignConfig, case: str, *, seed: int | None = None, swa
     swarm = swarm or int(pso['swarm'])
     iterations = iterations or int(pso['iterations'])
     workers = default_workers() if workers is None else workers
-    ctx = DesignCase(design, design.case(case))
+    ctx = DesignCase(design, design.case(case), inner_pressure_gain=inner_pressure_gain)
     nf = ctx.case.prefilter_zeros + ctx.case.prefilter_poles
     box = [ctx.case.search[k] for k in WEIGHT_NAMES] + [ctx.case.tau_range] * nf
     starts = [np.concatenate([w.vector(), np.geomspace(0.02, 0.1, nf)]) for w in (ctx.case.table2, *ctx.case.starts)]
-    res = pso_minimize(WeightSearch(design, case), box, seed=seed, swarm=swarm, iterations=iterations,
+    res = pso_minimize(WeightSearch(design, case, inner_pressure_gain), box, seed=seed, swarm=swarm, iterations=iterations,
                        method=method, settings=settings, workers=workers, progress=progress, x0=starts)
     cand, pf, ver = finish_candidate(ctx, res.x)
-    return DesignResult(case, cand, pf, ver, res, seed, method, swarm, iterations)
+    return DesignResult(case, cand, pf, ver, res, seed, method, swarm, iterations, inner_pressure_gain)
 
 
 def finish_candidate(ctx: DesignCase, x: np.ndarray, dt: float | None = None

@@ -79,7 +79,12 @@ def write_report(spec: ControllerSpec, design: DesignConfig, out: Path) -> Path:
     ax.grid(True, which='both', alpha=0.3)
     figs['weighted'] = fig
 
-    tt, y = step_family(case.plants, control.ss(k), control.ss(f), case.case.horizon, design.dt)
+    load = case.case.load
+    if spec.H is None:
+        tt, y = step_family(case.plants, control.ss(k), control.ss(f), case.case.horizon, design.dt)
+        tl, yl_, _ = load_step_family(case.plants, control.ss(k), load.force_n, case.case.horizon, design.dt)
+    else:                            # both loops closed, exactly (the frequency plots are K's own loop)
+        tt, y, tl, yl_ = _two_loop_steps(spec, case, load.force_n)
     yl, yu = case.case.bounds.steps(tt)
     fig, ax = plt.subplots(figsize=(8, 4.5))
     ax.plot(tt, y[1:].T, color='0.6', lw=0.6)
@@ -91,8 +96,6 @@ def write_report(spec: ControllerSpec, design: DesignConfig, out: Path) -> Path:
     ax.grid(True, alpha=0.3)
     figs['steps'] = fig
 
-    load = case.case.load
-    tl, yl_, _ = load_step_family(case.plants, control.ss(k), load.force_n, case.case.horizon, design.dt)
     fig, ax = plt.subplots(figsize=(8, 4.5))
     ax.plot(tl, 1e3 * yl_[1:].T, color='0.6', lw=0.6)
     ax.plot(tl, 1e3 * yl_[0], 'C0', label='nominal (grey: grid)')
@@ -127,9 +130,17 @@ def write_report(spec: ControllerSpec, design: DesignConfig, out: Path) -> Path:
           f'{v["plants"]} plants of the grid plus the nominal.', '',
           '| quantity | Table 3 | nominal | worst case |', '|---|---|---|---|']
     t3 = case.case.table3
-    for key in ('rise_time_s', 'rise_time_10_90_s', 'settling_time_s', 'overshoot_pct', 'gm_db', 'pm_deg',
-                'peak_s', 'peak_t', 'wm_t_inf', 'wp_s_inf', 'wu_ks_inf', 'load_peak_m', 'load_recovery_s',
-                'load_steady_error_m', 'order'):
+    keys = ('rise_time_s', 'rise_time_10_90_s', 'settling_time_s', 'overshoot_pct', 'gm_db', 'pm_deg',
+            'peak_s', 'peak_t', 'wm_t_inf', 'wp_s_inf', 'wu_ks_inf', 'load_peak_m', 'load_recovery_s',
+            'load_steady_error_m', 'order')
+    if spec.H is not None:
+        seen = (f'the plants seen through the static pressure feedback g = {spec.design.inner_pressure_gain:.4g} V/Pa '
+                'it was designed around' if spec.design.inner_pressure_gain else 'the bare plants')
+        md[2:2] = [f'The law has pressure feedback H (order {spec.H.order}). The table and the frequency plots are '
+                   f'K\'s own loop on {seen}, without its load rows; the step and load plots close both loops '
+                   '(pneuservo_design/pressure/loop.py). The two-loop worst case is the file\'s certificate.', '']
+        keys = keys[:11] + keys[14:]
+    for key in keys:
         md.append(f'| {key} | {_cell(key, t3.get(key))} | {_cell(key, v["nominal"][key])} | '
                   f'{_cell(key, v["worst"][key])} |')
     b = v['bounds']
@@ -139,9 +150,10 @@ def write_report(spec: ControllerSpec, design: DesignConfig, out: Path) -> Path:
            f'(worst {100 * b["time_worst"]:+.2f} % of the step at {b["time_worst_at_s"]:.3f} s)',
            f'- robust stability: ||W_m T||_inf = {v["robust_stability"]["wm_t_inf"]:.3f} '
            f'({"certified" if v["robust_stability"]["certified"] else "not certified"})',
-           f'- load step {load.force_n:g} N: worst peak {1e3 * v["worst"]["load_peak_m"]:.3f} mm, back within '
-           f'{1e3 * load.band_m:g} mm after {v["worst"]["load_recovery_s"]:.3f} s (goal {load.recovery_s:g} s), '
-           f'steady-state error {_cell("load_steady_error_m", v["worst"]["load_steady_error_m"])} m',
+           *([] if spec.H is not None else [
+               f'- load step {load.force_n:g} N: worst peak {1e3 * v["worst"]["load_peak_m"]:.3f} mm, back within '
+               f'{1e3 * load.band_m:g} mm after {v["worst"]["load_recovery_s"]:.3f} s (goal {load.recovery_s:g} s), '
+               f'steady-state error {_cell("load_steady_error_m", v["worst"]["load_steady_error_m"])} m']),
            f'- parameter set: {case.plant_config.parameter_set}',
            f'- weights: {w.as_dict()}', '']
     for name, title in (('bode', 'Nominal L, S, T'), ('sensitivity', '|S| and 1/|W_p|'),
@@ -152,6 +164,23 @@ def write_report(spec: ControllerSpec, design: DesignConfig, out: Path) -> Path:
     path = out / 'report.md'
     path.write_text('\n'.join(md))
     return path
+
+
+def _two_loop_steps(spec: ControllerSpec, case: Any, force: float
+                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The reference step (y/r) and the load step (m) of the law with its pressure feedback, both
+    loops closed, on the case's grid (:func:`pneuservo_design.pressure.loop.closed_loop`, the
+    case's transducer lag): ``(t, y, t, y_load)``."""
+    import math
+
+    from ..pressure.loop import Blocks, TwoLoopPlants, closed_loop
+    from ..timeresp import _zoh_steps
+    s = case.case.pressure
+    lag = 2.0 * math.pi * (s.bandwidth_hz if s is not None else 1000.0)
+    a, b = closed_loop(TwoLoopPlants.from_params(case.plants.params), Blocks.from_spec(spec), lag)
+    tt, y = _zoh_steps(a, b[:, :, :1], case.case.horizon, case.design.dt)
+    tl, yl = _zoh_steps(a, b[:, :, 1:] * force, case.case.horizon, case.design.dt)
+    return tt, y, tl, yl
 
 
 def _cell(key: str, v: Any) -> str:

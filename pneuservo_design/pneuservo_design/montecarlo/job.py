@@ -26,7 +26,8 @@ from pneuservo_sim.uncertainty import uncertainty_set
 from ..design_config import DesignConfig, load_design_config
 from .summary import SpecRow, spec_rows
 
-__all__ = ['build_job', 'job_document', 'job_from_document', 'case_rows', 'FRICTION_KEYS', 'scaled_friction']
+__all__ = ['build_job', 'job_document', 'job_from_document', 'design_of_document', 'case_rows',
+           'FRICTION_KEYS', 'scaled_friction']
 
 #: the Monte Carlo ranges that are forces, and scale with the cylinder's
 FRICTION_KEYS = ('coulomb_friction', 'static_friction')
@@ -59,7 +60,7 @@ def build_job(controller: str, *, parameter_set: str | None = None, seed: int = 
     design = design or load_design_config()
     if spec.case not in design.cases:
         raise ConfigError(f'controller {controller!r}: case {spec.case!r} is not a case of {design.source} '
-                          f'({sorted(design.cases)})')
+                          f'({sorted(design.cases)}); a cylinder project\'s law runs with its folder: --project DIR')
     case = design.case(spec.case)
     pset = None if parameter_set in (None, 'default') else parameter_set
     cfg = (dataclasses.replace(design, parameter_set=pset).load_plant() if plant_config is None    # a project's cylinder
@@ -90,11 +91,13 @@ def case_rows(design: DesignConfig, job: Job) -> list[SpecRow]:
                      design.time_tolerance * abs(job.scenario.step_m))
 
 
-def job_document(job: Job, parameter_set: str, plant_config: str | None) -> dict[str, Any]:
-    """What ``replay`` needs to rebuild the job, as JSON."""
+def job_document(job: Job, parameter_set: str, plant_config: str | None, project: str | None = None
+                 ) -> dict[str, Any]:
+    """What ``replay`` needs to rebuild the job, as JSON (``project``: the cylinder project whose
+    case and cylinder the run was of, None for config/'s)."""
     cfg = job.config
     doc: dict[str, Any] = {'controller': job.spec.path, 'case': job.case, 'parameter_set': parameter_set,
-            'plant_config': plant_config, 'seed': job.seed, 'scenario': job.scenario.as_dict(),
+            'plant_config': plant_config, 'project': project, 'seed': job.seed, 'scenario': job.scenario.as_dict(),
             'montecarlo': {'sampler': cfg.sampler, 'valve_models': list(cfg.valve_models),
                            'friction_model': cfg.friction_model, 'box': cfg.box,
                            'ranges': {k: list(v) for k, v in cfg.ranges.items()}, 'source': cfg.source},
@@ -112,6 +115,14 @@ def _blocks(spec: ControllerSpec) -> dict[str, dict[str, list[float]]]:
     return {key: {'num': list(tf.num), 'den': list(tf.den)} for key, tf in blocks if tf is not None}
 
 
+def design_of_document(doc: dict[str, Any]) -> DesignConfig:
+    """The design configuration of a run's job document: its ``project``'s, else config/design.yaml."""
+    if doc.get('project'):
+        from ..project import load_project
+        return load_project(doc['project']).design
+    return load_design_config()
+
+
 def job_from_document(doc: dict[str, Any], where: str) -> tuple[Job, DesignConfig]:
     """The job of a run folder's ``summary.json``; refuses a controller file changed since."""
     try:
@@ -122,11 +133,11 @@ def job_from_document(doc: dict[str, Any], where: str) -> tuple[Job, DesignConfi
                                      f'{where}: montecarlo')
         mc = dataclasses.replace(mc, box=str(doc['montecarlo'].get('box', DEFAULT_BOX)))
         spec = load_controller(doc['controller'])
-        design = load_design_config()
+        design = design_of_document(doc)
         pset = doc.get('parameter_set')
-        uset = uncertainty_set(load_plant_config(doc.get('plant_config'),
-                                                 parameter_set=None if pset in (None, 'default') else pset),
-                               doc['case'])
+        pset = None if pset in (None, 'default') else pset
+        uset = uncertainty_set(dataclasses.replace(design, parameter_set=pset).load_plant() if doc.get('project')
+                               else load_plant_config(doc.get('plant_config'), parameter_set=pset), doc['case'])
         sc = McScenario(**doc['scenario'])
     except (KeyError, TypeError) as exc:
         raise ConfigError(f'{where}: not a pneuservo-mc run summary (job section: {exc})') from None

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import datetime
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -104,29 +104,34 @@ class PressureDesign:
     chosen: Candidate | None
     certificate: Certificate | None
     points: int
+    gains: tuple[float, ...] | None = None      # the g given in place of the log grid's
 
     def info(self) -> dict[str, Any]:
         """The ``design.search`` record of the controller file."""
-        return {'grid': f'{self.points} x {self.points} log-spaced pairs', 'evaluated': len(self.found),
+        grid = (f'{self.points} x {self.points} log-spaced pairs' if self.gains is None else
+                f'g = {", ".join(f"{g:.6g}" for g in self.gains)} V/Pa x {self.points} log-spaced corners')
+        return {'grid': grid, 'evaluated': len(self.found),
                 'feasible_on_grid': len(self.feasible), 'certification_attempts': self.tried}
 
 
 def design_pressure(ctx: DesignCase, base: ControllerSpec, s: PressureSettings, *, samples: int, seed: int = 0,
-                    attempts: int | None = None) -> PressureDesign:
+                    attempts: int | None = None, gains: Sequence[float] | None = None) -> PressureDesign:
     """The pressure feedback around ``base`` (module notes of :mod:`.search`): every pair of the
-    grid judged on the case's grid of plants, then the feasible ones, best first, certified on the
-    sample (:func:`certify`) until one passes, at most ``attempts`` of them (None: all)."""
+    grid (``gains`` in place of its g, see :func:`.search.search`) judged on the case's grid of
+    plants, then the feasible ones, best first, certified on the sample (:func:`certify`) until
+    one passes, at most ``attempts`` of them (None: all)."""
     table3 = dict(ctx.case.table3)
     found = search(base, TwoLoopPlants.from_params(ctx.plants.params), ctx.omega, table3, s,
-                   horizon=ctx.case.horizon, dt=ctx.design.dt)
+                   horizon=ctx.case.horizon, dt=ctx.design.dt, gains=gains)
+    fixed = None if gains is None else tuple(float(g) for g in gains)
     feasible = [c for c in found if not shortfalls(c.evaluation.worst, table3, s)]      # best first
     tried = 0
     for cand in feasible[:attempts]:
         tried += 1
         cert = certify(ctx, base, s, cand.h, samples=samples, seed=seed)
         if cert.certified:
-            return PressureDesign(found, feasible, tried, cand, cert, s.points)
-    return PressureDesign(found, feasible, tried, None, None, s.points)
+            return PressureDesign(found, feasible, tried, cand, cert, s.points, fixed)
+    return PressureDesign(found, feasible, tried, None, None, s.points, fixed)
 
 
 def pressure_document(base: ControllerSpec, h: TransferFunctionSpec, cert: Certificate, s: PressureSettings,

@@ -93,6 +93,8 @@ def _ss(tf: TransferFunctionSpec | None) -> SS:
         return np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), np.zeros((1, 1))
     import scipy.linalg
     tf = residualize_fast_poles(tf, FAST_POLE_RAD_S)
+    if len(tf.den) == 1:            # a static gain (a unit F while a prefilter is fitted)
+        return np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), np.array([[tf.num[-1] / tf.den[0]]])
     a, b, c, d = controller_canonical(tf.num, tf.den)
     if a.size:
         _, (scale, _perm) = scipy.linalg.matrix_balance(a, permute=False, separate=True)
@@ -223,7 +225,7 @@ def evaluate(plants: TwoLoopPlants, blocks: Blocks, omega: np.ndarray, lag_rad_s
     per: dict[str, np.ndarray] = {'max_pole_real': pole}
     ly, lp = loop_responses(plants, blocks, omega, lag_rad_s, gain_error)
     with np.errstate(divide='ignore'):           # |L_p| = 0 without H
-        my, mp = margins(omega, ly), margins(omega, lp)
+        my, mp = margins(omega, ly), margins(omega, lp, two_sided=True)    # a cascade's L_p: conditionally stable
     per.update(position_gm_db=my.gm_db, position_pm_deg=my.pm_deg, pressure_gm_db=mp.gm_db,
                pressure_pm_deg=phase_margins(omega, lp))
     nan = np.full(len(plants), math.nan)

@@ -25,7 +25,7 @@ is the design.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -84,12 +84,14 @@ def _slack(ev: Evaluation, s: PressureSettings) -> float:
 
 
 def search(base: ControllerSpec, plants: TwoLoopPlants, omega: np.ndarray, table3: Mapping[str, float],
-           s: PressureSettings, *, horizon: float, dt: float) -> list[Candidate]:
+           s: PressureSettings, *, horizon: float, dt: float, gains: Sequence[float] | None = None
+           ) -> list[Candidate]:
     """Every grid pair's evaluation on ``plants``, feasible ones first (least worst-case recovery,
-    then the largest margin slack), then the rest by recovery."""
+    then the largest margin slack), then the rest by recovery. ``gains`` replaces the settings' log
+    grid of g (a cascade's g is fixed: only its corner is searched)."""
     lag = 2.0 * math.pi * s.bandwidth_hz
     out = []
-    for g in np.geomspace(*s.gain_range, s.points):
+    for g in np.geomspace(*s.gain_range, s.points) if gains is None else gains:
         for wh in np.geomspace(*s.corner_range, s.points):
             ev = evaluate(plants, Blocks.from_spec(base, dpf(g, wh)), omega, lag, horizon=horizon, dt=dt,
                           force_n=s.force_n, band_m=s.band_m)

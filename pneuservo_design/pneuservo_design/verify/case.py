@@ -14,9 +14,11 @@ __all__ = ['controller_case', 'design_weights']
 def controller_case(design: DesignConfig, spec: ControllerSpec) -> DesignCase:
     """The design case of ``spec``, certified with the W_m the file carries (``design.wm``: a
     controller ships with its robustness certificate) and otherwise with the case's fitted W_m.
-    Whether that W_m bounds this set is recomputed here, not taken from the file."""
+    Whether that W_m bounds this set is recomputed here, not taken from the file. A cascade's law
+    (``design.inner_pressure_gain``) gets the plants it was designed on, seen through its static
+    pressure feedback."""
     import control
-    ctx = DesignCase(design, design.case(spec.case))
+    ctx = DesignCase(design, design.case(spec.case), inner_pressure_gain=spec.design.inner_pressure_gain)
     if spec.design.wm is not None:
         tf = control.tf(list(spec.design.wm[0]), list(spec.design.wm[1]))
         ctx = ctx.with_weight(weight_from_tf(tf, ctx.omega, multiplicative_envelope(ctx.plants, ctx.omega)))

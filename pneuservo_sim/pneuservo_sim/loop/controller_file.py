@@ -105,6 +105,8 @@ class DesignBlock:
     multiplicative uncertainty weight that certifies it, ``wm_certificate`` by how much it bounds the
     set's envelope; ``verification`` the linear worst case of
     a position law as its design verified it, ``certificate`` that of a law with pressure feedback;
+    ``inner_pressure_gain`` (V/Pa, from ``cascade.inner_pressure_gain_v_per_pa``) the static
+    pressure feedback a cascade's K and F were designed around (0: designed on the bare plants);
     ``other`` every other key (provenance, trade-off, search), kept as written.
     """
 
@@ -115,6 +117,7 @@ class DesignBlock:
     verification: Mapping[str, Any] | None = None
     certificate: Mapping[str, Any] | None = None
     other: Mapping[str, Any] = field(default_factory=dict)
+    inner_pressure_gain: float = 0.0
 
     @classmethod
     def parse(cls, value: Any, where: str) -> DesignBlock:
@@ -148,9 +151,12 @@ class DesignBlock:
             if v is not None and not isinstance(v, Mapping):
                 raise ControllerConfigError(f'{where}.{key} = {v!r}: expected a mapping')
             blocks[key] = v
+        inner = 0.0
+        if d.get('cascade', None) is not None:
+            inner = d.mapping('cascade').number('inner_pressure_gain_v_per_pa', 0.0, math.inf, lo_open=True)
         known = ('method', 'weights', 'wm', 'verification', 'certificate')
         return cls(method, weights, wm, wm_cert, blocks['verification'], blocks['certificate'],
-                   {k: v for k, v in d.data.items() if k not in known})
+                   {k: v for k, v in d.data.items() if k not in known}, inner)
 
 
 @dataclass(frozen=True)

@@ -39,3 +39,25 @@ def shared_qualify(qualified, monkeypatch) -> Callable[..., Any]:
     monkeypatch.setattr(tables, 'qualify', qualified)
     monkeypatch.setattr(qft_tables, 'qualify', qualified)
     return qualified
+
+
+@pytest.fixture(scope='session')
+def small_cascade() -> tuple[Any, Any, Any, Any]:
+    """One cascade of examples/cyl50x200 on a tiny search (a 3 x 1 PSO, 3 corners, the grid only)
+    for the session: ``(design, ctx, pressure settings, Cascade)``."""
+    import dataclasses
+
+    from pneuservo_design.design_config import DesignCase
+    from pneuservo_design.pressure.cascade import design_cascade
+    from pneuservo_design.project import load_project
+
+    from test.conftest import ROOT
+    project = load_project(ROOT / 'examples' / 'cyl50x200')
+    design, case = project.design, project.specs.case
+    c = design.case(case)
+    design = dataclasses.replace(design, pso={**design.pso, 'swarm': 3, 'iterations': 1},
+                                 cases={**design.cases, case: dataclasses.replace(
+                                     c, pressure=dataclasses.replace(c.pressure, points=3))})
+    ctx = DesignCase(design, design.case(case))
+    s = dataclasses.replace(ctx.case.pressure, base=case)
+    return design, ctx, s, design_cascade(design, ctx, s, samples=0, workers=1)

@@ -12,7 +12,7 @@ from pneuservo_design.cli.design import main
 from test.conftest import ROOT
 
 SMALL = ['--swarm', '3', '--iterations', '1', '--samples', '20', '--mc', '16', '--no-refine', '--no-pressure', '--no-qft',
-         '--no-progress', '--workers', '1']
+         '--no-cascade', '--no-progress', '--workers', '1']
 
 
 def _copy(tmp_path, name='cyl32x100'):
@@ -107,3 +107,29 @@ def test_the_standard_qft_stage_writes_a_law_of_the_specs_order(tmp_path):
     assert path == tmp_path / f'qft_{case}.yaml'
     law = load_controller(path)
     assert law.case == case and law.K.order <= project.specs.rows['order'] and law.F.order <= small.prefilter_poles
+
+
+def test_the_cascade_stage_writes_a_two_loop_law_that_records_its_inner_gain(tmp_path, small_cascade, monkeypatch):
+    """auto's cascade stage (the design: the session's tiny one): a version-2 file of the case with
+    H = g s/(s + w_h), the g its design block records, read back by load_controller, the
+    certificate of the qualification on the grid and the sample, and a note that names g, the
+    corner and what the law misses or meets."""
+    from types import SimpleNamespace
+
+    from pneuservo_design.cli.auto import _cascade_law, _rank
+    from pneuservo_design.pressure import cascade
+    from pneuservo_sim.loop.controller_file import load_controller
+    design, ctx, _, casc = small_cascade
+    monkeypatch.setattr(cascade, 'design_cascade', lambda *a, **k: casc)
+    nothing = SimpleNamespace(robust=False, beats={}, load_ok=False)        # a law that meets nothing
+    path, law, qc, better, note = _cascade_law(design, ctx, tmp_path, nothing, samples=10, workers=1, progress=False)
+    assert path == tmp_path / f'{ctx.case.name}_cascade.yaml'
+    assert (law.K, law.F, law.H) == (load_controller(path).K, load_controller(path).F, load_controller(path).H)
+    g = casc.gain
+    assert law.version == 2 and law.uses_pressure and law.design.inner_pressure_gain == pytest.approx(g, rel=1e-12)
+    assert law.H.num == pytest.approx((g, 0.0)) and law.H.den[1] == pytest.approx(casc.chosen.corner, rel=1e-12)
+    assert f'g = {g:.3g} V/Pa' in note and f'w_h = {casc.chosen.corner:.3g} rad/s' in note
+    final = load_controller(path).design
+    assert final.certificate['samples'] == 10 and final.other['search']['evaluated'] == 3
+    assert final.certificate['worst']['rise_time_s'] == pytest.approx(qc.worst['rise_time_s'], rel=1e-12)
+    assert better == (_rank(qc) > (0, 0, 0)) and qc.plants == len(ctx.plants) + 10

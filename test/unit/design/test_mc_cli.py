@@ -225,3 +225,27 @@ def test_a_replay_refuses_a_run_whose_rest_band_differs(run_dir, tmp_path, capsy
     (other / 'summary.json').write_text(json.dumps(doc))
     assert main(['replay', str(other), '--sample', '1']) == 2
     assert 'has changed since the run' in capsys.readouterr().err
+
+
+def test_a_projects_law_runs_and_replays_on_the_projects_cylinder(small_cascade, tmp_path, capsys):
+    """--project: the case and the cylinder are the project's, the run records it, and the replay
+    and the table read it back; without it the law's case is refused, naming --project."""
+    from pneuservo_design.controller_doc import write_controller
+    from pneuservo_design.pressure.cascade import cascade_document
+    _, ctx, s, casc = small_cascade
+    law = write_controller(tmp_path / 'cyl50_cascade.yaml', cascade_document(casc, s))
+    sc = tmp_path / 'short.yaml'
+    sc.write_text(yaml.safe_dump({'load_time_s': 0.6, 'duration_s': 1.0}))
+    common = ['--controller', str(law), '--samples', '6', '--workers', '1', '--scenario', str(sc), '--no-progress',
+              '--no-report']
+    assert main(common + ['--out', str(tmp_path / 'plain')]) == 2
+    assert '--project DIR' in capsys.readouterr().err
+    project = str(ROOT / 'examples' / 'cyl50x200')
+    assert main(common + ['--project', project, '--out', str(tmp_path / 'run')]) == 0
+    job = json.loads((tmp_path / 'run' / 'summary.json').read_text())['job']
+    assert job['project'] == project and job['case'] == 'cyl50'
+    head, rows = read_samples_csv(tmp_path / 'run' / 'samples.csv')
+    masses = rows[:, head.index('load_mass')]
+    assert masses.min() >= 0.5 and masses.max() <= 20.0          # the specs' mass range, not config/'s
+    assert main(['replay', str(tmp_path / 'run'), '--sample', '2']) == 0
+    assert json.loads((tmp_path / 'run' / 'replay_2' / 'replay.json').read_text())['equals_run']

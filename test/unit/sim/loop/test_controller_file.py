@@ -86,9 +86,19 @@ def test_the_design_block_is_one_typed_record():
     ('design: {wm: {num: one, den: [1.0]}}', ['design.wm.num']),
     ('design: {method: 3}', ['design.method = 3']),
     ('design: {verification: [1, 2]}', ['design.verification']),
+    ('design: {cascade: {inner_pressure_gain_v_per_pa: -2.0e-6}}', ['design.cascade', 'inner_pressure_gain_v_per_pa',
+                                                                     '-2e-06']),
 ])
 def test_a_bad_design_block_is_refused_naming_the_key(tmp_path, block, words):
     text = (ROOT / 'config' / 'controllers' / 'paper_small.yaml').read_text() + '\n' + block + '\n'
     with pytest.raises(ControllerConfigError) as e:
         load_controller(_w(tmp_path, text))
     assert all(w in str(e.value) for w in words), str(e.value)
+
+
+def test_a_cascades_inner_gain_is_read_once_into_the_design_record(tmp_path):
+    text = (ROOT / 'config' / 'controllers' / 'paper_small.yaml').read_text()
+    plain = load_controller(_w(tmp_path, text)).design
+    cascade = load_controller(_w(tmp_path, text + '\ndesign: {cascade: {inner_pressure_gain_v_per_pa: 8.5e-6}}\n')).design
+    assert plain.inner_pressure_gain == 0.0 and cascade.inner_pressure_gain == 8.5e-6
+    assert cascade.other['cascade'] == {'inner_pressure_gain_v_per_pa': 8.5e-6}
