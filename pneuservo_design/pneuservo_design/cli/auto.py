@@ -250,6 +250,7 @@ def _cascade_law(design: Any, ctx: DesignCase, out: Path, q: Any, samples: int, 
     pressure loop), written to ``out/<case>_cascade.yaml`` and qualified as the current law was
     (``q``; its grid-and-sample certificate is the file's): ``(path, law, its qualification,
     whether it ranks higher, a line on what it met)``."""
+    from ..judge.two_loop import judged
     from ..pressure.cascade import cascade_document, design_cascade
     from ..pressure.search import shortfalls
     case = ctx.case.name
@@ -260,13 +261,21 @@ def _cascade_law(design: Any, ctx: DesignCase, out: Path, q: Any, samples: int, 
     header = (f'# {case}_cascade: position law designed around the pressure loop, by pneuservo-design auto '
               '(pressure/cascade.py)\n')
     write_controller(path, cascade_document(casc, s), header=header)
+    note = f'cascade g = {casc.gain:.3g} V/Pa, w_h = {casc.chosen.corner:.3g} rad/s: '
+    first = load_controller(path)
+    on_grid = judged(ctx, first, casc.certificate, s)
+    if not _rank(on_grid) > _rank(q):
+        # more plants only worsen a worst case: what the grid gives is the most the sample can leave
+        misses = shortfalls(casc.certificate.worst, dict(ctx.case.table3), s)
+        return path, first, on_grid, False, (
+            note + 'on the grid alone it ' + ('misses ' + '; '.join(misses) if misses else 'ranks no higher')
+            + ', so it cannot rank higher (not judged on the sample)')
     law, qc, better = _challenger(design, path, q, samples)
     cert = qc.certificate
     write_controller(path, cascade_document(dataclasses.replace(casc, certificate=cert), s), header=header)
     misses = shortfalls(cert.worst, dict(ctx.case.table3), s)
-    return path, law, qc, better, (f'cascade g = {casc.gain:.3g} V/Pa, w_h = {casc.chosen.corner:.3g} rad/s: '
-                                   + ('every row, both loops\' margins and the load goal met' if not misses
-                                      else 'misses ' + '; '.join(misses)))
+    return path, law, qc, better, note + ('every row, both loops\' margins and the load goal met' if not misses
+                                          else 'misses ' + '; '.join(misses))
 
 
 def _qft_law(design: Any, case: str, out: Path, workers: int | None, progress: bool) -> Path:
@@ -300,12 +309,21 @@ def cmd_auto(args: argparse.Namespace) -> int:
     out = next_run_dir(project.out)
     stages = ['floors', 'design', 'qualify', 'monte carlo', 'files']
     bar = tqdm(total=len(stages), desc='auto', unit='stage', disable=args.no_progress, leave=True)
-    bar.set_postfix_str('design (PSO)')
+    stage_s: dict[str, float] = {}
+    current = ['floors', time.monotonic()]
+
+    def stage(label: str) -> None:
+        """Show ``label`` in the bar; the time since the last label goes to that one's stage."""
+        now = time.monotonic()
+        stage_s[current[0]] = stage_s.get(current[0], 0.0) + now - current[1]
+        current[:] = [label.split(' (')[0], now]
+        bar.set_postfix_str(label)
+    stage('design (PSO)')
     bar.update(1)
     res = design_case(design, case, workers=args.workers, progress=not args.no_progress)
     adopted = None
     if not args.no_refine:
-        bar.set_postfix_str('design (refine)')
+        stage('design (refine)')
         refined = refined_candidates(design, case, res, workers=args.workers, progress=not args.no_progress)
         adopted = adopted_refinement(specs.rows, res, refined)
     doc = controller_document(res, ctx.plant_config.nominal.sensor_gain, adopted)
@@ -313,14 +331,14 @@ def cmd_auto(args: argparse.Namespace) -> int:
                                   header=f'# {case}: designed by pneuservo-design auto --project {args.project} from '
                                          f'{specs.source} (the derived case: design.yaml beside this file)\n')
     bar.update(1)
-    bar.set_postfix_str('qualify (grid, sample, nonlinear)')
+    stage('qualify (grid, sample, nonlinear)')
     spec = load_controller(controller)
     first = controller
     q = qualify(design, spec, samples=args.samples, seed=0, nonlinear=True)
     cascade_note = None
     if not (all(q.beats.values()) and q.robust and q.load_ok) and not args.no_cascade:
         # where the position law misses a spec: the position law designed around a pressure loop
-        bar.set_postfix_str('cascade (the pressure loop first)')
+        stage('cascade (the pressure loop first)')
         found, law, qc, better, cascade_note = _cascade_law(design, ctx, out, q, args.samples, args.workers,
                                                            not args.no_progress)
         if better:
@@ -331,7 +349,7 @@ def cmd_auto(args: argparse.Namespace) -> int:
     qft_note = None
     if not (all(q.beats.values()) and q.robust) and not args.no_qft:
         # where the hybrid law misses a row: the standard QFT design of the same specs, kept if it ranks higher
-        bar.set_postfix_str('standard QFT (a row missed)')
+        stage('standard QFT (a row missed)')
         found = _qft_law(design, case, out, args.workers, not args.no_progress)
         law, qq, better = _challenger(design, found, q, args.samples)
         qft_note = (f'standard QFT {found.name}: {_rank(qq)[1]} of {len(qq.beats)} rows met worst case, robust '
@@ -342,8 +360,12 @@ def cmd_auto(args: argparse.Namespace) -> int:
         else:
             qft_note += f'; kept {controller.name} (it ranks no higher)'
     pressure_note = None
-    if not q.load_ok and not spec.uses_pressure and not args.no_pressure:
-        bar.set_postfix_str('pressure feedback (the load goal)')
+    if not q.load_ok and not spec.uses_pressure and not args.no_pressure and not all(q.beats.values()):
+        # its search keeps K and F and takes only a pair that meets every row (pressure/search.py)
+        pressure_note = ('pressure feedback around the position law: not tried, it keeps K and F and the law misses '
+                         'a row (the cascade designs K and F around a pressure loop)')
+    elif not q.load_ok and not spec.uses_pressure and not args.no_pressure:
+        stage('pressure feedback (the load goal)')
         found, pressure_note = _pressure_law(ctx, spec, out, args.samples)
         if found is not None:
             law, qp, better = _challenger(design, found, q, args.samples)
@@ -356,12 +378,12 @@ def cmd_auto(args: argparse.Namespace) -> int:
     mc, rest_note, mc_first, mc_note = None, None, None, None
     chosen = controller
     if args.mc:
-        bar.set_postfix_str(f'monte carlo ({args.mc} cylinders)')
+        stage(f'monte carlo ({args.mc} cylinders)')
         threads = args.workers or os.cpu_count() or 1
         job, goal = _mc_job(project, controller, out, 0)
         mc = _yields(job, goal, 0, args.mc, threads)
         if not args.no_rest_band and mc['at_rest'] < 1.0:
-            bar.set_postfix_str('rest band (the Monte Carlo cylinders)')
+            stage('rest band (the Monte Carlo cylinders)')
             rest, rest_mc, rest_note = _rest_band(job, goal, controller, out, args.mc, threads)
             if rest is not None:
                 controller, mc = rest, rest_mc
@@ -371,7 +393,7 @@ def cmd_auto(args: argparse.Namespace) -> int:
             mc_first = _yields(job0, goal0, 0, args.mc, threads)
             mc_note = f'{first.name} on the same cylinders: ' + _yield_words(mc_first)
     bar.update(1)
-    bar.set_postfix_str('report')
+    stage('report')
     design_file = out / 'design.yaml'
     from ..specs.derive import design_document
     design_file.write_text('# derived from ' + str(specs.source) + ' by pneuservo_design.specs.derive '
@@ -387,13 +409,14 @@ def cmd_auto(args: argparse.Namespace) -> int:
     met = all(q.beats.values()) and q.robust
     load_ok = q.load_ok
     binding = _binding(specs, q, floors)
+    stage('done')
     seconds = time.monotonic() - t0
     summary = {'project': str(project.root), 'case': case, 'controller': str(controller), 'specs': dict(specs.rows),
                'load': dataclasses.asdict(specs.load), 'met': met, 'load_met': load_ok,
                'robust_stability_certified': q.robust, 'worst': q.worst, 'beats': q.beats,
                'nonlinear': {m: {'worst': nl_worst[m], 'beats': nl_beats[m]} for m in nl_worst},
                'floors': [dataclasses.asdict(f) for f in floors], 'binding': binding, 'monte_carlo': mc,
-               'plants': q.plants, 'seconds': seconds, 'evaluations': res.pso.evaluations,
+               'plants': q.plants, 'seconds': seconds, 'stage_seconds': stage_s, 'evaluations': res.pso.evaluations,
                'cascade': cascade_note, 'qft': qft_note, 'pressure': pressure_note,
                'uses_pressure': spec.uses_pressure, 'rest_band': rest_note, 'monte_carlo_first_law': mc_first,
                'final_controller': str(controller)}
@@ -424,6 +447,7 @@ def cmd_auto(args: argparse.Namespace) -> int:
             print(note)
     if binding:
         print(f'binding spec: {binding["spec"]}: {binding["text"]}')
+    print('time by stage: ' + ', '.join(f'{k} {v:.0f} s' for k, v in stage_s.items()))
     print(f'written {out} ({seconds:.0f} s)')
     return cli_support.OK if met and load_ok else cli_support.NOT_MET
 

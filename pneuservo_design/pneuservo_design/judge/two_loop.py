@@ -31,7 +31,7 @@ if TYPE_CHECKING:
     from ..pressure.certificate import Certificate
     from ..specs.pressure_settings import PressureSettings
 
-__all__ = ['TwoLoopQualification', 'qualify_two_loop', 'PRESSURE_KEYS']
+__all__ = ['TwoLoopQualification', 'judged', 'qualify_two_loop', 'PRESSURE_KEYS']
 
 #: the certificate's figures that are not Table 3's, kept under their own names
 PRESSURE_KEYS = ('pressure_gm_db', 'pressure_pm_deg')
@@ -114,6 +114,15 @@ def _nonlinear_plants(ctx: DesignCase, cert: Certificate) -> list:
     return nonlinear_plants(ctx, pers, params)
 
 
+def judged(ctx: DesignCase, spec: ControllerSpec, cert: Certificate, s: PressureSettings) -> TwoLoopQualification:
+    """The rows, margins and load goal of ``spec`` as its certificate ``cert`` on the case of
+    ``ctx`` gives them (no nonlinear runs)."""
+    worst = dict(cert.worst)
+    worst.update(gm_db=worst['position_gm_db'], pm_deg=worst['position_pm_deg'], order=len(spec.K.den) - 1)
+    return TwoLoopQualification(spec.case, ctx.plant_config.parameter_set, cert, s, cert.samples, cert.seed, worst,
+                                beats_rows(dict(ctx.case.table3), worst), len(spec.H.den) - 1 if spec.H else 0)
+
+
 def qualify_two_loop(design: DesignConfig, spec: ControllerSpec, *, samples: int, seed: int = 0,
                      nonlinear: bool = False,
                      valve_models: tuple[str, ...] = ('linear', 'orifice')) -> TwoLoopQualification:
@@ -125,10 +134,7 @@ def qualify_two_loop(design: DesignConfig, spec: ControllerSpec, *, samples: int
                                 f'{spec.path} (pressure feedback) needs')
     ctx = DesignCase(design, design.case(spec.case))
     cert = certify(ctx, spec, s, samples=samples, seed=seed, tracking=True)
-    worst = dict(cert.worst)
-    worst.update(gm_db=worst['position_gm_db'], pm_deg=worst['position_pm_deg'], order=len(spec.K.den) - 1)
-    q = TwoLoopQualification(spec.case, ctx.plant_config.parameter_set, cert, s, samples, seed, worst,
-                             beats_rows(dict(ctx.case.table3), worst), len(spec.H.den) - 1 if spec.H else 0)
+    q = judged(ctx, spec, cert, s)
     if nonlinear:
         plist = _nonlinear_plants(ctx, cert)
         for model in valve_models:

@@ -133,3 +133,18 @@ def test_the_cascade_stage_writes_a_two_loop_law_that_records_its_inner_gain(tmp
     assert final.certificate['samples'] == 10 and final.other['search']['evaluated'] == 3
     assert final.certificate['worst']['rise_time_s'] == pytest.approx(qc.worst['rise_time_s'], rel=1e-12)
     assert better == (_rank(qc) > (0, 0, 0)) and qc.plants == len(ctx.plants) + 10
+
+
+def test_a_cascade_that_cannot_rank_higher_on_the_grid_is_not_judged_on_the_sample(tmp_path, small_cascade,
+                                                                                   monkeypatch):
+    from types import SimpleNamespace
+
+    from pneuservo_design.cli.auto import _cascade_law
+    from pneuservo_design.pressure import cascade
+    from pneuservo_sim.loop.controller_file import load_controller
+    design, ctx, _, casc = small_cascade
+    monkeypatch.setattr(cascade, 'design_cascade', lambda *a, **k: casc)
+    best = SimpleNamespace(robust=True, beats={k: True for k in ('a', 'b', 'c', 'd', 'e', 'f', 'g')}, load_ok=True)
+    path, law, qc, better, note = _cascade_law(design, ctx, tmp_path, best, samples=10, workers=1, progress=False)
+    assert not better and 'cannot rank higher (not judged on the sample)' in note
+    assert load_controller(path).design.certificate['samples'] == 0 and qc.plants == len(ctx.plants)
