@@ -223,6 +223,11 @@ def _challenger(design: Any, path: Path, q: Any, samples: int) -> tuple[Any, Any
     return law, qc, _rank(qc) > _rank(q)
 
 
+def _outcome(found: Path, better: bool, current: Path) -> str:
+    """What a stage's note adds about its challenger ``found`` against the ``current`` law."""
+    return f'; adopted: {found.name}' if better else f'; kept {current.name} ({found.name} ranks no higher)'
+
+
 def _pressure_law(ctx: DesignCase, base: Any, out: Path, samples: int) -> tuple[Path | None, str]:
     """The chamber-pressure feedback of the case's derived ``pressure`` settings around ``base``, as
     ``pneuservo-design pressure`` designs it (:func:`pneuservo_design.pressure.certificate.design_pressure`,
@@ -341,11 +346,9 @@ def cmd_auto(args: argparse.Namespace) -> int:
         stage('cascade (the pressure loop first)')
         found, law, qc, better, cascade_note = _cascade_law(design, ctx, out, q, args.samples, args.workers,
                                                            not args.no_progress)
+        cascade_note += _outcome(found, better, controller)
         if better:
             controller, spec, q = found, law, qc
-            cascade_note += f'; adopted: {found.name}'
-        else:
-            cascade_note += f'; kept {controller.name} ({found.name} ranks no higher)'
     qft_note = None
     if not (all(q.beats.values()) and q.robust) and not args.no_qft:
         # where the hybrid law misses a row: the standard QFT design of the same specs, kept if it ranks higher
@@ -354,26 +357,23 @@ def cmd_auto(args: argparse.Namespace) -> int:
         law, qq, better = _challenger(design, found, q, args.samples)
         qft_note = (f'standard QFT {found.name}: {_rank(qq)[1]} of {len(qq.beats)} rows met worst case, robust '
                     f'stability {"certified" if qq.robust else "NOT certified"}')
+        qft_note += _outcome(found, better, controller)
         if better:
             controller, spec, q = found, law, qq
-            qft_note += f'; adopted: {found.name}'
-        else:
-            qft_note += f'; kept {controller.name} (it ranks no higher)'
     pressure_note = None
-    if not q.load_ok and not spec.uses_pressure and not args.no_pressure and not all(q.beats.values()):
-        # its search keeps K and F and takes only a pair that meets every row (pressure/search.py)
-        pressure_note = ('pressure feedback around the position law: not tried, it keeps K and F and the law misses '
-                         'a row (the cascade designs K and F around a pressure loop)')
-    elif not q.load_ok and not spec.uses_pressure and not args.no_pressure:
-        stage('pressure feedback (the load goal)')
-        found, pressure_note = _pressure_law(ctx, spec, out, args.samples)
-        if found is not None:
-            law, qp, better = _challenger(design, found, q, args.samples)
-            if better:                        # the law with pressure feedback goes on
-                controller, spec, q = found, law, qp
-                pressure_note += f'; adopted: {found.name}'
-            else:
-                pressure_note += f'; kept the position law ({found.name} ranks no higher)'
+    if not q.load_ok and not spec.uses_pressure and not args.no_pressure:
+        if not all(q.beats.values()):
+            # its search keeps K and F and takes only a pair that meets every row (pressure/search.py)
+            pressure_note = ('pressure feedback around the position law: not tried, it keeps K and F and the law '
+                             'misses a row (the cascade designs K and F around a pressure loop)')
+        else:
+            stage('pressure feedback (the load goal)')
+            found, pressure_note = _pressure_law(ctx, spec, out, args.samples)
+            if found is not None:
+                law, qp, better = _challenger(design, found, q, args.samples)
+                pressure_note += _outcome(found, better, controller)
+                if better:                        # the law with pressure feedback goes on
+                    controller, spec, q = found, law, qp
     bar.update(1)
     mc, rest_note, mc_first, mc_note = None, None, None, None
     chosen = controller

@@ -48,7 +48,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from pneuservo_sim.loop.controller_file import ControllerSpec, TransferFunctionSpec
 
-from ..controller_doc import tf_coeffs
+from ..controller_doc import controller_document, tf_coeffs
 from ..design_config import CaseConfig, DesignCase, DesignConfig
 from ..freq import PlantSet
 from ..specs.pressure_settings import PressureSettings
@@ -148,7 +148,6 @@ def design_cascade(design: DesignConfig, ctx: DesignCase, s: PressureSettings, *
     """The cascade of the module notes for the case of ``ctx``: g, the outer law on the damped set
     (the case with :func:`outer_case`'s margins), the corner, F refitted, the two-loop certificate
     on the grid and ``samples`` plants of the box."""
-    from ..controller_doc import controller_document
     from ..hinf.pipeline import design_case
     case = ctx.case.name
     g = cascade_gain(ctx.plants)
@@ -168,7 +167,6 @@ def design_cascade(design: DesignConfig, ctx: DesignCase, s: PressureSettings, *
 def cascade_document(casc: Cascade, s: PressureSettings) -> dict[str, Any]:
     """The version-2 controller file of a cascade: the outer design's K, the refitted F, H, and
     the two-loop certificate with how the law was found."""
-    from ..controller_doc import controller_document
     law, h = casc.law, casc.chosen.h
     outer = controller_document(casc.outer, law.sensor_gain)
     design = outer['design']
