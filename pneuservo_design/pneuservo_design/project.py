@@ -42,6 +42,23 @@ class Project:
     def plant(self) -> PlantConfig:
         return self.design.load_plant()
 
+    def design_file(self, dest: Path) -> Path:
+        """A design.yaml with every setting this project's design uses, the file ``sil`` and
+        ``pneuservo-metrics`` judge its steps by: the project's own design.yaml, else the case
+        derived from specs.yaml (:func:`.specs.derive.design_document`, with the PSO settings in
+        use) written to ``dest`` (a file path) and returned."""
+        if self.specs is None:
+            return self.root / 'design.yaml'
+        import yaml
+
+        from .specs.derive import design_document
+        doc = design_document(self.specs, self.plant().nominal) | {'pso': dict(self.design.pso)}
+        dest.write_text(f'# derived from {self.specs.source} by pneuservo_design.specs.derive (the formulas: '
+                        'docs/your-cylinder.md): every setting the design used; the steps of a scenario '
+                        'are judged against its bounds\n'
+                        + yaml.safe_dump(doc, sort_keys=False, default_flow_style=None, width=110))
+        return dest
+
 
 def load_project(root: str | os.PathLike[str]) -> Project:
     """Load and check the project in ``root``: the files parse, and every plant of every case's

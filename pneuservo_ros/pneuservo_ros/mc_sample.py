@@ -3,7 +3,8 @@ the offline run.
 
 The sample's plant, law and scenario come from the run folder (``pneuservo-mc``'s ``summary.json``,
 :func:`pneuservo_design.montecarlo.replay.sample_plant`) and become a ``sil`` scenario with every plant
-parameter an override (:func:`~pneuservo_design.montecarlo.replay.sil_scenario`); the recorded bag is
+parameter an override, judged by the design of the run's project where it has one
+(:func:`~pneuservo_design.montecarlo.replay.sil_scenario`); the recorded bag is
 then compared, signal by signal, with the offline lockstep cores
 (:func:`pneuservo_sim.analysis.offline_match.offline_differences`): a lockstep ROS run is the
 offline run with topics in between, so the two agree to rounding.
@@ -31,11 +32,11 @@ def run_sample(run_dir: str | Path, index: int, out: str | Path | None = None,
     from pneuservo_design.montecarlo.replay import offline_run, sample_plant, sil_scenario
 
     from .sil import run_scenario
-    _, job, p, nsub = sample_plant(run_dir, index)
+    summary, job, p, nsub = sample_plant(run_dir, index)
     dest = cli_support.refuse_existing(Path(out) if out else Path(run_dir) / f'sil_{index}', force, 'an earlier replay')
     dest.mkdir(parents=True, exist_ok=True)
     scen = dest / 'scenario.yaml'
-    scen.write_text(yaml.safe_dump(sil_scenario(job, p, nsub, f'mc_sample_{index}'), sort_keys=False))
+    scen.write_text(yaml.safe_dump(sil_scenario(job, p, nsub, f'mc_sample_{index}', summary, dest), sort_keys=False))
     run_scenario(str(scen), dest, timeout=timeout, force=True)     # dest is this replay's own folder
     diffs = offline_differences(read_run(dest / 'sample' / 'bag', c.NAMESPACE), offline_run(job, p, nsub))
     doc = {'run': str(run_dir), 'sample': index, 'bag': str(dest / 'sample' / 'bag'),

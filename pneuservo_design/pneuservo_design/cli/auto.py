@@ -16,7 +16,8 @@ launch``), ``report.md`` with its plots, ``summary.json``. They go to a new fold
 ``DIR/out/auto-NNN``: nothing is overwritten.
 
 Exit codes: 0 every spec met and robust stability certified; 1 a spec not met (the binding spec is
-printed with the number behind it, and the best design found is written all the same); 2 bad
+printed with the number behind it, a margin with the masses it holds on
+(:func:`..judge.qualify.margins_against_mass`), and the best design found is written all the same); 2 bad
 input (a spec or a cylinder that cannot be: the message names the value, and nothing is written).
 """
 from __future__ import annotations
@@ -39,6 +40,7 @@ from ..errors import DesignConfigError
 from ..project import Project, load_project
 from ..specs.rows import ROWS, beats_rows, row_goal
 from ..verify.floors import Floor, cylinder_floors
+from ..verify.mass_range import MarginsOverMass
 from .output import fmt, text_table
 
 __all__ = ['add_parsers', 'COMMANDS', 'next_run_dir', 'DEFAULT_MC_SAMPLES']
@@ -301,7 +303,7 @@ def cmd_auto(args: argparse.Namespace) -> int:
 
     from ..hinf.pipeline import design_case
     from ..hinf.refine_passes import adopted_refinement, refined_candidates
-    from ..judge.qualify import qualify
+    from ..judge.qualify import margins_against_mass, qualify
     from ..judge.report import write_report
     t0 = time.monotonic()
     project = _design_overrides(load_project(args.project), args)     # bad input: exit 2, nothing written
@@ -394,12 +396,7 @@ def cmd_auto(args: argparse.Namespace) -> int:
             mc_note = f'{first.name} on the same cylinders: ' + _yield_words(mc_first)
     bar.update(1)
     stage('report')
-    design_file = out / 'design.yaml'
-    from ..specs.derive import design_document
-    design_file.write_text('# derived from ' + str(specs.source) + ' by pneuservo_design.specs.derive '
-                           '(the formulas: docs/your-cylinder.md): every setting the design used; the scenario\'s '
-                           'steps are judged against its bounds\n'
-                           + _yaml(design_document(specs, ctx.plant_config.nominal) | {'pso': dict(design.pso)}))
+    design_file = project.design_file(out / 'design.yaml')
     scenario = out / 'scenario.yaml'
     scenario.write_text(_yaml(_scenario(case, controller.resolve(), design_file.resolve(),
                                             project.plant_path.resolve(), specs, ctx.plant_config.nominal.half_stroke)))
@@ -408,7 +405,8 @@ def cmd_auto(args: argparse.Namespace) -> int:
     nl_beats = {m: beats_rows(dict(specs.rows), w) for m, w in nl_worst.items()}
     met = all(q.beats.values()) and q.robust
     load_ok = q.load_ok
-    binding = _binding(specs, q, floors)
+    mass = margins_against_mass(ctx, q)
+    binding = _binding(specs, q, floors, mass)
     stage('done')
     seconds = time.monotonic() - t0
     summary = {'project': str(project.root), 'case': case, 'controller': str(controller), 'specs': dict(specs.rows),
@@ -419,11 +417,13 @@ def cmd_auto(args: argparse.Namespace) -> int:
                'plants': q.plants, 'seconds': seconds, 'stage_seconds': stage_s, 'evaluations': res.pso.evaluations,
                'cascade': cascade_note, 'qft': qft_note, 'pressure': pressure_note,
                'uses_pressure': spec.uses_pressure, 'rest_band': rest_note, 'monte_carlo_first_law': mc_first,
-               'final_controller': str(controller)}
+               'final_controller': str(controller), 'margins_against_mass': dataclasses.asdict(mass) | {
+                   'held_everywhere': mass.held_everywhere, 'text': mass.text()}}
     cli_support.write_json(out / 'summary.json', summary)
     (out / 'report.md').write_text(_report_md(project, q, mc, floors, binding, met, load_ok, seconds, controller,
                                               scenario, res.pso.evaluations,
-                                              (cascade_note, qft_note, pressure_note, rest_note, mc_note)))
+                                              (cascade_note, qft_note, pressure_note, rest_note, mc_note),
+                                              mass.text()))
     bar.update(1)
     bar.close()
     table = _rows_table(dict(specs.rows), q, mc['rows'] if mc else None, specs.load.recovery_s)
@@ -442,6 +442,7 @@ def cmd_auto(args: argparse.Namespace) -> int:
               f'{100 * mc["at_rest"]:.1f} %')
     for f in floors:
         print(f'floor: {f.spec} {f.text}')
+    print(f'margins against the mass range: {mass.text()}')
     for note in (cascade_note, qft_note, pressure_note, rest_note, mc_note):
         if note:
             print(note)
@@ -452,9 +453,10 @@ def cmd_auto(args: argparse.Namespace) -> int:
     return cli_support.OK if met and load_ok else cli_support.NOT_MET
 
 
-def _binding(specs: Any, q: Any, floors: list[Floor]) -> dict[str, Any] | None:
+def _binding(specs: Any, q: Any, floors: list[Floor], mass: MarginsOverMass) -> dict[str, Any] | None:
     """The spec that binds: a floor the spec lies beyond, else the row the design missed by the
-    most (relative to its spec), else the load goal; None when every spec is met."""
+    most (relative to its spec; a margin with the masses it holds on, ``mass``), else the load
+    goal; None when every spec is met."""
     for f in floors:
         if not f.reachable:
             return {'spec': f.spec, 'text': f.text, 'source': 'floor'}
@@ -470,6 +472,8 @@ def _binding(specs: Any, q: Any, floors: list[Floor]) -> dict[str, Any] | None:
         label = {k: lab for k, lab, _ in ROWS}[key]
         text = (f'{label}: the best design found reaches {fmt(worst)} worst case against the spec {fmt(goal)} '
                 f'({100 * rel:+.0f} %)')
+        if key in ('gm_db', 'pm_deg'):
+            text += f'; against the mass range: {mass.text()}'
         wm_t = q.grid['robust_stability']['wm_t_inf'] if hasattr(q, 'grid') else None
         if wm_t is not None and wm_t >= 1.0:
             text += f'; robust stability is not certified either, ||W_m T0|| = {wm_t:.3f}'
@@ -488,7 +492,7 @@ def _binding(specs: Any, q: Any, floors: list[Floor]) -> dict[str, Any] | None:
 
 def _report_md(project: Project, q: Any, mc: dict[str, Any] | None, floors: list[Floor], binding: Any, met: bool,
                load_ok: bool, seconds: float, controller: Path, scenario: Path, evaluations: int,
-               notes: tuple[str | None, ...] = ()) -> str:
+               notes: tuple[str | None, ...] = (), mass_text: str = '') -> str:
     specs = project.specs
     lines = [f'# {specs.case}: pneuservo-design auto', '',
              f'Project `{project.root}`, specs `{specs.source}`; {evaluations} PSO evaluations, {seconds:.0f} s. '
@@ -502,6 +506,8 @@ def _report_md(project: Project, q: Any, mc: dict[str, Any] | None, floors: list
               f'{fmt(q.worst["load_recovery_s"])} s worst case (spec {specs.load.recovery_s:g} s).', '']
     for f in floors:
         lines.append(f'- floor, {f.spec}: {f.text}')
+    if mass_text:
+        lines.append(f'- margins against the mass range: {mass_text}')
     if binding:
         lines += ['', f'**Binding spec** `{binding["spec"]}`: {binding["text"]}']
     if mc:

@@ -20,10 +20,12 @@ from ..specs.rows import TABLE3_KEYS, WORST_IS_MIN, beats_rows, combine_worst
 from ..timeresp import STEADY_ERROR_FLOOR_M
 from ..verify.case import controller_case
 from ..verify.linear import Verification, verify
+from ..verify.mass_range import MarginsOverMass, margins_over_mass
 from ..verify.nonlinear import NonlinearResult, box_corners, run_nonlinear
 from .two_loop import TwoLoopQualification, qualify_two_loop
 
-__all__ = ['Qualification', 'qualify', 'beats_rows', 'TABLE3_KEYS', 'DEFAULT_SAMPLES', 'nonlinear_plants']
+__all__ = ['Qualification', 'qualify', 'beats_rows', 'TABLE3_KEYS', 'DEFAULT_SAMPLES', 'nonlinear_plants',
+           'margins_against_mass']
 
 DEFAULT_SAMPLES = 2000
 
@@ -137,3 +139,22 @@ def qualify(design: DesignConfig, spec: ControllerSpec, *, samples: int = DEFAUL
             q.nonlinear[model] = run_nonlinear(spec, plist, horizon=ctx.case.horizon, force_n=load.force_n,
                                                band_m=load.band_m, valve_model=model)
     return q
+
+
+def margins_against_mass(ctx: DesignCase, q: Qualification | TwoLoopQualification) -> MarginsOverMass:
+    """:func:`..verify.mass_range.margins_over_mass` on every plant ``q`` judged (the grid of
+    ``ctx``'s case and ``q``'s sample; a two-loop law at transducer gain error 1), against the
+    case's GM and PM rows."""
+    sets = [ctx.plants.params]
+    if q.samples:
+        sets.append(ctx.on_sample(q.samples, q.seed).plants.params[1:])
+    if isinstance(q, TwoLoopQualification):
+        names = {'gm_db': 'position_gm_db', 'pm_deg': 'position_pm_deg'}
+        pers = [{k: list(ev.per_plant[n]) for k, n in names.items()} for ev in q.certificate.evaluations]
+    else:
+        pers = [q.grid['per_plant']] + ([{k: v[1:] for k, v in q.sample['per_plant'].items()}] if q.sample else [])
+    mass = np.array([p.load_mass for plist in sets for p in plist])
+    margins = {k: np.concatenate([np.asarray(per[k], float) for per in pers]) for k in ('gm_db', 'pm_deg')}
+    rows = dict(ctx.case.table3)
+    specs = {k: float(rows[k]) for k in ('gm_db', 'pm_deg') if k in rows}
+    return margins_over_mass(mass, margins, specs, ctx.uncertainty.nominal.load_mass)

@@ -60,16 +60,28 @@ def offline_run(job: Job, p: PlantParams, substeps: int) -> ClosedLoopResult:
     return simulate(p, job.law(p.valve_limit), sp, ld, job.scenario.duration_s, substeps=substeps)
 
 
-def sil_scenario(job: Job, p: PlantParams, substeps: int, name: str) -> dict[str, Any]:
-    """The ``sil`` scenario of the sample: every plant parameter as an override."""
+def sil_scenario(job: Job, p: PlantParams, substeps: int, name: str, summary: dict[str, Any] | None = None,
+                 dest: Path | None = None) -> dict[str, Any]:
+    """The ``sil`` scenario of the sample: every plant parameter as an override. A run of a project
+    (``summary['job']['project']``) judges its steps by the project's design
+    (:meth:`..project.Project.design_file`, written to ``dest/design.yaml`` where it is derived)
+    and starts from its plant.yaml."""
     sc = job.scenario
     sp, ld = _load_profile(job)
-    return {'name': name, 'description': f'pneuservo-mc replay of {name}', 'controller': job.spec.path,
-            'mode': 'lockstep', 'rate': sc.rate_hz, 'duration': sc.duration_s, 'substeps': substeps,
-            'plant': dataclasses.asdict(p),
-            'setpoint': {'type': 'steps', 'times': list(sp.times), 'values': list(sp.values)},
-            'disturbance': {'type': 'steps', 'times': list(ld.times), 'values': list(ld.values)},
-            'runs': [{'name': 'sample'}]}
+    doc: dict[str, Any] = {'name': name, 'description': f'pneuservo-mc replay of {name}', 'controller': job.spec.path}
+    where = (summary or {}).get('job', {}).get('project')
+    if where:
+        if dest is None:
+            raise ValueError('sil_scenario: a project run needs dest, the folder of its design.yaml')
+        from ..project import load_project
+        project = load_project(where)
+        doc |= {'plant_config': str(project.plant_path.resolve()),
+                'design': str(project.design_file(dest / 'design.yaml').resolve())}
+    return doc | {'mode': 'lockstep', 'rate': sc.rate_hz, 'duration': sc.duration_s, 'substeps': substeps,
+                  'plant': dataclasses.asdict(p),
+                  'setpoint': {'type': 'steps', 'times': list(sp.times), 'values': list(sp.values)},
+                  'disturbance': {'type': 'steps', 'times': list(ld.times), 'values': list(ld.values)},
+                  'runs': [{'name': 'sample'}]}
 
 
 def _plot(res: ClosedLoopResult, job: Job, out: Path, title: str) -> None:

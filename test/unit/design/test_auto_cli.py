@@ -63,6 +63,10 @@ def test_auto_writes_a_controller_scenario_and_report(tmp_path, capsys):
     assert summary['monte_carlo']['samples'] == 16 and 0.0 <= summary['monte_carlo']['yield_goal'] <= 1.0
     assert summary['plants'] == 378 + 20 and {f['spec'] for f in summary['floors']} == {'rise_time_s', 'load.recovery_s'}
     assert summary['qft'] is None and not (run / 'qft_cyl32.yaml').exists()          # --no-qft: no QFT stage
+    mass = summary['margins_against_mass']          # the margins against cyl32's 0.1-2 kg, on all 398 plants
+    assert mass['range_kg'] == pytest.approx([0.1, 2.0]) and mass['specs'] == {'gm_db': 6.0, 'pm_deg': 45.0}
+    assert mass['worst']['gm_db'][0] == pytest.approx(summary['worst']['gm_db'], rel=1e-12)
+    assert f'margins against the mass range: {mass["text"]}' in out
     report = (run / 'report.md').read_text()
     assert 'rise time 0–90 % (s)' in report and (run / 'report' / 'steps.png').stat().st_size > 0
     assert 'Table 3' not in report and 'paper' not in report

@@ -3,8 +3,8 @@ them, re-verified here on the grid and on the seeded random sample of the defaul
 from __future__ import annotations
 
 import pytest
-from pneuservo_design.design_config import load_design_config
-from pneuservo_design.judge.qualify import DEFAULT_SAMPLES
+from pneuservo_design.design_config import DesignCase, load_design_config
+from pneuservo_design.judge.qualify import DEFAULT_SAMPLES, margins_against_mass
 from pneuservo_sim.loop.controller_file import load_controller
 
 pytestmark = [pytest.mark.slow, pytest.mark.xdist_group('qualified')]
@@ -94,3 +94,30 @@ def test_pressure_laws_meet_every_row_the_goal_and_their_recorded_certificate(wi
     # the recovery is the last 1 ms sample outside the band: another CPU's rounding may move it by a
     # sample where a response grazes the band's edge
     assert rec['worst']['load_recovery_s'] == pytest.approx(q.worst['load_recovery_s'], abs=2.5e-3)
+
+
+def _margins_over_the_mass_set(design, spec, q):
+    ctx = DesignCase(design, design.case(spec.case))
+    m = margins_against_mass(ctx, q)
+    assert m.held_everywhere, m.text()
+    lo, hi = ctx.uncertainty.bounds['load_mass']
+    assert m.range_kg[0] == pytest.approx(lo) and m.range_kg[1] <= hi
+    return m
+
+
+def test_margins_against_the_mass_range_hold_everywhere_and_are_the_worst_case(both):
+    """Every committed law meets its GM and PM rows, so on every mass of the set; the per-plant
+    minimum is the qualification's worst case."""
+    _, design, spec, q = both
+    m = _margins_over_the_mass_set(design, spec, q)
+    for key in ('gm_db', 'pm_deg'):
+        assert m.worst[key][0] == pytest.approx(q.worst[key], rel=1e-12)
+
+
+def test_margins_of_a_two_loop_law_against_the_mass_range(with_pressure):
+    """A two-loop law's worst case is over the transducer gain errors too, so its figures at gain
+    error 1 can only be higher."""
+    design, spec, q = with_pressure
+    m = _margins_over_the_mass_set(design, spec, q)
+    for key in ('gm_db', 'pm_deg'):
+        assert m.worst[key][0] >= q.worst[key] - 1e-9

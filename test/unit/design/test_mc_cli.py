@@ -249,3 +249,19 @@ def test_a_projects_law_runs_and_replays_on_the_projects_cylinder(small_cascade,
     assert masses.min() >= 0.5 and masses.max() <= 20.0          # the specs' mass range, not config/'s
     assert main(['replay', str(tmp_path / 'run'), '--sample', '2']) == 0
     assert json.loads((tmp_path / 'run' / 'replay_2' / 'replay.json').read_text())['equals_run']
+    # over ROS (sil --mc-run) the sample's scenario is judged by the project's design, not config/'s
+    from pneuservo_design.montecarlo.replay import sample_plant, sil_scenario
+    from pneuservo_sim.analysis.envelope import case_envelope
+    from pneuservo_sim.errors import ConfigError
+    from pneuservo_sim.loop.scenario import load_scenario
+    summary, job_, p, nsub = sample_plant(tmp_path / 'run', 2)
+    dest = tmp_path / 'sil_2'
+    dest.mkdir()
+    (dest / 'scenario.yaml').write_text(yaml.safe_dump(sil_scenario(job_, p, nsub, 'mc_sample_2', summary, dest)))
+    ros = load_scenario(dest / 'scenario.yaml')
+    assert Path(ros.design) == (dest / 'design.yaml').resolve() and Path(ros.plant_config).parent.name == 'cyl50x200'
+    assert ros.plant_params(ros.run('sample')) == p and ros.controller_spec().case == 'cyl50'
+    lo, hi = case_envelope('cyl50', ros.design).around(np.array([0.2, 1.0]), 0.0, 0.0, 0.01)
+    assert lo[1] >= 0.9 * 0.01 and hi[1] >= 0.01 - 1e-12       # cyl50's rise spec, 0.5 s: T_L is up by 1 s
+    with pytest.raises(ConfigError, match="no design case 'cyl50'"):
+        case_envelope('cyl50')                                          # what config/design.yaml would say
