@@ -19,6 +19,17 @@ def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
         if parts[0] in ('unit', 'integration'):
             item.add_marker(parts[0])
 
+
+def pytest_runtest_setup(item: pytest.Item) -> None:
+    """On an xdist worker of ``--dist loadgroup``, a test with an ``xdist_group`` mark must carry its
+    group in its node id (how xdist sends a group to one worker). If it does not, the group's shared
+    fixtures would be computed once per worker, and its tests fail saying why."""
+    if (getattr(item.config.option, 'loadgroup', False) and item.get_closest_marker('xdist_group')
+            and '@' not in item.nodeid):
+        pytest.fail(f'--dist loadgroup did not group {item.nodeid}: this pytest ({pytest.__version__}) and '
+                    'pytest-xdist do not work together; install requirements.txt', pytrace=False)
+
+
 if os.environ.get('ROS_AUTOMATIC_DISCOVERY_RANGE') != 'LOCALHOST':
     raise pytest.UsageError('run the tests through env.sh (make test): ROS_AUTOMATIC_DISCOVERY_RANGE '
                             f'is {os.environ.get("ROS_AUTOMATIC_DISCOVERY_RANGE")!r}, expected LOCALHOST')

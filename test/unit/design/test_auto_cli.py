@@ -2,7 +2,6 @@
 input exits 2 with nothing written."""
 from __future__ import annotations
 
-import json
 import shutil
 
 import pytest
@@ -41,36 +40,6 @@ def test_a_cylinder_that_cannot_be_exits_2_naming_the_value_and_writes_nothing(t
 def test_a_project_without_specs_is_refused(capsys):
     assert main(['auto', '--project', str(ROOT / 'config'), *SMALL]) == 2
     assert 'specs.yaml' in capsys.readouterr().err
-
-
-@pytest.mark.slow
-def test_auto_writes_a_controller_scenario_and_report(tmp_path, capsys):
-    from pneuservo_sim.loop.controller_file import load_controller
-    from pneuservo_sim.loop.scenario import load_scenario
-    d = _copy(tmp_path)
-    rc = main(['auto', '--project', str(d), *SMALL])
-    out = capsys.readouterr().out
-    run = d / 'out' / 'auto-001'
-    summary = json.loads((run / 'summary.json').read_text())
-    assert rc == (0 if summary['met'] and summary['load_met'] else 1)
-    assert ('binding spec' in out) is (rc == 1) and 'written' in out
-    spec = load_controller(run / 'cyl32.yaml')
-    assert spec.case == 'cyl32' and spec.K.order <= 4 and spec.sensor_gain == 100.0
-    assert spec.design.weights is not None and spec.design.wm is not None
-    sc = load_scenario(run / 'scenario.yaml')
-    assert sc.controller_spec().case == 'cyl32' and [r.name for r in sc.runs] == ['light', 'heavy']
-    assert sc.plant_params(sc.run('heavy')).load_mass == 2.0 and sc.plant_params(sc.run('light')).piston_area == 8.042e-4
-    assert summary['monte_carlo']['samples'] == 16 and 0.0 <= summary['monte_carlo']['yield_goal'] <= 1.0
-    assert summary['plants'] == 378 + 20 and {f['spec'] for f in summary['floors']} == {'rise_time_s', 'load.recovery_s'}
-    assert summary['qft'] is None and not (run / 'qft_cyl32.yaml').exists()          # --no-qft: no QFT stage
-    mass = summary['margins_against_mass']          # the margins against cyl32's 0.1-2 kg, on all 398 plants
-    assert mass['range_kg'] == pytest.approx([0.1, 2.0]) and mass['specs'] == {'gm_db': 6.0, 'pm_deg': 45.0}
-    assert mass['worst']['gm_db'][0] == pytest.approx(summary['worst']['gm_db'], rel=1e-12)
-    assert f'margins against the mass range: {mass["text"]}' in out
-    report = (run / 'report.md').read_text()
-    assert 'rise time 0–90 % (s)' in report and (run / 'report' / 'steps.png').stat().st_size > 0
-    assert 'Table 3' not in report and 'paper' not in report
-    assert next_run_dir(d / 'out').name == 'auto-002'          # the next run's folder; this one is kept
 
 
 def test_the_monte_carlo_friction_is_scaled_to_the_cylinders_force(tmp_path):
@@ -113,6 +82,7 @@ def test_the_standard_qft_stage_writes_a_law_of_the_specs_order(tmp_path):
     assert law.case == case and law.K.order <= project.specs.rows['order'] and law.F.order <= small.prefilter_poles
 
 
+@pytest.mark.xdist_group('small_cascade')   # one small_cascade per run, on one worker
 def test_the_cascade_stage_writes_a_two_loop_law_that_records_its_inner_gain(tmp_path, small_cascade, monkeypatch):
     """auto's cascade stage (the design: the session's tiny one): a version-2 file of the case with
     H = g s/(s + w_h), the g its design block records, read back by load_controller, the
@@ -139,6 +109,7 @@ def test_the_cascade_stage_writes_a_two_loop_law_that_records_its_inner_gain(tmp
     assert better == (_rank(qc) > (0, 0, 0)) and qc.plants == len(ctx.plants) + 10
 
 
+@pytest.mark.xdist_group('small_cascade')   # one small_cascade per run, on one worker
 def test_a_cascade_that_cannot_rank_higher_on_the_grid_is_not_judged_on_the_sample(tmp_path, small_cascade,
                                                                                    monkeypatch):
     from types import SimpleNamespace

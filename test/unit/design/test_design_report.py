@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from pneuservo_design.controller_doc import write_controller
 from pneuservo_design.judge.report import _two_loop_steps, write_report
 from pneuservo_design.pressure.cascade import cascade_document
@@ -10,6 +11,7 @@ from pneuservo_sim.analysis.metrics import step_metrics
 from pneuservo_sim.loop.controller_file import load_controller
 
 
+@pytest.mark.xdist_group('small_cascade')   # one small_cascade per run, on one worker
 def test_a_two_loop_laws_report_plots_the_certified_closed_loops(small_cascade, tmp_path):
     design, ctx, s, casc = small_cascade
     law = load_controller(write_controller(tmp_path / 'cyl50_cascade.yaml', cascade_document(casc, s)))

@@ -227,6 +227,7 @@ def test_a_replay_refuses_a_run_whose_rest_band_differs(run_dir, tmp_path, capsy
     assert 'has changed since the run' in capsys.readouterr().err
 
 
+@pytest.mark.xdist_group('small_cascade')   # one small_cascade per run, on one worker
 def test_a_projects_law_runs_and_replays_on_the_projects_cylinder(small_cascade, tmp_path, capsys):
     """--project: the case and the cylinder are the project's, the run records it, and the replay
     and the table read it back; without it the law's case is refused, naming --project."""

@@ -75,6 +75,7 @@ def test_the_outer_case_asks_more_margin_and_nothing_else(cyl50):
     assert dataclasses.replace(c, constraints=ctx.case.constraints) == ctx.case
 
 
+@pytest.mark.xdist_group('small_cascade')   # one small_cascade per run, on one worker
 def test_a_small_cascade_design_is_the_law_it_certifies(small_cascade):
     """On a tiny search: H is g s/(s + w_h) with the corner choose_corner picks from the corners
     tried, K is the outer design's, which saw the damped set, and the certificate is that of the
