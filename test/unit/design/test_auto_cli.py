@@ -123,3 +123,26 @@ def test_a_cascade_that_cannot_rank_higher_on_the_grid_is_not_judged_on_the_samp
     path, law, qc, better, note = _cascade_law(design, ctx, tmp_path, best, samples=10, workers=1, progress=False)
     assert not better and 'cannot rank higher (not judged on the sample)' in note
     assert load_controller(path).design.certificate['samples'] == 0 and qc.plants == len(ctx.plants)
+
+
+def test_a_binding_margin_names_the_masses_it_holds_on():
+    """A missed GM binds (by more than the missed settling time, relative to their specs) and its
+    text carries where on the mass range both margins hold; a met margin gets no such clause."""
+    import types
+
+    import numpy as np
+    from pneuservo_design.cli.auto import _binding
+    from pneuservo_design.verify.mass_range import margins_over_mass
+    mass = margins_over_mass(np.array([0.5, 1.0, 5.0, 20.0]), {'gm_db': np.array([9.0, 8.0, 7.0, 4.5]),
+                             'pm_deg': np.array([60.0, 55.0, 50.0, 47.0])}, {'gm_db': 6.0, 'pm_deg': 45.0}, 1.0)
+    specs = types.SimpleNamespace(rows={'gm_db': 6.0, 'pm_deg': 45.0, 'settling_time_s': 0.8})
+    grid = {'robust_stability': {'wm_t_inf': 0.5}}
+    q = types.SimpleNamespace(beats={'gm_db': False, 'pm_deg': True, 'settling_time_s': False},
+                              worst={'gm_db': 4.5, 'pm_deg': 47.0, 'settling_time_s': 0.9}, grid=grid)
+    b = _binding(specs, q, [], mass)
+    assert b['spec'] == 'gm_db' and '(+25 %)' in b['text']          # missed by 25 % of the spec
+    assert 'against the mass range: GM >= 6 dB and PM >= 45 deg hold for masses 0.5 kg-5 kg of the range ' \
+           '0.5 kg-20 kg (worst GM 4.5 dB at 20 kg' in b['text']
+    q.beats['gm_db'], q.worst['gm_db'] = True, 6.5
+    b = _binding(specs, q, [], mass)
+    assert b['spec'] == 'settling_time_s' and 'mass range' not in b['text']
