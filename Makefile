@@ -52,12 +52,13 @@ lint: $(VENV)/.stamp
 	$(VENV)/bin/ruff check .
 
 # Everything, what .ci/run calls: lint, then the unit tests on every core (pytest-xdist; the tests that share
-# the README's qualifications stay on one worker), then the integration tests one at a time, since
-# their nodes run at 1 kHz on the wall clock. Markers: pytest.ini.
+# the README's qualifications stay on one worker) together with the integration tests that do not run on
+# the wall clock (one group, one at a time on one worker: test/conftest.py); then the realtime ones
+# (1 kHz nodes, watchdogs) alone, one at a time, and the network check once more. Markers: pytest.ini.
 XDIST := -n auto --maxprocesses 4 --dist loadgroup
 test: kernels test-tools lint
-	@rc=0; $(ENV) python -m pytest test/unit $(XDIST) || rc=$$?; \
-	$(ENV) python -m pytest test/integration || rc=$$?; exit $$rc
+	@rc=0; $(ENV) python -m pytest test/unit test/integration -m 'not realtime' $(XDIST) || rc=$$?; \
+	$(ENV) python -m pytest test/integration -m 'realtime or network' || rc=$$?; exit $$rc
 
 # The edit-run loop: the unit tests without the slow ones (under 2 min).
 test-fast: kernels

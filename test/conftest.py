@@ -12,12 +12,18 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 
 
+@pytest.hookimpl(tryfirst=True)          # before xdist's, which turns the group marks into node ids
 def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
-    """``unit`` or ``integration`` from the folder a test lives in."""
+    """``unit`` or ``integration`` from the folder a test lives in. The integration tests that are
+    not ``realtime`` form one xdist group: under ``--dist loadgroup`` they run one at a time, in
+    their order, on one worker (whose DDS capture, test_zz_network, spans them all) while the other
+    workers run unit tests."""
     for item in items:
         parts = Path(str(item.fspath)).relative_to(ROOT / 'test').parts
         if parts[0] in ('unit', 'integration'):
             item.add_marker(parts[0])
+        if parts[0] == 'integration' and not item.get_closest_marker('realtime'):
+            item.add_marker(pytest.mark.xdist_group('integration'))
 
 
 def pytest_runtest_setup(item: pytest.Item) -> None:
@@ -34,15 +40,19 @@ if os.environ.get('ROS_AUTOMATIC_DISCOVERY_RANGE') != 'LOCALHOST':
     raise pytest.UsageError('run the tests through env.sh (make test): ROS_AUTOMATIC_DISCOVERY_RANGE '
                             f'is {os.environ.get("ROS_AUTOMATIC_DISCOVERY_RANGE")!r}, expected LOCALHOST')
 
-# Domain IDs unique per test run (random base) and per test (counter); Fast DDS allows 0..232,
-# we stay in 1..101 where port numbers are well inside the user range.
-_domains = itertools.count(random.SystemRandom().randrange(1, 101))
+# Domain IDs unique per test run (random base), per xdist worker (a block of its own) and per test
+# (counter); Fast DDS allows 0..232, we stay in 1..100 where port numbers are well inside the user range.
+_WORKERS = int(os.environ.get('PYTEST_XDIST_WORKER_COUNT', '1'))
+_WORKER = int(os.environ.get('PYTEST_XDIST_WORKER', 'gw0')[2:] or 0)
+_BLOCK = 100 // max(_WORKERS, 1)
+_domains = itertools.count(random.SystemRandom().randrange(_BLOCK))
 
 
 @pytest.fixture
 def domain_id() -> int:
-    """A ROS_DOMAIN_ID of this test's own, also set in os.environ for the test's lifetime."""
-    d = 1 + next(_domains) % 101
+    """A ROS_DOMAIN_ID of this test's own (and of no test on another worker), also set in os.environ
+    for the test's lifetime."""
+    d = 1 + _WORKER * _BLOCK + next(_domains) % _BLOCK
     old = os.environ.get('ROS_DOMAIN_ID')
     os.environ['ROS_DOMAIN_ID'] = str(d)
     yield d

@@ -42,6 +42,18 @@ def _spec(key: str) -> tuple[float, float, bool, bool]:
     return PlantParams.__dataclass_fields__[key].metadata['range']
 
 
+_NUMERIC: list[tuple[str, float, float, bool, bool]] = []
+
+
+def _numeric_fields() -> list[tuple[str, float, float, bool, bool]]:
+    """``(name, lo, hi, lo_incl, integer)`` of every numeric field of :class:`PlantParams`, in field
+    order (read once: validation runs for every plant of a sample)."""
+    if not _NUMERIC:
+        _NUMERIC.extend((f.name, *f.metadata['range']) for f in dataclasses.fields(PlantParams)
+                        if f.name not in _CHOICES)
+    return _NUMERIC
+
+
 def _check_range(key: str, value: float) -> None:
     lo, hi, lo_incl, _ = _spec(key)
     ok_lo = value >= lo if lo_incl else value > lo
@@ -103,12 +115,13 @@ class PlantParams:
     pressure_offset_b: float = _p(0.0, -math.inf)
 
     def __post_init__(self) -> None:
-        for f in dataclasses.fields(self):
-            if f.name in _CHOICES:
-                continue
-            value = _number(f.name, getattr(self, f.name), integer=_spec(f.name)[3])
-            _check_range(f.name, value)
-            object.__setattr__(self, f.name, value)
+        for name, lo, hi, lo_incl, integer in _numeric_fields():
+            value = getattr(self, name)
+            if integer or type(value) is not float or not math.isfinite(value):
+                value = _number(name, value, integer=integer)      # refuses, or converts an int
+                object.__setattr__(self, name, value)
+            if not ((value >= lo if lo_incl else value > lo) and value <= hi):
+                _check_range(name, value)                          # raises, naming the range
         for key, choices in _CHOICES.items():
             if getattr(self, key) not in choices:
                 raise ParameterError(f'{key}: {getattr(self, key)!r} is not one of {choices}')
@@ -150,7 +163,7 @@ class PlantParams:
         ParameterError
             If a key is unknown or a value is invalid.
         """
-        unknown = sorted(set(changes) - {f.name for f in dataclasses.fields(self)})
+        unknown = sorted(set(changes) - self.__dataclass_fields__.keys())
         if unknown:
             raise ParameterError(f'unknown plant parameter(s) {unknown}; known: '
                                  f'{sorted(f.name for f in dataclasses.fields(self))}')

@@ -33,7 +33,21 @@ def machine_note() -> str:
     per = (time.perf_counter() - t0) / n
     load = os.getloadavg()
     return (f'[machine at the failure: {1e6 * per:.1f} us per plant step ({n} steps timed; a 1 kHz period is '
-            f'1000 us), load average {load[0]:.2f}/{load[1]:.2f} (1/5 min) on {os.cpu_count()} cores]')
+            f'1000 us), load average {load[0]:.2f}/{load[1]:.2f} (1/5 min) on {os.cpu_count()} cores'
+            f'{_pressure()}]')
+
+
+def _pressure() -> str:
+    """The kernel's pressure stall figures (PSI: the share of the last 10 s in which some task
+    waited for a CPU, for I/O), where the kernel has them."""
+    out = []
+    for what in ('cpu', 'io'):
+        try:
+            line = Path(f'/proc/pressure/{what}').read_text().splitlines()[0]
+        except (OSError, IndexError):
+            continue
+        out.append(f'{what} {line.split()[1].split("=")[1]} %')
+    return f', waited 10 s avg: {", ".join(out)}' if out else ''
 
 
 def exe(name: str) -> str:

@@ -52,6 +52,13 @@ def test_controller_killed_watchdog_neutral_then_bumpless_restart(spawn, probe, 
         ctl.output(), plant.output(), rec.output())
     os.killpg(ctl.proc.pid, signal.SIGKILL)
     ctl.proc.wait(10)
+    # the commands that had reached the probe's reader but not yet its callback when the controller
+    # died: spin until none has come for 0.1 s (a probe that lags would take its last command early)
+    seen = -1
+    while seen != len(cmds):
+        seen, end = len(cmds), time.monotonic() + 0.1
+        while time.monotonic() < end:
+            ex.spin_once(timeout_sec=0.02)
     t_last_cmd = max(t for t, _ in cmds)
     # the trip the kill caused: the first ERROR stamped after the last command (the plant also
     # tripped at start-up, before the controller ran, and that report may arrive late)

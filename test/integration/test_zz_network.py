@@ -6,6 +6,7 @@ import os
 import subprocess
 import time
 
+import pytest
 import yaml
 
 from .procs import ENV_CHECKED, ENV_VIOLATIONS, check_environment, descendants, exe
@@ -41,6 +42,7 @@ def test_sil_children_run_with_localhost_discovery(tmp_path, domain_id):
     assert not ENV_VIOLATIONS, ENV_VIOLATIONS
 
 
+@pytest.mark.network          # also after the realtime tests, which make test runs in a session of their own
 def test_no_dds_packet_left_the_machine(dds_capture):
     """No RTPS packet on any interface but loopback during the integration tests; the RTPS seen on
     loopback (the tests' own DDS traffic) shows the capture could see it."""

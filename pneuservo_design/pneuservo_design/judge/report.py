@@ -60,12 +60,13 @@ def write_report(spec: ControllerSpec, design: DesignConfig, out: Path) -> Path:
     figs['bode'] = fig
 
     fig, ax = plt.subplots(figsize=(8, 4.5))
-    ax.semilogx(om, _db(s[1:]).T, color='0.75', lw=0.6)
+    ax.set_xscale('log')
+    _family(ax, om, _db(s[1:]), color='0.75', lw=0.6)
     ax.semilogx(om, _db(s[0]), 'C0', label='|S| nominal (grey: grid)')
     ax.semilogx(om, -_db(wp), 'C3--', label='1/|W_p|')
     ax.set_ylim(-60, 20)
     ax.set(xlabel='frequency (rad/s)', ylabel='dB', title='sensitivity under the performance bound (Fig 10)')
-    ax.legend()
+    ax.legend(loc='lower right')
     ax.grid(True, which='both', alpha=0.3)
     figs['sensitivity'] = fig
 
@@ -87,32 +88,32 @@ def write_report(spec: ControllerSpec, design: DesignConfig, out: Path) -> Path:
         tt, y, tl, yl_ = _two_loop_steps(spec, case, load.force_n)
     yl, yu = case.case.bounds.steps(tt)
     fig, ax = plt.subplots(figsize=(8, 4.5))
-    ax.plot(tt, y[1:].T, color='0.6', lw=0.6)
+    _family(ax, tt, y[1:], color='0.6', lw=0.6)
     ax.plot(tt, y[0], 'C0', label='nominal (grey: grid)')
     ax.plot(tt, yl, 'k--', label='T_L')
     ax.plot(tt, yu, 'k-.', label='T_U')
     ax.set(xlabel='time (s)', ylabel='y / r', title='step responses F T of the perturbed set (Fig 13)')
-    ax.legend()
+    ax.legend(loc='lower right')
     ax.grid(True, alpha=0.3)
     figs['steps'] = fig
 
     fig, ax = plt.subplots(figsize=(8, 4.5))
-    ax.plot(tl, 1e3 * yl_[1:].T, color='0.6', lw=0.6)
+    _family(ax, tl, 1e3 * yl_[1:], color='0.6', lw=0.6)
     ax.plot(tl, 1e3 * yl_[0], 'C0', label='nominal (grey: grid)')
     for sign in (1, -1):
         ax.axhline(sign * 1e3 * load.band_m, color='k', ls='--', lw=0.8)
     ax.axvline(load.recovery_s, color='C3', ls=':', label=f'recovery goal {load.recovery_s:g} s')
     ax.set(xlabel='time after the load step (s)', ylabel='position error (mm)',
            title=f'{load.force_n:g} N load step over the set (band +/- {1e3 * load.band_m:g} mm)')
-    ax.legend()
+    ax.legend(loc='upper right')
     ax.grid(True, alpha=0.3)
     figs['load'] = fig
 
     fig, ax = plt.subplots(figsize=(7, 6))
     sel = (om > 0.1) & (om < 2e3)
-    for i in range(len(case.plants)):
-        ph = np.degrees(np.unwrap(np.angle(loop[i, sel])))
-        ax.plot(ph, _db(loop[i, sel]), color='C0' if i == 0 else '0.7', lw=1.2 if i == 0 else 0.5)
+    ph = np.degrees(np.unwrap(np.angle(loop[:, sel]), axis=1))
+    _family(ax, ph[1:], _db(loop[1:, sel]), color='0.7', lw=0.5)
+    ax.plot(ph[0], _db(loop[0, sel]), color='C0', lw=1.2)
     ax.plot([-180], [0], 'r+', ms=14, mew=2)
     ax.set(xlabel='open-loop phase (deg)', ylabel='open-loop gain (dB)', title='Nichols chart of L over the set',
            ylim=(-40, 40), xlim=(-450, 0))
@@ -181,6 +182,15 @@ def _two_loop_steps(spec: ControllerSpec, case: Any, force: float
     tt, y = _zoh_steps(a, b[:, :, :1], case.case.horizon, case.design.dt)
     tl, yl = _zoh_steps(a, b[:, :, 1:] * force, case.case.horizon, case.design.dt)
     return tt, y, tl, yl
+
+
+def _family(ax: Any, x: np.ndarray, ys: np.ndarray, **style: Any) -> None:
+    """One curve per row of ``ys`` (over ``x``, shared or one row each), as one collection: a plot of
+    a few hundred plants' curves draws in a fraction of the time of as many lines."""
+    from matplotlib.collections import LineCollection
+    xs = np.broadcast_to(x, ys.shape)
+    ax.add_collection(LineCollection(np.stack([xs, ys], axis=-1), **style))
+    ax.autoscale_view()
 
 
 def _cell(key: str, v: Any) -> str:

@@ -14,11 +14,11 @@ from dataclasses import dataclass
 import control
 import numpy as np
 import scipy.optimize
-import scipy.signal
 from pneuservo_sim.analysis.metrics import step_metrics
 
 from ..errors import FitError
 from ..specs.bounds import BoundCheck, TrackingBounds, check_frequency_bounds, check_time_bounds
+from .kernel import filter_rows, filtered_figures
 
 __all__ = ['Prefilter', 'prefilter_tf', 'prefilter_response',
            'prefilter_tustin', 'family_speed', 'TrackingProblem', 'tracking_penalty',
@@ -81,23 +81,18 @@ def prefilter_tustin(tau_zeros: np.ndarray, tau_poles: np.ndarray, dt: float) ->
     return b / a[0], a / a[0]
 
 
-def _speed_rows(t: np.ndarray, y: np.ndarray, band: float = 0.02) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Per row: 0-90 % rise time, 2 % settling time (inf when never reached) and overshoot (%)."""
-    reached = y >= 0.9
-    tr = np.where(reached.any(axis=1), t[np.argmax(reached, axis=1)], np.inf)
-    out = np.abs(y - 1.0) > band
-    last = out.shape[1] - 1 - np.argmax(out[:, ::-1], axis=1)
-    ts = np.where(out.any(axis=1), np.where(last < out.shape[1] - 1, t[np.minimum(last + 1, out.shape[1] - 1)], np.inf),
-                  0.0)
-    return tr, ts, 100.0 * np.maximum(0.0, y.max(axis=1) - 1.0)
+_IDENTITY = np.ones(1)      # the filter y = x, exactly (x * 1.0)
 
 
 def family_speed(t: np.ndarray, y: np.ndarray, band: float = 0.02) -> tuple[float, float, float]:
     """Worst (max over rows) 0-90 % rise time, 2 % settling time and overshoot (%) of unit steps,
     on sample instants (no interpolation): the fast form used inside optimisation loops; reported
     numbers come from :func:`pneuservo_sim.analysis.metrics.step_metrics`."""
-    tr, ts, os_ = _speed_rows(t, y, band)
-    return float(tr.max()), float(ts.max()), float(os_.max())
+    t = np.asarray(t, dtype=float)
+    unbounded = np.full(t.size, np.inf)
+    fig = filtered_figures(_IDENTITY, _IDENTITY, np.atleast_2d(np.asarray(y, dtype=float)), t, -unbounded, unbounded,
+                           band)
+    return float(fig[:, 1].max()), float(fig[:, 2].max()), float(fig[:, 3].max())
 
 
 class TrackingProblem:
@@ -134,7 +129,7 @@ class TrackingProblem:
     def filtered(self, tau_zeros: np.ndarray, tau_poles: np.ndarray) -> np.ndarray:
         """The plants' steps through F (Tustin on the samples), one row per plant."""
         b, a = prefilter_tustin(tau_zeros, tau_poles, self.dt)
-        return scipy.signal.lfilter(b, a, self.y_t, axis=-1)
+        return filter_rows(b, a, self.y_t)
 
     def rows(self, tau_zeros: np.ndarray, tau_poles: np.ndarray) -> dict[str, np.ndarray]:
         """Per-plant figures of F: ``freq_upper``/``freq_lower`` (dB outside), ``time`` (fraction of
@@ -144,9 +139,10 @@ class TrackingProblem:
         out = {'freq_upper': (m - self.up_db).max(axis=1),
                'freq_lower': ((self.lo_db[self.band] - m[:, self.band]).max(axis=1) if self.band.any()
                               else np.full(len(self), -np.inf))}
-        y = self.filtered(tau_zeros, tau_poles)
-        out['time'] = np.maximum(y - self.yu, self.yl - y).max(axis=1) - self.tol
-        out['rise'], out['settling'], out['overshoot'] = _speed_rows(self.t, y)
+        b, a = prefilter_tustin(tau_zeros, tau_poles, self.dt)
+        fig = filtered_figures(b, a, self.y_t, self.t, self.yl, self.yu, 0.02)
+        out['time'] = fig[:, 0] - self.tol
+        out['rise'], out['settling'], out['overshoot'] = fig[:, 1], fig[:, 2], fig[:, 3]
         return out
 
     def score(self, tau_zeros: np.ndarray, tau_poles: np.ndarray) -> tuple[float, float, float, float, float]:
