@@ -26,7 +26,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from pneuservo_sim.analysis.metrics import step_metrics
+from pneuservo_sim.analysis.metrics import step_metrics_rows
 from pneuservo_sim.loop.controller_file import ControllerSpec, TransferFunctionSpec
 from pneuservo_sim.loop.law import residualize_fast_poles
 from pneuservo_sim.lti import controller_canonical
@@ -243,7 +243,7 @@ def evaluate(plants: TwoLoopPlants, blocks: Blocks, omega: np.ndarray, lag_rad_s
         fr = poly_response(blocks.f.num, blocks.f.den, np.asarray(omega, float))[None, :]
         per['freq_violation_db'] = check_frequency_bounds(omega, fr * ly / (1.0 + ly), tracking.bounds).violation
         per['time_violation'] = check_time_bounds(t, y, tracking.lower, tracking.upper, tracking.tolerance).violation
-    steps = [step_metrics(t, yi, 1.0, 0.0) for yi in y]
+    steps = step_metrics_rows(t, y, 1.0, 0.0)
     per['rise_time_s'] = np.array([m.rise_time_s for m in steps])
     per['settling_time_s'] = np.array([m.settling_time_s for m in steps])
     per['overshoot_pct'] = np.array([m.overshoot_pct for m in steps])

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import control
 import numpy as np
 import scipy.optimize
-from pneuservo_sim.analysis.metrics import step_metrics
+from pneuservo_sim.analysis.metrics import step_metrics_rows
 
 from ..errors import FitError
 from ..specs.bounds import BoundCheck, TrackingBounds, check_frequency_bounds, check_time_bounds
@@ -160,6 +160,11 @@ class TrackingProblem:
         return out
 
 
+def _worst(values: Sequence[float]) -> float:
+    """The largest of ``values`` that is not NaN (a time never reached), NaN if all are."""
+    return float(np.fmax.reduce(np.asarray(values, dtype=float))) if len(values) else math.nan
+
+
 def tracking_penalty(score: tuple[float, float, float, float, float], targets: Mapping[str, float]) -> float:
     """Penalty of a :meth:`TrackingProblem.score`: 1000 x (dB/20 + step fraction) of bound violation,
     plus 10 x the relative excess of the worst rise/settling time and :data:`OVERSHOOT_WEIGHT` x the
@@ -254,7 +259,7 @@ def fit_prefilter(problem: TrackingProblem, bounds: TrackingBounds, zeros: int =
                                                                                         problem.omega)), bounds)
     y = problem.filtered(taus[:zeros], taus[zeros:])
     tc = check_time_bounds(problem.t, y, problem.yl, problem.yu, problem.tol)
-    ms = [step_metrics(problem.t, yi, 1.0, 0.0) for yi in y]
+    ms = step_metrics_rows(problem.t, y, 1.0, 0.0)
     return Prefilter(tf, tuple(float(v) for v in taus[:zeros]), tuple(float(v) for v in taus[zeros:]), fc, tc,
-                     float(np.nanmax([m.rise_time_s for m in ms])), float(np.nanmax([m.settling_time_s for m in ms])),
+                     _worst([m.rise_time_s for m in ms]), _worst([m.settling_time_s for m in ms]),
                      float(max(m.overshoot_pct for m in ms)))

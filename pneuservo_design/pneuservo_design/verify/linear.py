@@ -13,7 +13,7 @@ from typing import Any, TypedDict
 
 import control
 import numpy as np
-from pneuservo_sim.analysis.metrics import step_metrics
+from pneuservo_sim.analysis.metrics import step_metrics_rows
 
 from ..design_config import DesignCase
 from ..freq import margins, tf_response
@@ -154,7 +154,7 @@ def verify(case: DesignCase, k: control.TransferFunction, f: control.TransferFun
     t, y = step_family(case.plants, control.ss(k), control.ss(f), case.case.horizon, case.design.dt)
     yl, yu = case.envelopes
     tb = check_time_bounds(t, y, yl, yu, case.design.time_tolerance)
-    steps = [step_metrics(t, yi, 1.0, 0.0) for yi in y]
+    steps = step_metrics_rows(t, y, 1.0, 0.0)
     load = case.case.load
     tl, yl_, final = load_step_family(case.plants, control.ss(k), load.force_n, case.case.horizon, case.design.dt)
     recovery = recovery_times(tl, yl_, final, load.band_m)

@@ -17,8 +17,8 @@ import numpy as np
 from .errors import MetricsError
 from .folds import LOAD_START, STEP_START, TAIL_START, finish_step, finish_tail, fold_load, fold_step, fold_tail
 
-__all__ = ['StepMetrics', 'step_metrics', 'step_segments', 'tracking_errors', 'control_effort', 'LoadFigures',
-           'load_figures']
+__all__ = ['StepMetrics', 'step_metrics', 'step_metrics_rows', 'step_segments', 'tracking_errors', 'control_effort',
+           'LoadFigures', 'load_figures']
 
 _jit = numba.njit(cache=True, nogil=True, error_model='numpy')
 
@@ -94,6 +94,45 @@ def step_metrics(t: np.ndarray, y: np.ndarray, target: float, initial: float | N
     return StepMetrics(rise_time_s=t90, rise_time_10_90_s=t90 - t10 if math.isfinite(t90) else math.nan,
                        settling_time_s=ts, overshoot_pct=overshoot,
                        steady_state_error=float(target) - float(y[-1]), peak_time_s=t_pk)
+
+
+@_jit
+def _scan_steps(t: np.ndarray, z: np.ndarray, band: float) -> np.ndarray:
+    out = np.empty((z.shape[0], 4))
+    for r in range(z.shape[0]):
+        s = STEP_START
+        for i in range(t.shape[0]):
+            s = fold_step(s, t[i], z[r, i], band)
+        out[r, 0], out[r, 1], out[r, 2], out[r, 3] = finish_step(s, band)
+    return out
+
+
+def step_metrics_rows(t: np.ndarray, y: np.ndarray, target: float, initial: float,
+                      band: float = 0.02) -> list[StepMetrics]:
+    """:func:`step_metrics` (``peak='sample'``, times from ``t[0]``) of every row of ``y`` (shape
+    ``(n, len(t))``, e.g. a family of plants' steps), with one check of ``t`` and one kernel call
+    for all rows: the same figures, bit for bit, without a Python call per row."""
+    t = np.asarray(t, dtype=float)
+    y = np.asarray(y, dtype=float)
+    if y.ndim != 2:
+        raise MetricsError(f'signal rows: expected a 2-D array (rows x samples), got shape {y.shape}')
+    _check(t, *y[:1])
+    if y.shape[1] != t.size:
+        raise MetricsError(f'signal shape {y.shape[1:]} does not match time shape {t.shape}')
+    if not np.isfinite(y).all():
+        raise MetricsError('signals must be finite (NaN or inf found)')
+    amp = float(target) - float(initial)
+    if amp == 0.0 or not math.isfinite(amp):
+        raise MetricsError(f'step amplitude target - initial = {amp!r}: expected a finite, non-zero step')
+    tt = t - t[0]
+    z = (y - float(initial)) / amp
+    res = _scan_steps(np.ascontiguousarray(tt), np.ascontiguousarray(z), float(band))
+    t_pk = tt[np.argmax(z, axis=1)] if z.shape[0] else np.zeros(0)
+    return [StepMetrics(rise_time_s=float(r[0]),
+                        rise_time_10_90_s=float(r[0] - r[1]) if math.isfinite(r[0]) else math.nan,
+                        settling_time_s=float(r[2]), overshoot_pct=float(r[3]),
+                        steady_state_error=float(target) - float(yr[-1]), peak_time_s=float(tp))
+            for r, yr, tp in zip(res, y, t_pk)]
 
 
 def step_segments(t: np.ndarray, r: np.ndarray, y: np.ndarray, min_step: float = 1e-5,

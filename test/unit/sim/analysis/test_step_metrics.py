@@ -69,3 +69,32 @@ def test_control_effort():
     c = control_effort(u, 10.0)
     assert c['u_peak'] == 10.0 and c['saturated_fraction'] == pytest.approx(0.4)
     assert c['u_rms'] == pytest.approx(math.sqrt(np.mean(u ** 2)))
+
+
+def test_the_rows_of_a_family_are_each_rows_step_metrics_bit_for_bit():
+    from pneuservo_sim.analysis.metrics import step_metrics_rows
+    rng = np.random.default_rng(4)
+    t = np.arange(3000) * 1e-3
+    zeta, wn = rng.uniform(0.1, 1.5, 40), rng.uniform(2.0, 40.0, 40)
+    y = np.array([1.0 - np.exp(-z * w * t) * np.cos(w * math.sqrt(abs(1.0 - z * z)) * t) for z, w in zip(zeta, wn)])
+    y[0] = 0.5 * (1.0 - np.exp(-t))                # never reaches 90 %: NaN rise and settling
+    y[1, -1] = 1.5                                 # outside the band at the end: never settles
+    got = step_metrics_rows(t, y, 1.0, 0.0)
+    want = [step_metrics(t, row, 1.0, 0.0) for row in y]
+    assert len(got) == len(want) == 40
+    for g, w in zip(got, want):
+        assert np.array_equal(np.array(list(g.as_dict().values())), np.array(list(w.as_dict().values())),
+                              equal_nan=True), (g, w)
+    assert math.isnan(got[0].rise_time_s) and math.isnan(got[1].settling_time_s)
+    assert step_metrics_rows(t, y[:0], 1.0, 0.0) == []
+
+
+@pytest.mark.parametrize('y, words', [
+    (np.zeros(5), '2-D'), (np.zeros((2, 4)), 'does not match'), (np.array([[0.0, 1.0, np.nan, 1.0, 1.0]]), 'finite'),
+])
+def test_bad_rows_name_the_problem(y, words):
+    from pneuservo_sim.analysis.metrics import step_metrics_rows
+    with pytest.raises(MetricsError, match=words):
+        step_metrics_rows(np.arange(5) * 1e-3, y, 1.0, 0.0)
+    with pytest.raises(MetricsError, match='amplitude'):
+        step_metrics_rows(np.arange(5) * 1e-3, np.zeros((1, 5)), 1.0, 1.0)
