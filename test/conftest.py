@@ -48,11 +48,16 @@ _BLOCK = 100 // max(_WORKERS, 1)
 _domains = itertools.count(random.SystemRandom().randrange(_BLOCK))
 
 
+def new_domain_id() -> int:
+    """The next ROS_DOMAIN_ID of this worker's block (for a fixture wider than one test)."""
+    return 1 + _WORKER * _BLOCK + next(_domains) % _BLOCK
+
+
 @pytest.fixture
 def domain_id() -> int:
     """A ROS_DOMAIN_ID of this test's own (and of no test on another worker), also set in os.environ
     for the test's lifetime."""
-    d = 1 + _WORKER * _BLOCK + next(_domains) % _BLOCK
+    d = new_domain_id()
     old = os.environ.get('ROS_DOMAIN_ID')
     os.environ['ROS_DOMAIN_ID'] = str(d)
     yield d

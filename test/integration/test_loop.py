@@ -37,11 +37,11 @@ def _scenario(tmp_path: Path, **over) -> Path:
 @pytest.fixture(scope='module')
 def sil_run(tmp_path_factory):
     """One lockstep sil run of a short scenario (noise, sine setpoint, random load), shared."""
-    from ..conftest import _domains
+    from ..conftest import new_domain_id
     tmp = tmp_path_factory.mktemp('sil')
     sc = _scenario(tmp)
     out = tmp / 'out'
-    proc = _sil(sc, out, 1 + next(_domains) % 101)
+    proc = _sil(sc, out, new_domain_id())
     return sc, out, proc
 
 
@@ -425,12 +425,12 @@ def test_a_volatile_setpoint_from_topic_pub_steers_a_lockstep_loop_with_setpoint
 @pytest.fixture(scope='module')
 def pressure_sil_run(tmp_path_factory):
     """A lockstep sil run of the pressure-feedback controller (noisy, quantised transducers)."""
-    from ..conftest import _domains
+    from ..conftest import new_domain_id
     tmp = tmp_path_factory.mktemp('sil_pressure')
     sc = _scenario(tmp, controller='wide_pressure', plant={'sensor_seed': 7},
                    runs=[{'name': 'a', 'plant': {'load_mass': 30.0}}])
     out = tmp / 'out'
-    return sc, out, _sil(sc, out, 1 + next(_domains) % 101)
+    return sc, out, _sil(sc, out, new_domain_id())
 
 
 @pytest.mark.determinism
@@ -452,11 +452,11 @@ def test_a_pressure_feedback_controller_over_ros_equals_its_offline_run(pressure
 @pytest.fixture(scope='module')
 def friction_sil_run(tmp_path_factory):
     """The demo's frictional scenario (config/scenarios/friction.yaml) over ROS, both runs."""
-    from ..conftest import _domains
+    from ..conftest import new_domain_id
     tmp = tmp_path_factory.mktemp('sil_friction')
     sc = Path(__file__).resolve().parents[2] / 'config' / 'scenarios' / 'friction.yaml'
     out = tmp / 'out'
-    return sc, out, _sil(sc, out, 1 + next(_domains) % 101)
+    return sc, out, _sil(sc, out, new_domain_id())
 
 
 @pytest.mark.determinism
