@@ -42,18 +42,6 @@ def _spec(key: str) -> tuple[float, float, bool, bool]:
     return PlantParams.__dataclass_fields__[key].metadata['range']
 
 
-_NUMERIC: list[tuple[str, float, float, bool, bool]] = []
-
-
-def _numeric_fields() -> list[tuple[str, float, float, bool, bool]]:
-    """``(name, lo, hi, lo_incl, integer)`` of every numeric field of :class:`PlantParams`, in field
-    order (read once: validation runs for every plant of a sample)."""
-    if not _NUMERIC:
-        _NUMERIC.extend((f.name, *f.metadata['range']) for f in dataclasses.fields(PlantParams)
-                        if f.name not in _CHOICES)
-    return _NUMERIC
-
-
 def _check_range(key: str, value: float) -> None:
     lo, hi, lo_incl, _ = _spec(key)
     ok_lo = value >= lo if lo_incl else value > lo
@@ -115,7 +103,7 @@ class PlantParams:
     pressure_offset_b: float = _p(0.0, -math.inf)
 
     def __post_init__(self) -> None:
-        for name, lo, hi, lo_incl, integer in _numeric_fields():
+        for name, lo, hi, lo_incl, integer in _NUMERIC:
             value = getattr(self, name)
             if integer or type(value) is not float or not math.isfinite(value):
                 value = _number(name, value, integer=integer)      # refuses, or converts an int
@@ -172,5 +160,10 @@ class PlantParams:
     def as_dict(self) -> dict[str, Any]:
         """Plain ``{name: value}`` mapping."""
         return dataclasses.asdict(self)
+
+
+# (name, lo, hi, lo_incl, integer) of every numeric field, in field order: read once, since
+# validation runs for every plant of a sample
+_NUMERIC = tuple((f.name, *f.metadata['range']) for f in dataclasses.fields(PlantParams) if f.name not in _CHOICES)
 
 

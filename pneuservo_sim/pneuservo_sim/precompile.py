@@ -10,9 +10,8 @@ group                     kernels, and who runs them
 ========================  =====================================================================
 ``plant``                 the single plant (:func:`~.model.advance`, the orifice flow): the
                           plant node, ``sil``, the offline loop
-``linear``                the right-hand side alone (:func:`~.model.derivative`) and the step
-                          metrics of a family (:func:`~.analysis.metrics.step_metrics_rows`):
-                          the linearisation and the verification of the design tools
+``linear``                the right-hand side alone (:func:`~.model.derivative`): the
+                          linearisation of the design tools
 ``loop``                  the scalar 2-DOF law, the potentiometer, the pressure transducers,
                           the step and load metrics: the controller node, ``sil``, the metrics
 ``batch-linear``,         the batch plant's SIMD lane kernel of each valve model, then its
@@ -93,8 +92,6 @@ def _linear() -> None:
     nominal = _variants()[0]
     x = np.array([0.0, 0.0, nominal.chamber_pressure, nominal.chamber_pressure, 0.0])
     model.derivative(x, 0.0, 0.0, model.pack_params(nominal))          # the linearisation's Jacobian
-    from .analysis.metrics import step_metrics_rows
-    step_metrics_rows(np.arange(5) * 1e-3, np.array([[0.0, 0.5, 0.95, 1.01, 1.0]]), 1.0, 0.0)
 
 
 def _loop() -> None:

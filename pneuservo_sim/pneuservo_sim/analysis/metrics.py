@@ -52,11 +52,22 @@ def _check(t: np.ndarray, *signals: np.ndarray) -> None:
 
 
 @_jit
-def _scan_step(t: np.ndarray, z: np.ndarray, band: float) -> tuple[float, float, float, float]:
-    s = STEP_START
-    for i in range(t.shape[0]):
-        s = fold_step(s, t[i], z[i], band)
-    return finish_step(s, band)
+def _scan_steps(t: np.ndarray, z: np.ndarray, band: float) -> np.ndarray:
+    """``[t_0.9, t_0.1, settling time, overshoot %]`` of each row of ``z`` (2-D), folded sample by sample."""
+    out = np.empty((z.shape[0], 4))
+    for r in range(z.shape[0]):
+        s = STEP_START
+        for i in range(t.shape[0]):
+            s = fold_step(s, t[i], z[r, i], band)
+        out[r, 0], out[r, 1], out[r, 2], out[r, 3] = finish_step(s, band)
+    return out
+
+
+def _amplitude(target: float, initial: float) -> float:
+    amp = float(target) - float(initial)
+    if amp == 0.0 or not math.isfinite(amp):
+        raise MetricsError(f'step amplitude target - initial = {amp!r}: expected a finite, non-zero step')
+    return amp
 
 
 def step_metrics(t: np.ndarray, y: np.ndarray, target: float, initial: float | None = None,
@@ -77,12 +88,11 @@ def step_metrics(t: np.ndarray, y: np.ndarray, target: float, initial: float | N
     y = np.asarray(y, dtype=float)
     _check(t, y)
     y0 = float(y[0]) if initial is None else float(initial)
-    amp = float(target) - y0
-    if amp == 0.0 or not math.isfinite(amp):
-        raise MetricsError(f'step amplitude target - initial = {amp!r}: expected a finite, non-zero step')
+    amp = _amplitude(target, y0)
     tt = t - (t[0] if origin is None else float(origin))
     z = (y - y0) / amp
-    t90, t10, ts, overshoot = _scan_step(np.ascontiguousarray(tt), np.ascontiguousarray(z), float(band))
+    t90, t10, ts, overshoot = (float(v) for v in _scan_steps(np.ascontiguousarray(tt),
+                                                              np.ascontiguousarray(z)[None, :], float(band))[0])
     ipk = int(np.argmax(z))
     t_pk = float(tt[ipk])
     if peak == 'parabola' and 0 < ipk < z.size - 1:
@@ -94,17 +104,6 @@ def step_metrics(t: np.ndarray, y: np.ndarray, target: float, initial: float | N
     return StepMetrics(rise_time_s=t90, rise_time_10_90_s=t90 - t10 if math.isfinite(t90) else math.nan,
                        settling_time_s=ts, overshoot_pct=overshoot,
                        steady_state_error=float(target) - float(y[-1]), peak_time_s=t_pk)
-
-
-@_jit
-def _scan_steps(t: np.ndarray, z: np.ndarray, band: float) -> np.ndarray:
-    out = np.empty((z.shape[0], 4))
-    for r in range(z.shape[0]):
-        s = STEP_START
-        for i in range(t.shape[0]):
-            s = fold_step(s, t[i], z[r, i], band)
-        out[r, 0], out[r, 1], out[r, 2], out[r, 3] = finish_step(s, band)
-    return out
 
 
 def step_metrics_rows(t: np.ndarray, y: np.ndarray, target: float, initial: float,
@@ -121,9 +120,7 @@ def step_metrics_rows(t: np.ndarray, y: np.ndarray, target: float, initial: floa
         raise MetricsError(f'signal shape {y.shape[1:]} does not match time shape {t.shape}')
     if not np.isfinite(y).all():
         raise MetricsError('signals must be finite (NaN or inf found)')
-    amp = float(target) - float(initial)
-    if amp == 0.0 or not math.isfinite(amp):
-        raise MetricsError(f'step amplitude target - initial = {amp!r}: expected a finite, non-zero step')
+    amp = _amplitude(target, initial)
     tt = t - t[0]
     z = (y - float(initial)) / amp
     res = _scan_steps(np.ascontiguousarray(tt), np.ascontiguousarray(z), float(band))
