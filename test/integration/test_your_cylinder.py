@@ -31,7 +31,7 @@ def tutorial_commands() -> list[list[str]]:
 
 def test_the_walk_through_runs_as_written(tmp_path, domain_id):
     commands = tutorial_commands()
-    assert [c[0] for c in commands] == ['cp', 'pneuservo-design', 'pneuservo-design', 'sil', 'pneuservo-metrics']
+    assert [c[0] for c in commands] == ['mkdir', 'cp', 'pneuservo-design', 'pneuservo-design', 'sil', 'pneuservo-metrics']
     (tmp_path / 'examples').symlink_to(ROOT / 'examples')
     env = dict(os.environ, ROS_DOMAIN_ID=str(domain_id), ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
     codes, outputs = [], []
@@ -42,13 +42,13 @@ def test_the_walk_through_runs_as_written(tmp_path, domain_id):
         codes.append(proc.returncode)
         outputs.append(proc.stdout)
         assert proc.returncode in (0, 1) and 'Traceback' not in proc.stderr, (argv, proc.stdout[-2000:], proc.stderr[-2000:])
-        if argv[0] in ('cp', 'sil') or 'limits' in argv:
+        if argv[0] in ('mkdir', 'cp', 'sil') or 'limits' in argv:
             assert proc.returncode == 0, (argv, proc.stdout[-2000:], proc.stderr[-2000:])
     project = tmp_path / 'my_cylinder'
     run = project / 'out' / 'auto-001'
     summary = json.loads((run / 'summary.json').read_text())
-    assert codes[2] == (0 if summary['met'] and summary['load_met'] else 1)
-    _auto_wrote_its_run(run, summary, codes[2], outputs[2])
+    assert codes[3] == (0 if summary['met'] and summary['load_met'] else 1)
+    _auto_wrote_its_run(run, summary, codes[3], outputs[3])
     assert {p.name for p in (project / 'out' / 'sil').iterdir()} >= {'light', 'heavy'}
     metrics = json.loads((project / 'out' / 'light.json').read_text())
     steps = metrics['metrics']['steps']
