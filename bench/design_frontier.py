@@ -33,8 +33,6 @@ from pneuservo_design.verify.linear import verify
 
 from pneuservo_sim import cli_support
 
-_W: dict = {}
-
 
 def _build(x: np.ndarray, order: int) -> tuple[control.TransferFunction, control.TransferFunction]:
     """x = [log g, log z1, log p1, (log wz, zeta_z, log wp, zeta_p) per pair, log tz, log t1, log t2]."""
@@ -58,19 +56,27 @@ def _box(order: int) -> list[tuple[float, float]]:
     return box + [(math.log(2e-3), math.log(2.0))] * 3
 
 
-def _init(case: str, goals: Goals) -> None:
-    design = load_design_config()
-    ctx = DesignCase(design, design.case(case))
-    _W.update(ev=GoalEvaluator(ctx, goals), hard=goals.hard, order=ctx.case.controller_order)
+class _Cost:
+    """The goal set's objective of a point (picklable: the evaluator is built where it is first called)."""
 
+    def __init__(self, case: str, goals: Goals) -> None:
+        self.case, self.goals = case, goals
+        self._ev: GoalEvaluator | None = None
 
-def _cost(x: np.ndarray) -> float:
-    try:
-        k, f = _build(x, _W['order'])
-        c = objective(_W['ev'](k, f)[0], _W['hard'])
-    except (ValueError, ArithmeticError, np.linalg.LinAlgError):
-        return 1e6
-    return c if math.isfinite(c) else 1e6
+    def __getstate__(self) -> dict:
+        return {'case': self.case, 'goals': self.goals, '_ev': None}
+
+    def __call__(self, x: np.ndarray) -> float:
+        if self._ev is None:
+            design = load_design_config()
+            ctx = DesignCase(design, design.case(self.case))
+            self._ev, self.order = GoalEvaluator(ctx, self.goals), ctx.case.controller_order
+        try:
+            k, f = _build(x, self.order)
+            c = objective(self._ev(k, f)[0], self.goals.hard)
+        except (ValueError, ArithmeticError, np.linalg.LinAlgError):
+            return 1e6
+        return c if math.isfinite(c) else 1e6
 
 
 def main() -> None:
@@ -91,15 +97,13 @@ def main() -> None:
           f'{args.popsize * len(_box(order))} members')
     for label, goals in sets:
         t0 = time.perf_counter()
-        pool = process_pool(default_workers(), _init, (args.case, goals))
-        try:
-            r = scipy.optimize.differential_evolution(_cost, _box(order), seed=args.seed, maxiter=args.iterations,
+        cost = _Cost(args.case, goals)
+        with process_pool(default_workers(), cost) as pool:
+            # DE's `workers` maps its wrapper of `cost` over the population; the pool holds `cost` itself
+            r = scipy.optimize.differential_evolution(cost, _box(order), seed=args.seed, maxiter=args.iterations,
                                                       popsize=args.popsize, polish=False, tol=1e-8,
-                                                      updating='deferred', workers=pool.map)
-        finally:
-            pool.shutdown()
-        _init(args.case, goals)
-        pr = scipy.optimize.minimize(_cost, r.x, method='Nelder-Mead', options={'maxiter': 1500, 'xatol': 1e-5})
+                                                      updating='deferred', workers=lambda _, xs: list(pool.map(xs)))
+        pr = scipy.optimize.minimize(cost, r.x, method='Nelder-Mead', options={'maxiter': 1500, 'xatol': 1e-5})
         x = pr.x if pr.fun < r.fun else r.x
         k, f = _build(x, order)
         v = verify(ctx, k, f)

@@ -135,6 +135,21 @@ class Margins:
     w_phase: np.ndarray      # angle L = -180 deg
 
 
+def _smallest(n: int, rows: np.ndarray, values: np.ndarray, log_w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per row of ``n`` the smallest of ``values`` (``inf`` where a row has none below ``inf``;
+    NaN values never count) and :math:`e^{\\text{log\\_w}}` at the first crossing that takes it
+    (NaN where none does). ``rows`` lists each value's row, ascending, crossings in frequency order."""
+    best, w = np.full(n, np.inf), np.full(n, np.nan)
+    ok = values < np.inf                      # NaN and +inf never beat the start
+    rows, values, log_w = rows[ok], values[ok], log_w[ok]
+    if rows.size:
+        np.minimum.at(best, rows, values)
+        first = np.flatnonzero(values == best[rows])      # ties: the lowest frequency, as a scan keeps it
+        take = first[np.unique(rows[first], return_index=True)[1]]
+        w[rows[take]] = np.exp(log_w[take])
+    return best, w
+
+
 def margins(omega: np.ndarray, loop: np.ndarray, *, two_sided: bool = False) -> Margins:
     """Gain and phase margins of loop responses ``loop`` (shape ``(N, len(omega))`` or 1-D).
 
@@ -155,25 +170,22 @@ def margins(omega: np.ndarray, loop: np.ndarray, *, two_sided: bool = False) -> 
     lw = np.atleast_2d(loop)
     lo = np.log(np.asarray(omega, dtype=float))
     n = lw.shape[0]
-    gm, pm = np.full(n, np.inf), np.full(n, np.inf)
-    wg, wp = np.full(n, np.nan), np.full(n, np.nan)
-    mag = np.abs(lw)
-    for i in range(n):
-        L = lw[i]
-        im = L.imag
-        k = np.flatnonzero((np.sign(im[:-1]) != np.sign(im[1:])) & (L.real[:-1] + L.real[1:] < 0))
-        for j in k:
-            f = im[j] / (im[j] - im[j + 1])
-            lm = np.exp(np.log(mag[i, j]) + f * (np.log(mag[i, j + 1]) - np.log(mag[i, j])))
-            g = abs(20.0 * np.log10(lm)) if two_sided else -20.0 * np.log10(lm)
-            if g < gm[i]:
-                gm[i], wp[i] = g, float(np.exp(lo[j] + f * (lo[j + 1] - lo[j])))
-        d = np.log(mag[i])
-        k = np.flatnonzero(np.sign(d[:-1]) != np.sign(d[1:]))
-        for j in k:
-            f = d[j] / (d[j] - d[j + 1])
-            ph = np.angle(L[j]) + f * np.angle(L[j + 1] / L[j])
-            p = (np.degrees(ph) + 180.0 + 180.0) % 360.0 - 180.0
-            if p < pm[i]:
-                pm[i], wg[i] = p, float(np.exp(lo[j] + f * (lo[j + 1] - lo[j])))
+    with np.errstate(divide='ignore', invalid='ignore'):     # NaN or zero responses: no crossing there
+        mag = np.abs(lw)
+        logmag = np.log(mag)
+        im, re = lw.imag, lw.real
+        # phase crossings: Im L changes sign where Re L < 0
+        ii, jj = np.nonzero((np.sign(im[:, :-1]) != np.sign(im[:, 1:])) & (re[:, :-1] + re[:, 1:] < 0))
+        f = im[ii, jj] / (im[ii, jj] - im[ii, jj + 1])
+        lm = np.exp(logmag[ii, jj] + f * (logmag[ii, jj + 1] - logmag[ii, jj]))
+        g = np.abs(20.0 * np.log10(lm)) if two_sided else -20.0 * np.log10(lm)
+        gm, wp = _smallest(n, ii, g, lo[jj] + f * (lo[jj + 1] - lo[jj]))
+        # gain crossovers: log|L| changes sign
+        ii, jj = np.nonzero(np.sign(logmag[:, :-1]) != np.sign(logmag[:, 1:]))
+        d0, d1 = logmag[ii, jj], logmag[ii, jj + 1]
+        f = d0 / (d0 - d1)
+        l0, l1 = lw[ii, jj], lw[ii, jj + 1]
+        ph = np.angle(l0) + f * np.angle(l1 / l0)
+        p = (np.degrees(ph) + 180.0 + 180.0) % 360.0 - 180.0
+        pm, wg = _smallest(n, ii, p, lo[jj] + f * (lo[jj + 1] - lo[jj]))
     return Margins(gm, pm, wg, wp)

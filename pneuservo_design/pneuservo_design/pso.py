@@ -18,11 +18,18 @@ functions of the position, so the same seed gives the same result with any numbe
 """
 from __future__ import annotations
 
+import atexit
+import contextlib
+import itertools
 import math
 import multiprocessing
 import os
-from collections.abc import Callable, Sequence
-from concurrent.futures import ProcessPoolExecutor
+import pickle
+import tempfile
+import time
+from collections.abc import Callable, Iterable, Iterator, Sequence
+from concurrent.futures import Future, ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -30,7 +37,7 @@ import numpy as np
 
 from .errors import DesignConfigError
 
-__all__ = ['PsoResult', 'pso_minimize', 'default_workers', 'process_pool']
+__all__ = ['PsoResult', 'pso_minimize', 'default_workers', 'process_pool', 'WorkerPool', 'pool_call']
 
 
 @dataclass(frozen=True)
@@ -84,88 +91,140 @@ def pso_minimize(fn: Callable[[np.ndarray], float], bounds: Sequence[tuple[float
     else:
         chi, c1, c2 = cfg.get('chi', 0.7298), cfg.get('c1', 2.05), cfg.get('c2', 2.05)
 
-    pool = process_pool(workers, fn) if workers > 1 else None
+    with contextlib.ExitStack() as stack:
+        pool = stack.enter_context(process_pool(workers, fn)) if workers > 1 else None
+        archive: list[tuple[np.ndarray, float, Any]] = []
 
-    archive: list[tuple[np.ndarray, float, Any]] = []
+        def evaluate(pos: np.ndarray) -> np.ndarray:
+            pts = [np.exp(p) for p in pos]
+            vals = list(pool.map(pts)) if pool else [fn(p) for p in pts]
+            costs = []
+            for p, v in zip(pts, vals):
+                c, info = v if isinstance(v, tuple) else (v, None)
+                c = float(c) if math.isfinite(c) else 1e12
+                archive.append((p, c, info))
+                costs.append(c)
+            return np.array(costs)
 
-    def evaluate(pos: np.ndarray) -> np.ndarray:
-        pts = [np.exp(p) for p in pos]
-        vals = list(pool.map(_call, pts)) if pool else [fn(p) for p in pts]
-        costs = []
-        for p, v in zip(pts, vals):
-            c, info = v if isinstance(v, tuple) else (v, None)
-            c = float(c) if math.isfinite(c) else 1e12
-            archive.append((p, c, info))
-            costs.append(c)
-        return np.array(costs)
-
-    bar = None
-    if progress:
-        from tqdm import tqdm
-        bar = tqdm(total=iterations, desc='PSO', unit='gen', leave=True)
-    try:
-        cost = evaluate(x)
-        pbest, pcost = x.copy(), cost.copy()
-        g = int(np.argmin(pcost))
-        history = [float(pcost[g])]
-        evals = swarm
-        for _ in range(iterations):
-            r1, r2 = rng.random((swarm, dim)), rng.random((swarm, dim))
-            pull = c1 * r1 * (pbest - x) + c2 * r2 * (pbest[g] - x)
-            if method == 'paper':
-                v = np.clip(h * v + pull, -vmax, vmax)
-            else:
-                v = chi * (v + pull)
-            x = np.clip(x + v, lo, hi)
+        bar = None
+        if progress:
+            from tqdm import tqdm
+            bar = tqdm(total=iterations, desc='PSO', unit='gen', leave=True)
+        try:
             cost = evaluate(x)
-            evals += swarm
-            better = cost < pcost
-            pbest[better], pcost[better] = x[better], cost[better]
+            pbest, pcost = x.copy(), cost.copy()
             g = int(np.argmin(pcost))
-            history.append(float(pcost[g]))
+            history = [float(pcost[g])]
+            evals = swarm
+            for _ in range(iterations):
+                r1, r2 = rng.random((swarm, dim)), rng.random((swarm, dim))
+                pull = c1 * r1 * (pbest - x) + c2 * r2 * (pbest[g] - x)
+                if method == 'paper':
+                    v = np.clip(h * v + pull, -vmax, vmax)
+                else:
+                    v = chi * (v + pull)
+                x = np.clip(x + v, lo, hi)
+                cost = evaluate(x)
+                evals += swarm
+                better = cost < pcost
+                pbest[better], pcost[better] = x[better], cost[better]
+                g = int(np.argmin(pcost))
+                history.append(float(pcost[g]))
+                if bar is not None:
+                    bar.set_postfix(best=f'{pcost[g]:.4g}')
+                    bar.update()
+        finally:
             if bar is not None:
-                bar.set_postfix(best=f'{pcost[g]:.4g}')
-                bar.update()
-    finally:
-        if bar is not None:
-            bar.close()
-        if pool is not None:
-            pool.shutdown()
+                bar.close()
     return PsoResult(np.exp(pbest[g]), float(pcost[g]), history, evals, archive)
 
 
 _THREAD_VARS = ('OPENBLAS_NUM_THREADS', 'OMP_NUM_THREADS', 'MKL_NUM_THREADS')
 
 
-_FN: dict[str, Callable[[np.ndarray], Any]] = {}     # a pool worker's objective (the one pool state)
+_FN: dict[str, Any] = {}             # a pool worker's objective and the file it came from (the one pool state)
+_EXECUTORS: dict[int, ProcessPoolExecutor] = {}
 
 
-def _install(fn: Callable[[np.ndarray], Any]) -> None:
-    _FN['fn'] = fn
-
-
-def _call(x: np.ndarray) -> Any:
+def pool_call(path: str, x: Any) -> Any:
+    """In a pool worker: the objective pickled in ``path`` (loaded at its first task), called on ``x``."""
+    if _FN.get('path') != path:
+        with open(path, 'rb') as fh:
+            _FN['fn'] = pickle.load(fh)
+        _FN['path'] = path
     return _FN['fn'](x)
 
 
-def process_pool(workers: int, fn: Callable[[np.ndarray], Any]) -> ProcessPoolExecutor:
-    """The one worker pool of the searches: ``workers`` spawned processes, each holding ``fn``
-    (sent once, so a problem's precomputed state crosses once per worker, not per evaluation),
-    with single-threaded BLAS. Forked workers inherit a multi-threaded OpenBLAS and oversubscribe
-    the cores: 2 forked workers ran a PSO 4x *slower* than one process."""
+class WorkerPool:
+    """:func:`process_pool`'s processes with one objective: ``map`` calls it on the workers,
+    ``submit`` sends any picklable call whole."""
+
+    def __init__(self, executor: ProcessPoolExecutor, path: str | None) -> None:
+        self._executor, self._path = executor, path
+
+    def map(self, xs: Iterable[Any]) -> Iterator[Any]:
+        """The objective on each of ``xs``, in their order."""
+        if self._path is None:
+            raise ValueError('this pool was opened without an objective: submit calls instead')
+        return self._executor.map(pool_call, itertools.repeat(self._path), xs)
+
+    def submit(self, fn: Callable[..., Any], *args: Any) -> Future[Any]:
+        return self._executor.submit(fn, *args)
+
+
+def _executor(workers: int) -> ProcessPoolExecutor:
+    """The ``workers`` spawned processes of this run, started at the first use and kept for the
+    next (a spawn costs each worker an interpreter and the design's imports, 2-3 s), with
+    single-threaded BLAS. Forked workers inherit a multi-threaded OpenBLAS and oversubscribe the
+    cores: 2 forked workers ran a PSO 4x *slower* than one process."""
+    ex = _EXECUTORS.get(workers)
+    if ex is not None:
+        try:
+            ex.submit(int, 0)            # raises at once if a worker died since (the pool is broken)
+            return ex
+        except BrokenProcessPool:
+            del _EXECUTORS[workers]
     saved = {k: os.environ.get(k) for k in _THREAD_VARS}
     os.environ.update({k: '1' for k in _THREAD_VARS})
     try:
-        pool = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context('spawn'),
-                                   initializer=_install, initargs=(fn,))
-        pool.submit(int, 0).result()           # start the workers while the variables are set
+        ex = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context('spawn'))
+        # one task per worker while the variables are set: each spawns a process (none is idle yet)
+        for f in [ex.submit(time.sleep, 0.01) for _ in range(workers)]:
+            f.result()
     finally:
         for k, v in saved.items():
             if v is None:
                 os.environ.pop(k, None)
             else:
                 os.environ[k] = v
-    return pool
+    _EXECUTORS[workers] = ex
+    return ex
+
+
+@contextlib.contextmanager
+def process_pool(workers: int, fn: Callable[[Any], Any] | None = None) -> Iterator[WorkerPool]:
+    """The searches' worker processes, ``workers`` of them, holding ``fn``: it is pickled once to a
+    file each worker loads at its first task (a problem's precomputed state crosses once per
+    worker, not per evaluation); without ``fn`` calls are submitted whole. The processes stay up
+    for the next pool of the run; where one died (killed), the next pool starts new ones."""
+    ex = _executor(workers)
+    path = None
+    if fn is not None:
+        fd, path = tempfile.mkstemp(prefix='pneuservo-pool-', suffix='.pickle')
+        with os.fdopen(fd, 'wb') as fh:
+            pickle.dump(fn, fh, protocol=pickle.HIGHEST_PROTOCOL)
+    try:
+        yield WorkerPool(ex, path)
+    finally:
+        if path is not None:
+            os.unlink(path)
+
+
+@atexit.register
+def _shutdown() -> None:
+    for ex in _EXECUTORS.values():
+        ex.shutdown(wait=True, cancel_futures=True)
+    _EXECUTORS.clear()
 
 
 def default_workers() -> int:

@@ -195,15 +195,23 @@ def load_step_family(plants: PlantSet, k: control.StateSpace, force: float, t_en
     loop has a pole at the origin).
     """
     a, b, c = load_closed_loop_matrices(plants, k)
-    n = a.shape[0]
     t, y = _zoh_steps(a, b * force, t_end, dt)
-    final = np.full(n, np.nan)
-    for i in range(n):
-        try:
-            final[i] = -force * float((c[i] @ np.linalg.solve(a[i], b[i]))[0, 0])
-        except np.linalg.LinAlgError:
-            pass
-    return t, y, final
+    return t, y, _final_values(a, b, c, force)
+
+
+def _final_values(a: np.ndarray, b: np.ndarray, c: np.ndarray, force: float) -> np.ndarray:
+    """:math:`-C_i A_i^{-1} B_i F` per loop, one batched solve (each matrix solved alone, as
+    :func:`numpy.linalg.solve` does); ``nan`` for a singular :math:`A_i` (a pole at the origin)."""
+    try:
+        return -force * (c @ np.linalg.solve(a, b))[:, 0, 0]
+    except np.linalg.LinAlgError:         # some A_i singular: those alone get nan
+        final = np.full(a.shape[0], np.nan)
+        for i in range(a.shape[0]):
+            try:
+                final[i] = -force * float((c[i] @ np.linalg.solve(a[i], b[i]))[0, 0])
+            except np.linalg.LinAlgError:
+                pass
+        return final
 
 
 def recovery_times(t: np.ndarray, y: np.ndarray, final: np.ndarray, band: float) -> np.ndarray:

@@ -51,7 +51,8 @@ def cmd_qft(args: argparse.Namespace) -> int:
     if args.check:
         spec = position_law(load_controller(args.check), 'qft --check')
         ctx = DesignCase(design, design.case(spec.case))
-        bounds = case_bounds(ctx, settings_of(design, spec.case), progress=not args.no_progress)
+        bounds = case_bounds(ctx, settings_of(design, spec.case), progress=not args.no_progress,
+                             workers=args.workers or default_workers())
         chk = check_against_bounds(bounds, spec.K.num, spec.K.den)
         _print_check(str(spec.path), chk)
         if args.bounds_json:

@@ -16,7 +16,7 @@ from pneuservo_sim.loop.errors import ControllerConfigError
 from ..controller_doc import certificate_doc, design_score, monic, tf_coeffs, verification_doc
 from ..design_config import DesignCase, DesignConfig
 from ..errors import DesignConfigError
-from ..pso import default_workers
+from ..pso import default_workers, process_pool
 from ..specs.rows import beats_rows as beats_table3
 from ..specs.weights import WeightParams
 from ..uncertainty_weight import weight_for_controller
@@ -120,23 +120,43 @@ def refined_candidates(design: DesignConfig, case: str, result: DesignResult, *,
     base = Goals(refine_targets(ctx))
     k0, f0 = result.candidate.k, pf.tf
     start_v, _ = GoalEvaluator(ctx, base)(k0, f0)
-    args = (cfg, result.seed, result.candidate.weights, w, progress)
-    keep, _, _ = _refine_row(ctx, 'refined: keep what is met', base.keep_met(start_v), k0, taus, *args)
+    seed, weights = result.seed, result.candidate.weights
     first_goals = Goals(base.targets, frozenset({'robust'}), ignore=BOUND_GOALS | LOAD_GOALS)
-    first, r1, _ = _refine_row(ctx, 'refined: Table 3 rows first', first_goals, k0, taus, *args)
+    (keep, _, _), (first, r1, _) = _side_by_side(
+        [(ctx, 'refined: keep what is met', base.keep_met(start_v), k0, taus, seed),
+         (ctx, 'refined: Table 3 rows first', first_goals, k0, taus, seed)], cfg, weights, w, progress)
     rows = [keep, first]
-    cw = ctx
-    if not all(first['beats'].values()):
-        again, r2, cw2 = _refine_row(ctx, 'refined: rows first, certified by a W_m fitted to K',
-                                     dataclasses.replace(first_goals, certify='envelope'), r1.k, r1.taus, cfg,
-                                     result.seed + 1, *args[2:])
-        rows.append(again)
-        if design_score(again) > design_score(first):
-            r1, cw = r2, cw2
-    v1, _ = GoalEvaluator(cw, base)(r1.k, r1.f)
-    then = Goals(base.targets, frozenset({'robust'})).keep_met(v1)     # what it meets hard, the rest soft
-    last, _, _ = _refine_row(cw, 'refined: rows first, then the bounds and the load', then, r1.k, r1.taus, *args)
-    return [*rows, last]
+
+    def last_from(cw: DesignCase, r: RefineResult) -> tuple[Any, ...]:
+        v, _ = GoalEvaluator(cw, base)(r.k, r.f)
+        then = Goals(base.targets, frozenset({'robust'})).keep_met(v)     # what it meets hard, the rest soft
+        return cw, 'refined: rows first, then the bounds and the load', then, r.k, r.taus, seed
+
+    if all(first['beats'].values()):
+        (last, _, _), = _side_by_side([last_from(ctx, r1)], cfg, weights, w, progress)
+        return [*rows, last]
+    # the last pass starts from the better of `first` and `again`: it is run from `first` beside
+    # `again`, and again from `again` only where that one ranks higher
+    (again, r2, cw2), (last, _, _) = _side_by_side(
+        [(ctx, 'refined: rows first, certified by a W_m fitted to K', dataclasses.replace(first_goals, certify='envelope'),
+          r1.k, r1.taus, seed + 1), last_from(ctx, r1)], cfg, weights, w, progress)
+    if design_score(again) > design_score(first):
+        (last, _, _), = _side_by_side([last_from(cw2, r2)], cfg, weights, w, progress)
+    return [*rows, again, last]
+
+
+def _side_by_side(calls: Sequence[tuple[Any, ...]], cfg: Mapping[str, float], weights: WeightParams, workers: int,
+                  progress: bool) -> list[tuple[dict[str, Any], RefineResult, DesignCase]]:
+    """:func:`_refine_row` of each of ``calls`` (``(ctx, label, goals, k, taus, seed)``), independent
+    of each other: with a core for each, all at once, one process each with ``workers // len(calls)``
+    for its PSO. A refinement's Nelder-Mead polish is serial and takes most of its time, so one
+    refinement after the other leaves the other cores idle. The results are the same either way
+    (the PSO's do not depend on its workers, the polish is serial)."""
+    if len(calls) < 2 or workers < len(calls):
+        return [_refine_row(*c[:5], cfg, c[5], weights, workers, progress) for c in calls]
+    with process_pool(len(calls)) as pool:
+        runs = [pool.submit(_refine_row, *c[:5], cfg, c[5], weights, workers // len(calls), False) for c in calls]
+        return [r.result() for r in runs]
 
 
 def adopted_refinement(table3: Mapping[str, float], result: DesignResult,

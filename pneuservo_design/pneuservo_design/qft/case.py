@@ -9,6 +9,8 @@ writes the README's bounds schema.
 """
 from __future__ import annotations
 
+import contextlib
+import functools
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -18,6 +20,7 @@ import numpy as np
 from ..design_config import DesignCase
 from ..errors import DesignConfigError
 from ..freq import PlantSet
+from ..pso import process_pool
 from ..specs.qft_settings import QftSettings
 from . import bounds as qb
 
@@ -167,21 +170,31 @@ def _specs(ctx: DesignCase, st: QftSettings, t: Templates, k: int, tracking: boo
     return out
 
 
-def case_bounds(ctx: DesignCase, st: QftSettings, seed: int = 0, progress: bool = False) -> QftBounds:
+def case_bounds(ctx: DesignCase, st: QftSettings, seed: int = 0, progress: bool = False, workers: int = 1
+                ) -> QftBounds:
     """Templates of ``ctx`` at the :func:`design_frequencies` and every spec's bounds on a phase
-    grid of ``st.phase_step_deg`` from -360 to 0 deg."""
+    grid of ``st.phase_step_deg`` from -360 to 0 deg. The frequencies are independent of each
+    other: with ``workers`` > 1 they are shared out among that many processes
+    (:func:`pneuservo_design.pso.process_pool`), with the same bounds."""
     omega, tracked = design_frequencies(ctx, st)
     t = case_templates(ctx, omega, st.samples, seed)
     n = int(round(360.0 / st.phase_step_deg))
     phases = np.linspace(-360.0, 0.0, n + 1)
-    it = range(t.omega.size)
-    if progress:
-        from tqdm import tqdm
-        it = tqdm(it, desc=f'QFT bounds ({ctx.case.name})', unit='freq')
-    freqs = []
-    for k in it:
-        specs = {name: (val, spec, qb.forbidden(spec, phases))
-                 for name, (val, spec) in _specs(ctx, st, t, k, bool(tracked[k])).items()}
-        combined = qb.combine(*(b for _, _, b in specs.values())) if specs else [[] for _ in phases]
-        freqs.append(FrequencyBounds(float(t.omega[k]), specs, combined))
+    one = functools.partial(_frequency_bounds, ctx, st, t, tracked, phases)
+    with contextlib.ExitStack() as stack:
+        pool = stack.enter_context(process_pool(workers, one)) if workers > 1 and t.omega.size > 1 else None
+        it = pool.map(range(t.omega.size)) if pool else map(one, range(t.omega.size))
+        if progress:
+            from tqdm import tqdm
+            it = tqdm(it, total=t.omega.size, desc=f'QFT bounds ({ctx.case.name})', unit='freq')
+        freqs = list(it)
     return QftBounds(ctx.case.name, phases, t, freqs)
+
+
+def _frequency_bounds(ctx: DesignCase, st: QftSettings, t: Templates, tracked: np.ndarray, phases: np.ndarray,
+                      k: int) -> FrequencyBounds:
+    """Every spec's bounds at the ``k``-th design frequency, and their intersection."""
+    specs = {name: (val, spec, qb.forbidden(spec, phases))
+             for name, (val, spec) in _specs(ctx, st, t, k, bool(tracked[k])).items()}
+    combined = qb.combine(*(b for _, _, b in specs.values())) if specs else [[] for _ in phases]
+    return FrequencyBounds(float(t.omega[k]), specs, combined)

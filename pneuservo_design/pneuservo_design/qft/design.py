@@ -93,7 +93,7 @@ def design_qft(design: DesignConfig, case: str, *, seed: int = 0, workers: int =
     """Bounds, loop shaping (seeded), prefilter and verification of ``case``."""
     st = settings_of(design, case)
     ctx = DesignCase(design, design.case(case))
-    bounds = case_bounds(ctx, st, seed=0, progress=progress)
+    bounds = case_bounds(ctx, st, seed=0, progress=progress, workers=workers)
     shaped = shape_loop(bounds, st, seed=seed, workers=workers, progress=progress)
     k = minimal(shaped.num, shaped.den)
     t, y_t = step_family(ctx.plants, control.ss(k), None, ctx.case.horizon, ctx.design.dt)

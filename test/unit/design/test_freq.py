@@ -51,3 +51,54 @@ def test_closed_loop_poles_match_feedback(loops):
 def test_design_grid_includes_resonances():
     w = design_grid(1.0, 100.0, 10, np.array([33.3, 500.0]))
     assert 33.3 in w and 500.0 not in w and np.all(np.diff(w) > 0)
+
+
+def _scan_margins(omega, loop, two_sided=False):
+    """The margins of one loop at a time, crossing by crossing (the definition of
+    :func:`margins`, written as a scan): the reference the vectorised one must equal bit for bit."""
+    lo = np.log(omega)
+    out = []
+    for L in np.atleast_2d(loop):
+        mag = np.abs(L)
+        gm, wp, pm, wg = np.inf, np.nan, np.inf, np.nan
+        for j in range(L.size - 1):
+            if np.sign(L.imag[j]) != np.sign(L.imag[j + 1]) and L.real[j] + L.real[j + 1] < 0:
+                f = L.imag[j] / (L.imag[j] - L.imag[j + 1])
+                lm = np.exp(np.log(mag[j]) + f * (np.log(mag[j + 1]) - np.log(mag[j])))
+                g = abs(20.0 * np.log10(lm)) if two_sided else -20.0 * np.log10(lm)
+                if g < gm:
+                    gm, wp = g, float(np.exp(lo[j] + f * (lo[j + 1] - lo[j])))
+            d0, d1 = np.log(mag[j]), np.log(mag[j + 1])
+            if np.sign(d0) != np.sign(d1):
+                f = d0 / (d0 - d1)
+                p = (np.degrees(np.angle(L[j]) + f * np.angle(L[j + 1] / L[j])) + 180.0 + 180.0) % 360.0 - 180.0
+                if p < pm:
+                    pm, wg = p, float(np.exp(lo[j] + f * (lo[j + 1] - lo[j])))
+        out.append((gm, pm, wg, wp))
+    return np.array(out).T
+
+
+@pytest.mark.parametrize('two_sided', [False, True])
+def test_margins_equal_a_scan_of_each_loop_bit_for_bit(loops, two_sided):
+    ps, k = loops
+    w = design_grid(1e-2, 1e4, 400, ps.resonances())
+    base = tf_response(k, w)[None, :] * ps.response(w)
+    # gains that put the crossings on both sides of -1 (negative GM, several crossovers)
+    loop = np.concatenate([g * base for g in (0.05, 1.0, 4.0, 40.0)])
+    loop[3, 100:] = np.nan                                   # a row that stops: NaN never counts
+    loop[4] = np.ones(w.size)                                # |L| = 1 everywhere: no crossover
+    mine = margins(w, loop, two_sided=two_sided)
+    with np.errstate(invalid='ignore'):
+        ref = _scan_margins(w, loop, two_sided)
+    for got, want in zip((mine.gm_db, mine.pm_deg, mine.w_gain, mine.w_phase), ref):
+        np.testing.assert_array_equal(got, want)
+    assert np.isfinite(mine.gm_db).sum() > len(ps) and (mine.gm_db < 0).any() is not two_sided
+
+
+def test_margins_of_equal_crossings_take_the_lowest_frequency():
+    w = np.geomspace(0.1, 10.0, 7)
+    # |L| crosses 1 twice with the same phase: PM ties, the first crossover is the one named
+    mag = np.array([2.0, 0.5, 0.5, 2.0, 2.0, 0.5, 0.5])
+    loop = mag * np.exp(-1j * np.radians(135.0))
+    m = margins(w, loop)
+    assert m.pm_deg[0] == pytest.approx(45.0) and m.w_gain[0] < w[2]

@@ -71,3 +71,36 @@ def test_a_stateful_objective_runs_the_same_on_the_pool():
     b = pso_minimize(obj, BOX, seed=5, swarm=6, iterations=6, workers=2)
     c = pso_minimize(functools.partial(_Shifted.__call__, obj), BOX, seed=5, swarm=6, iterations=6, workers=2)
     assert np.array_equal(a.x, b.x) and np.array_equal(a.x, c.x) and a.cost == b.cost == c.cost
+
+
+def test_the_pool_keeps_its_processes_and_takes_each_search_its_own_objective():
+    """Two searches one after the other run on the same two processes (no second spawn), each
+    worker holding the objective of the search it serves."""
+    import os
+
+    from pneuservo_design.pso import process_pool
+    with process_pool(2, _Shifted(TARGET)) as pool:
+        first = list(pool.map([TARGET, TARGET * 2]))
+        pids = {pool.submit(os.getpid).result() for _ in range(8)}
+    with process_pool(2, _Shifted(TARGET * 2)) as pool:
+        second = list(pool.map([TARGET, TARGET * 2]))
+        again = {pool.submit(os.getpid).result() for _ in range(8)}
+    assert first[0] == 0.0 < first[1] and second[1] == 0.0 < second[0] and first[1] == second[0]
+    assert again <= pids and os.getpid() not in pids and len(pids) <= 2
+
+
+def test_a_pool_whose_worker_died_is_replaced_by_the_next_one():
+    import os
+    import signal
+    import time
+    from concurrent.futures.process import BrokenProcessPool
+
+    from pneuservo_design.pso import process_pool
+    with process_pool(2, _Shifted(TARGET)) as pool:
+        pid = pool.submit(os.getpid).result()
+        os.kill(pid, signal.SIGKILL)
+        time.sleep(0.5)
+        with pytest.raises(BrokenProcessPool):
+            list(pool.map([TARGET, TARGET]))
+    with process_pool(2, _Shifted(TARGET)) as pool:
+        assert list(pool.map([TARGET])) == [0.0] and pool.submit(os.getpid).result() != pid

@@ -57,3 +57,16 @@ def test_batched_expm_on_the_closed_loops_of_a_case(plant_config):
         e = expm_batch(a * dt)
         ref = np.stack([scipy.linalg.expm(m * dt) for m in a])
         assert np.max(np.abs(e - ref)) <= 1e-10 * np.max(np.abs(ref))
+
+
+def test_load_final_values_equal_one_solve_per_loop_and_nan_where_singular(plant_config):
+    from pneuservo_design.timeresp import _final_values, load_closed_loop_matrices
+    us = uncertainty_set(plant_config, 'wide')
+    ps = PlantSet.from_params(us.nominal, us.grid[::7])
+    spec = load_controller('paper_wide')
+    a, b, c = load_closed_loop_matrices(ps, control.ss(control.tf(spec.K.num, spec.K.den)))
+    one = np.array([-100.0 * float((c[i] @ np.linalg.solve(a[i], b[i]))[0, 0]) for i in range(len(ps))])
+    np.testing.assert_array_equal(_final_values(a, b, c, 100.0), one)        # the batch is each loop alone
+    a[2] = 0.0                                      # a pole at the origin: that loop alone has no final value
+    got = _final_values(a, b, c, 100.0)
+    assert np.isnan(got[2]) and np.array_equal(np.delete(got, 2), np.delete(one, 2))
