@@ -37,7 +37,7 @@ import numpy as np
 
 from .errors import DesignConfigError
 
-__all__ = ['PsoResult', 'pso_minimize', 'default_workers', 'process_pool', 'WorkerPool', 'pool_call']
+__all__ = ['PsoResult', 'pso_minimize', 'default_workers', 'process_pool', 'WorkerPool', 'pool_call', 'side_by_side']
 
 
 @dataclass(frozen=True)
@@ -172,12 +172,12 @@ class WorkerPool:
         return self._executor.submit(fn, *args)
 
 
-def _executor(workers: int) -> ProcessPoolExecutor:
-    """The ``workers`` spawned processes of this run, started at the first use and kept for the
-    next (a spawn costs each worker an interpreter and the design's imports, 2-3 s), with
-    single-threaded BLAS. Forked workers inherit a multi-threaded OpenBLAS and oversubscribe the
-    cores: 2 forked workers ran a PSO 4x *slower* than one process."""
-    ex = _EXECUTORS.get(workers)
+def _executor(workers: int, keep: bool) -> ProcessPoolExecutor:
+    """``workers`` spawned processes with single-threaded BLAS; with ``keep`` those of this run,
+    started at the first use and kept for the next (a spawn costs each worker an interpreter and
+    the design's imports, 2-3 s). Forked workers inherit a multi-threaded OpenBLAS and
+    oversubscribe the cores: 2 forked workers ran a PSO 4x *slower* than one process."""
+    ex = _EXECUTORS.get(workers) if keep else None
     if ex is not None:
         try:
             ex.submit(int, 0)            # raises at once if a worker died since (the pool is broken)
@@ -197,7 +197,8 @@ def _executor(workers: int) -> ProcessPoolExecutor:
                 os.environ.pop(k, None)
             else:
                 os.environ[k] = v
-    _EXECUTORS[workers] = ex
+    if keep:
+        _EXECUTORS[workers] = ex
     return ex
 
 
@@ -206,8 +207,11 @@ def process_pool(workers: int, fn: Callable[[Any], Any] | None = None) -> Iterat
     """The searches' worker processes, ``workers`` of them, holding ``fn``: it is pickled once to a
     file each worker loads at its first task (a problem's precomputed state crosses once per
     worker, not per evaluation); without ``fn`` calls are submitted whole. The processes stay up
-    for the next pool of the run; where one died (killed), the next pool starts new ones."""
-    ex = _executor(workers)
+    for the next pool of the run; where one died (killed), the next pool starts new ones. A pool
+    opened inside a pool worker (:func:`side_by_side` with more workers than calls) is its own
+    and closes with the block, so no process outlives the worker that started it."""
+    keep = multiprocessing.parent_process() is None
+    ex = _executor(workers, keep)
     path = None
     if fn is not None:
         fd, path = tempfile.mkstemp(prefix='pneuservo-pool-', suffix='.pickle')
@@ -218,6 +222,22 @@ def process_pool(workers: int, fn: Callable[[Any], Any] | None = None) -> Iterat
     finally:
         if path is not None:
             os.unlink(path)
+        if not keep:
+            ex.shutdown()
+
+
+def side_by_side(fn: Callable[..., Any], calls: Sequence[tuple[Any, ...]], workers: int, progress: bool = False
+                 ) -> list[Any]:
+    """``fn(*call, workers, progress)`` for each of ``calls``, which do not depend on each other:
+    with a worker for each, all at once on :func:`process_pool`, each with ``workers // len(calls)``
+    of its own (its searches' pool) and no progress bar; else one after the other with all
+    ``workers``. For searches whose serial part (a Nelder-Mead polish) would leave cores idle; the
+    results are the same either way where ``fn``'s are with any number of workers."""
+    if len(calls) < 2 or workers < len(calls):
+        return [fn(*c, workers, progress) for c in calls]
+    with process_pool(len(calls)) as pool:
+        runs = [pool.submit(fn, *c, workers // len(calls), False) for c in calls]
+        return [r.result() for r in runs]
 
 
 @atexit.register

@@ -16,7 +16,7 @@ from pneuservo_sim.loop.errors import ControllerConfigError
 from ..controller_doc import certificate_doc, design_score, monic, tf_coeffs, verification_doc
 from ..design_config import DesignCase, DesignConfig
 from ..errors import DesignConfigError
-from ..pso import default_workers, process_pool
+from ..pso import default_workers, side_by_side
 from ..specs.rows import beats_rows as beats_table3
 from ..specs.weights import WeightParams
 from ..uncertainty_weight import weight_for_controller
@@ -122,7 +122,7 @@ def refined_candidates(design: DesignConfig, case: str, result: DesignResult, *,
     start_v, _ = GoalEvaluator(ctx, base)(k0, f0)
     seed, weights = result.seed, result.candidate.weights
     first_goals = Goals(base.targets, frozenset({'robust'}), ignore=BOUND_GOALS | LOAD_GOALS)
-    (keep, _, _), (first, r1, _) = _side_by_side(
+    (keep, _, _), (first, r1, _) = _refinements(
         [(ctx, 'refined: keep what is met', base.keep_met(start_v), k0, taus, seed),
          (ctx, 'refined: Table 3 rows first', first_goals, k0, taus, seed)], cfg, weights, w, progress)
     rows = [keep, first]
@@ -133,30 +133,25 @@ def refined_candidates(design: DesignConfig, case: str, result: DesignResult, *,
         return cw, 'refined: rows first, then the bounds and the load', then, r.k, r.taus, seed
 
     if all(first['beats'].values()):
-        (last, _, _), = _side_by_side([last_from(ctx, r1)], cfg, weights, w, progress)
+        (last, _, _), = _refinements([last_from(ctx, r1)], cfg, weights, w, progress)
         return [*rows, last]
     # the last pass starts from the better of `first` and `again`: it is run from `first` beside
     # `again`, and again from `again` only where that one ranks higher
-    (again, r2, cw2), (last, _, _) = _side_by_side(
+    (again, r2, cw2), (last, _, _) = _refinements(
         [(ctx, 'refined: rows first, certified by a W_m fitted to K', dataclasses.replace(first_goals, certify='envelope'),
           r1.k, r1.taus, seed + 1), last_from(ctx, r1)], cfg, weights, w, progress)
     if design_score(again) > design_score(first):
-        (last, _, _), = _side_by_side([last_from(cw2, r2)], cfg, weights, w, progress)
+        (last, _, _), = _refinements([last_from(cw2, r2)], cfg, weights, w, progress)
     return [*rows, again, last]
 
 
-def _side_by_side(calls: Sequence[tuple[Any, ...]], cfg: Mapping[str, float], weights: WeightParams, workers: int,
-                  progress: bool) -> list[tuple[dict[str, Any], RefineResult, DesignCase]]:
-    """:func:`_refine_row` of each of ``calls`` (``(ctx, label, goals, k, taus, seed)``), independent
-    of each other: with a core for each, all at once, one process each with ``workers // len(calls)``
-    for its PSO. A refinement's Nelder-Mead polish is serial and takes most of its time, so one
-    refinement after the other leaves the other cores idle. The results are the same either way
-    (the PSO's do not depend on its workers, the polish is serial)."""
-    if len(calls) < 2 or workers < len(calls):
-        return [_refine_row(*c[:5], cfg, c[5], weights, workers, progress) for c in calls]
-    with process_pool(len(calls)) as pool:
-        runs = [pool.submit(_refine_row, *c[:5], cfg, c[5], weights, workers // len(calls), False) for c in calls]
-        return [r.result() for r in runs]
+def _refinements(calls: Sequence[tuple[Any, ...]], cfg: Mapping[str, float], weights: WeightParams, workers: int,
+                 progress: bool) -> list[tuple[dict[str, Any], RefineResult, DesignCase]]:
+    """:func:`_refine_row` of each of ``calls`` (``(ctx, label, goals, k, taus, seed)``), which do
+    not depend on each other, side by side where there is a core for each
+    (:func:`pneuservo_design.pso.side_by_side`): a refinement's Nelder-Mead polish is serial and
+    takes most of its time. The same rows either way (the PSO's do not depend on its workers)."""
+    return side_by_side(_refine_row, [(*c[:5], cfg, c[5], weights) for c in calls], workers, progress)
 
 
 def adopted_refinement(table3: Mapping[str, float], result: DesignResult,

@@ -104,3 +104,33 @@ def test_a_pool_whose_worker_died_is_replaced_by_the_next_one():
             list(pool.map([TARGET, TARGET]))
     with process_pool(2, _Shifted(TARGET)) as pool:
         assert list(pool.map([TARGET])) == [0.0] and pool.submit(os.getpid).result() != pid
+
+
+def _search(scale: float, seed: int, workers: int, progress: bool) -> tuple[np.ndarray, float, int, int]:
+    import os
+    r = pso_minimize(_Shifted(TARGET * scale), BOX, seed=seed, swarm=4, iterations=3, workers=workers)
+    return r.x, r.cost, os.getpid(), workers
+
+
+@pytest.mark.determinism
+def test_independent_searches_side_by_side_give_what_they_give_one_after_the_other():
+    """Exact equality: each search on a pool process (workers 2), or with a pool of its own
+    inside it (workers 4), is the search one process runs."""
+    import os
+
+    from pneuservo_design.pso import process_pool, side_by_side
+    calls = [(2.0, 1), (3.0, 2)]
+    runs = {w: side_by_side(_search, calls, w) for w in (1, 2, 4)}
+    assert [r[3] for r in runs[1]] == [1, 1] and [r[3] for r in runs[2]] == [1, 1] and [r[3] for r in runs[4]] == [2, 2]
+    assert {r[2] for r in runs[1]} == {os.getpid()} and len({r[2] for r in runs[2]} - {os.getpid()}) == 2
+    for w in (2, 4):
+        for a, b in zip(runs[1], runs[w]):
+            assert np.array_equal(a[0], b[0]) and a[1] == b[1]
+    # the pools the searches opened inside the workers closed with them: no process outlives its user
+    with process_pool(2) as pool:
+        assert [pool.submit(_children).result() for _ in range(6)] == [0] * 6
+
+
+def _children() -> int:
+    import multiprocessing
+    return len(multiprocessing.active_children())
