@@ -79,7 +79,7 @@ def _scan_margins(omega, loop, two_sided=False):
 
 
 @pytest.mark.parametrize('two_sided', [False, True])
-def test_margins_equal_a_scan_of_each_loop_bit_for_bit(loops, two_sided):
+def test_margins_equal_a_scan_of_each_loop(loops, two_sided):
     ps, k = loops
     w = design_grid(1e-2, 1e4, 400, ps.resonances())
     base = tf_response(k, w)[None, :] * ps.response(w)
@@ -90,9 +90,12 @@ def test_margins_equal_a_scan_of_each_loop_bit_for_bit(loops, two_sided):
     mine = margins(w, loop, two_sided=two_sided)
     with np.errstate(invalid='ignore'):
         ref = _scan_margins(w, loop, two_sided)
+    # the same formulas on the same elements (bit for bit on this machine); where numpy sends
+    # arrays and scalars through other SIMD kernels, log/exp/atan2 may differ by an ulp, which
+    # moves a margin by ~1e-15 relative: 1e-12 leaves room, and none for another crossing
     for got, want in zip((mine.gm_db, mine.pm_deg, mine.w_gain, mine.w_phase), ref):
-        np.testing.assert_array_equal(got, want)
-    assert np.isfinite(mine.gm_db).sum() > len(ps) and (mine.gm_db < 0).any() is not two_sided
+        np.testing.assert_allclose(got, want, rtol=1e-12, atol=0.0)
+    assert np.isfinite(mine.gm_db).sum() > len(ps) and bool((mine.gm_db < 0).any()) is not two_sided
 
 
 def test_margins_of_equal_crossings_take_the_lowest_frequency():

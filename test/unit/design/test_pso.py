@@ -99,7 +99,13 @@ def test_a_pool_whose_worker_died_is_replaced_by_the_next_one():
     with process_pool(2, _Shifted(TARGET)) as pool:
         pid = pool.submit(os.getpid).result()
         os.kill(pid, signal.SIGKILL)
-        time.sleep(0.5)
+        deadline, broken = time.monotonic() + 10.0, False
+        while not broken and time.monotonic() < deadline:      # until the pool has seen the death
+            try:
+                pool.submit(int, 0).result(timeout=5.0)
+            except BrokenProcessPool:
+                broken = True
+        assert broken, 'the pool did not notice the killed worker within 10 s'
         with pytest.raises(BrokenProcessPool):
             list(pool.map([TARGET, TARGET]))
     with process_pool(2, _Shifted(TARGET)) as pool:

@@ -166,4 +166,3 @@ def test_root_form_keeps_integrators_fixed_and_slow_poles_free():
     assert form.integrators == 1
     back = form.tf(x + 0.1)                                         # moved: the integrator stays put
     assert np.real(back.den[0][0])[-1] == 0.0 and abs(np.real(back.den[0][0])[-2]) > 0
-

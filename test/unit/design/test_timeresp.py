@@ -66,7 +66,10 @@ def test_load_final_values_equal_one_solve_per_loop_and_nan_where_singular(plant
     spec = load_controller('paper_wide')
     a, b, c = load_closed_loop_matrices(ps, control.ss(control.tf(spec.K.num, spec.K.den)))
     one = np.array([-100.0 * float((c[i] @ np.linalg.solve(a[i], b[i]))[0, 0]) for i in range(len(ps))])
-    np.testing.assert_array_equal(_final_values(a, b, c, 100.0), one)        # the batch is each loop alone
+    # the batch solves each loop alone with the same LAPACK routine (equal here to the bit); 1e-12
+    # relative is far below the 1 nm floor of STEADY_ERROR_FLOOR_M on these ~1e-4 m values
+    np.testing.assert_allclose(_final_values(a, b, c, 100.0), one, rtol=1e-12, atol=0.0)
     a[2] = 0.0                                      # a pole at the origin: that loop alone has no final value
     got = _final_values(a, b, c, 100.0)
-    assert np.isnan(got[2]) and np.array_equal(np.delete(got, 2), np.delete(one, 2))
+    assert np.isnan(got[2]) and np.isfinite(np.delete(got, 2)).all()
+    np.testing.assert_allclose(np.delete(got, 2), np.delete(one, 2), rtol=1e-12, atol=0.0)
